@@ -1,0 +1,51 @@
+"""Core benchmark: us per control step of each law, per plant step, and steps/s of the scenario.
+
+All figures come from one run of this function, side by side, so their ratios are comparable
+on a shared, noisy machine. ``ftc-ros bench`` prints them as markdown.
+"""
+
+from __future__ import annotations
+
+import platform
+import time
+
+import numpy as np
+
+from .laws import LAWS, make_law
+from .scenario import Scenario
+from .simulator import simulate
+
+
+def _per_call_us(fn, repeat: int) -> float:
+    """Best of 3 batches of ``repeat`` calls, in us per call."""
+    best = float("inf")
+    for _ in range(3):
+        start = time.perf_counter()
+        for _ in range(repeat):
+            fn()
+        best = min(best, (time.perf_counter() - start) / repeat)
+    return best * 1e6
+
+
+def run_core_bench(duration: float = 20.0, repeat: int = 2000) -> str:
+    sc = Scenario.paper("nn_stsmc")
+    plant = sc.make_plant()
+    q, qd = np.array([-0.1, -0.05, -0.02]), np.array([0.05, 0.02, 0.01])
+    ref = sc.trajectory(6.0)
+    rows = ["| item | us per call |", "| --- | --- |"]
+    plant.k = 6000  # inside the fault window, so the fault is evaluated
+    plant_us = _per_call_us(lambda: (plant.advance(np.array([1.0, 20.0, 3.0])), setattr(plant, "k", 6000)), repeat // 4)
+    rows.append(f"| plant step (one 1 ms control period = {plant.substeps} RK4 steps) | {plant_us:.1f} |")
+    for name in LAWS:
+        law = make_law(name, sc.model, sc.params, sc.control_period)
+        rows.append(f"| control step `{name}` | {_per_call_us(lambda: law.step(6.0, q, qd, ref), repeat):.1f} |")
+    rows += ["", f"| scenario ({duration:g} s, 1 ms) | wall s | control steps / s |", "| --- | --- | --- |"]
+    total = 0.0
+    for name in LAWS:
+        res = simulate(Scenario.paper(name, duration=duration))
+        total += res.wall_time_s
+        rows.append(f"| `{name}` | {res.wall_time_s:.2f} | {res.samples / res.wall_time_s:,.0f} |")
+    rows.append(f"| all four, one after another | {total:.2f} | |")
+    rows.append("")
+    rows.append(f"machine: {platform.processor() or platform.machine()}, Python {platform.python_version()}")
+    return "\n".join(rows)

@@ -1,0 +1,54 @@
+"""``ftc-ros``: the project's command line (simulate, sweep, bench; experiment, report, play, param).
+
+Subcommands that need ROS import it lazily, so the in-process ones run without a ROS graph.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+from . import core_commands
+
+ROS_COMMANDS = {
+    "experiment": "ftc_ros.cli.experiment",
+    "report": "ftc_ros.cli.report",
+    "play": "ftc_ros.cli.play",
+    "param": "ftc_ros.cli.param",
+}
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="ftc-ros", description=__doc__.splitlines()[0])
+    sub = parser.add_subparsers(dest="command", required=True)
+    core_commands.register(sub)
+    for name, module in ROS_COMMANDS.items():
+        try:
+            mod = __import__(module, fromlist=["register"])
+        except ImportError as exc:  # the command exists, but this install lacks what it needs
+            p = sub.add_parser(name, help=f"(unavailable: {exc})")
+            p.set_defaults(func=lambda args, exc=exc: _unavailable(exc))
+            continue
+        mod.register(sub)
+    return parser
+
+
+def _unavailable(exc: Exception) -> int:
+    print(f"ftc-ros: this command needs a module that is not installed: {exc}", file=sys.stderr)
+    return 2
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
+    try:
+        return int(args.func(args) or 0)
+    except (ValueError, FileNotFoundError) as exc:
+        print(f"ftc-ros {args.command}: error: {exc}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print(f"ftc-ros {args.command}: interrupted", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())

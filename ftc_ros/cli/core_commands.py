@@ -1,0 +1,140 @@
+"""In-process subcommands: ``simulate``, ``sweep`` and ``bench`` (no ROS graph)."""
+
+from __future__ import annotations
+
+import json
+import multiprocessing
+import sys
+from concurrent.futures import ProcessPoolExecutor
+from pathlib import Path
+
+from ..laws import LAWS
+from ..scenario import Scenario, load_params_file
+from ..simulator import SimResult, simulate
+from ..tables import metrics_markdown, table2_markdown
+from .overrides import apply_overrides, parse_override
+
+
+def add_scenario_options(p) -> None:
+    p.add_argument("--duration", type=float, help="seconds of sim time (default: the params file's, 20)")
+    p.add_argument("--control-period", type=float, help="control period in s (default 0.001)")
+    p.add_argument("--params-file", help="ROS 2 parameter file (default: the packaged config/paper.yaml)")
+    p.add_argument("--set", action="append", metavar="NAME=VALUE",
+                   help="override one parameter, e.g. --set nn_stsmc.eta=0.02 --set fault.enabled=false")
+    p.add_argument("--jobs", type=int, default=min(2, multiprocessing.cpu_count()),
+                   help="laws simulated in parallel processes (default: up to 2)")
+
+
+def scenario_params(args, law: str) -> dict:
+    flat = load_params_file(args.params_file)
+    flat["control_law"] = law
+    if args.duration is not None:
+        flat["duration"] = args.duration
+    if args.control_period is not None:
+        flat["control_period"] = args.control_period
+    return apply_overrides(flat, args.set)
+
+
+def _run_one(flat: dict) -> SimResult:
+    return simulate(Scenario.from_params(flat))
+
+
+def run_many(param_sets: list[dict], jobs: int, label=lambda f: f["control_law"]) -> list[SimResult]:
+    """Simulate each parameter set (in ``jobs`` processes), reporting progress on stderr."""
+    for flat in param_sets:  # fail fast, in this process, on a bad configuration
+        Scenario.from_params(flat)
+    if jobs <= 1 or len(param_sets) == 1:
+        results = []
+        for i, flat in enumerate(param_sets):
+            print(f"[{i + 1}/{len(param_sets)}] {label(flat)} ...", file=sys.stderr, flush=True)
+            results.append(_run_one(flat))
+        return results
+    ctx = multiprocessing.get_context("fork")
+    with ProcessPoolExecutor(max_workers=jobs, mp_context=ctx) as pool:
+        futures = [pool.submit(_run_one, flat) for flat in param_sets]
+        results = []
+        for i, fut in enumerate(futures):
+            results.append(fut.result())
+            print(f"[{i + 1}/{len(param_sets)}] {label(param_sets[i])} done", file=sys.stderr, flush=True)
+        return results
+
+
+def resolve_laws(names: list[str]) -> list[str]:
+    if not names or names == ["all"]:
+        return list(LAWS)
+    bad = [n for n in names if n not in LAWS]
+    if bad:
+        raise ValueError(f"unknown control law(s) {bad}; valid laws: {', '.join(LAWS)} (or 'all')")
+    return names
+
+
+def cmd_simulate(args) -> int:
+    laws = resolve_laws(args.law)
+    results = run_many([scenario_params(args, law) for law in laws], args.jobs)
+    summaries = [r.summary("simulate") for r in results]
+    if args.plots:
+        from ..figures import write_figures
+        write_figures({r.law: r for r in results}, Path(args.plots))
+    if args.json:
+        json.dump({"runs": summaries}, sys.stdout, indent=1)
+        print()
+        return 0
+    print(f"Table 2 (MSE, rad^2): ours from `ftc-ros simulate`, {summaries[0]['samples']} samples, "
+          f"{summaries[0]['duration_s']:g} s")
+    print(table2_markdown(summaries))
+    if any("peak_abs_error_after_onset" in s for s in summaries):
+        print()
+        print(metrics_markdown(summaries))
+    walls = ", ".join(f"{s['control_law']} {s['wall_time_s']:.1f} s" for s in summaries)
+    print(f"\nwall time: {walls}", file=sys.stderr)
+    return 0
+
+
+def cmd_sweep(args) -> int:
+    name = args.param
+    values = [parse_override(f"{name}={v}")[1] for v in args.values.split(",")]
+    base = scenario_params(args, args.law)
+    sets = [dict(base, **{name: v}) for v in values]
+    results = run_many(sets, args.jobs, label=lambda f: f"{args.law} {name}={f[name]}")
+    rows = [{"value": v, **r.summary("simulate")} for v, r in zip(values, results)]
+    if args.json:
+        json.dump({"law": args.law, "param": name, "runs": rows}, sys.stdout, indent=1)
+        print()
+        return 0
+    joints = list(rows[0]["mse"])
+    print(f"| {name} | " + " | ".join(f"MSE {j}" for j in joints) + " | " +
+          " | ".join(f"peak {j}" for j in joints) + " |")
+    print("| --- |" + " --- |" * (2 * len(joints)))
+    for row in rows:
+        peaks = row.get("peak_abs_error_after_onset", {})
+        print(f"| {row['value']} | " + " | ".join(f"{row['mse'][j]:.3e}" for j in joints) + " | " +
+              " | ".join(f"{peaks.get(j, float('nan')):.2e}" for j in joints) + " |")
+    return 0
+
+
+def cmd_bench(args) -> int:
+    from ..bench import run_core_bench
+    print(run_core_bench(duration=args.duration or 20.0, repeat=args.repeat))
+    return 0
+
+
+def register(sub) -> None:
+    p = sub.add_parser("simulate", help="the paper's scenario in one process (no ROS graph)")
+    p.add_argument("--law", nargs="+", default=["all"], help=f"{' | '.join(LAWS)} | all (default all)")
+    p.add_argument("--json", action="store_true", help="one JSON object, as in the interface contract")
+    p.add_argument("--plots", metavar="DIR", help="also write Figures 3-5 as PNG into DIR")
+    add_scenario_options(p)
+    p.set_defaults(func=cmd_simulate)
+
+    p = sub.add_parser("sweep", help="MSE per joint for several values of one parameter")
+    p.add_argument("--law", required=True, choices=list(LAWS))
+    p.add_argument("--param", required=True, help="parameter name, e.g. nn_stsmc.eta")
+    p.add_argument("--values", required=True, help="comma-separated values, e.g. 0.001,0.01,0.1")
+    p.add_argument("--json", action="store_true")
+    add_scenario_options(p)
+    p.set_defaults(func=cmd_sweep)
+
+    p = sub.add_parser("bench", help="time the core: us per control step and plant step")
+    p.add_argument("--duration", type=float, help="scenario length for the steps/s figure (default 20)")
+    p.add_argument("--repeat", type=int, default=2000, help="steps timed per micro-benchmark")
+    p.set_defaults(func=cmd_bench)

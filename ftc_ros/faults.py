@@ -1,0 +1,155 @@
+"""Actuator faults, paper Eq. 2 and the Section 4.2 scenario Eq. 55.
+
+    tau_t = (I - rho(t)) tau + f(t)    for t >= t_f                      (Eq. 2)
+
+rho(t) is the loss of effectiveness, f(t) the bias. Both are described by data (a form name
+and numbers, :class:`Signal`), never by evaluated strings. rho >= 1 (lock-in-place, which the
+paper excludes, Section 2.2) is refused. Following errata.md, the lower bound 0 <= rho is not
+enforced: Eq. 55's rho_2 = 0.5 sin(pi t) is negative half of the time.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+SIGNAL_FORMS = ("constant", "sine")
+TIME_ORIGINS = ("absolute", "onset")
+
+
+class FaultError(ValueError):
+    """A fault description that cannot be simulated, with the reason."""
+
+
+@dataclass(frozen=True)
+class Signal:
+    """A scalar time function given by data.
+
+    ``constant``: value(t) = offset.
+    ``sine``:     value(t) = offset + amplitude sin(omega (t - t0) + phase),
+    with t0 = 0 (``time_origin='absolute'``) or t0 = the fault onset (``'onset'``).
+    """
+
+    form: str = "constant"
+    offset: float = 0.0
+    amplitude: float = 0.0
+    omega: float = 0.0
+    phase: float = 0.0
+    time_origin: str = "absolute"
+
+    def __post_init__(self):
+        if self.form not in SIGNAL_FORMS:
+            raise FaultError(f"unknown signal form {self.form!r}; valid forms: {', '.join(SIGNAL_FORMS)}")
+        if self.time_origin not in TIME_ORIGINS:
+            raise FaultError(f"unknown time_origin {self.time_origin!r}; valid: {', '.join(TIME_ORIGINS)}")
+        for name in ("offset", "amplitude", "omega", "phase"):
+            if not math.isfinite(getattr(self, name)):
+                raise FaultError(f"signal {name} must be finite, got {getattr(self, name)}")
+
+    def __call__(self, t: float, onset: float = 0.0) -> float:
+        if self.form == "constant":
+            return self.offset
+        t0 = onset if self.time_origin == "onset" else 0.0
+        return self.offset + self.amplitude * math.sin(self.omega * (t - t0) + self.phase)
+
+    def values(self, t: np.ndarray, onset: float = 0.0) -> np.ndarray:
+        """The signal at many times at once, shape of ``t``."""
+        if self.form == "constant":
+            return np.full(np.shape(t), self.offset)
+        t0 = onset if self.time_origin == "onset" else 0.0
+        return self.offset + self.amplitude * np.sin(self.omega * (t - t0) + self.phase)
+
+    def upper_bound(self) -> float:
+        """sup over t of the signal."""
+        return self.offset + (abs(self.amplitude) if self.form == "sine" else 0.0)
+
+
+@dataclass(frozen=True)
+class ActuatorFault:
+    """Eq. 2 on one joint: loss of effectiveness ``rho`` and bias ``bias`` from ``onset`` on."""
+
+    joint: int
+    onset: float
+    rho: Signal = field(default_factory=Signal)
+    bias: Signal = field(default_factory=Signal)
+
+    def __post_init__(self):
+        if not math.isfinite(self.onset):
+            raise FaultError(f"fault onset must be finite, got {self.onset}")
+        if self.rho.upper_bound() >= 1.0:
+            raise FaultError(
+                f"loss of effectiveness rho reaches {self.rho.upper_bound():g} >= 1: that is a "
+                "lock-in-place fault, which the paper excludes (Section 2.2: no redundant actuator); "
+                "keep offset + |amplitude| < 1"
+            )
+
+    def active(self, t: float) -> bool:
+        return t >= self.onset
+
+    def apply(self, t: float, tau: np.ndarray, out: np.ndarray) -> None:
+        """Write tau_t of Eq. 2 into ``out`` (which already holds ``tau``) for this joint."""
+        if t >= self.onset:
+            j = self.joint
+            out[j] = (1.0 - self.rho(t, self.onset)) * tau[j] + self.bias(t, self.onset)
+
+
+class FaultSet:
+    """Faults on several joints (at most one per joint); delivered torque tau_t of Eq. 2."""
+
+    def __init__(self, faults: list[ActuatorFault] | tuple = (), n: int | None = None):
+        joints = [f.joint for f in faults]
+        if len(set(joints)) != len(joints):
+            raise FaultError(f"at most one fault per joint, got joints {joints}")
+        if n is not None:
+            bad = [j for j in joints if not 0 <= j < n]
+            if bad:
+                raise FaultError(f"fault joint index {bad} outside 0..{n - 1}")
+        self.faults = tuple(faults)
+
+    def delivered_table(self, times: np.ndarray, tau: np.ndarray) -> np.ndarray:
+        """tau_t at each of ``times`` (shape (m,)) for a held command ``tau``: shape (m, n)."""
+        out = np.tile(tau, (times.size, 1))
+        for f in self.faults:
+            on = times >= f.onset
+            if np.any(on):
+                j = f.joint
+                out[on, j] = (1.0 - f.rho.values(times[on], f.onset)) * tau[j] + f.bias.values(times[on], f.onset)
+        return out
+
+    def delivered(self, t: float, tau: np.ndarray) -> np.ndarray:
+        """tau_t(t) for the commanded torque ``tau``, shape (n,)."""
+        if not self.faults:
+            return tau
+        out = tau.copy()
+        for fault in self.faults:
+            fault.apply(t, tau, out)
+        return out
+
+    def status(self, t: float) -> list[dict]:
+        """Per fault: joint, whether active, current rho and bias (for /fault_status)."""
+        rows = []
+        for f in self.faults:
+            on = f.active(t)
+            rows.append({
+                "joint": f.joint, "active": on, "onset": f.onset,
+                "rho": f.rho(t, f.onset) if on else 0.0, "bias": f.bias(t, f.onset) if on else 0.0,
+            })
+        return rows
+
+    def __bool__(self) -> bool:
+        return bool(self.faults)
+
+
+def paper_fault(joint: int = 1, onset: float = 5.0) -> ActuatorFault:
+    """Eq. 55: rho_2(t) = 0.5 sin(pi t), f_2(t) = 80 sin(pi (t - 5) / 2), from t = 5 s on joint 2.
+
+    ``joint`` is 0-based (joint 2 of the paper is index 1).
+    """
+    return ActuatorFault(
+        joint=joint,
+        onset=onset,
+        rho=Signal("sine", amplitude=0.5, omega=math.pi, time_origin="absolute"),
+        bias=Signal("sine", amplitude=80.0, omega=math.pi / 2.0, time_origin="onset"),
+    )

@@ -1,0 +1,85 @@
+"""Active FTC with synchronous TSMC and an extended state observer (AFTC S-TSMC), Eq. 49-52.
+
+    E     = alpha e + beta int [eps]^L dt                                   (Eq. 49)
+    E_dot = alpha e_dot + beta [eps]^L
+    S     = E_dot + Gamma [E]^L                                             (Eq. 50)
+    tau_eq = M (q_d_ddot + alpha^-1 beta sat(L|eps|^(L-1) eps_dot)
+                + alpha^-1 Gamma sat(L|E|^(L-1) E_dot)) + H                 (Eq. 51, errata.md)
+    tau_0  = M K1 sat(S),   tau_ob = -M phi_hat                             (Eq. 51)
+
+phi_hat comes from the extended state observer of Eq. 52 (:mod:`ftc_ros.eso`), fed with the
+commanded torque. The integral is explicit Euler at the control rate.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..eso import ExtendedStateObserver
+from ..sync import sync_matrix
+from .base import ControlLaw, SAT_MODES, choice_field, power_rate, scalar_field, sig_power, switching, vector_field
+
+
+@dataclass(frozen=True)
+class AftcStsmcGains:
+    """Section 4.1 values for AFTC S-TSMC; observer gains from errata.md (the paper gives none)."""
+
+    psi: np.ndarray = vector_field([2.0], doc="coupling gains psi (Eq. 11)")
+    alpha: np.ndarray = vector_field([1.0], doc="coupling gain alpha (Eq. 49)")
+    beta: np.ndarray = vector_field([0.5], doc="integral coupling gain beta (Eq. 49)")
+    lam: np.ndarray = vector_field([0.6], rule="unit_open", doc="fractional power Lambda")
+    gamma: np.ndarray = vector_field([7.0], doc="surface gain Gamma (Eq. 50)")
+    k1: np.ndarray = vector_field([80.0, 80.0, 110.0], doc="switching gain K1 (Eq. 51)")
+    eso_a1: float = scalar_field(3.0, doc="observer gain alpha1 (Eq. 52)")
+    eso_a2: float = scalar_field(3.0, doc="observer gain alpha2 (Eq. 52)")
+    eso_a3: float = scalar_field(1.0, doc="observer gain alpha3 (Eq. 52)")
+    eso_eps: float = scalar_field(0.01, rule="unit_open", doc="observer epsilon (Eq. 52); poles at -1/eps")
+    u_s: float = scalar_field(0.3, doc="Remark 1 limit")
+    delta: float = scalar_field(0.8, doc="Remark 2 saturation width")
+    sat_mode: str = choice_field("clip", SAT_MODES, doc="Remark 2 reading: clip (Eq. 54) or boundary_layer")
+
+
+class AftcStsmc(ControlLaw):
+    """AFTC S-TSMC. Signals: ``e``, ``eps``, ``E``, ``S``, ``phi_hat`` (shape (n,))."""
+
+    name = "aftc_stsmc"
+    equations = "Eq. 49-52"
+    Gains = AftcStsmcGains
+
+    def __init__(self, model, gains, ts):
+        super().__init__(model, gains, ts)
+        self.t_matrix = sync_matrix(gains.psi)
+        self.observer = ExtendedStateObserver(self.n, ts, gains.eso_a1, gains.eso_a2, gains.eso_a3, gains.eso_eps)
+        self.integral = np.zeros(self.n)
+
+    def reset(self):
+        super().reset()
+        self.observer.reset()
+        self.integral = np.zeros(self.n)
+
+    def step(self, t, q, qd, ref):
+        g = self.gains
+        if not self.observer.initialised:
+            self.observer.start(q, qd)
+        m, h = self.model.inertia_and_bias(q, qd)
+        e, ed = ref.q - q, ref.qd - qd
+        eps, eps_dot = self.t_matrix @ e, self.t_matrix @ ed
+        eps_pow = sig_power(eps, g.lam)
+        big_e = g.alpha * e + g.beta * self.integral
+        big_e_dot = g.alpha * ed + g.beta * eps_pow
+        s = big_e_dot + g.gamma * sig_power(big_e, g.lam)
+        phi_hat = self.observer.phi_hat.copy()
+        accel = (ref.qdd + g.beta / g.alpha * power_rate(eps, eps_dot, g.lam, g.u_s)
+                 + g.gamma / g.alpha * power_rate(big_e, big_e_dot, g.lam, g.u_s)
+                 + g.k1 * switching(s, g.delta, g.sat_mode) - phi_hat)
+        tau = m @ accel + h
+        self._signals = {"e": e, "eps": eps, "E": big_e, "S": s, "phi_hat": phi_hat}
+        f_hat = np.linalg.solve(m, tau - self.model.bias(q, self.observer.x2_hat))
+        self.observer.update(q, f_hat)
+        self.integral = self.integral + self.ts * eps_pow
+        return tau
+
+    def state_arrays(self):
+        return {"integral": self.integral, "observer": self.observer.z}

@@ -1,0 +1,166 @@
+"""What every control law shares: the law interface, gain handling, and the paper's
+fractional-power, Remark 1 and Remark 2 helpers.
+
+Notation (errata.md): e = q_d - q, e_dot = q_d_dot - q_dot, [x]^L = |x|^lambda sgn(x) elementwise.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from abc import ABC, abstractmethod
+from typing import Any, ClassVar
+
+import numpy as np
+
+from ..model import RobotModel
+from ..trajectory import Reference
+
+SAT_MODES = ("clip", "boundary_layer")
+
+
+class GainError(ValueError):
+    """A gain value that the law cannot use, with the reason."""
+
+
+def sig_power(x: np.ndarray, lam: np.ndarray) -> np.ndarray:
+    """[x]^Lambda = |x|^lambda sgn(x), elementwise (Definition 1)."""
+    return np.abs(x) ** lam * np.sign(x)
+
+
+def power_rate(x: np.ndarray, x_dot: np.ndarray, lam: np.ndarray, limit: float) -> np.ndarray:
+    """Remark 1 (Eq. 53, symmetric): clip(lambda |x|^(lambda-1) x_dot, -u_s, u_s).
+
+    This is d/dt [x]^Lambda (Definition 3), singular at x = 0 for lambda < 1; there the clip
+    takes the sign of x_dot (0 when x_dot = 0 too).
+    """
+    with np.errstate(divide="ignore", invalid="ignore"):
+        u = lam * np.abs(x) ** (lam - 1.0) * x_dot
+    u = np.where(np.isnan(u), 0.0, u)
+    return np.clip(u, -limit, limit)
+
+
+def switching(s: np.ndarray, delta: float, mode: str = "clip") -> np.ndarray:
+    """Remark 2 (Eq. 54), the smooth replacement of sign(S).
+
+    ``clip`` (default, Eq. 54 literally): clip(s, -delta, delta).
+    ``boundary_layer``: clip(s / delta, -1, 1).
+    """
+    if mode == "clip":
+        return np.clip(s, -delta, delta)
+    return np.clip(s / delta, -1.0, 1.0)
+
+
+def vector_field(default, *, rule: str = "positive", doc: str = ""):
+    """A per-joint gain (shape (n,)); a length-1 default is broadcast to n joints."""
+    return dataclasses.field(default=tuple(default), metadata={"vector": True, "rule": rule, "doc": doc})
+
+
+def scalar_field(default, *, rule: str = "positive", doc: str = ""):
+    """A scalar gain."""
+    return dataclasses.field(default=default, metadata={"vector": False, "rule": rule, "doc": doc})
+
+
+def choice_field(default: str, choices: tuple[str, ...], doc: str = ""):
+    """A string option among ``choices``."""
+    return dataclasses.field(default=default, metadata={"vector": False, "rule": "choice", "choices": choices,
+                                                        "doc": doc})
+
+
+def _check_rule(name: str, values: np.ndarray, rule: str) -> None:
+    if not np.all(np.isfinite(values)):
+        raise GainError(f"{name} must be finite, got {values.tolist()}")
+    checks = {
+        "positive": (lambda v: v > 0, "> 0"),
+        "nonnegative": (lambda v: v >= 0, ">= 0"),
+        "unit_open": (lambda v: (v > 0) & (v < 1), "in (0, 1)"),
+        "unit_halfopen": (lambda v: (v >= 0) & (v < 1), "in [0, 1)"),
+        "order": (lambda v: (v >= 1) & (v <= 12) & (v == np.round(v)), "an integer in 1..12"),
+    }
+    ok, text = checks[rule]
+    if not np.all(ok(values)):
+        raise GainError(f"{name} must be {text}, got {values.tolist()}")
+
+
+def build_gains(cls: type, prefix: str, flat: dict[str, Any], n: int):
+    """Instantiate gains dataclass ``cls`` from flat ``{prefix.name: value}`` (defaults elsewhere).
+
+    Vectors become float arrays of shape (n,) (a single value is broadcast); every value is
+    checked against its rule. Unknown keys under ``prefix.`` are refused.
+    """
+    fields = {f.name: f for f in dataclasses.fields(cls)}
+    unknown = [k for k in flat if k.startswith(prefix + ".") and k[len(prefix) + 1:] not in fields]
+    if unknown:
+        raise GainError(f"unknown gain(s) {unknown} for {prefix}; valid: {sorted(fields)}")
+    values = {}
+    for name, f in fields.items():
+        key = f"{prefix}.{name}"
+        raw = flat.get(key, f.default)
+        meta = f.metadata
+        if meta["rule"] == "choice":
+            if raw not in meta["choices"]:
+                raise GainError(f"{key} must be one of {list(meta['choices'])}, got {raw!r}")
+            values[name] = raw
+            continue
+        try:
+            arr = np.atleast_1d(np.asarray(raw, dtype=float))
+        except (TypeError, ValueError):
+            raise GainError(f"{key} must be numeric, got {raw!r}") from None
+        if meta["vector"]:
+            if arr.size == 1:
+                arr = np.full(n, arr[0])
+            if arr.shape != (n,):
+                raise GainError(f"{key} must have {n} values (one per joint) or 1, got {arr.size}")
+            _check_rule(key, arr, meta["rule"])
+            values[name] = arr
+        else:
+            if arr.size != 1:
+                raise GainError(f"{key} must be a single number, got {arr.tolist()}")
+            _check_rule(key, arr, meta["rule"])
+            values[name] = float(arr[0])
+    return cls(**values)
+
+
+def gains_to_flat(gains, prefix: str) -> dict[str, Any]:
+    """Inverse of :func:`build_gains`: ``{prefix.name: float | list[float] | str}``."""
+    out = {}
+    for f in dataclasses.fields(gains):
+        v = getattr(gains, f.name)
+        out[f"{prefix}.{f.name}"] = v.tolist() if isinstance(v, np.ndarray) else v
+    return out
+
+
+class ControlLaw(ABC):
+    """A control law with explicit state.
+
+    ``step(t, q, q_dot, ref)`` maps one sample to the torque held until the next sample
+    (period ``ts``); ``reset()`` returns the state to its initial value (the next step
+    re-initialises from the state it sees); ``signals()`` reads out the internal signals of
+    the last step (for Figures 4 and 5).
+    """
+
+    name: ClassVar[str]
+    equations: ClassVar[str]
+    Gains: ClassVar[type]
+
+    def __init__(self, model: RobotModel, gains, ts: float):
+        if not (math.isfinite(ts) and ts > 0):
+            raise GainError(f"control period must be > 0, got {ts}")
+        self.model, self.gains, self.ts, self.n = model, gains, ts, model.n
+        self._signals: dict[str, np.ndarray] = {}
+
+    @abstractmethod
+    def step(self, t: float, q: np.ndarray, qd: np.ndarray, ref: Reference) -> np.ndarray:
+        """Torque tau(t), shape (n,)."""
+
+    def reset(self) -> None:
+        """Back to the initial state."""
+        self._signals = {}
+
+    def signals(self) -> dict[str, np.ndarray]:
+        """Internal signals of the last step: name -> array (shape given per law)."""
+        return self._signals
+
+    def state_arrays(self) -> dict[str, np.ndarray]:
+        """The law's persistent state (for checks and diagnostics)."""
+        return {}

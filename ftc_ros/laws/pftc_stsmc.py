@@ -1,0 +1,46 @@
+"""Proposed robust passive FTC with synchronous TSMC (PFTC S-TSMC), paper Eq. 15-20.
+
+    tau  = tau0 + tau1 + tau2                                                     (Eq. 16)
+    tau2 = w S / ||S||  (0 when S = 0),
+    w    = (a0 + a1 ||q|| + a2 ||q_dot||^2 + gamma ||tau0 + tau1||) / (1 - gamma)   (Eq. 19)
+
+gamma = 0.2 is taken from Section 4.1, not from Eq. 20 (errata.md). tau0, tau1 and S are the
+synchronous surface terms of :mod:`ftc_ros.laws.synchronous`.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .base import scalar_field
+from .synchronous import SynchronousLaw, SyncSurfaceGains
+
+
+@dataclass(frozen=True)
+class PftcStsmcGains(SyncSurfaceGains):
+    """Section 4.1 robust-term values (Eq. 19)."""
+
+    gamma: float = scalar_field(0.2, rule="unit_halfopen", doc="gamma of Eq. 19-20, in [0, 1)")
+    a0: float = scalar_field(5.0, rule="nonnegative", doc="a0 of Assumption 1 / Eq. 19")
+    a1: float = scalar_field(20.0, rule="nonnegative", doc="a1 of Assumption 1 / Eq. 19")
+    a2: float = scalar_field(5.0, rule="nonnegative", doc="a2 of Assumption 1 / Eq. 19")
+
+
+class PftcStsmc(SynchronousLaw):
+    """PFTC S-TSMC. Signals: ``e``, ``eps`` (synchronization error), ``S``, ``tau2``."""
+
+    name = "pftc_stsmc"
+    equations = "Eq. 11-20"
+    Gains = PftcStsmcGains
+
+    def step(self, t, q, qd, ref):
+        g = self.gains
+        st = self.surface(q, qd, ref)
+        nominal = st.tau0 + st.tau1
+        norm_s = float(np.linalg.norm(st.s))
+        w = (g.a0 + g.a1 * np.linalg.norm(q) + g.a2 * float(qd @ qd) + g.gamma * np.linalg.norm(nominal)) / (1.0 - g.gamma)
+        tau2 = st.s * (w / norm_s) if norm_s > 0.0 else np.zeros(self.n)
+        self._signals = {"e": st.e, "eps": st.eps, "S": st.s, "tau2": tau2}
+        return nominal + tau2

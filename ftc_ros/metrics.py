@@ -1,0 +1,46 @@
+"""Tracking metrics: the paper's Table 2 MSE, and the peaking after the fault onset.
+
+Arrays: t shape (N,), e shape (N, n) with e = q_d - q sampled every control period.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+PEAK_WINDOW_S = 0.5
+
+
+def mse(e: np.ndarray) -> np.ndarray:
+    """Table 2: mean over all samples of e_i^2, per joint, shape (n,)."""
+    return np.mean(np.square(e), axis=0)
+
+
+def _max_abs(e: np.ndarray, mask: np.ndarray, n: int) -> np.ndarray:
+    return np.max(np.abs(e[mask]), axis=0) if np.any(mask) else np.full(n, np.nan)
+
+
+def tracking_metrics(t: np.ndarray, e: np.ndarray, onset: float | None, joint_names: list[str]) -> dict:
+    """MSE, max |e| before/after the onset and the peak |e| in the 0.5 s after it, by joint name."""
+    n = e.shape[1]
+    out = {"mse": dict(zip(joint_names, mse(e).tolist()))}
+    if onset is not None:
+        before, after = t < onset, t >= onset
+        peak = (t >= onset) & (t <= onset + PEAK_WINDOW_S)
+        out["max_abs_error_before_fault"] = dict(zip(joint_names, _max_abs(e, before, n).tolist()))
+        out["max_abs_error_after_fault"] = dict(zip(joint_names, _max_abs(e, after, n).tolist()))
+        out["peak_abs_error_after_onset"] = dict(zip(joint_names, _max_abs(e, peak, n).tolist()))
+    else:
+        out["max_abs_error"] = dict(zip(joint_names, np.max(np.abs(e), axis=0).tolist()))
+    return out
+
+
+def sync_spread(e: np.ndarray) -> np.ndarray:
+    """How far the joints' errors are from moving together: max_i e_i - min_i e_i, shape (N,).
+
+    For Figure 4's question (do the errors 'become similar'?), normalised per joint by the
+    RMS of its error so that joints with larger motion do not dominate.
+    """
+    scale = np.sqrt(np.mean(np.square(e), axis=0))
+    scale = np.where(scale > 0, scale, 1.0)
+    z = e / scale
+    return z.max(axis=1) - z.min(axis=1)

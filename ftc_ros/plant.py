@@ -1,0 +1,90 @@
+"""The simulated arm: Eq. 3 with the uncertainty of Eq. 46 and the actuator faults of Eq. 2.
+
+    M(q) q_ddot + H(q, q_dot) + Xi(q, q_dot) = (I - rho(t)) tau + f(t)          (Eq. 3)
+
+Fixed-step RK4 (default 0.1 ms) under a zero-order hold of the commanded torque over one
+control period (default 1 ms). Faults are evaluated at the integrator's stage times.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pinocchio as pin
+
+from .faults import FaultSet
+from .model import RobotModel
+from .timebase import ns_to_seconds, seconds_to_ns
+from .uncertainty import Uncertainty
+
+
+class Plant:
+    """Arm state (q, q_dot) at sample k; ``advance(tau)`` moves it to sample k + 1."""
+
+    def __init__(self, model: RobotModel, faults: FaultSet | None = None, uncertainty: Uncertainty | None = None,
+                 control_period: float = 1e-3, integration_step: float = 1e-4,
+                 q0: np.ndarray | None = None, qd0: np.ndarray | None = None):
+        self.model, self.n = model, model.n
+        self.faults = faults or FaultSet()
+        self.uncertainty = uncertainty
+        self.period_ns = seconds_to_ns(control_period)
+        if self.period_ns <= 0:
+            raise ValueError(f"control_period must be > 0, got {control_period}")
+        if not integration_step > 0:
+            raise ValueError(f"integration_step must be > 0, got {integration_step}")
+        self.substeps = max(1, int(round(control_period / integration_step)))
+        self.h = ns_to_seconds(self.period_ns) / self.substeps
+        unc = uncertainty or Uncertainty.none(self.n)
+        self._coulomb, self._viscous = unc.coulomb, unc.viscous
+        self._pin_model, self._pin_data = model.model, model.model.createData()
+        self.q0 = np.zeros(self.n) if q0 is None else np.asarray(q0, float).copy()
+        self.qd0 = np.zeros(self.n) if qd0 is None else np.asarray(qd0, float).copy()
+        self.reset()
+
+    def reset(self) -> None:
+        self.k = 0
+        self.q, self.qd = self.q0.copy(), self.qd0.copy()
+
+    @property
+    def time_ns(self) -> int:
+        return self.k * self.period_ns
+
+    @property
+    def time(self) -> float:
+        return ns_to_seconds(self.time_ns)
+
+    def delivered(self, t: float, tau: np.ndarray) -> np.ndarray:
+        """Torque the actuators deliver at time t for command tau (Eq. 2)."""
+        return self.faults.delivered(t, tau)
+
+    def derivative(self, x: np.ndarray, load: np.ndarray) -> np.ndarray:
+        """d/dt [q, q_dot] of Eq. 3 for state x = [q, q_dot] (2n,) and delivered torque ``load``."""
+        n = self.n
+        q, qd = x[:n], x[n:]
+        xi = self._coulomb * np.sign(q) + self._viscous * qd
+        return np.concatenate((qd, pin.aba(self._pin_model, self._pin_data, q, qd, load - xi)))
+
+    def advance(self, tau: np.ndarray) -> None:
+        """Integrate one control period with tau held (RK4, ``substeps`` steps).
+
+        The delivered torque (Eq. 2) is evaluated once per period at all the RK4 stage times
+        t_k + i h / 2, i = 0..2 * substeps.
+        """
+        h, m = self.h, self.substeps
+        stages = self.time + (0.5 * h) * np.arange(2 * m + 1)
+        loads = self.faults.delivered_table(stages, np.asarray(tau, float))
+        f, x = self.derivative, np.concatenate((self.q, self.qd))
+        half, sixth = 0.5 * h, h / 6.0
+        for j in range(m):
+            mid = loads[2 * j + 1]
+            k1 = f(x, loads[2 * j])
+            k2 = f(x + half * k1, mid)
+            k3 = f(x + half * k2, mid)
+            k4 = f(x + h * k3, loads[2 * j + 2])
+            x = x + sixth * (k1 + 2.0 * (k2 + k3) + k4)
+        self.q, self.qd = x[: self.n].copy(), x[self.n:].copy()
+        self.k += 1
+
+    def hold(self) -> None:
+        """Brake: one control period passes with the arm held still."""
+        self.qd = np.zeros(self.n)
+        self.k += 1

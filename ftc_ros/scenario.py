@@ -1,0 +1,165 @@
+"""The run's configuration as flat ROS-style parameters, and the core objects built from them.
+
+A parameter file in ROS 2 format (``/**: ros__parameters: ...``, optionally per-node sections)
+is flattened to ``{"fault.rho.amplitude": 0.5, ...}``, exactly the names the nodes declare.
+The same functions turn those names into a fault, an uncertainty, a trajectory and a plant for
+``ftc-ros simulate`` and for the nodes, so both run one configuration the same way.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import yaml
+
+from .faults import ActuatorFault, FaultError, FaultSet, Signal
+from .model import RobotModel
+from .plant import Plant
+from .resources import default_params_file, default_urdf
+from .trajectory import CosineTrajectory
+from .uncertainty import Uncertainty
+
+SIGNAL_KEYS = ("form", "offset", "amplitude", "omega", "phase", "time_origin")
+
+
+def flatten(tree: dict, prefix: str = "") -> dict[str, Any]:
+    """Nested mapping -> ``{"a.b.c": leaf}``."""
+    out: dict[str, Any] = {}
+    for key, value in tree.items():
+        name = f"{prefix}{key}"
+        if isinstance(value, dict):
+            out.update(flatten(value, name + "."))
+        else:
+            out[name] = value
+    return out
+
+
+def load_params_file(path: str | Path | None = None, node: str | None = None) -> dict[str, Any]:
+    """Flat parameters of a ROS 2 parameter file: ``/**`` first, then ``node``'s own section."""
+    path = Path(path) if path else default_params_file()
+    if not path.is_file():
+        raise FileNotFoundError(f"parameter file not found: {path}")
+    doc = yaml.safe_load(path.read_text()) or {}
+    if not isinstance(doc, dict):
+        raise ValueError(f"{path}: not a ROS 2 parameter file (top level must be a mapping of node names)")
+    flat: dict[str, Any] = {}
+    sections = ["/**"] + ([node, "/" + node.lstrip("/")] if node else [])
+    for section in sections:
+        body = doc.get(section)
+        if body is None:
+            continue
+        if not isinstance(body, dict) or "ros__parameters" not in body:
+            raise ValueError(f"{path}: section {section!r} has no 'ros__parameters'")
+        flat.update(flatten(body["ros__parameters"] or {}))
+    return flat
+
+
+def signal_from_params(flat: dict[str, Any], prefix: str) -> Signal:
+    """A :class:`Signal` from ``prefix.form``, ``prefix.offset``, ... (missing keys: defaults)."""
+    kwargs = {k: flat[f"{prefix}.{k}"] for k in SIGNAL_KEYS if f"{prefix}.{k}" in flat}
+    for k in ("offset", "amplitude", "omega", "phase"):
+        if k in kwargs:
+            try:
+                kwargs[k] = float(kwargs[k])
+            except (TypeError, ValueError):
+                raise FaultError(f"{prefix}.{k} must be a number, got {kwargs[k]!r}") from None
+    return Signal(**kwargs)
+
+
+def joint_index(joint: Any, joint_names: list[str]) -> int:
+    """A joint given by URDF name (``joint2``) or 1-based number -> 0-based index."""
+    if isinstance(joint, str) and joint in joint_names:
+        return joint_names.index(joint)
+    if isinstance(joint, (int, np.integer)) and not isinstance(joint, bool) and 1 <= joint <= len(joint_names):
+        return int(joint) - 1
+    raise FaultError(f"unknown fault joint {joint!r}; valid: {', '.join(joint_names)} (or 1..{len(joint_names)})")
+
+
+def fault_from_params(flat: dict[str, Any], joint_names: list[str], now: float = 0.0) -> FaultSet:
+    """The ``fault.*`` parameters as a :class:`FaultSet` (empty when ``fault.enabled`` is false).
+
+    ``fault.onset_mode``: ``absolute`` (default) or ``relative`` (onset = now + fault.onset).
+    """
+    if not flat.get("fault.enabled", False):
+        return FaultSet()
+    mode = flat.get("fault.onset_mode", "absolute")
+    if mode not in ("absolute", "relative"):
+        raise FaultError(f"fault.onset_mode must be 'absolute' or 'relative', got {mode!r}")
+    onset = float(flat.get("fault.onset", 0.0)) + (now if mode == "relative" else 0.0)
+    fault = ActuatorFault(
+        joint=joint_index(flat.get("fault.joint", joint_names[0]), joint_names),
+        onset=onset,
+        rho=signal_from_params(flat, "fault.rho"),
+        bias=signal_from_params(flat, "fault.bias"),
+    )
+    return FaultSet([fault], n=len(joint_names))
+
+
+def uncertainty_from_params(flat: dict[str, Any], n: int) -> Uncertainty | None:
+    """Eq. 46 from ``uncertainty.*`` (None when disabled)."""
+    if not flat.get("uncertainty.enabled", False):
+        return None
+    return Uncertainty(np.asarray(flat.get("uncertainty.coulomb", [0.0] * n), float),
+                       np.asarray(flat.get("uncertainty.viscous", [0.0] * n), float))
+
+
+def trajectory_from_params(flat: dict[str, Any], n: int) -> CosineTrajectory:
+    """Eq. 45-shaped reference from ``trajectory.*``."""
+    amp = np.asarray(flat.get("trajectory.amplitude", CosineTrajectory.paper().amplitude), float)
+    if amp.shape != (n,):
+        raise ValueError(f"trajectory.amplitude needs {n} values, got {amp.size}")
+    offset = flat.get("trajectory.offset")
+    omega = float(flat.get("trajectory.omega", 0.5))
+    if not math.isfinite(omega):
+        raise ValueError("trajectory.omega must be finite")
+    return CosineTrajectory(amp, omega=omega, offset=None if offset is None else np.asarray(offset, float))
+
+
+@dataclass
+class Scenario:
+    """Everything a run needs; build it with :meth:`from_params`."""
+
+    params: dict[str, Any]
+    model: RobotModel
+    law_name: str
+    duration: float
+    control_period: float
+    integration_step: float
+    faults: FaultSet = field(default_factory=FaultSet)
+    uncertainty: Uncertainty | None = None
+    trajectory: CosineTrajectory | None = None
+    q0: np.ndarray | None = None
+
+    @classmethod
+    def from_params(cls, flat: dict[str, Any], model: RobotModel | None = None) -> Scenario:
+        model = model or RobotModel(flat.get("robot_description_file") or default_urdf())
+        n = model.n
+        q0 = np.asarray(flat.get("initial_positions", [0.0] * n), float)
+        if q0.shape != (n,):
+            raise ValueError(f"initial_positions needs {n} values, got {q0.size}")
+        return cls(
+            params=dict(flat), model=model,
+            law_name=str(flat.get("control_law", "nn_stsmc")),
+            duration=float(flat.get("duration", 20.0)),
+            control_period=float(flat.get("control_period", 1e-3)),
+            integration_step=float(flat.get("integration_step", 1e-4)),
+            faults=fault_from_params(flat, model.joint_names),
+            uncertainty=uncertainty_from_params(flat, n),
+            trajectory=trajectory_from_params(flat, n),
+            q0=q0,
+        )
+
+    @classmethod
+    def paper(cls, law: str = "nn_stsmc", params_file: str | Path | None = None, **overrides) -> Scenario:
+        """The paper's scenario from ``config/paper.yaml`` (or ``params_file``), with overrides."""
+        flat = load_params_file(params_file)
+        flat["control_law"] = law
+        flat.update(overrides)
+        return cls.from_params(flat)
+
+    def make_plant(self) -> Plant:
+        return Plant(self.model, self.faults, self.uncertainty, self.control_period, self.integration_step, q0=self.q0)

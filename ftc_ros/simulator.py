@@ -1,0 +1,92 @@
+"""The paper's experiment in one process: plant + law + reference, sampled every control period.
+
+At each sample t_k = k Ts (k = 0..N-1, t = 0 included): the law maps (t_k, q, q_dot, q_d)
+to tau_k, which the plant holds over [t_k, t_k + Ts) while RK4 integrates Eq. 3. The loop is
+deterministic: the same scenario gives bit-identical results.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .laws import ControlLaw, make_law
+from .metrics import tracking_metrics
+from .scenario import Scenario
+from .timebase import ns_to_seconds
+
+
+@dataclass
+class SimResult:
+    """Time series of one run; arrays shape (N,) for t and (N, n) per joint unless noted."""
+
+    law: str
+    joint_names: list[str]
+    t: np.ndarray
+    q: np.ndarray
+    qd: np.ndarray
+    q_ref: np.ndarray
+    tau_cmd: np.ndarray
+    tau_delivered: np.ndarray
+    signals: dict[str, np.ndarray] = field(default_factory=dict)
+    fault_onset: float | None = None
+    wall_time_s: float = 0.0
+
+    @property
+    def e(self) -> np.ndarray:
+        """e = q_d - q."""
+        return self.q_ref - self.q
+
+    @property
+    def samples(self) -> int:
+        return self.t.size
+
+    def metrics(self) -> dict:
+        return tracking_metrics(self.t, self.e, self.fault_onset, self.joint_names)
+
+    def summary(self, source: str = "simulate") -> dict:
+        """One run in the contract's JSON shape (plus metrics)."""
+        return {"control_law": self.law, "source": source, "duration_s": float(self.t[-1]),
+                "samples": self.samples, **self.metrics(), "wall_time_s": self.wall_time_s}
+
+
+def sample_count(duration: float, control_period: float) -> int:
+    """Samples at t = 0, Ts, ..., duration (20001 for 20 s at 1 ms)."""
+    return int(round(duration / control_period)) + 1
+
+
+def simulate(scenario: Scenario, law: ControlLaw | None = None,
+             progress: Callable[[float], None] | None = None) -> SimResult:
+    """Run ``scenario`` (its law unless ``law`` is given) and return the sampled time series."""
+    law = law or make_law(scenario.law_name, scenario.model, scenario.params, scenario.control_period)
+    plant = scenario.make_plant()
+    traj = scenario.trajectory
+    n, total = plant.n, sample_count(scenario.duration, scenario.control_period)
+    arrays = {k: np.empty((total, n)) for k in ("q", "qd", "q_ref", "tau_cmd", "tau_delivered")}
+    t_arr = np.empty(total)
+    signals: dict[str, np.ndarray] = {}
+    started = time.perf_counter()
+    every = max(1, total // 20)
+    for k in range(total):
+        t = ns_to_seconds(plant.time_ns)
+        ref = traj(t)
+        q, qd = plant.q, plant.qd
+        tau = law.step(t, q, qd, ref)
+        t_arr[k] = t
+        arrays["q"][k], arrays["qd"][k], arrays["q_ref"][k] = q, qd, ref.q
+        arrays["tau_cmd"][k] = tau
+        arrays["tau_delivered"][k] = plant.delivered(t, tau)
+        for name, value in law.signals().items():
+            if name not in signals:
+                signals[name] = np.zeros((total, *np.shape(value)))
+            signals[name][k] = value
+        if k < total - 1:
+            plant.advance(tau)
+        if progress and k % every == 0:
+            progress(k / (total - 1))
+    onset = min((f.onset for f in scenario.faults.faults), default=None)
+    return SimResult(law.name, scenario.model.joint_names, t_arr, signals=signals, fault_onset=onset,
+                     wall_time_s=time.perf_counter() - started, **arrays)
