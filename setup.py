@@ -20,8 +20,13 @@ setup(
         # install_scripts, so the node launchers travel as data files (see conventions.md).
         (f"lib/{PACKAGE}", [f"ftc_ros/entry/{name}" for name in NODES]),
     ],
-    install_requires=["setuptools", "numpy", "pin", "pyyaml", "mcap", "mcap-ros2-support", "matplotlib"],
-    extras_require={"test": ["pytest", "ruff"]},
+    # On a ROS 2 install these come from rosdep (package.xml); in a plain venv, from the extras.
+    install_requires=["setuptools"],
+    extras_require={
+        "sim": ["numpy", "pin", "pyyaml", "mcap", "mcap-ros2-support", "matplotlib"],
+        "ros-wheels": ["ros-jazzy-rclpy[fastrtps]", "ros-jazzy-common-interfaces", "ros-jazzy-rosgraph-msgs"],
+        "test": ["pytest", "ruff"],
+    },
     zip_safe=False,
     maintainer="ftc_ros developers",
     maintainer_email="ftc-ros@example.com",

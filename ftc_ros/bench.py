@@ -38,7 +38,8 @@ def run_core_bench(duration: float = 20.0, repeat: int = 2000) -> str:
     rows.append(f"| plant step (one 1 ms control period = {plant.substeps} RK4 steps) | {plant_us:.1f} |")
     for name in LAWS:
         law = make_law(name, sc.model, sc.params, sc.control_period)
-        rows.append(f"| control step `{name}` | {_per_call_us(lambda: law.step(6.0, q, qd, ref), repeat):.1f} |")
+        us = _per_call_us(lambda law=law: law.step(6.0, q, qd, ref), repeat)
+        rows.append(f"| control step `{name}` | {us:.1f} |")
     rows += ["", f"| scenario ({duration:g} s, 1 ms) | wall s | control steps / s |", "| --- | --- | --- |"]
     total = 0.0
     for name in LAWS:

@@ -19,7 +19,7 @@ import numpy as np
 
 from ..eso import ExtendedStateObserver
 from ..sync import sync_matrix
-from .base import ControlLaw, SAT_MODES, choice_field, power_rate, scalar_field, sig_power, switching, vector_field
+from .base import SAT_MODES, ControlLaw, choice_field, power_rate, scalar_field, sig_power, switching, vector_field
 
 
 @dataclass(frozen=True)

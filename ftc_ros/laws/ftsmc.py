@@ -14,7 +14,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .base import ControlLaw, choice_field, power_rate, SAT_MODES, scalar_field, sig_power, switching, vector_field
+from .base import SAT_MODES, ControlLaw, choice_field, power_rate, scalar_field, sig_power, switching, vector_field
 
 
 @dataclass(frozen=True)

@@ -40,7 +40,8 @@ class PftcStsmc(SynchronousLaw):
         st = self.surface(q, qd, ref)
         nominal = st.tau0 + st.tau1
         norm_s = float(np.linalg.norm(st.s))
-        w = (g.a0 + g.a1 * np.linalg.norm(q) + g.a2 * float(qd @ qd) + g.gamma * np.linalg.norm(nominal)) / (1.0 - g.gamma)
+        bound = g.a0 + g.a1 * np.linalg.norm(q) + g.a2 * float(qd @ qd) + g.gamma * np.linalg.norm(nominal)
+        w = bound / (1.0 - g.gamma)
         tau2 = st.s * (w / norm_s) if norm_s > 0.0 else np.zeros(self.n)
         self._signals = {"e": st.e, "eps": st.eps, "S": st.s, "tau2": tau2}
         return nominal + tau2
