@@ -25,7 +25,6 @@ class Plant:
                  q0: np.ndarray | None = None, qd0: np.ndarray | None = None):
         self.model, self.n = model, model.n
         self.faults = faults or FaultSet()
-        self.uncertainty = uncertainty
         self.period_ns = seconds_to_ns(control_period)
         if self.period_ns <= 0:
             raise ValueError(f"control_period must be > 0, got {control_period}")
@@ -33,12 +32,17 @@ class Plant:
             raise ValueError(f"integration_step must be > 0, got {integration_step}")
         self.substeps = max(1, int(round(control_period / integration_step)))
         self.h = ns_to_seconds(self.period_ns) / self.substeps
-        unc = uncertainty or Uncertainty.none(self.n)
-        self._coulomb, self._viscous = unc.coulomb, unc.viscous
+        self.set_uncertainty(uncertainty)
         self._pin_model, self._pin_data = model.model, model.model.createData()
         self.q0 = np.zeros(self.n) if q0 is None else np.asarray(q0, float).copy()
         self.qd0 = np.zeros(self.n) if qd0 is None else np.asarray(qd0, float).copy()
         self.reset()
+
+    def set_uncertainty(self, uncertainty: Uncertainty | None) -> None:
+        """Switch the Eq. 46 term on (an :class:`Uncertainty`) or off (None)."""
+        self.uncertainty = uncertainty
+        unc = uncertainty or Uncertainty.none(self.n)
+        self._coulomb, self._viscous = unc.coulomb, unc.viscous
 
     def reset(self) -> None:
         self.k = 0

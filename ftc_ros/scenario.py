@@ -83,9 +83,8 @@ def fault_from_params(flat: dict[str, Any], joint_names: list[str], now: float =
     """The ``fault.*`` parameters as a :class:`FaultSet` (empty when ``fault.enabled`` is false).
 
     ``fault.onset_mode``: ``absolute`` (default) or ``relative`` (onset = now + fault.onset).
+    The description is validated even when disabled, so a bad value is refused when it is set.
     """
-    if not flat.get("fault.enabled", False):
-        return FaultSet()
     mode = flat.get("fault.onset_mode", "absolute")
     if mode not in ("absolute", "relative"):
         raise FaultError(f"fault.onset_mode must be 'absolute' or 'relative', got {mode!r}")
@@ -96,7 +95,7 @@ def fault_from_params(flat: dict[str, Any], joint_names: list[str], now: float =
         rho=signal_from_params(flat, "fault.rho"),
         bias=signal_from_params(flat, "fault.bias"),
     )
-    return FaultSet([fault], n=len(joint_names))
+    return FaultSet([fault], n=len(joint_names)) if flat.get("fault.enabled", False) else FaultSet()
 
 
 def uncertainty_from_params(flat: dict[str, Any], n: int) -> Uncertainty | None:

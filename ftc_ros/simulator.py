@@ -14,6 +14,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .laws import ControlLaw, make_law
+from .laws.switching import LawSwitcher
 from .metrics import tracking_metrics
 from .scenario import Scenario
 from .timebase import ns_to_seconds
@@ -59,9 +60,17 @@ def sample_count(duration: float, control_period: float) -> int:
 
 
 def simulate(scenario: Scenario, law: ControlLaw | None = None,
-             progress: Callable[[float], None] | None = None) -> SimResult:
-    """Run ``scenario`` (its law unless ``law`` is given) and return the sampled time series."""
+             progress: Callable[[float], None] | None = None,
+             switches: list[tuple[float, str]] = (), blend_time: float = 0.0) -> SimResult:
+    """Run ``scenario`` (its law unless ``law`` is given) and return the sampled time series.
+
+    ``switches``: (t, law name) pairs; at the first sample with time >= t the law is switched as
+    the controller node does (:class:`~ftc_ros.laws.switching.LawSwitcher`, ``blend_time``).
+    """
     law = law or make_law(scenario.law_name, scenario.model, scenario.params, scenario.control_period)
+    first_law = law.name
+    switcher = LawSwitcher(law, blend_time)
+    pending = sorted(switches)
     plant = scenario.make_plant()
     traj = scenario.trajectory
     n, total = plant.n, sample_count(scenario.duration, scenario.control_period)
@@ -74,12 +83,15 @@ def simulate(scenario: Scenario, law: ControlLaw | None = None,
         t = ns_to_seconds(plant.time_ns)
         ref = traj(t)
         q, qd = plant.q, plant.qd
-        tau = law.step(t, q, qd, ref)
+        while pending and t >= pending[0][0]:
+            name = pending.pop(0)[1]
+            switcher.switch_to(make_law(name, scenario.model, scenario.params, scenario.control_period))
+        tau = switcher.step(t, q, qd, ref)
         t_arr[k] = t
         arrays["q"][k], arrays["qd"][k], arrays["q_ref"][k] = q, qd, ref.q
         arrays["tau_cmd"][k] = tau
         arrays["tau_delivered"][k] = plant.delivered(t, tau)
-        for name, value in law.signals().items():
+        for name, value in switcher.active.signals().items():
             if name not in signals:
                 signals[name] = np.zeros((total, *np.shape(value)))
             signals[name][k] = value
@@ -88,5 +100,5 @@ def simulate(scenario: Scenario, law: ControlLaw | None = None,
         if progress and k % every == 0:
             progress(k / (total - 1))
     onset = min((f.onset for f in scenario.faults.faults), default=None)
-    return SimResult(law.name, scenario.model.joint_names, t_arr, signals=signals, fault_onset=onset,
+    return SimResult(first_law, scenario.model.joint_names, t_arr, signals=signals, fault_onset=onset,
                      wall_time_s=time.perf_counter() - started, **arrays)

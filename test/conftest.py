@@ -9,3 +9,12 @@ from ftc_ros.resources import default_urdf
 @pytest.fixture(scope="session")
 def arm() -> RobotModel:
     return RobotModel(default_urdf())
+
+
+@pytest.fixture
+def graph(tmp_path):
+    """An isolated ROS graph (own ROS_DOMAIN_ID); its processes are stopped afterwards."""
+    from rosgraph import Graph
+    g = Graph(tmp_path)
+    yield g
+    g.close()

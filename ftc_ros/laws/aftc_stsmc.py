@@ -83,3 +83,7 @@ class AftcStsmc(ControlLaw):
 
     def state_arrays(self):
         return {"integral": self.integral, "observer": self.observer.z}
+
+    def take_state_from(self, other):
+        super().take_state_from(other)
+        self.observer.initialised = getattr(getattr(other, "observer", None), "initialised", False)

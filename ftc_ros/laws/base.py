@@ -162,5 +162,12 @@ class ControlLaw(ABC):
         return self._signals
 
     def state_arrays(self) -> dict[str, np.ndarray]:
-        """The law's persistent state (for checks and diagnostics)."""
+        """The law's persistent state, name -> array (views: writing into them sets the state)."""
         return {}
+
+    def take_state_from(self, other: ControlLaw) -> None:
+        """Continue from ``other``'s state (same law, new gains): copy arrays whose shapes match."""
+        mine = self.state_arrays()
+        for name, value in other.state_arrays().items():
+            if name in mine and mine[name].shape == value.shape:
+                mine[name][...] = value

@@ -1,0 +1,108 @@
+"""``ftc-ros param get|set|list NODE [NAME] [VALUE]``: ``ros2 param`` for machines without ros2cli.
+
+Talks to the node's standard parameter services (``<node>/get_parameters``, ``set_parameters``,
+``list_parameters``) and prints what ``ros2 param`` prints. Values are parsed as YAML, as
+``ros2 param set`` does (``80.0`` is a double, ``80`` an integer, ``[1.0, 2.0]`` a double array).
+"""
+
+from __future__ import annotations
+
+import sys
+
+import yaml
+
+TYPE_NAMES = {1: "Boolean", 2: "Integer", 3: "Double", 4: "String", 5: "Byte array", 6: "Boolean array",
+              7: "Integer array", 8: "Double array", 9: "String array"}
+
+
+def _value_of(msg_value):
+    from rclpy.parameter import parameter_value_to_python
+    value = parameter_value_to_python(msg_value)
+    return list(value) if not isinstance(value, (str, bool, int, float)) and value is not None else value
+
+
+def _client(node_name: str, timeout: float):
+    import rclpy
+    from rclpy.parameter_client import AsyncParameterClient
+    rclpy.init()
+    helper = rclpy.create_node("ftc_ros_param_client")
+    client = AsyncParameterClient(helper, node_name)
+    if not client.wait_for_services(timeout_sec=timeout):
+        raise TimeoutError(f"node {node_name} not found (its parameter services did not answer in {timeout:g} s)")
+    return rclpy, helper, client
+
+
+def _wait(rclpy, helper, future, timeout: float):
+    rclpy.spin_until_future_complete(helper, future, timeout_sec=timeout)
+    if not future.done():
+        raise TimeoutError("the node did not answer in time")
+    return future.result()
+
+
+def cmd_param(args) -> int:
+    try:
+        rclpy, helper, client = _client(args.node, args.timeout)
+    except TimeoutError as exc:
+        print(str(exc), file=sys.stderr)
+        return 1
+    try:
+        return {"get": _get, "set": _set, "list": _list}[args.action](rclpy, helper, client, args)
+    except TimeoutError as exc:
+        print(str(exc), file=sys.stderr)
+        return 1
+    finally:
+        helper.destroy_node()
+        rclpy.shutdown()
+
+
+def _get(rclpy, helper, client, args) -> int:
+    if not args.name:
+        print("param get needs NAME", file=sys.stderr)
+        return 2
+    res = _wait(rclpy, helper, client.get_parameters([args.name]), args.timeout)
+    value = res.values[0] if res.values else None
+    if value is None or value.type == 0:
+        print("Parameter not set.")
+        return 1
+    print(f"{TYPE_NAMES.get(value.type, 'Unknown')} value is: {_value_of(value)}")
+    return 0
+
+
+def _set(rclpy, helper, client, args) -> int:
+    from rclpy.parameter import Parameter
+    if not args.name or args.value is None:
+        print("param set needs NAME and VALUE", file=sys.stderr)
+        return 2
+    value = yaml.safe_load(args.value)
+    if isinstance(value, list) and value and all(isinstance(v, (int, float)) for v in value) \
+            and any(isinstance(v, float) for v in value):
+        value = [float(v) for v in value]
+    try:
+        param = Parameter(args.name, value=value)
+    except (TypeError, ValueError) as exc:
+        print(f"Setting parameter failed: cannot send {args.value!r}: {exc}")
+        return 1
+    res = _wait(rclpy, helper, client.set_parameters([param]), args.timeout)
+    result = res.results[0]
+    if result.successful:
+        print("Set parameter successful")
+        return 0
+    print(f"Setting parameter failed: {result.reason}")
+    return 1
+
+
+def _list(rclpy, helper, client, args) -> int:
+    res = _wait(rclpy, helper, client.list_parameters(), args.timeout)
+    for name in sorted(res.result.names):
+        print(f"  {name}")
+    return 0
+
+
+def register(sub) -> None:
+    p = sub.add_parser("param", help="get, set or list a node's parameters (like ros2 param)")
+    p.add_argument("action", choices=["get", "set", "list"])
+    p.add_argument("node", help="node name, e.g. /controller")
+    p.add_argument("name", nargs="?")
+    p.add_argument("value", nargs="?")
+    p.add_argument("--timeout", type=float, default=10.0, help="seconds to wait for the node")
+    p.set_defaults(func=cmd_param)

@@ -1,0 +1,215 @@
+"""controller_node: one of the four control laws, chosen by ``control_law``, on sim time.
+
+Subscribes ``/joint_states`` and ``/reference``; publishes ``/joint_commands`` stamped with the
+stamp of the state it answers, and the law's internal signals on ``/controller/<signal>``
+(sensor_msgs/JointState, stamped like the command; see the README). Without a reference sample
+for a state's exact time the controller does not act: it waits (lockstep) and warns.
+"""
+
+from __future__ import annotations
+
+import math
+import sys
+import time
+
+import numpy as np
+from rclpy.node import Node
+from sensor_msgs.msg import JointState
+from trajectory_msgs.msg import JointTrajectory
+
+from ..laws import LAWS, GainError, gains_for, law_class
+from ..laws.switching import LawSwitcher
+from ..model import RobotModel
+from ..resources import default_urdf
+from ..timebase import ns_to_seconds
+from ..trajectory import Reference
+from .common import (
+    REFERENCE_QOS,
+    STATE_QOS,
+    accept,
+    declare_all,
+    from_stamp,
+    merged_with,
+    order_by_name,
+    packaged_defaults,
+    print_help,
+    refuse,
+    run_node,
+)
+
+#: law signal -> (topic under /controller/, what the JointState fields carry)
+SIGNAL_TOPICS = {
+    "e": "tracking_error",        # position = e = q_d - q
+    "eps": "sync_error",          # position = epsilon = T e (Eq. 12)
+    "S": "sliding_surface",       # position = S (Eq. 15 / 48 / 50)
+    "E": "coupled_error",         # position = E (Eq. 49)
+    "phi_hat": "observer_estimate",  # position = phi_hat (Eq. 52)
+    "zeta_hat": "nn_estimate",    # position = zeta_hat = W^T Psi (Eq. 37)
+    "tau2": "robust_term",        # position = tau2 (Eq. 19)
+    "weights": "nn_weights",      # name = <joint>.w<j><k>, position = W (Eq. 33), row-major (joint, weight)
+}
+EXTRA_DEFAULTS = {"robot_description_file": "", "switch_blend_time": 0.1, "publish_signals": True,
+                  "signal_decimation": 1}
+DOCS = {
+    "control_law": f"one of {', '.join(LAWS)}",
+    "switch_blend_time": "s over which the torque is blended from the old to the new law on a switch",
+    "publish_signals": "publish the law's internal signals on /controller/...",
+    "signal_decimation": "publish signals every N-th step",
+}
+WARN_EVERY_S = 2.0
+REFERENCE_KEEP_NS = 2_000_000_000
+
+
+def controller_defaults() -> dict:
+    return {**packaged_defaults(prefixes=tuple(LAWS), names=("control_law", "control_period")), **EXTRA_DEFAULTS}
+
+
+class ControllerNode(Node):
+    """The /controller node."""
+
+    def __init__(self):
+        super().__init__("controller")
+        self.defaults = controller_defaults()
+        declare_all(self, self.defaults, ("control_period", "robot_description_file"), DOCS)
+        flat = merged_with(self, self.defaults, [])
+        self.model = RobotModel(flat["robot_description_file"] or default_urdf())
+        self.names = self.model.joint_names
+        self.ts = float(flat["control_period"])
+        self.switcher = LawSwitcher(self.build_law(flat["control_law"], flat), flat["switch_blend_time"])
+        self.publish_signals, self.decimation = flat["publish_signals"], max(1, int(flat["signal_decimation"]))
+        self.reference: dict[int, Reference] = {}
+        self.pending: JointState | None = None
+        self.answered: tuple[int, JointState] | None = None
+        self.steps = 0
+        self.last_warn = 0.0
+        self.pub_cmd = self.create_publisher(JointState, "/joint_commands", STATE_QOS)
+        self.signal_pubs: dict[str, object] = {}
+        self.create_subscription(JointState, "/joint_states", self.on_state, STATE_QOS)
+        self.create_subscription(JointTrajectory, "/reference", self.on_reference, REFERENCE_QOS)
+        self.add_on_set_parameters_callback(self.on_set_parameters)
+        self.get_logger().info(f"control law {self.switcher.active.name} ({self.switcher.active.equations}), "
+                               f"joints {self.names}, Ts = {self.ts} s")
+
+    def build_law(self, name: str, flat: dict):
+        return law_class(name)(self.model, gains_for(name, flat, self.model.n), self.ts)
+
+    def warn_throttled(self, text: str) -> None:
+        now = time.monotonic()
+        if now - self.last_warn >= WARN_EVERY_S:
+            self.last_warn = now
+            self.get_logger().warning(text)
+
+    # ----- reference ----------------------------------------------------------------------------
+    def on_reference(self, msg: JointTrajectory) -> None:
+        base = from_stamp(msg.header.stamp)
+        names = list(msg.joint_names)
+        for point in msg.points:
+            arrays = [order_by_name(names, list(v), self.names)
+                      for v in (point.positions, point.velocities, point.accelerations)]
+            if any(a is None for a in arrays) or not all(np.all(np.isfinite(a)) for a in arrays):
+                self.warn_throttled(f"ignored a /reference point: joints {names} do not match {self.names} "
+                                    "or positions/velocities/accelerations are missing or non-finite")
+                return
+            ns = base + point.time_from_start.sec * 1_000_000_000 + point.time_from_start.nanosec
+            self.reference[ns] = Reference(*arrays)
+        if self.pending is not None:
+            pending, self.pending = self.pending, None
+            self.on_state(pending)
+
+    def reference_at(self, ns: int) -> Reference | None:
+        ref = self.reference.get(ns)
+        if ref is not None and len(self.reference) > 4096:
+            for old in [k for k in self.reference if k < ns - REFERENCE_KEEP_NS]:
+                del self.reference[old]
+        return ref
+
+    # ----- control ------------------------------------------------------------------------------
+    def on_state(self, msg: JointState) -> None:
+        stamp = from_stamp(msg.header.stamp)
+        if self.answered is not None and self.answered[0] == stamp:
+            self.pub_cmd.publish(self.answered[1])  # a re-sent state: answer again, do not step twice
+            return
+        q = order_by_name(list(msg.name), list(msg.position), self.names)
+        qd = order_by_name(list(msg.name), list(msg.velocity), self.names)
+        if q is None or qd is None or not (np.all(np.isfinite(q)) and np.all(np.isfinite(qd))):
+            self.warn_throttled(f"ignored /joint_states: joints {list(msg.name)} do not match {self.names} "
+                                "or position/velocity are missing or non-finite")
+            return
+        ref = self.reference_at(stamp)
+        if ref is None:
+            self.pending = msg
+            self.warn_throttled(f"no /reference sample for t={ns_to_seconds(stamp):.6f} s: not acting until one "
+                                f"arrives (have {len(self.reference)} samples)")
+            return
+        t = ns_to_seconds(stamp)
+        tau = self.switcher.step(t, q, qd, ref)
+        cmd = JointState(name=self.names)  # a new object: it is kept to answer a re-sent state
+        cmd.header.stamp = msg.header.stamp
+        cmd.effort = tau.tolist()
+        self.pub_cmd.publish(cmd)
+        self.answered = (stamp, cmd)
+        self.steps += 1
+        if self.publish_signals and self.steps % self.decimation == 0:
+            self.publish_law_signals(msg.header.stamp)
+
+    def publish_law_signals(self, stamp) -> None:
+        for key, value in self.switcher.active.signals().items():
+            topic = SIGNAL_TOPICS.get(key)
+            if topic is None:
+                continue
+            entry = self.signal_pubs.get(topic)
+            if entry is None:
+                names = ([f"{j}.w{k}" for j in self.names for k in range(value.shape[1])] if np.ndim(value) == 2
+                         else self.names)
+                pub = self.create_publisher(JointState, f"/controller/{topic}", STATE_QOS)
+                entry = self.signal_pubs[topic] = (pub, JointState(name=names))
+            pub, msg = entry
+            msg.header.stamp = stamp
+            msg.position = np.ravel(value).tolist()
+            pub.publish(msg)
+
+    # ----- parameters ---------------------------------------------------------------------------
+    def on_set_parameters(self, params):
+        names = {p.name for p in params}
+        flat = merged_with(self, self.defaults, params)
+        if "switch_blend_time" in names:
+            bt = flat["switch_blend_time"]
+            if not (math.isfinite(bt) and bt >= 0):
+                return refuse(f"switch_blend_time must be a finite number >= 0, got {bt}")
+        if "signal_decimation" in names and flat["signal_decimation"] < 1:
+            return refuse("signal_decimation must be >= 1")
+        try:
+            for law in LAWS:  # every touched law's gains must stay valid
+                if any(n.startswith(law + ".") for n in names):
+                    gains_for(law, flat, self.model.n)
+            target = flat["control_law"]
+            new_law = None
+            active = self.switcher.active.name
+            if target != active or any(n.startswith(active + ".") for n in names):
+                new_law = self.build_law(target, flat)
+        except GainError as exc:
+            return refuse(str(exc))
+        self.switcher.blend_time = flat["switch_blend_time"]
+        self.publish_signals, self.decimation = flat["publish_signals"], int(flat["signal_decimation"])
+        if new_law is not None:
+            if new_law.name == self.switcher.active.name:
+                new_law.take_state_from(self.switcher.active)
+                self.switcher.active = new_law
+                self.get_logger().info(f"gains of {new_law.name} updated (state kept)")
+            else:
+                self.switcher.switch_to(new_law)
+                self.get_logger().info(f"control law -> {new_law.name} ({new_law.equations}) from the next step, "
+                                       f"blend {self.switcher.blend_time:g} s")
+        return accept()
+
+
+def main(argv: list[str] | None = None) -> int:
+    argv = sys.argv if argv is None else argv
+    if "--help" in argv[1:2] or "-h" in argv[1:2]:
+        print_help("controller_node", __doc__.splitlines()[0], controller_defaults())
+        return 0
+    return run_node(ControllerNode, argv)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,93 @@
+"""trajectory_node: publishes the reference (Eq. 45 by default) on ``/reference`` ahead of sim time.
+
+Each JointTrajectory holds the exact samples q_d, q_d_dot, q_d_ddot at the control instants
+t_k = k Ts of a window [t0, t0 + horizon] (header.stamp = t0, time_from_start = t_k - t0).
+A new window is sent whenever sim time (``/clock``) passes the middle of the last one, so the
+controller always holds at least horizon / 2 of reference ahead of the state.
+"""
+
+from __future__ import annotations
+
+import sys
+
+from builtin_interfaces.msg import Duration
+from rclpy.node import Node
+from rosgraph_msgs.msg import Clock as ClockMsg
+from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
+
+from ..model import RobotModel
+from ..resources import default_urdf
+from ..scenario import trajectory_from_params
+from ..timebase import ns_to_seconds, ns_to_stamp, seconds_to_ns
+from .common import (
+    CLOCK_QOS,
+    REFERENCE_QOS,
+    declare_all,
+    from_stamp,
+    merged_with,
+    packaged_defaults,
+    print_help,
+    run_node,
+    to_stamp,
+)
+
+EXTRA_DEFAULTS = {"horizon": 0.2, "robot_description_file": ""}
+DOCS = {"horizon": "seconds of reference in each /reference message (read-only)"}
+
+
+def trajectory_defaults() -> dict:
+    return {**packaged_defaults(prefixes=("trajectory",), names=("control_period",)), **EXTRA_DEFAULTS}
+
+
+class TrajectoryNode(Node):
+    """The /trajectory node."""
+
+    def __init__(self):
+        super().__init__("trajectory")
+        self.defaults = trajectory_defaults()
+        declare_all(self, self.defaults, tuple(self.defaults), DOCS)
+        flat = merged_with(self, self.defaults, [])
+        self.names = RobotModel(flat["robot_description_file"] or default_urdf()).joint_names
+        self.trajectory = trajectory_from_params(flat, len(self.names))
+        self.period_ns = seconds_to_ns(flat["control_period"])
+        self.window = max(2, int(round(flat["horizon"] / flat["control_period"])))
+        if self.period_ns <= 0:
+            raise ValueError("control_period must be > 0")
+        self.next_k = 0  # first sample index not yet published
+        self.pub = self.create_publisher(JointTrajectory, "/reference", REFERENCE_QOS)
+        self.create_subscription(ClockMsg, "/clock", self.on_clock, CLOCK_QOS)
+        self.publish_window()
+
+    def on_clock(self, msg: ClockMsg) -> None:
+        k_now = from_stamp(msg.clock) // self.period_ns
+        if k_now < self.next_k - self.window:   # time went backwards (a replay or restart): start over
+            self.next_k = k_now
+        while k_now >= self.next_k - self.window // 2:
+            self.publish_window()
+
+    def publish_window(self) -> None:
+        k0 = self.next_k
+        base_ns = k0 * self.period_ns
+        msg = JointTrajectory()
+        msg.header.stamp = to_stamp(base_ns)
+        msg.joint_names = self.names
+        for i in range(self.window + 1):
+            ref = self.trajectory(ns_to_seconds((k0 + i) * self.period_ns))
+            sec, nanosec = ns_to_stamp(i * self.period_ns)
+            msg.points.append(JointTrajectoryPoint(
+                positions=ref.q.tolist(), velocities=ref.qd.tolist(), accelerations=ref.qdd.tolist(),
+                time_from_start=Duration(sec=sec, nanosec=nanosec)))
+        self.pub.publish(msg)
+        self.next_k = k0 + self.window
+
+
+def main(argv: list[str] | None = None) -> int:
+    argv = sys.argv if argv is None else argv
+    if "--help" in argv[1:2] or "-h" in argv[1:2]:
+        print_help("trajectory_node", __doc__.splitlines()[0], trajectory_defaults())
+        return 0
+    return run_node(TrajectoryNode, argv)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

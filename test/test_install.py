@@ -1,0 +1,46 @@
+"""`ros2 run` after a pip install: ament index marker, share/ftc_ros and lib/ftc_ros executables."""
+
+import os
+import subprocess
+import sys
+import zipfile
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parent.parent
+NODES = ["plant_node", "controller_node", "trajectory_node", "recorder_node"]
+PREFIX = Path(sys.prefix)
+
+
+def test_ament_index_finds_the_package_in_the_venv():
+    code = ("from ament_index_python.packages import get_package_prefix, get_package_share_directory;"
+            "print(get_package_prefix('ftc_ros')); print(get_package_share_directory('ftc_ros'))")
+    env = dict(os.environ, AMENT_PREFIX_PATH=str(PREFIX))
+    out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, check=True)
+    prefix, share = out.stdout.split()
+    assert Path(prefix) == PREFIX
+    assert (Path(share) / "package.xml").is_file()
+    assert (Path(share) / "urdf" / "tx60l_3dof.urdf").is_file() and (Path(share) / "config" / "paper.yaml").is_file()
+
+
+@pytest.mark.parametrize("exe", NODES)
+def test_each_executable_in_lib_runs(exe):
+    path = PREFIX / "lib" / "ftc_ros" / exe   # where `ros2 run ftc_ros <exe>` looks
+    assert path.is_file() and os.access(path, os.X_OK)
+    out = subprocess.run([str(path), "--help"], capture_output=True, text=True, timeout=60)
+    assert out.returncode == 0, out.stderr
+    assert exe in out.stdout and "parameters" in out.stdout
+
+
+def test_wheel_carries_index_marker_and_executable_launchers(tmp_path):
+    subprocess.run([sys.executable, "-m", "pip", "wheel", "--no-deps", "--no-build-isolation", "-q", "-w",
+                    str(tmp_path), str(ROOT)], check=True, capture_output=True, timeout=300)
+    wheel = next(tmp_path.glob("ftc_ros-*.whl"))
+    with zipfile.ZipFile(wheel) as zf:
+        infos = {i.filename.split(".data/data/", 1)[-1]: i for i in zf.infolist() if ".data/data/" in i.filename}
+    assert "share/ament_index/resource_index/packages/ftc_ros" in infos
+    assert "share/ftc_ros/package.xml" in infos and "share/ftc_ros/config/paper.yaml" in infos
+    for exe in NODES:
+        info = infos[f"lib/ftc_ros/{exe}"]
+        assert (info.external_attr >> 16) & 0o111, f"{exe} lost its run bit in the wheel"

@@ -1,0 +1,167 @@
+"""The ROS 2 graph: real node processes on a real DDS graph (own ROS_DOMAIN_ID per test)."""
+
+import math
+
+import numpy as np
+import pytest
+from diagnostic_msgs.msg import DiagnosticArray
+from sensor_msgs.msg import JointState
+from trajectory_msgs.msg import JointTrajectory
+
+from ftc_ros.metrics import mse
+from ftc_ros.nodes.common import from_stamp
+from ftc_ros.scenario import Scenario
+from ftc_ros.simulator import simulate
+
+SIM = ("-p", "use_sim_time:=true")
+
+
+def status_values(arr: DiagnosticArray) -> dict:
+    return {f"{s.name}/{kv.key}": kv.value for s in arr.status for kv in s.values}
+
+
+def reference_by_stamp(refs) -> dict:
+    """q_d at each absolute stamp (ns) from /reference windows."""
+    out = {}
+    for msg in refs:
+        base = from_stamp(msg.header.stamp)
+        for p in msg.points:
+            out[base + p.time_from_start.sec * 1_000_000_000 + p.time_from_start.nanosec] = list(p.positions)
+    return out
+
+
+def run_lockstep(graph, law: str, duration: float, *plant_args: str):
+    states = graph.watch("/joint_states", JointState)
+    graph.refs = graph.watch("/reference", JointTrajectory)
+    graph.start("trajectory_node", *SIM)
+    graph.start("controller_node", *SIM, "-p", f"control_law:={law}")
+    plant = graph.start("plant_node", "-p", f"duration:={duration}", "-p", "wait_for_subscribers:=2", *plant_args)
+    assert plant.wait(timeout=120) == 0, graph.logs()
+    total = int(round(duration / 1e-3)) + 1
+    graph.wait_for(lambda: len({from_stamp(m.header.stamp) for m in states}) >= total, 10, "all states")
+    by_stamp = {from_stamp(m.header.stamp): m for m in states}
+    return [by_stamp[k] for k in sorted(by_stamp)]
+
+
+@pytest.mark.parametrize("law", ["ftsmc", "nn_stsmc"])
+def test_lockstep_over_ros_equals_simulate(graph, law):
+    duration, onset = 1.5, 0.5   # the fault (Eq. 55 forms) moved to 0.5 s so that it acts within the run
+    states = run_lockstep(graph, law, duration, "-p", f"fault.onset:={onset}")
+    sim = simulate(Scenario.paper(law, duration=duration, **{"fault.onset": onset}))
+    assert len(states) == sim.samples == 1501
+    q = np.array([m.position for m in states])
+    assert np.array_equal(q, sim.q)  # bit-identical trajectory
+    assert np.array_equal(np.array([m.velocity for m in states]), sim.qd)
+    ref = reference_by_stamp(graph.refs)
+    q_ref = np.array([ref[from_stamp(m.header.stamp)] for m in states])   # from /reference alone
+    ours = mse(q_ref - q)
+    assert np.allclose(ours, list(sim.metrics()["mse"].values()), rtol=1e-9, atol=0)
+
+
+def test_switch_law_at_run_time_and_refuse_unknown(graph):
+    states = graph.watch("/joint_states", JointState)
+    weights = graph.watch("/controller/nn_weights", JointState)
+    graph.start("trajectory_node", *SIM)
+    graph.start("controller_node", *SIM, "-p", "control_law:=aftc_stsmc", "-p", "signal_decimation:=1")
+    graph.start("plant_node", "-p", "duration:=0.0", "-p", "wait_for_subscribers:=2")
+    graph.wait_for(lambda: len(states) > 300, 60, "the loop to run")
+    bad = graph.set_params("/controller", control_law="pid")[0]
+    assert not bad.successful and "valid laws" in bad.reason and "nn_stsmc" in bad.reason
+    assert graph.get_param("/controller", "control_law") == "aftc_stsmc"
+    assert not weights
+    ok = graph.set_params("/controller", control_law="nn_stsmc")[0]
+    t_answer = from_stamp(states[-1].header.stamp)
+    assert ok.successful
+    graph.wait_for(lambda: len(weights) > 5, 20, "NN weights")
+    first = from_stamp(weights[0].header.stamp)
+    assert first <= t_answer + 50_000_000  # within a few steps of the accepted set (observer lag)
+    assert all(v == 0.0 for v in weights[0].position)  # the new law starts reset
+    # the arm did not jump: the velocity change per step after the switch stays as small as before it
+    graph.wait_for(lambda: from_stamp(states[-1].header.stamp) > first + 200_000_000, 20, "0.2 s after")
+    stamps = np.array([from_stamp(m.header.stamp) for m in states])
+    qd = np.array([m.velocity for m in states])
+    jolt = np.abs(np.diff(qd, axis=0)).max(axis=1)
+    before = jolt[(stamps[1:] > first - 300_000_000) & (stamps[1:] < first)].max()
+    after = jolt[(stamps[1:] >= first) & (stamps[1:] < first + 200_000_000)].max()
+    assert after < 3 * before + 1e-3
+
+
+def test_fault_injected_at_run_time(graph):
+    states = graph.watch("/joint_states", JointState)
+    commands = graph.watch("/joint_commands", JointState)
+    status = graph.watch("/fault_status", DiagnosticArray)
+    graph.start("trajectory_node", *SIM)
+    graph.start("controller_node", *SIM, "-p", "control_law:=nn_stsmc")
+    graph.start("plant_node", "-p", "duration:=0.0", "-p", "fault.enabled:=false", "-p", "wait_for_subscribers:=2")
+    graph.wait_for(lambda: len(states) > 200, 60, "the loop to run")
+    refused = graph.set_params("/plant", fault__rho__form="constant", fault__rho__offset=1.2)
+    assert refused[0].successful and not refused[1].successful and "lock-in-place" in refused[1].reason
+    results = graph.set_params("/plant", fault__rho__offset=0.0, fault__bias__form="constant",
+                               fault__bias__offset=30.0, fault__onset_mode="relative", fault__onset=0.0,
+                               fault__joint="joint2", fault__enabled=True)
+    assert all(r.successful for r in results), [r.reason for r in results]
+    graph.wait_for(lambda: any("fault active on joint2" in s.message for a in status for s in a.status), 20,
+                   "fault status")
+    n = len(states)
+    graph.wait_for(lambda: len(states) > n + 200, 20, "more states")
+    cmd = {from_stamp(m.header.stamp): np.array(m.effort) for m in commands}
+    period = 1_000_000
+    deltas = [m.effort[1] - cmd[from_stamp(m.header.stamp) - period][1]
+              for m in states[n + 50:] if from_stamp(m.header.stamp) - period in cmd]
+    assert deltas and np.allclose(deltas, 30.0, atol=1e-9)   # effort = command + bias on joint 2
+    before = [m.effort[1] - cmd[from_stamp(m.header.stamp) - period][1]
+              for m in states[50:150] if from_stamp(m.header.stamp) - period in cmd]
+    assert before and np.allclose(before, 0.0, atol=1e-12)
+    active = [status_values(a) for a in status if any("active on" in s.message for s in a.status)]
+    assert active[-1]["plant: actuator fault/joint"] == "joint2"
+    assert float(active[-1]["plant: actuator fault/bias"]) == 30.0
+
+
+def test_killed_controller_brakes_the_plant_and_restart_resumes(graph):
+    states = graph.watch("/joint_states", JointState)
+    status = graph.watch("/fault_status", DiagnosticArray)
+    graph.start("trajectory_node", *SIM)
+    ctrl = graph.start("controller_node", *SIM, "-p", "control_law:=nn_stsmc")
+    graph.start("plant_node", "-p", "mode:=realtime", "-p", "duration:=0.0", "-p", "command_timeout:=0.05",
+                "-p", "wait_for_subscribers:=2")
+    graph.wait_for(lambda: len(states) > 500, 60, "the realtime loop to run")
+    ctrl.kill()
+    ctrl.wait()
+    graph.wait_for(lambda: any(status_values(a).get("plant: run/brake") == "true" and
+                               "no command" in a.status[1].message for a in status[-20:]), 10, "brake report")
+    n = len(states)
+    graph.wait_for(lambda: len(states) > n + 100, 10, "states while braked")
+    assert all(v == 0.0 for m in states[n:n + 100] for v in m.velocity)  # held still
+    graph.start("controller_node", *SIM, "-p", "control_law:=nn_stsmc")
+    graph.wait_for(lambda: status_values(status[-1]).get("plant: run/brake") == "false", 30, "brake release")
+    m = len(states)
+    graph.wait_for(lambda: len(states) > m + 300, 10, "resumed states")
+    moving = [m for m in states[m:] if any(v != 0.0 for v in m.velocity)]
+    assert moving  # the arm follows the reference again
+    assert np.all(np.isfinite([v for m in states for v in m.position]))
+
+
+def test_malformed_commands_are_refused_and_never_integrated(graph):
+    states = graph.watch("/joint_states", JointState)
+    status = graph.watch("/fault_status", DiagnosticArray)
+    plant = graph.start("plant_node", "-p", "duration:=0.0")
+    pub = graph.publisher("/joint_commands", JointState)
+    graph.wait_for(lambda: states, 30, "the first state")
+    names = ["joint1", "joint2", "joint3"]
+    bad = [JointState(name=names[:2], effort=[1.0, 2.0]),
+           JointState(name=names, effort=[1.0, math.nan, 2.0]),
+           JointState(name=["joint1", "joint2", "elbow"], effort=[1.0, 2.0, 3.0]),
+           JointState(name=names, effort=[1.0, math.inf, 2.0])]
+    for msg in bad:
+        msg.header.stamp = states[0].header.stamp
+        pub.publish(msg)
+    graph.wait_for(lambda: any(status_values(a).get("plant: run/refused_commands") == "4" for a in status), 10,
+                   "4 refusals reported")
+    assert {from_stamp(m.header.stamp) for m in states} == {0}   # never advanced
+    assert all(m.position == states[0].position for m in states)
+    good = JointState(name=names, effort=[0.0, 1.0, 2.0])
+    good.header.stamp = states[0].header.stamp
+    pub.publish(good)
+    graph.wait_for(lambda: any(from_stamp(m.header.stamp) == 1_000_000 for m in states), 10, "one step")
+    assert plant.poll() is None  # still running
+    assert "refused /joint_commands" in open(plant.log_path).read()
