@@ -69,10 +69,11 @@ def fig4_synchronization(runs: dict, path: Path) -> Path:
 def fig5_weights(run, path: Path) -> Path:
     """Fig. 5: the online-updated ONN weights W_i(t), one panel per joint."""
     w = run.signals["weights"]  # (N, n, m)
+    t = getattr(run, "signal_times", {}).get("weights", run.t)
     n = w.shape[1]
     fig, axes = plt.subplots(n, 1, figsize=(8, 2.4 * n), squeeze=False, sharex=True)
     for i in range(n):
-        axes[i, 0].plot(run.t, w[:, i, :], lw=0.7)
+        axes[i, 0].plot(t, w[:, i, :], lw=0.7)
         axes[i, 0].set_ylabel(f"W_{i + 1}")
         axes[i, 0].grid(alpha=0.3)
         if run.fault_onset is not None:

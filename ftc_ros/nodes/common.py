@@ -19,8 +19,9 @@ from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPo
 from ..scenario import load_params_file
 from ..timebase import ns_to_stamp, stamp_to_ns
 
-#: State and command topics: reliable, a short queue (lockstep must not lose a sample).
-STATE_QOS = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST)
+#: State, command and signal topics: reliable, with a queue deep enough that a recorder which
+#: pauses to write a chunk loses nothing.
+STATE_QOS = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST)
 #: /reference: late joiners (a restarted controller) get the latest windows.
 REFERENCE_QOS = QoSProfile(depth=4, reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST,
                            durability=DurabilityPolicy.TRANSIENT_LOCAL)
@@ -100,14 +101,14 @@ def make_executor():
     return EventsExecutor()
 
 
-def run_node(factory: Callable[[], Node], argv: list[str] | None = None) -> int:
+def run_node(factory: Callable[[], Node], argv: list[str] | None = None, executor_factory=None) -> int:
     """Standard main: init, spin until the node says it is done or Ctrl-C, shut down cleanly."""
     rclpy.init(args=argv)
     node = None
     code = 0
     try:
         node = factory()
-        executor = make_executor()
+        executor = (executor_factory or make_executor)()
         executor.add_node(node)
         while rclpy.ok() and not getattr(node, "done", False):
             executor.spin_once(timeout_sec=0.1)

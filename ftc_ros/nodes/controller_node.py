@@ -36,25 +36,15 @@ from .common import (
     refuse,
     run_node,
 )
+from .topics import SIGNAL_TOPICS
 
-#: law signal -> (topic under /controller/, what the JointState fields carry)
-SIGNAL_TOPICS = {
-    "e": "tracking_error",        # position = e = q_d - q
-    "eps": "sync_error",          # position = epsilon = T e (Eq. 12)
-    "S": "sliding_surface",       # position = S (Eq. 15 / 48 / 50)
-    "E": "coupled_error",         # position = E (Eq. 49)
-    "phi_hat": "observer_estimate",  # position = phi_hat (Eq. 52)
-    "zeta_hat": "nn_estimate",    # position = zeta_hat = W^T Psi (Eq. 37)
-    "tau2": "robust_term",        # position = tau2 (Eq. 19)
-    "weights": "nn_weights",      # name = <joint>.w<j><k>, position = W (Eq. 33), row-major (joint, weight)
-}
 EXTRA_DEFAULTS = {"robot_description_file": "", "switch_blend_time": 0.1, "publish_signals": True,
-                  "signal_decimation": 1}
+                  "signal_decimation": 10}
 DOCS = {
     "control_law": f"one of {', '.join(LAWS)}",
     "switch_blend_time": "s over which the torque is blended from the old to the new law on a switch",
     "publish_signals": "publish the law's internal signals on /controller/...",
-    "signal_decimation": "publish signals every N-th step",
+    "signal_decimation": "publish signals every N-th step (10: 100 Hz at Ts = 1 ms, enough for Figures 4-5)",
 }
 WARN_EVERY_S = 2.0
 REFERENCE_KEEP_NS = 2_000_000_000
@@ -83,7 +73,9 @@ class ControllerNode(Node):
         self.steps = 0
         self.last_warn = 0.0
         self.pub_cmd = self.create_publisher(JointState, "/joint_commands", STATE_QOS)
-        self.signal_pubs: dict[str, object] = {}
+        self.signal_pubs = {topic: self.create_publisher(JointState, f"/controller/{topic}", STATE_QOS)
+                            for topic in SIGNAL_TOPICS.values()}   # all up front: a recorder sees them at once
+        self.signal_msgs: dict[str, JointState] = {}
         self.create_subscription(JointState, "/joint_states", self.on_state, STATE_QOS)
         self.create_subscription(JointTrajectory, "/reference", self.on_reference, REFERENCE_QOS)
         self.add_on_set_parameters_callback(self.on_set_parameters)
@@ -157,16 +149,14 @@ class ControllerNode(Node):
             topic = SIGNAL_TOPICS.get(key)
             if topic is None:
                 continue
-            entry = self.signal_pubs.get(topic)
-            if entry is None:
+            msg = self.signal_msgs.get(topic)
+            if msg is None or len(msg.name) != np.size(value):
                 names = ([f"{j}.w{k}" for j in self.names for k in range(value.shape[1])] if np.ndim(value) == 2
                          else self.names)
-                pub = self.create_publisher(JointState, f"/controller/{topic}", STATE_QOS)
-                entry = self.signal_pubs[topic] = (pub, JointState(name=names))
-            pub, msg = entry
+                msg = self.signal_msgs[topic] = JointState(name=names)
             msg.header.stamp = stamp
             msg.position = np.ravel(value).tolist()
-            pub.publish(msg)
+            self.signal_pubs[topic].publish(msg)
 
     # ----- parameters ---------------------------------------------------------------------------
     def on_set_parameters(self, params):

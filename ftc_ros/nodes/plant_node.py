@@ -88,6 +88,7 @@ class PlantNode(Node):
         self.duration_ns = seconds_to_ns(flat["duration"])
         self.command_timeout = flat["command_timeout"]
         self.status_every = max(1, int(round(STATUS_PERIOD_S / self.scenario.control_period)))
+        self.progress_every = max(1, int(round(1.0 / self.scenario.control_period)))  # a log line per sim second
         self.tau = np.zeros(self.plant.n)   # command in force (zero-order hold)
         self.started = self.braked = False
         self.brake_reason = "waiting for the first command"
@@ -100,6 +101,7 @@ class PlantNode(Node):
         self.published_first = False
         self.last_command_wall = 0.0
         self.rt_origin = None
+        self.k_at_idle = -1
         self.wall_start = time.perf_counter()
 
         self.clock_msg, self.state_msg = ClockMsg(), JointState(name=self.names)
@@ -243,6 +245,8 @@ class PlantNode(Node):
 
     def after_step(self) -> None:
         self.publish_state()
+        if self.plant.k % self.progress_every == 0:
+            self.get_logger().info(f"progress t={self.plant.time:g} s")
         if self.duration_ns > 0 and self.plant.time_ns >= self.duration_ns:
             wall = time.perf_counter() - self.wall_start
             self.get_logger().info(f"duration reached at t={self.plant.time:g} s after {self.plant.k} steps in "
@@ -258,8 +262,9 @@ class PlantNode(Node):
             return
         if not self.published_first:
             self.try_first_publish()
-        elif self.mode == "lockstep":
-            self.publish_state()  # no-op for a controller that already answered; unblocks a late one
+        elif self.mode == "lockstep" and self.plant.k == self.k_at_idle:
+            self.publish_state()  # stalled for a whole period: re-send (a late or restarted controller)
+        self.k_at_idle = self.plant.k
 
     def on_realtime_tick(self) -> None:
         if self.done or not self.published_first:

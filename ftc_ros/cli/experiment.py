@@ -1,0 +1,138 @@
+"""``ftc-ros experiment [--laws ...] [--out DIR] [--duration S]``: the paper's experiment over ROS.
+
+Our replacement for ``ros2 launch``: for each law it starts recorder, trajectory, controller and
+plant as separate processes (as ``ros2 run`` would), the plant in lockstep and gated on its
+subscribers so the recorder has the run from its first sample; waits for the plant to finish;
+stops the others cleanly (SIGINT: the recorder finishes its file); then reports from the bags.
+A child that dies makes the run stop with its log and a non-zero exit, with no process left.
+"""
+
+from __future__ import annotations
+
+import json
+import re
+import sys
+import time
+from pathlib import Path
+
+import yaml
+
+from ..bag.reader import read_run
+from ..laws import LAWS
+from ..report import write_report
+from ..resources import default_params_file, default_urdf
+from ..scenario import load_params_file
+from ..tables import table2_markdown
+from .procs import graph_env, start_node, stop
+
+PROGRESS_RE = re.compile(r"progress t=([0-9.]+)")
+DOMAIN_DEFAULT = 42
+
+
+class ChildFailed(RuntimeError):
+    """A node process ended before its time."""
+
+
+def _tail(path: Path, lines: int = 15) -> str:
+    return "\n".join(path.read_text(errors="replace").splitlines()[-lines:]) if path.exists() else ""
+
+
+def run_law(law: str, out: Path, duration: float, params_file: Path, env: dict, timeout: float) -> Path:
+    """One recorded run of ``law``; returns the bag directory."""
+    run_dir = out / law
+    run_dir.mkdir(parents=True, exist_ok=True)
+    bag = run_dir / "bag"
+    if bag.exists():
+        for f in bag.iterdir():
+            f.unlink()
+        bag.rmdir()
+    meta = run_dir / "run.yaml"
+    meta.write_text(yaml.safe_dump({"control_law": law, "duration": duration, "params_file": str(params_file),
+                                    "urdf": str(default_urdf()), "started": time.strftime("%Y-%m-%dT%H:%M:%S")}))
+    common = ["--params-file", str(params_file)]
+    logs = {name: run_dir / f"{name}.log" for name in ("recorder", "trajectory", "controller", "plant")}
+    procs = {}
+    try:
+        procs["recorder"] = start_node("recorder_node", ["-p", f"output:={bag}", "-p", f"metadata_file:={meta}"],
+                                       env, logs["recorder"])
+        procs["trajectory"] = start_node("trajectory_node", [*common, "-p", "use_sim_time:=true"], env,
+                                         logs["trajectory"])
+        procs["controller"] = start_node("controller_node", [*common, "-p", "use_sim_time:=true", "-p",
+                                                             f"control_law:={law}"], env, logs["controller"])
+        procs["plant"] = start_node("plant_node", [*common, "-p", f"duration:={duration}", "-p",
+                                                   "wait_for_subscribers:=2"], env, logs["plant"])
+        _wait_for_plant(law, procs, logs, duration, timeout)
+    finally:
+        order = [procs[k] for k in ("plant", "controller", "trajectory") if k in procs]
+        stop(order)
+        if "recorder" in procs:
+            stop([procs["recorder"]], timeout=30)
+    rc = procs["recorder"].returncode
+    if rc not in (0, -2):
+        raise ChildFailed(f"recorder exited with {rc}:\n{_tail(logs['recorder'])}")
+    return bag
+
+
+def _wait_for_plant(law, procs, logs, duration, timeout) -> None:
+    start, shown = time.monotonic(), -1
+    while True:
+        for name, p in procs.items():
+            rc = p.poll()
+            if rc is None or (name == "plant" and rc == 0):
+                continue
+            raise ChildFailed(f"{name}_node of the {law} run exited with code {rc}:\n{_tail(logs[name])}")
+        if procs["plant"].poll() == 0:
+            print(f"\r  {law}: {duration:g}/{duration:g} s of sim time done{' ' * 20}", file=sys.stderr)
+            return
+        found = PROGRESS_RE.findall(logs["plant"].read_text(errors="replace")) if logs["plant"].exists() else []
+        if found and int(float(found[-1])) != shown:
+            shown = int(float(found[-1]))
+            rate = float(found[-1]) / max(1e-9, time.monotonic() - start)
+            print(f"\r  {law}: t = {float(found[-1]):5.1f}/{duration:g} s ({rate:.2f}x real time)",
+                  end="", file=sys.stderr, flush=True)
+        if time.monotonic() - start > timeout:
+            raise ChildFailed(f"the {law} run did not finish in {timeout:g} s:\n{_tail(logs['plant'])}")
+        time.sleep(0.2)
+
+
+def cmd_experiment(args) -> int:
+    laws = args.laws or list(LAWS)
+    bad = [n for n in laws if n not in LAWS]
+    if bad:
+        raise ValueError(f"unknown control law(s) {bad}; valid laws: {', '.join(LAWS)}")
+    params_file = Path(args.params_file) if args.params_file else default_params_file()
+    duration = args.duration if args.duration is not None else float(load_params_file(params_file)["duration"])
+    out = Path(args.out)
+    env = graph_env(args.domain_id)
+    bags = []
+    for i, law in enumerate(laws):
+        print(f"[{i + 1}/{len(laws)}] {law}: plant, trajectory, controller and recorder on ROS_DOMAIN_ID "
+              f"{args.domain_id}", file=sys.stderr, flush=True)
+        try:
+            bags.append(run_law(law, out, duration, params_file, env, args.timeout))
+        except ChildFailed as exc:
+            print(f"\nftc-ros experiment: {exc}", file=sys.stderr)
+            return 1
+    runs = {}
+    for bag in bags:
+        run = read_run(bag)
+        runs[run.law] = run
+    summaries = [r.summary() for r in runs.values()]
+    how = "ftc-ros experiment --out " + str(out) + (f" --duration {args.duration:g}" if args.duration else "")
+    report = write_report(runs, summaries, out, "ftc_ros: the paper's experiment over ROS 2", how)
+    (out / "table2.json").write_text(json.dumps({"runs": summaries}, indent=1))
+    print(f"\nTable 2 (MSE, rad^2), ours over ROS / paper ({summaries[0]['samples']} samples each):")
+    print(table2_markdown(summaries))
+    print(f"\nbags, figures and {report} are under {out}/", file=sys.stderr)
+    return 0
+
+
+def register(sub) -> None:
+    p = sub.add_parser("experiment", help="the paper's experiment over ROS: one recorded run per law, then report")
+    p.add_argument("--laws", nargs="+", help=f"default: all ({', '.join(LAWS)})")
+    p.add_argument("--out", default="runs", help="output directory (default runs/)")
+    p.add_argument("--duration", type=float, help="seconds of sim time (default: the params file's, 20)")
+    p.add_argument("--params-file", help="ROS 2 parameter file for all nodes (default config/paper.yaml)")
+    p.add_argument("--domain-id", type=int, default=DOMAIN_DEFAULT, help="ROS_DOMAIN_ID of the run's graph")
+    p.add_argument("--timeout", type=float, default=900.0, help="wall seconds a run may take")
+    p.set_defaults(func=cmd_experiment)

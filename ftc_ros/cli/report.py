@@ -1,0 +1,40 @@
+"""``ftc-ros report BAG... [--json] [--plots DIR]``: Table 2 and Figures 3-5 from recorded bags."""
+
+from __future__ import annotations
+
+import json
+import sys
+from pathlib import Path
+
+from ..bag.reader import read_run
+from ..report import write_report
+from ..tables import metrics_markdown, table2_markdown
+
+
+def cmd_report(args) -> int:
+    runs = {}
+    for bag in args.bags:
+        print(f"reading {bag} ...", file=sys.stderr, flush=True)
+        run = read_run(bag)
+        runs[run.law if run.law not in runs else f"{run.law} ({bag})"] = run
+    summaries = [r.summary() for r in runs.values()]
+    if args.plots:
+        report = write_report(runs, summaries, Path(args.plots), "ftc_ros: the paper's experiment from bags",
+                              "ftc-ros report " + " ".join(args.bags) + f" --plots {args.plots}")
+        print(f"figures and {report} written", file=sys.stderr)
+    if args.json:
+        json.dump({"runs": summaries}, sys.stdout, indent=1)
+        print()
+        return 0
+    print(table2_markdown(summaries))
+    print()
+    print(metrics_markdown(summaries))
+    return 0
+
+
+def register(sub) -> None:
+    p = sub.add_parser("report", help="Table 2 and Figures 3-5 from bags")
+    p.add_argument("bags", nargs="+", metavar="BAG", help="bag directories or .mcap files")
+    p.add_argument("--json", action="store_true", help="one JSON object, as in the interface contract")
+    p.add_argument("--plots", metavar="DIR", help="write PNG figures and report.md into DIR")
+    p.set_defaults(func=cmd_report)

@@ -1,0 +1,23 @@
+"""The run's topics and their types: what the nodes publish and the recorder records."""
+
+#: law signal -> topic under /controller/ (sensor_msgs/JointState: name = joints, position = values)
+SIGNAL_TOPICS = {
+    "e": "tracking_error",           # e = q_d - q
+    "eps": "sync_error",             # epsilon = T e (Eq. 12)
+    "S": "sliding_surface",          # S (Eq. 15 / 48 / 50)
+    "E": "coupled_error",            # E (Eq. 49)
+    "phi_hat": "observer_estimate",  # phi_hat (Eq. 52)
+    "zeta_hat": "nn_estimate",       # zeta_hat = W^T Psi (Eq. 37)
+    "tau2": "robust_term",           # tau2 (Eq. 19)
+    "weights": "nn_weights",         # name = <joint>.w<k>, position = W row-major (joint, weight) (Eq. 33)
+}
+
+RUN_TOPICS = {
+    "/clock": "rosgraph_msgs/msg/Clock",
+    "/joint_states": "sensor_msgs/msg/JointState",
+    "/joint_commands": "sensor_msgs/msg/JointState",
+    "/reference": "trajectory_msgs/msg/JointTrajectory",
+    "/fault_status": "diagnostic_msgs/msg/DiagnosticArray",
+    "/parameter_events": "rcl_interfaces/msg/ParameterEvent",
+    **{f"/controller/{topic}": "sensor_msgs/msg/JointState" for topic in SIGNAL_TOPICS.values()},
+}
