@@ -6,7 +6,6 @@ on a shared, noisy machine. ``ftc-ros bench`` prints them as markdown.
 
 from __future__ import annotations
 
-import platform
 import time
 
 import numpy as np
@@ -47,6 +46,4 @@ def run_core_bench(duration: float = 20.0, repeat: int = 2000) -> str:
         total += res.wall_time_s
         rows.append(f"| `{name}` | {res.wall_time_s:.2f} | {res.samples / res.wall_time_s:,.0f} |")
     rows.append(f"| all four, one after another | {total:.2f} | |")
-    rows.append("")
-    rows.append(f"machine: {platform.processor() or platform.machine()}, Python {platform.python_version()}")
     return "\n".join(rows)

@@ -29,18 +29,20 @@ def tracking_metrics(t: np.ndarray, e: np.ndarray, onset: float | None, joint_na
         out["max_abs_error_before_fault"] = dict(zip(joint_names, _max_abs(e, before, n).tolist()))
         out["max_abs_error_after_fault"] = dict(zip(joint_names, _max_abs(e, after, n).tolist()))
         out["peak_abs_error_after_onset"] = dict(zip(joint_names, _max_abs(e, peak, n).tolist()))
+        out["error_correlation_before_fault"] = error_correlation(e[before])
+        out["error_correlation_after_fault"] = error_correlation(e[after])
     else:
         out["max_abs_error"] = dict(zip(joint_names, np.max(np.abs(e), axis=0).tolist()))
+        out["error_correlation"] = error_correlation(e)
     return out
 
 
-def sync_spread(e: np.ndarray) -> np.ndarray:
-    """How far the joints' errors are from moving together: max_i e_i - min_i e_i, shape (N,).
+def error_correlation(e: np.ndarray) -> float:
+    """Mean pairwise correlation of the joints' errors (Figure 4's "errors become similar").
 
-    For Figure 4's question (do the errors 'become similar'?), normalised per joint by the
-    RMS of its error so that joints with larger motion do not dominate.
+    1: the joints' errors move together (synchronized); 0: unrelated; < 0: opposed.
     """
-    scale = np.sqrt(np.mean(np.square(e), axis=0))
-    scale = np.where(scale > 0, scale, 1.0)
-    z = e / scale
-    return z.max(axis=1) - z.min(axis=1)
+    if e.shape[0] < 2 or e.shape[1] < 2:
+        return float("nan")
+    c = np.corrcoef(e.T)
+    return float(np.mean(c[np.triu_indices_from(c, 1)]))

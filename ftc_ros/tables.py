@@ -25,11 +25,12 @@ def table2_markdown(runs: list[dict]) -> str:
 
 def metrics_markdown(runs: list[dict]) -> str:
     """Peaking and max errors per law (rad): before the fault, after it, and in its first 0.5 s."""
-    rows = ["| law | max abs e before fault | max abs e after fault | peak abs e in 0.5 s after onset |",
-            "| --- | --- | --- | --- |"]
+    rows = ["| law | max abs e before fault | max abs e after fault | peak abs e in 0.5 s after onset | "
+            "error correlation before / after |", "| --- | --- | --- | --- | --- |"]
     fmt = lambda d: ", ".join(f"{v:.2e}" for v in d.values())  # noqa: E731
     for r in runs:
         if "peak_abs_error_after_onset" in r:
             rows.append(f"| {r['control_law']} | {fmt(r['max_abs_error_before_fault'])} | "
-                        f"{fmt(r['max_abs_error_after_fault'])} | {fmt(r['peak_abs_error_after_onset'])} |")
+                        f"{fmt(r['max_abs_error_after_fault'])} | {fmt(r['peak_abs_error_after_onset'])} | "
+                        f"{r['error_correlation_before_fault']:.2f} / {r['error_correlation_after_fault']:.2f} |")
     return "\n".join(rows)

@@ -62,3 +62,12 @@ def test_cli_refuses_unknown_law_and_bad_override():
     out = subprocess.run([sys.executable, "-m", "ftc_ros.cli", "simulate", "--law", "ftsmc", "--duration", "0.1",
                           "--set", "fault.rho.offset=1.2"], capture_output=True, text=True, timeout=60)
     assert out.returncode == 2 and "lock-in-place" in out.stderr
+
+
+def test_error_correlation_by_hand():
+    from ftc_ros.metrics import error_correlation
+    t = np.linspace(0, 1, 50)
+    together = np.stack([np.sin(t), 2 * np.sin(t), 0.5 * np.sin(t)], axis=1)
+    assert error_correlation(together) == pytest.approx(1.0)
+    opposed = np.stack([np.sin(t), -np.sin(t)], axis=1)
+    assert error_correlation(opposed) == pytest.approx(-1.0)

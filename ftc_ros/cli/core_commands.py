@@ -113,8 +113,16 @@ def cmd_sweep(args) -> int:
 
 
 def cmd_bench(args) -> int:
-    from ..bench import run_core_bench
-    print(run_core_bench(duration=args.duration or 20.0, repeat=args.repeat))
+    import platform
+    print(f"`ftc-ros bench {' '.join(sys.argv[2:])}` on {platform.machine()}, {multiprocessing.cpu_count()} cores, "
+          f"Python {platform.python_version()}\n")
+    if args.what in ("core", "all"):
+        from ..bench import run_core_bench
+        print(run_core_bench(duration=args.duration or 20.0, repeat=args.repeat))
+        print()
+    if args.what in ("ros", "all"):
+        from .bench_ros import run_ros_bench
+        print(run_ros_bench(realtime_s=args.realtime))
     return 0
 
 
@@ -134,7 +142,9 @@ def register(sub) -> None:
     add_scenario_options(p)
     p.set_defaults(func=cmd_sweep)
 
-    p = sub.add_parser("bench", help="time the core: us per control step and plant step")
+    p = sub.add_parser("bench", help="benchmarks: the core (us per step) and the ROS loop (steps/s, latency)")
+    p.add_argument("what", nargs="?", choices=["core", "ros", "all"], default="core")
+    p.add_argument("--realtime", type=float, default=60.0, help="seconds of the realtime run (0: skip)")
     p.add_argument("--duration", type=float, help="scenario length for the steps/s figure (default 20)")
     p.add_argument("--repeat", type=int, default=2000, help="steps timed per micro-benchmark")
     p.set_defaults(func=cmd_bench)

@@ -37,7 +37,8 @@ def _tail(path: Path, lines: int = 15) -> str:
     return "\n".join(path.read_text(errors="replace").splitlines()[-lines:]) if path.exists() else ""
 
 
-def run_law(law: str, out: Path, duration: float, params_file: Path, env: dict, timeout: float) -> Path:
+def run_law(law: str, out: Path, duration: float, params_file: Path, env: dict, timeout: float,
+            overrides: list[str] = ()) -> Path:
     """One recorded run of ``law``; returns the bag directory."""
     run_dir = out / law
     run_dir.mkdir(parents=True, exist_ok=True)
@@ -50,6 +51,11 @@ def run_law(law: str, out: Path, duration: float, params_file: Path, env: dict, 
     meta.write_text(yaml.safe_dump({"control_law": law, "duration": duration, "params_file": str(params_file),
                                     "urdf": str(default_urdf()), "started": time.strftime("%Y-%m-%dT%H:%M:%S")}))
     common = ["--params-file", str(params_file)]
+    for item in overrides:
+        name, sep, value = item.partition("=")
+        if not sep:
+            raise ValueError(f"--set expects NAME=VALUE, got {item!r}")
+        common += ["-p", f"{name}:={value}"]
     logs = {name: run_dir / f"{name}.log" for name in ("recorder", "trajectory", "controller", "plant")}
     procs = {}
     try:
@@ -109,7 +115,7 @@ def cmd_experiment(args) -> int:
         print(f"[{i + 1}/{len(laws)}] {law}: plant, trajectory, controller and recorder on ROS_DOMAIN_ID "
               f"{args.domain_id}", file=sys.stderr, flush=True)
         try:
-            bags.append(run_law(law, out, duration, params_file, env, args.timeout))
+            bags.append(run_law(law, out, duration, params_file, env, args.timeout, args.set or []))
         except ChildFailed as exc:
             print(f"\nftc-ros experiment: {exc}", file=sys.stderr)
             return 1
@@ -135,4 +141,6 @@ def register(sub) -> None:
     p.add_argument("--params-file", help="ROS 2 parameter file for all nodes (default config/paper.yaml)")
     p.add_argument("--domain-id", type=int, default=DOMAIN_DEFAULT, help="ROS_DOMAIN_ID of the run's graph")
     p.add_argument("--timeout", type=float, default=900.0, help="wall seconds a run may take")
+    p.add_argument("--set", action="append", metavar="NAME=VALUE",
+                   help="a parameter for every node (-p NAME:=VALUE), e.g. --set fault.onset=2.0")
     p.set_defaults(func=cmd_experiment)

@@ -23,6 +23,7 @@ from ..model import RobotModel
 from ..resources import default_urdf
 from ..timebase import ns_to_seconds
 from ..trajectory import Reference
+from .cdr import CdrError, JointStateView, parse_joint_state
 from .common import (
     REFERENCE_QOS,
     STATE_QOS,
@@ -35,6 +36,7 @@ from .common import (
     print_help,
     refuse,
     run_node,
+    to_stamp,
 )
 from .topics import SIGNAL_TOPICS
 
@@ -68,15 +70,16 @@ class ControllerNode(Node):
         self.switcher = LawSwitcher(self.build_law(flat["control_law"], flat), flat["switch_blend_time"])
         self.publish_signals, self.decimation = flat["publish_signals"], max(1, int(flat["signal_decimation"]))
         self.reference: dict[int, Reference] = {}
-        self.pending: JointState | None = None
-        self.answered: tuple[int, JointState] | None = None
+        self.pending: JointStateView | None = None
+        self.answered: tuple[int, np.ndarray] | None = None
         self.steps = 0
         self.last_warn = 0.0
         self.pub_cmd = self.create_publisher(JointState, "/joint_commands", STATE_QOS)
+        self.cmd_msg = JointState(name=self.names)
         self.signal_pubs = {topic: self.create_publisher(JointState, f"/controller/{topic}", STATE_QOS)
                             for topic in SIGNAL_TOPICS.values()}   # all up front: a recorder sees them at once
         self.signal_msgs: dict[str, JointState] = {}
-        self.create_subscription(JointState, "/joint_states", self.on_state, STATE_QOS)
+        self.create_subscription(JointState, "/joint_states", self.on_state_bytes, STATE_QOS, raw=True)
         self.create_subscription(JointTrajectory, "/reference", self.on_reference, REFERENCE_QOS)
         self.add_on_set_parameters_callback(self.on_set_parameters)
         self.get_logger().info(f"control law {self.switcher.active.name} ({self.switcher.active.equations}), "
@@ -116,15 +119,21 @@ class ControllerNode(Node):
         return ref
 
     # ----- control ------------------------------------------------------------------------------
-    def on_state(self, msg: JointState) -> None:
-        stamp = from_stamp(msg.header.stamp)
+    def on_state_bytes(self, data: bytes) -> None:
+        try:
+            self.on_state(parse_joint_state(data))
+        except CdrError as exc:
+            self.warn_throttled(f"ignored /joint_states: {exc}")
+
+    def on_state(self, msg: JointStateView) -> None:
+        stamp = msg.stamp_ns
         if self.answered is not None and self.answered[0] == stamp:
-            self.pub_cmd.publish(self.answered[1])  # a re-sent state: answer again, do not step twice
+            self.send_command(*self.answered)  # a re-sent state: answer again, do not step twice
             return
-        q = order_by_name(list(msg.name), list(msg.position), self.names)
-        qd = order_by_name(list(msg.name), list(msg.velocity), self.names)
+        q = order_by_name(msg.name, msg.position, self.names)
+        qd = order_by_name(msg.name, msg.velocity, self.names)
         if q is None or qd is None or not (np.all(np.isfinite(q)) and np.all(np.isfinite(qd))):
-            self.warn_throttled(f"ignored /joint_states: joints {list(msg.name)} do not match {self.names} "
+            self.warn_throttled(f"ignored /joint_states: joints {msg.name} do not match {self.names} "
                                 "or position/velocity are missing or non-finite")
             return
         ref = self.reference_at(stamp)
@@ -133,16 +142,17 @@ class ControllerNode(Node):
             self.warn_throttled(f"no /reference sample for t={ns_to_seconds(stamp):.6f} s: not acting until one "
                                 f"arrives (have {len(self.reference)} samples)")
             return
-        t = ns_to_seconds(stamp)
-        tau = self.switcher.step(t, q, qd, ref)
-        cmd = JointState(name=self.names)  # a new object: it is kept to answer a re-sent state
-        cmd.header.stamp = msg.header.stamp
-        cmd.effort = tau.tolist()
-        self.pub_cmd.publish(cmd)
-        self.answered = (stamp, cmd)
+        tau = self.switcher.step(ns_to_seconds(stamp), q, qd, ref)
+        self.send_command(stamp, tau)
+        self.answered = (stamp, tau)
         self.steps += 1
         if self.publish_signals and self.steps % self.decimation == 0:
-            self.publish_law_signals(msg.header.stamp)
+            self.publish_law_signals(to_stamp(stamp))
+
+    def send_command(self, stamp: int, tau: np.ndarray) -> None:
+        self.cmd_msg.header.stamp = to_stamp(stamp)
+        self.cmd_msg.effort = tau.tolist()
+        self.pub_cmd.publish(self.cmd_msg)
 
     def publish_law_signals(self, stamp) -> None:
         for key, value in self.switcher.active.signals().items():

@@ -29,11 +29,11 @@ from sensor_msgs.msg import JointState
 from ..faults import FaultError
 from ..scenario import Scenario, fault_from_params, uncertainty_from_params
 from ..timebase import ns_to_seconds, seconds_to_ns
+from .cdr import CdrError, JointStateView, parse_joint_state
 from .common import (
     STATE_QOS,
     accept,
     declare_all,
-    from_stamp,
     merged_with,
     order_by_name,
     packaged_defaults,
@@ -108,7 +108,7 @@ class PlantNode(Node):
         self.pub_clock = self.create_publisher(ClockMsg, "/clock", STATE_QOS)
         self.pub_state = self.create_publisher(JointState, "/joint_states", STATE_QOS)
         self.pub_status = self.create_publisher(DiagnosticArray, "/fault_status", STATE_QOS)
-        self.create_subscription(JointState, "/joint_commands", self.on_command, STATE_QOS)
+        self.create_subscription(JointState, "/joint_commands", self.on_command, STATE_QOS, raw=True)
         self.add_on_set_parameters_callback(self.on_set_parameters)
         steady = Clock(clock_type=ClockType.STEADY_TIME)
         self.create_timer(flat["republish_period"], self.on_idle, clock=steady)
@@ -133,8 +133,6 @@ class PlantNode(Node):
     def publish_state(self) -> None:
         ns = self.plant.time_ns
         stamp = to_stamp(ns)
-        self.clock_msg.clock = stamp
-        self.pub_clock.publish(self.clock_msg)
         msg = self.state_msg
         msg.header.stamp = stamp
         msg.position = self.plant.q.tolist()
@@ -142,7 +140,9 @@ class PlantNode(Node):
         held = self.braked or not self.started
         effort = np.zeros(self.plant.n) if held else self.plant.delivered(self.plant.time, self.tau)
         msg.effort = effort.tolist()
-        self.pub_state.publish(msg)
+        self.pub_state.publish(msg)          # the state first: it is on the controller's critical path
+        self.clock_msg.clock = stamp
+        self.pub_clock.publish(self.clock_msg)
         if self.mode == "realtime":
             self.sent_wall[ns] = time.perf_counter()
             if len(self.sent_wall) > 200:
@@ -202,12 +202,12 @@ class PlantNode(Node):
             self.last_warn = now
             self.get_logger().warning(f"{text} (refused so far: {self.refused})")
 
-    def validate(self, msg: JointState) -> np.ndarray | None:
+    def validate(self, msg: JointStateView) -> np.ndarray | None:
         """The commanded torque in URDF joint order, or None (refused, with a warning)."""
-        tau = order_by_name(list(msg.name), list(msg.effort), self.names)
+        tau = order_by_name(msg.name, msg.effort, self.names)
         if tau is None:
             self.refused += 1
-            self.warn_throttled(f"refused /joint_commands: names {list(msg.name)} with {len(msg.effort)} efforts; "
+            self.warn_throttled(f"refused /joint_commands: names {msg.name} with {len(msg.effort)} efforts; "
                                 f"expected one effort for each of {self.names}")
             return None
         if not np.all(np.isfinite(tau)):
@@ -216,13 +216,19 @@ class PlantNode(Node):
             return None
         return tau
 
-    def on_command(self, msg: JointState) -> None:
+    def on_command(self, data: bytes) -> None:
         if self.done:
+            return
+        try:
+            msg = parse_joint_state(data)
+        except CdrError as exc:
+            self.refused += 1
+            self.warn_throttled(f"refused /joint_commands: {exc}")
             return
         tau = self.validate(msg)
         if tau is None:
             return
-        stamp = from_stamp(msg.header.stamp)
+        stamp = msg.stamp_ns
         if self.mode == "lockstep":
             if stamp == self.plant.time_ns and self.published_first:
                 self.apply_and_step(tau)
@@ -249,9 +255,15 @@ class PlantNode(Node):
             self.get_logger().info(f"progress t={self.plant.time:g} s")
         if self.duration_ns > 0 and self.plant.time_ns >= self.duration_ns:
             wall = time.perf_counter() - self.wall_start
+            timing = ""
+            if self.mode == "realtime" and self.latencies:
+                lat = np.array(self.latencies) * 1e3
+                timing = (f"; deadline misses {self.deadline_misses} ({self.deadline_misses / self.plant.k:.2%}); "
+                          f"command latency p50 {np.percentile(lat, 50):.3f} ms p99 {np.percentile(lat, 99):.3f} ms "
+                          f"max {lat.max():.3f} ms over {lat.size} commands")
             self.get_logger().info(f"duration reached at t={self.plant.time:g} s after {self.plant.k} steps in "
                                    f"{wall:.3f} s wall ({self.plant.k / wall:.1f} steps/s); "
-                                   f"refused commands: {self.refused}")
+                                   f"refused commands: {self.refused}{timing}")
             self.maybe_publish_status(force=True)
             self.done = True
 
@@ -289,7 +301,7 @@ class PlantNode(Node):
                     self.get_logger().info("commands are back: brake released")
                 self.braked = False
                 self.plant.advance(self.tau)
-            if self.done:
+            if self.duration_ns > 0 and self.plant.time_ns >= self.duration_ns:
                 break
         self.after_step()
 

@@ -26,9 +26,11 @@ from .common import declare_all, print_help, run_node
 from .topics import RUN_TOPICS
 
 DEFAULTS = {"output": "", "topics": list(RUN_TOPICS), "metadata_file": "", "parameter_nodes": ["/plant", "/controller"],
-            "chunk_size": 128 * 1024}
+            "chunk_size": 128 * 1024, "send_times": True}
 DOCS = {"output": "bag directory (default bag_<date>_<time>)", "topics": "topics to record",
-        "metadata_file": "YAML of extra run metadata to store", "parameter_nodes": "nodes whose parameters are stored"}
+        "metadata_file": "YAML of extra run metadata to store", "parameter_nodes": "nodes whose parameters are stored",
+        "send_times": "store each message's send time (SingleThreadedExecutor); false: publish time = receive "
+                      "time, with rclpy's faster EventsExecutor (read-only)"}
 RECORD_QOS = QoSProfile(depth=2000, reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST)
 LATCHED_QOS = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST,
                          durability=DurabilityPolicy.TRANSIENT_LOCAL)
@@ -62,6 +64,7 @@ class RecorderNode(Node):
                           (yaml.safe_load(path.read_text()) or {}).items()}
         self.bag = BagWriter(out, chunk_size=int(get("chunk_size")))
         self.param_nodes = list(get("parameter_nodes"))
+        self.send_times = bool(get("send_times"))
         self.params: dict[str, dict] = {}
         self.param_requests: dict[str, object] = {}
         self.done = False
@@ -77,12 +80,18 @@ class RecorderNode(Node):
     def _callback(self, topic: str, type_name: str):
         write = self.bag.write
 
-        def on_message(data: bytes, info: dict) -> None:
+        def with_info(data: bytes, info: dict) -> None:
             if topic not in self.bag.topics:
                 self.register(topic, type_name)
             write(topic, data, info.get("received_timestamp") or time.time_ns(),
                   info.get("source_timestamp") or time.time_ns())
-        return on_message
+
+        def without_info(data: bytes) -> None:  # EventsExecutor: no message info with raw messages
+            if topic not in self.bag.topics:
+                self.register(topic, type_name)
+            now = time.time_ns()
+            write(topic, data, now, now)
+        return with_info if self.send_times else without_info
 
     def register(self, topic: str, type_name: str) -> None:
         infos = self.get_publishers_info_by_topic(topic)
@@ -126,7 +135,8 @@ def main(argv: list[str] | None = None) -> int:
     if "--help" in argv[1:2] or "-h" in argv[1:2]:
         print_help("recorder_node", __doc__.splitlines()[0], DEFAULTS)
         return 0
-    return run_node(RecorderNode, argv, executor_factory=SingleThreadedExecutor)
+    single = "send_times:=false" not in " ".join(argv)
+    return run_node(RecorderNode, argv, executor_factory=SingleThreadedExecutor if single else None)
 
 
 if __name__ == "__main__":

@@ -1,0 +1,96 @@
+"""``ftc-ros play BAG [--rate R] [--topics ...] [--loop]``: replay a bag onto the graph.
+
+Like ``ros2 bag play --clock``: every message is republished as recorded (serialized bytes, no
+decoding) on a publisher of its type, spaced by its original log-time gaps divided by the rate;
+``/clock`` comes from the bag (the plant's sim time), so nodes with ``use_sim_time`` follow the
+replay.
+"""
+
+from __future__ import annotations
+
+import importlib
+import sys
+import time
+
+from mcap.reader import make_reader
+
+from ..bag.reader import mcap_path
+
+
+def _msg_class(type_name: str):
+    pkg, kind, name = type_name.split("/")
+    return getattr(importlib.import_module(f"{pkg}.{kind}"), name)
+
+
+def _qos_for(topic: str):
+    from ..nodes.common import REFERENCE_QOS, STATE_QOS
+    return REFERENCE_QOS if topic == "/reference" else STATE_QOS
+
+
+def play(bag: str, rate: float = 1.0, topics: list[str] | None = None, loop: bool = False,
+         progress: bool = True) -> int:
+    """Replay; returns the number of messages published."""
+    import rclpy
+    if not rate > 0:
+        raise ValueError(f"--rate must be > 0, got {rate}")
+    path = mcap_path(bag)
+    rclpy.init()
+    node = rclpy.create_node("ftc_ros_player")
+    pubs: dict[int, object] = {}
+    sent = 0
+    try:
+        with open(path, "rb") as f:
+            summary = make_reader(f).get_summary()
+        if summary is None:
+            raise ValueError(f"{path} has no summary (unfinished recording?)")
+        channels = {cid: ch for cid, ch in summary.channels.items() if not topics or ch.topic in topics}
+        for cid, ch in channels.items():
+            type_name = summary.schemas[ch.schema_id].name
+            pubs[cid] = node.create_publisher(_msg_class(type_name), ch.topic, _qos_for(ch.topic))
+        time.sleep(1.0)  # let subscribers discover the publishers
+        while True:
+            sent += _play_once(path, pubs, rate, progress)
+            if not loop:
+                break
+    except KeyboardInterrupt:
+        pass
+    finally:
+        node.destroy_node()
+        rclpy.shutdown()
+    return sent
+
+
+def _play_once(path, pubs, rate, progress) -> int:
+    sent, t0_bag, t0_wall = 0, None, time.monotonic()
+    with open(path, "rb") as f:
+        for _, channel, message in make_reader(f).iter_messages(log_time_order=True):
+            pub = pubs.get(channel.id)
+            if pub is None:
+                continue
+            if t0_bag is None:
+                t0_bag = message.log_time
+            delay = t0_wall + (message.log_time - t0_bag) / 1e9 / rate - time.monotonic()
+            if delay > 0:
+                time.sleep(delay)
+            pub.publish(message.data)
+            sent += 1
+            if progress and sent % 5000 == 0:
+                print(f"\r  played {sent} messages, {(message.log_time - t0_bag) / 1e9:.1f} s of the bag",
+                      end="", file=sys.stderr, flush=True)
+    if progress:
+        print(f"\r  played {sent} messages{' ' * 30}", file=sys.stderr)
+    return sent
+
+
+def cmd_play(args) -> int:
+    play(args.bag, args.rate, args.topics, args.loop)
+    return 0
+
+
+def register(sub) -> None:
+    p = sub.add_parser("play", help="replay a bag with its original timing and /clock")
+    p.add_argument("bag")
+    p.add_argument("--rate", type=float, default=1.0, help="speed factor (default 1)")
+    p.add_argument("--topics", nargs="+", help="only these topics")
+    p.add_argument("--loop", action="store_true", help="replay until interrupted")
+    p.set_defaults(func=cmd_play)

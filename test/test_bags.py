@@ -1,0 +1,184 @@
+"""Record, replay and report: MCAP bags written as rosbag2 writes them."""
+
+import os
+import re
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+from mcap.reader import make_reader
+from mcap.stream_reader import StreamReader
+from mcap_ros2.reader import read_ros2_messages
+from sensor_msgs.msg import JointState
+
+from ftc_ros.bag.reader import read_metadata, read_run
+from ftc_ros.scenario import Scenario
+from ftc_ros.simulator import simulate
+
+DURATION, ONSET = 1.5, 0.5
+
+
+def experiment(out: Path, *args: str, env=None, timeout=240):
+    return subprocess.run([sys.executable, "-m", "ftc_ros.cli", "experiment", "--out", str(out), *args],
+                          capture_output=True, text=True, timeout=timeout, env=env)
+
+
+@pytest.fixture(scope="module")
+def recorded(tmp_path_factory):
+    out = tmp_path_factory.mktemp("exp")
+    res = experiment(out, "--laws", "aftc_stsmc", "--duration", str(DURATION), "--set", f"fault.onset={ONSET}",
+                     "--domain-id", str(os.getpid() % 50 + 120))
+    assert res.returncode == 0, res.stderr[-3000:]
+    return out, res
+
+
+def test_bag_deserializes_completely(recorded):
+    out, _ = recorded
+    bag = out / "aftc_stsmc" / "bag"
+    topics = {}
+    for m in read_ros2_messages(str(bag / "bag_0.mcap")):
+        topics[m.channel.topic] = topics.get(m.channel.topic, 0) + 1
+    for t in ("/clock", "/joint_states", "/joint_commands", "/reference", "/fault_status",
+              "/controller/sliding_surface", "/controller/observer_estimate"):
+        assert topics.get(t, 0) > 0, t
+
+
+def test_every_published_state_is_in_the_bag(recorded):
+    out, _ = recorded
+    steps = int(re.search(r"after (\d+) steps", (out / "aftc_stsmc" / "plant.log").read_text()).group(1))
+    run = read_run(out / "aftc_stsmc" / "bag")
+    assert steps + 1 == run.samples == 1501
+    assert run.counts["/joint_states"] == steps + 1   # nothing lost, nothing duplicated
+
+
+def test_file_has_the_rosbag2_shape(recorded):
+    out, _ = recorded
+    path = out / "aftc_stsmc" / "bag" / "bag_0.mcap"
+    with open(path, "rb") as f:
+        reader = make_reader(f)
+        assert reader.get_header().profile == "ros2"
+        summary = reader.get_summary()
+    assert summary is not None and summary.chunk_indexes          # finished and indexed (SIGINT)
+    for ch in summary.channels.values():
+        assert ch.message_encoding == "cdr"
+        qos = yaml.safe_load(ch.metadata["offered_qos_profiles"])
+        assert qos[0]["reliability"] in (1, 2) and "durability" in qos[0]
+        assert ch.metadata["topic_type_hash"].startswith("RIHS01_")
+    schemas = {s.name: s for s in summary.schemas.values()}
+    js = schemas["sensor_msgs/msg/JointState"]
+    assert js.encoding == "ros2msg"
+    assert b"MSG: std_msgs/Header" in js.data and b"MSG: builtin_interfaces/Time" in js.data
+    info = yaml.safe_load((out / "aftc_stsmc" / "bag" / "metadata.yaml").read_text())["rosbag2_bagfile_information"]
+    assert info["storage_identifier"] == "mcap" and info["relative_file_paths"] == ["bag_0.mcap"]
+
+
+def test_metadata_round_trips(recorded):
+    out, _ = recorded
+    meta = read_metadata(out / "aftc_stsmc" / "bag")
+    run = meta["ftc_ros"]
+    assert run["control_law"] == "aftc_stsmc"
+    plant = yaml.safe_load(run["parameters/plant"])
+    ctrl = yaml.safe_load(run["parameters/controller"])
+    assert plant["fault.onset"] == ONSET and plant["fault.rho.amplitude"] == 0.5 and plant["uncertainty.enabled"]
+    assert ctrl["aftc_stsmc.k1"] == [80.0, 80.0, 110.0] and ctrl["control_law"] == "aftc_stsmc"
+    assert "urdf" in run and yaml.safe_load(meta["rosbag2"]["serialized_metadata"])
+
+
+def test_report_from_bag_equals_simulate(recorded, tmp_path):
+    out, _ = recorded
+    res = subprocess.run([sys.executable, "-m", "ftc_ros.cli", "report", str(out / "aftc_stsmc" / "bag"), "--json",
+                          "--plots", str(tmp_path)], capture_output=True, text=True, timeout=120, check=True)
+    import json
+    ours = json.loads(res.stdout)["runs"][0]
+    sim = simulate(Scenario.paper("aftc_stsmc", duration=DURATION, **{"fault.onset": ONSET})).summary()
+    assert ours["samples"] == sim["samples"]
+    for j in sim["mse"]:
+        assert ours["mse"][j] == pytest.approx(sim["mse"][j], rel=1e-9)
+    assert (tmp_path / "fig3_tracking_errors.png").stat().st_size > 10_000 and (tmp_path / "report.md").exists()
+
+
+def test_play_republishes_everything_in_order_with_timing(recorded, graph):
+    out, _ = recorded
+    bag = out / "aftc_stsmc" / "bag"
+    recorded_states = read_run(bag)
+    got = graph.watch("/joint_states", JointState)
+    arrivals = []
+    graph.node.create_subscription(JointState, "/joint_states", lambda m: arrivals.append(time.monotonic()), 1000)
+    with open(bag / "bag_0.mcap", "rb") as f:
+        stats = make_reader(f).get_summary().statistics
+    span = (stats.message_end_time - stats.message_start_time) / 1e9
+    rate = 2.0
+    res = subprocess.run([sys.executable, "-m", "ftc_ros.cli", "play", str(bag), "--rate", str(rate),
+                          "--topics", "/joint_states", "/clock"], env=graph.env, capture_output=True, text=True,
+                         timeout=120)
+    assert res.returncode == 0, res.stderr
+    graph.wait_for(lambda: len(got) >= recorded_states.counts["/joint_states"], 10, "all replayed states")
+    stamps = [m.header.stamp.sec * 10**9 + m.header.stamp.nanosec for m in got]
+    assert stamps == sorted(stamps) and len(stamps) == recorded_states.counts["/joint_states"]
+    assert np.array_equal(np.array([m.position for m in got]), recorded_states.q)
+    played = arrivals[-1] - arrivals[0]
+    assert played == pytest.approx(span / rate, rel=0.10)
+
+
+def _recorder_with_publisher(graph, tmp_path, chunk_size):
+    rec = graph.start("recorder_node", "-p", f"output:={tmp_path / 'b'}", "-p", f"chunk_size:={chunk_size}",
+                      "-p", "parameter_nodes:=['/nobody']")
+    pub = graph.publisher("/joint_states", JointState)
+    graph.wait_for(lambda: pub.get_subscription_count() >= 1, 20, "recorder subscription")
+    for k in range(3000):
+        msg = JointState(name=["joint1", "joint2", "joint3"], position=[k * 1e-3, 0.0, 0.0])
+        msg.header.stamp.sec, msg.header.stamp.nanosec = divmod(k * 1_000_000, 10**9)
+        pub.publish(msg)
+        if k % 100 == 0:
+            time.sleep(0.01)
+    time.sleep(1.0)
+    return rec
+
+
+def test_sigterm_finishes_an_indexed_file(graph, tmp_path):
+    rec = _recorder_with_publisher(graph, tmp_path, 128 * 1024)
+    rec.send_signal(signal.SIGTERM)
+    assert rec.wait(timeout=20) in (0, -signal.SIGTERM)
+    with open(tmp_path / "b" / "b_0.mcap", "rb") as f:
+        reader = make_reader(f)
+        assert reader.get_summary().statistics.channel_message_counts
+        n = sum(1 for _ in reader.iter_messages(topics=["/joint_states"]))
+    assert n == 3000
+
+
+def test_sigkill_leaves_a_readable_file_up_to_the_last_chunk(graph, tmp_path):
+    rec = _recorder_with_publisher(graph, tmp_path, 4096)
+    rec.kill()
+    rec.wait()
+    messages = 0
+    with open(tmp_path / "b" / "b_0.mcap", "rb") as f:
+        try:
+            for record in StreamReader(f, skip_magic=False).records:
+                if type(record).__name__ == "Message":
+                    messages += 1
+        except Exception:  # noqa: BLE001 - the file ends mid-record: that is the point
+            pass
+    assert 2500 < messages <= 3000   # all but the chunk that was being filled
+
+
+def test_experiment_with_a_crashing_child_fails_and_leaves_no_process(tmp_path):
+    marker = f"ftc-test-{os.getpid()}-{time.time_ns()}"
+    env = dict(os.environ, FTC_TEST_MARKER=marker)
+    res = experiment(tmp_path, "--laws", "ftsmc", "--duration", "1", "--set", "ftsmc.lam=[0.6, 0.6]",
+                     "--domain-id", str(os.getpid() % 50 + 170), env=env, timeout=120)
+    assert res.returncode != 0
+    assert "controller_node" in res.stderr and "exited with code" in res.stderr
+    time.sleep(0.5)
+    leftovers = []
+    for proc in Path("/proc").iterdir():
+        try:
+            if proc.name.isdigit() and marker.encode() in (proc / "environ").read_bytes():
+                leftovers.append(proc.name)
+        except OSError:
+            continue
+    assert not leftovers
