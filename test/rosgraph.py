@@ -20,6 +20,7 @@ from rclpy.parameter_client import AsyncParameterClient
 from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy
 
 from ftc_ros.cli.procs import graph_env, start_node, stop
+from ftc_ros.nodes.common import REFERENCE_QOS
 
 os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
 _DOMAINS = itertools.count((os.getpid() * 7) % 60 + 1)
@@ -61,10 +62,17 @@ class Graph:
         proc.log_path = log
         return proc
 
-    def watch(self, topic: str, msg_type) -> list:
+    def watch(self, topic: str, msg_type, arrivals: list | None = None) -> list:
+        """Collect messages of ``topic``; with ``arrivals``, also their arrival times (monotonic s)."""
         box = self.messages[topic]
+
+        def on_message(msg):
+            box.append(msg)
+            if arrivals is not None:
+                arrivals.append(time.monotonic())
+        qos = REFERENCE_QOS if topic == "/reference" else OBSERVE_QOS   # late joiners get the latest windows
         with self.lock:
-            self.node.create_subscription(msg_type, topic, box.append, OBSERVE_QOS)
+            self.node.create_subscription(msg_type, topic, on_message, qos)
         return box
 
     def publisher(self, topic: str, msg_type):

@@ -106,9 +106,8 @@ def test_play_republishes_everything_in_order_with_timing(recorded, graph):
     out, _ = recorded
     bag = out / "aftc_stsmc" / "bag"
     recorded_states = read_run(bag)
-    got = graph.watch("/joint_states", JointState)
     arrivals = []
-    graph.node.create_subscription(JointState, "/joint_states", lambda m: arrivals.append(time.monotonic()), 1000)
+    got = graph.watch("/joint_states", JointState, arrivals)
     with open(bag / "bag_0.mcap", "rb") as f:
         stats = make_reader(f).get_summary().statistics
     span = (stats.message_end_time - stats.message_start_time) / 1e9
@@ -134,8 +133,8 @@ def _recorder_with_publisher(graph, tmp_path, chunk_size):
         msg = JointState(name=["joint1", "joint2", "joint3"], position=[k * 1e-3, 0.0, 0.0])
         msg.header.stamp.sec, msg.header.stamp.nanosec = divmod(k * 1_000_000, 10**9)
         pub.publish(msg)
-        if k % 100 == 0:
-            time.sleep(0.01)
+        if k % 20 == 0:
+            time.sleep(0.01)   # about 2,000 messages/s: the lockstep loop's rate
     time.sleep(1.0)
     return rec
 
