@@ -37,6 +37,28 @@ def tracking_metrics(t: np.ndarray, e: np.ndarray, onset: float | None, joint_na
     return out
 
 
+class RunSeries:
+    """What a run's time series offers, from ``t``, ``q``, ``q_ref``, ``joint_names``, ``law`` and
+    ``fault_onset`` (a simulated run and a run read from a bag alike)."""
+
+    @property
+    def e(self) -> np.ndarray:
+        """e = q_d - q, shape (N, n)."""
+        return self.q_ref - self.q
+
+    @property
+    def samples(self) -> int:
+        return self.t.size
+
+    def metrics(self) -> dict:
+        return tracking_metrics(self.t, self.e, self.fault_onset, self.joint_names)
+
+    def summary(self, source: str) -> dict:
+        """One run in the contract's JSON shape, plus the metrics."""
+        return {"control_law": self.law, "source": source, "duration_s": float(self.t[-1] - self.t[0]),
+                "samples": self.samples, **self.metrics()}
+
+
 def error_correlation(e: np.ndarray) -> float:
     """Mean pairwise correlation of the joints' errors (Figure 4's "errors become similar").
 

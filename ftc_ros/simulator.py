@@ -15,13 +15,13 @@ import numpy as np
 
 from .laws import ControlLaw, make_law
 from .laws.switching import LawSwitcher
-from .metrics import tracking_metrics
+from .metrics import RunSeries
 from .scenario import Scenario
 from .timebase import ns_to_seconds
 
 
 @dataclass
-class SimResult:
+class SimResult(RunSeries):
     """Time series of one run; arrays shape (N,) for t and (N, n) per joint unless noted."""
 
     law: str
@@ -36,22 +36,8 @@ class SimResult:
     fault_onset: float | None = None
     wall_time_s: float = 0.0
 
-    @property
-    def e(self) -> np.ndarray:
-        """e = q_d - q."""
-        return self.q_ref - self.q
-
-    @property
-    def samples(self) -> int:
-        return self.t.size
-
-    def metrics(self) -> dict:
-        return tracking_metrics(self.t, self.e, self.fault_onset, self.joint_names)
-
     def summary(self, source: str = "simulate") -> dict:
-        """One run in the contract's JSON shape (plus metrics)."""
-        return {"control_law": self.law, "source": source, "duration_s": float(self.t[-1]),
-                "samples": self.samples, **self.metrics(), "wall_time_s": self.wall_time_s}
+        return {**super().summary(source), "wall_time_s": self.wall_time_s}
 
 
 def sample_count(duration: float, control_period: float) -> int:

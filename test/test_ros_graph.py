@@ -102,13 +102,14 @@ def test_fault_injected_at_run_time(graph):
     assert all(r.successful for r in results), [r.reason for r in results]
     graph.wait_for(lambda: any("fault active on joint2" in s.message for a in status for s in a.status), 20,
                    "fault status")
-    n = len(states)
-    graph.wait_for(lambda: len(states) > n + 200, 20, "more states")
-    cmd = {from_stamp(m.header.stamp): np.array(m.effort) for m in commands}
+    n, n_cmd = len(states), len(commands)
+    graph.wait_for(lambda: len(states) > n + 200 and len(commands) > n_cmd + 200, 20, "more states and commands")
+    cmd = {from_stamp(m.header.stamp): np.array(m.effort) for m in list(commands)}
     period = 1_000_000
     deltas = [m.effort[1] - cmd[from_stamp(m.header.stamp) - period][1]
               for m in states[n + 50:] if from_stamp(m.header.stamp) - period in cmd]
-    assert deltas and np.allclose(deltas, 30.0, atol=1e-9)   # effort = command + bias on joint 2
+    assert len(deltas) > 100, (len(states), len(commands), n, n_cmd)
+    assert np.allclose(deltas, 30.0, atol=1e-9)   # effort = command + bias on joint 2
     before = [m.effort[1] - cmd[from_stamp(m.header.stamp) - period][1]
               for m in states[50:150] if from_stamp(m.header.stamp) - period in cmd]
     assert before and np.allclose(before, 0.0, atol=1e-12)

@@ -15,7 +15,7 @@ import yaml
 from mcap.reader import make_reader
 from mcap_ros2.decoder import DecoderFactory
 
-from ..metrics import tracking_metrics
+from ..metrics import RunSeries
 from ..nodes.topics import SIGNAL_TOPICS
 
 NS = 1_000_000_000
@@ -42,7 +42,7 @@ def read_metadata(bag: str | Path) -> dict[str, dict[str, str]]:
 
 
 @dataclass
-class BagRun:
+class BagRun(RunSeries):
     """A run from a bag; arrays shaped like :class:`~ftc_ros.simulator.SimResult`'s."""
 
     source: str
@@ -59,18 +59,8 @@ class BagRun:
     metadata: dict = field(default_factory=dict)
     counts: dict[str, int] = field(default_factory=dict)
 
-    @property
-    def e(self) -> np.ndarray:
-        return self.q_ref - self.q
-
-    @property
-    def samples(self) -> int:
-        return self.t.size
-
-    def summary(self) -> dict:
-        return {"control_law": self.law, "source": self.source, "duration_s": float(self.t[-1] - self.t[0]),
-                "samples": self.samples,
-                **tracking_metrics(self.t, self.e, self.fault_onset, self.joint_names)}
+    def summary(self, source: str | None = None) -> dict:
+        return super().summary(source or self.source)
 
 
 def _stamp(header) -> int:

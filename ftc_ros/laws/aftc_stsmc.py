@@ -19,11 +19,11 @@ import numpy as np
 
 from ..eso import ExtendedStateObserver
 from ..sync import sync_matrix
-from .base import SAT_MODES, ControlLaw, choice_field, power_rate, scalar_field, sig_power, switching, vector_field
+from .base import ControlLaw, RemarkGains, power_rate, scalar_field, sig_power, switching, vector_field
 
 
 @dataclass(frozen=True)
-class AftcStsmcGains:
+class AftcStsmcGains(RemarkGains):
     """Section 4.1 values for AFTC S-TSMC; observer gains from errata.md (the paper gives none)."""
 
     psi: np.ndarray = vector_field([2.0], doc="coupling gains psi (Eq. 11)")
@@ -36,9 +36,6 @@ class AftcStsmcGains:
     eso_a2: float = scalar_field(3.0, doc="observer gain alpha2 (Eq. 52)")
     eso_a3: float = scalar_field(1.0, doc="observer gain alpha3 (Eq. 52)")
     eso_eps: float = scalar_field(0.01, rule="unit_open", doc="observer epsilon (Eq. 52); poles at -1/eps")
-    u_s: float = scalar_field(0.3, doc="Remark 1 limit")
-    delta: float = scalar_field(0.8, doc="Remark 2 saturation width")
-    sat_mode: str = choice_field("clip", SAT_MODES, doc="Remark 2 reading: clip (Eq. 54) or boundary_layer")
 
 
 class AftcStsmc(ControlLaw):

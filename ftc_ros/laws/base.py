@@ -61,10 +61,17 @@ def scalar_field(default, *, rule: str = "positive", doc: str = ""):
     return dataclasses.field(default=default, metadata={"vector": False, "rule": rule, "doc": doc})
 
 
-def choice_field(default: str, choices: tuple[str, ...], doc: str = ""):
-    """A string option among ``choices``."""
-    return dataclasses.field(default=default, metadata={"vector": False, "rule": "choice", "choices": choices,
-                                                        "doc": doc})
+@dataclasses.dataclass(frozen=True)
+class RemarkGains:
+    """The saturations every law uses: Remark 1 (u_s) and Remark 2 (delta, its reading)."""
+
+    u_s: float = dataclasses.field(default=0.3, metadata={"vector": False, "rule": "positive",
+                                                          "doc": "Remark 1 limit of L|x|^(L-1) x_dot"})
+    delta: float = dataclasses.field(default=0.8, metadata={"vector": False, "rule": "positive",
+                                                            "doc": "Remark 2 saturation width"})
+    sat_mode: str = dataclasses.field(default="clip", metadata={"vector": False, "rule": "choice",
+                                                                "choices": SAT_MODES,
+                                                                "doc": "Remark 2: clip (Eq. 54) or boundary_layer"})
 
 
 def _check_rule(name: str, values: np.ndarray, rule: str) -> None:

@@ -14,20 +14,17 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .base import SAT_MODES, ControlLaw, choice_field, power_rate, scalar_field, sig_power, switching, vector_field
+from .base import ControlLaw, RemarkGains, power_rate, sig_power, switching, vector_field
 
 
 @dataclass(frozen=True)
-class FtsmcGains:
+class FtsmcGains(RemarkGains):
     """Section 4.1 values for the conventional FTSMC."""
 
     c: np.ndarray = vector_field([0.5], doc="terminal gain c (Eq. 48)")
     d: np.ndarray = vector_field([0.72], doc="linear gain d (Eq. 48)")
     lam: np.ndarray = vector_field([0.6], rule="unit_open", doc="fractional power Lambda (Eq. 48)")
     k1: np.ndarray = vector_field([80.0, 80.0, 110.0], doc="switching gain K1 (Eq. 47)")
-    u_s: float = scalar_field(0.3, doc="Remark 1 limit of L|e|^(L-1) e_dot")
-    delta: float = scalar_field(0.8, doc="Remark 2 saturation width")
-    sat_mode: str = choice_field("clip", SAT_MODES, doc="Remark 2 reading: clip (Eq. 54) or boundary_layer")
 
 
 class Ftsmc(ControlLaw):

@@ -15,11 +15,11 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..sync import sync_matrix
-from .base import SAT_MODES, ControlLaw, choice_field, power_rate, scalar_field, sig_power, switching, vector_field
+from .base import ControlLaw, RemarkGains, power_rate, sig_power, switching, vector_field
 
 
 @dataclass(frozen=True)
-class SyncSurfaceGains:
+class SyncSurfaceGains(RemarkGains):
     """Section 4.1 values common to PFTC S-TSMC and PFTC NN-S-TSMC."""
 
     psi: np.ndarray = vector_field([2.0], doc="coupling gains psi (Eq. 11)")
@@ -27,9 +27,6 @@ class SyncSurfaceGains:
     beta: np.ndarray = vector_field([0.72], doc="linear gain beta (Eq. 15)")
     lam: np.ndarray = vector_field([0.6], rule="unit_open", doc="fractional power Lambda (Eq. 15)")
     k: np.ndarray = vector_field([80.0, 80.0, 110.0], doc="switching gain K (Eq. 18)")
-    u_s: float = scalar_field(0.3, doc="Remark 1 limit")
-    delta: float = scalar_field(0.8, doc="Remark 2 saturation width")
-    sat_mode: str = choice_field("clip", SAT_MODES, doc="Remark 2 reading: clip (Eq. 54) or boundary_layer")
 
 
 @dataclass(frozen=True)

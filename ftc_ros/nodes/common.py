@@ -85,6 +85,16 @@ def order_by_name(names: list[str], values, expected: list[str]) -> np.ndarray |
     return np.asarray([values[index[n]] for n in expected], dtype=float)
 
 
+def node_main(node_name: str, doc: str, defaults: Callable[[], dict], factory: Callable[[], Node],
+              argv: list[str] | None = None, executor_factory=None) -> int:
+    """``main()`` of every node: ``--help`` lists the parameters; otherwise :func:`run_node`."""
+    argv = sys.argv if argv is None else argv
+    if "--help" in argv[1:2] or "-h" in argv[1:2]:
+        print_help(node_name, doc.splitlines()[0], defaults())
+        return 0
+    return run_node(factory, argv, executor_factory)
+
+
 def print_help(node_name: str, summary: str, defaults: dict[str, Any]) -> None:
     print(f"{node_name}: {summary}\n\nusage: ros2 run ftc_ros {node_name} [--ros-args -p NAME:=VALUE "
           "--params-file FILE ...]\n\nparameters (defaults from config/paper.yaml):")

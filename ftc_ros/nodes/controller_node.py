@@ -31,11 +31,10 @@ from .common import (
     declare_all,
     from_stamp,
     merged_with,
+    node_main,
     order_by_name,
     packaged_defaults,
-    print_help,
     refuse,
-    run_node,
     to_stamp,
 )
 from .topics import SIGNAL_TOPICS
@@ -204,11 +203,7 @@ class ControllerNode(Node):
 
 
 def main(argv: list[str] | None = None) -> int:
-    argv = sys.argv if argv is None else argv
-    if "--help" in argv[1:2] or "-h" in argv[1:2]:
-        print_help("controller_node", __doc__.splitlines()[0], controller_defaults())
-        return 0
-    return run_node(ControllerNode, argv)
+    return node_main("controller_node", __doc__, controller_defaults, ControllerNode, argv)
 
 
 if __name__ == "__main__":

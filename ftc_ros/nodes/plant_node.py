@@ -35,11 +35,10 @@ from .common import (
     accept,
     declare_all,
     merged_with,
+    node_main,
     order_by_name,
     packaged_defaults,
-    print_help,
     refuse,
-    run_node,
     to_stamp,
 )
 
@@ -335,11 +334,7 @@ class PlantNode(Node):
 
 
 def main(argv: list[str] | None = None) -> int:
-    argv = sys.argv if argv is None else argv
-    if "--help" in argv[1:2] or "-h" in argv[1:2]:
-        print_help("plant_node", __doc__.splitlines()[0], plant_defaults())
-        return 0
-    return run_node(PlantNode, argv)
+    return node_main("plant_node", __doc__, plant_defaults, PlantNode, argv)
 
 
 if __name__ == "__main__":

@@ -22,7 +22,7 @@ from rclpy.parameter_client import AsyncParameterClient
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
 from ..bag.writer import BagWriter
-from .common import declare_all, print_help, run_node
+from .common import declare_all, node_main
 from .topics import RUN_TOPICS
 
 DEFAULTS = {"output": "", "topics": list(RUN_TOPICS), "metadata_file": "", "parameter_nodes": ["/plant", "/controller"],
@@ -132,11 +132,9 @@ class RecorderNode(Node):
 
 def main(argv: list[str] | None = None) -> int:
     argv = sys.argv if argv is None else argv
-    if "--help" in argv[1:2] or "-h" in argv[1:2]:
-        print_help("recorder_node", __doc__.splitlines()[0], DEFAULTS)
-        return 0
-    single = "send_times:=false" not in " ".join(argv)
-    return run_node(RecorderNode, argv, executor_factory=SingleThreadedExecutor if single else None)
+    single = "send_times:=false" not in " ".join(argv)   # message info needs SingleThreadedExecutor
+    return node_main("recorder_node", __doc__, lambda: DEFAULTS, RecorderNode, argv,
+                     SingleThreadedExecutor if single else None)
 
 
 if __name__ == "__main__":

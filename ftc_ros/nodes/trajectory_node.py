@@ -25,9 +25,8 @@ from .common import (
     declare_all,
     from_stamp,
     merged_with,
+    node_main,
     packaged_defaults,
-    print_help,
-    run_node,
     to_stamp,
 )
 
@@ -82,11 +81,7 @@ class TrajectoryNode(Node):
 
 
 def main(argv: list[str] | None = None) -> int:
-    argv = sys.argv if argv is None else argv
-    if "--help" in argv[1:2] or "-h" in argv[1:2]:
-        print_help("trajectory_node", __doc__.splitlines()[0], trajectory_defaults())
-        return 0
-    return run_node(TrajectoryNode, argv)
+    return node_main("trajectory_node", __doc__, trajectory_defaults, TrajectoryNode, argv)
 
 
 if __name__ == "__main__":
