@@ -109,14 +109,15 @@ def test_play_republishes_everything_in_order_with_timing(recorded, graph):
     arrivals = []
     got = graph.watch("/joint_states", JointState, arrivals)
     with open(bag / "bag_0.mcap", "rb") as f:
-        stats = make_reader(f).get_summary().statistics
-    span = (stats.message_end_time - stats.message_start_time) / 1e9
-    rate = 2.0
+        times = [m.log_time for _, _, m in make_reader(f).iter_messages(topics=["/joint_states"])]
+    span = (max(times) - min(times)) / 1e9
+    rate = 1.5
     res = subprocess.run([sys.executable, "-m", "ftc_ros.cli", "play", str(bag), "--rate", str(rate),
-                          "--topics", "/joint_states", "/clock"], env=graph.env, capture_output=True, text=True,
-                         timeout=120)
+                          "--topics", "/joint_states", "--wait-for-subscribers", "1"], env=graph.env,
+                         capture_output=True, text=True, timeout=120)
     assert res.returncode == 0, res.stderr
-    graph.wait_for(lambda: len(got) >= recorded_states.counts["/joint_states"], 10, "all replayed states")
+    graph.wait_for(lambda: len(got) >= recorded_states.counts["/joint_states"], 10,
+                   f"all replayed states (have {len(got)} of {recorded_states.counts['/joint_states']}, player: {res.stderr[-300:]})")
     stamps = [m.header.stamp.sec * 10**9 + m.header.stamp.nanosec for m in got]
     assert stamps == sorted(stamps) and len(stamps) == recorded_states.counts["/joint_states"]
     assert np.array_equal(np.array([m.position for m in got]), recorded_states.q)

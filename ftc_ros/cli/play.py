@@ -23,14 +23,18 @@ def _msg_class(type_name: str):
 
 
 def _qos_for(topic: str):
-    from ..nodes.common import REFERENCE_QOS, STATE_QOS
-    return REFERENCE_QOS if topic == "/reference" else STATE_QOS
+    """Reliable and keep-all: a replay drops nothing for a subscriber that falls behind."""
+    from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+    durability = DurabilityPolicy.TRANSIENT_LOCAL if topic == "/reference" else DurabilityPolicy.VOLATILE
+    return QoSProfile(depth=1, history=HistoryPolicy.KEEP_ALL, reliability=ReliabilityPolicy.RELIABLE,
+                      durability=durability)
 
 
 def play(bag: str, rate: float = 1.0, topics: list[str] | None = None, loop: bool = False,
-         progress: bool = True) -> int:
+         progress: bool = True, wait_for_subscribers: int = 0) -> int:
     """Replay; returns the number of messages published."""
     import rclpy
+    from rclpy.duration import Duration
     if not rate > 0:
         raise ValueError(f"--rate must be > 0, got {rate}")
     path = mcap_path(bag)
@@ -48,10 +52,16 @@ def play(bag: str, rate: float = 1.0, topics: list[str] | None = None, loop: boo
             type_name = summary.schemas[ch.schema_id].name
             pubs[cid] = node.create_publisher(_msg_class(type_name), ch.topic, _qos_for(ch.topic))
         time.sleep(1.0)  # let subscribers discover the publishers
+        deadline = time.monotonic() + 30.0
+        while wait_for_subscribers and time.monotonic() < deadline and \
+                min(p.get_subscription_count() for p in pubs.values()) < wait_for_subscribers:
+            time.sleep(0.05)
         while True:
             sent += _play_once(path, pubs, rate, progress)
             if not loop:
                 break
+        for pub in pubs.values():  # reliable delivery of the last messages before the node goes
+            pub.wait_for_all_acked(Duration(seconds=5))
     except KeyboardInterrupt:
         pass
     finally:
@@ -83,7 +93,7 @@ def _play_once(path, pubs, rate, progress) -> int:
 
 
 def cmd_play(args) -> int:
-    play(args.bag, args.rate, args.topics, args.loop)
+    play(args.bag, args.rate, args.topics, args.loop, wait_for_subscribers=args.wait_for_subscribers)
     return 0
 
 
@@ -93,4 +103,6 @@ def register(sub) -> None:
     p.add_argument("--rate", type=float, default=1.0, help="speed factor (default 1)")
     p.add_argument("--topics", nargs="+", help="only these topics")
     p.add_argument("--loop", action="store_true", help="replay until interrupted")
+    p.add_argument("--wait-for-subscribers", type=int, default=0, metavar="N",
+                   help="start only when every replayed topic has N subscribers (up to 30 s)")
     p.set_defaults(func=cmd_play)

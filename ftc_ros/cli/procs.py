@@ -29,8 +29,11 @@ def graph_env(domain_id: int, extra: dict[str, str] | None = None) -> dict[str, 
 def start_node(name: str, args: list[str], env: dict[str, str], log: Path | None = None) -> subprocess.Popen:
     """``ros2 run ftc_ros <name> --ros-args ...`` (run as ``python -m``; same code, same pid after re-exec)."""
     cmd = [sys.executable, "-m", NODE_MODULES[name], "--ros-args", *args]
-    out = open(log, "w") if log else subprocess.DEVNULL  # noqa: SIM115 - closed by the caller's process end
-    return subprocess.Popen(cmd, env=env, stdout=out, stderr=subprocess.STDOUT, start_new_session=True)
+    if log is None:
+        return subprocess.Popen(cmd, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.STDOUT,
+                                start_new_session=True)
+    with open(log, "w") as out:   # the child keeps its own copy of the descriptor
+        return subprocess.Popen(cmd, env=env, stdout=out, stderr=subprocess.STDOUT, start_new_session=True)
 
 
 def stop(procs: list[subprocess.Popen], timeout: float = 5.0) -> None:
