@@ -116,8 +116,8 @@ def test_play_republishes_everything_in_order_with_timing(recorded, graph):
                           "--topics", "/joint_states", "--wait-for-subscribers", "1"], env=graph.env,
                          capture_output=True, text=True, timeout=120)
     assert res.returncode == 0, res.stderr
-    graph.wait_for(lambda: len(got) >= recorded_states.counts["/joint_states"], 10,
-                   f"all replayed states (have {len(got)} of {recorded_states.counts['/joint_states']}, player: {res.stderr[-300:]})")
+    expected = recorded_states.counts["/joint_states"]
+    graph.wait_for(lambda: len(got) >= expected, 10, f"all {expected} replayed states (player: {res.stderr[-200:]})")
     stamps = [m.header.stamp.sec * 10**9 + m.header.stamp.nanosec for m in got]
     assert stamps == sorted(stamps) and len(stamps) == recorded_states.counts["/joint_states"]
     assert np.array_equal(np.array([m.position for m in got]), recorded_states.q)

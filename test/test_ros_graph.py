@@ -166,3 +166,26 @@ def test_malformed_commands_are_refused_and_never_integrated(graph):
     graph.wait_for(lambda: any(from_stamp(m.header.stamp) == 1_000_000 for m in states), 10, "one step")
     assert plant.poll() is None  # still running
     assert "refused /joint_commands" in open(plant.log_path).read()
+
+
+def test_ftc_ros_param_speaks_like_ros2_param(graph):
+    import subprocess
+    import sys
+    graph.start("plant_node", "-p", "duration:=0.0")
+
+    def param(*args):
+        return subprocess.run([sys.executable, "-m", "ftc_ros.cli", "param", *args], env=graph.env,
+                              capture_output=True, text=True, timeout=60)
+    got = param("get", "/plant", "mode")
+    assert got.returncode == 0 and got.stdout.strip() == "String value is: lockstep", got.stderr
+    listed = param("list", "/plant")
+    assert "  fault.enabled" in listed.stdout.splitlines() and "  uncertainty.coulomb" in listed.stdout.splitlines()
+    refused = param("set", "/plant", "fault.rho.offset", "1.5")
+    assert refused.returncode == 1 and refused.stdout.startswith("Setting parameter failed:")
+    assert "lock-in-place" in refused.stdout
+    ok = param("set", "/plant", "fault.bias.amplitude", "40.0")
+    assert ok.returncode == 0 and ok.stdout.strip() == "Set parameter successful"
+    assert param("get", "/plant", "fault.bias.amplitude").stdout.strip() == "Double value is: 40.0"
+    assert param("get", "/plant", "uncertainty.coulomb").stdout.strip() == "Double array value is: [0.2, 0.3, 0.32]"
+    missing = param("get", "/nobody", "x", "--timeout", "1")
+    assert missing.returncode == 1 and "not found" in missing.stderr
