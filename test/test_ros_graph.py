@@ -122,18 +122,21 @@ def test_killed_controller_brakes_the_plant_and_restart_resumes(graph):
     states = graph.watch("/joint_states", JointState)
     status = graph.watch("/fault_status", DiagnosticArray)
     graph.start("trajectory_node", *SIM)
-    ctrl = graph.start("controller_node", *SIM, "-p", "control_law:=nn_stsmc")
+    ctrl = graph.start("controller_node", *SIM, "-p", "control_law:=aftc_stsmc")
     graph.start("plant_node", "-p", "mode:=realtime", "-p", "duration:=0.0", "-p", "command_timeout:=0.05",
                 "-p", "wait_for_subscribers:=2")
     graph.wait_for(lambda: len(states) > 500, 60, "the realtime loop to run")
     ctrl.kill()
     ctrl.wait()
-    graph.wait_for(lambda: any(status_values(a).get("plant: run/brake") == "true" and
-                               "no command" in a.status[1].message for a in status[-20:]), 10, "brake report")
-    n = len(states)
-    graph.wait_for(lambda: len(states) > n + 100, 10, "states while braked")
-    assert all(v == 0.0 for m in states[n:n + 100] for v in m.velocity)  # held still
-    graph.start("controller_node", *SIM, "-p", "control_law:=nn_stsmc")
+    def brake_reports():
+        return [a for a in list(status) if status_values(a).get("plant: run/brake") == "true"
+                and "no command" in a.status[1].message]
+    graph.wait_for(brake_reports, 10, "brake report")
+    braked_at = from_stamp(brake_reports()[0].header.stamp)
+    graph.wait_for(lambda: from_stamp(states[-1].header.stamp) > braked_at + 200_000_000, 10, "states while braked")
+    held = [m for m in list(states) if braked_at < from_stamp(m.header.stamp) <= braked_at + 200_000_000]
+    assert len(held) > 20 and all(v == 0.0 for m in held for v in m.velocity)  # held still
+    graph.start("controller_node", *SIM, "-p", "control_law:=aftc_stsmc")
     graph.wait_for(lambda: status_values(status[-1]).get("plant: run/brake") == "false", 30, "brake release")
     m = len(states)
     graph.wait_for(lambda: len(states) > m + 300, 10, "resumed states")
@@ -189,3 +192,17 @@ def test_ftc_ros_param_speaks_like_ros2_param(graph):
     assert param("get", "/plant", "uncertainty.coulomb").stdout.strip() == "Double array value is: [0.2, 0.3, 0.32]"
     missing = param("get", "/nobody", "x", "--timeout", "1")
     assert missing.returncode == 1 and "not found" in missing.stderr
+
+
+def test_a_diverging_command_brakes_instead_of_integrating_nan(graph):
+    states = graph.watch("/joint_states", JointState)
+    status = graph.watch("/fault_status", DiagnosticArray)
+    plant = graph.start("plant_node", "-p", "duration:=0.0")
+    pub = graph.publisher("/joint_commands", JointState)
+    graph.wait_for(lambda: states, 30, "the first state")
+    huge = JointState(name=["joint1", "joint2", "joint3"], effort=[1e308, -1e308, 1e308])   # finite, but not for long
+    huge.header.stamp = states[0].header.stamp
+    pub.publish(huge)
+    graph.wait_for(lambda: any("integration diverged" in a.status[1].message for a in status), 10, "divergence report")
+    assert all(np.all(np.isfinite(m.position)) and np.all(np.isfinite(m.velocity)) for m in states)
+    assert plant.poll() is None

@@ -21,7 +21,7 @@ from ..timebase import ns_to_stamp, stamp_to_ns
 
 #: State, command and signal topics: reliable, with a queue deep enough that a recorder which
 #: pauses to write a chunk loses nothing.
-STATE_QOS = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST)
+STATE_QOS = QoSProfile(depth=5000, reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST)
 #: /reference: late joiners (a restarted controller) get the latest windows.
 REFERENCE_QOS = QoSProfile(depth=4, reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST,
                            durability=DurabilityPolicy.TRANSIENT_LOCAL)

@@ -150,7 +150,8 @@ class PlantNode(Node):
 
     def status_key(self):
         active = tuple(r["active"] for r in self.plant.faults.status(self.plant.time))
-        return (active, self.braked or not self.started, id(self.plant.faults), self.plant.uncertainty is None)
+        held = self.braked or not self.started
+        return (active, held, held and self.brake_reason, id(self.plant.faults), self.plant.uncertainty is None)
 
     def maybe_publish_status(self, force: bool = False) -> None:
         key = self.status_key()
@@ -245,8 +246,19 @@ class PlantNode(Node):
         if not self.started:
             self.wall_start = time.perf_counter()
         self.tau, self.started, self.braked = tau, True, False
-        self.plant.advance(tau)
+        self.safe_advance(tau)
         self.after_step()
+
+    def safe_advance(self, tau: np.ndarray) -> None:
+        """One control period; if the integration leaves the finite numbers, brake where the arm was."""
+        q, qd = self.plant.q, self.plant.qd
+        self.plant.advance(tau)
+        if np.all(np.isfinite(self.plant.q)) and np.all(np.isfinite(self.plant.qd)):
+            return
+        self.plant.q, self.plant.qd = q, np.zeros_like(qd)
+        self.braked, self.brake_reason = True, f"integration diverged under command {tau.tolist()}"
+        self.get_logger().error(f"t={self.plant.time:g} s: {self.brake_reason}; holding the arm",
+                                throttle_duration_sec=2.0)
 
     def after_step(self) -> None:
         self.publish_state()
@@ -299,7 +311,7 @@ class PlantNode(Node):
                 if self.braked:
                     self.get_logger().info("commands are back: brake released")
                 self.braked = False
-                self.plant.advance(self.tau)
+                self.safe_advance(self.tau)
             if self.duration_ns > 0 and self.plant.time_ns >= self.duration_ns:
                 break
         self.after_step()
