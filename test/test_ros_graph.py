@@ -93,7 +93,8 @@ def test_fault_injected_at_run_time(graph):
     graph.start("trajectory_node", *SIM)
     graph.start("controller_node", *SIM, "-p", "control_law:=nn_stsmc")
     graph.start("plant_node", "-p", "duration:=0.0", "-p", "fault.enabled:=false", "-p", "wait_for_subscribers:=2")
-    graph.wait_for(lambda: len(states) > 200, 60, "the loop to run")
+    graph.wait_for(lambda: len(commands) > 200, 60, "the loop to run with commands observed")
+    n_set = len(states)   # states before any fault parameter is touched
     refused = graph.set_params("/plant", fault__rho__form="constant", fault__rho__offset=1.2)
     assert refused[0].successful and not refused[1].successful and "lock-in-place" in refused[1].reason
     results = graph.set_params("/plant", fault__rho__offset=0.0, fault__bias__form="constant",
@@ -111,8 +112,8 @@ def test_fault_injected_at_run_time(graph):
     assert len(deltas) > 100, (len(states), len(commands), n, n_cmd)
     assert np.allclose(deltas, 30.0, atol=1e-9)   # effort = command + bias on joint 2
     before = [m.effort[1] - cmd[from_stamp(m.header.stamp) - period][1]
-              for m in states[50:150] if from_stamp(m.header.stamp) - period in cmd]
-    assert before and np.allclose(before, 0.0, atol=1e-12)
+              for m in states[:n_set] if from_stamp(m.header.stamp) - period in cmd]
+    assert len(before) > 20 and np.allclose(before, 0.0, atol=1e-12)   # no fault: effort = command
     active = [status_values(a) for a in status if any("active on" in s.message for s in a.status)]
     assert active[-1]["plant: actuator fault/joint"] == "joint2"
     assert float(active[-1]["plant: actuator fault/bias"]) == 30.0
