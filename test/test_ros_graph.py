@@ -157,11 +157,11 @@ def test_malformed_commands_are_refused_and_never_integrated(graph):
            JointState(name=names, effort=[1.0, math.nan, 2.0]),
            JointState(name=["joint1", "joint2", "elbow"], effort=[1.0, 2.0, 3.0]),
            JointState(name=names, effort=[1.0, math.inf, 2.0])]
-    for msg in bad:
+    for i, msg in enumerate(bad, start=1):   # one at a time: the plant keeps only the newest command
         msg.header.stamp = states[0].header.stamp
         pub.publish(msg)
-    graph.wait_for(lambda: any(status_values(a).get("plant: run/refused_commands") == "4" for a in status), 10,
-                   "4 refusals reported")
+        graph.wait_for(lambda i=i: any(status_values(a).get("plant: run/refused_commands") == str(i)
+                                       for a in list(status)), 10, f"{i} refusals reported")
     assert {from_stamp(m.header.stamp) for m in states} == {0}   # never advanced
     assert all(m.position == states[0].position for m in states)
     good = JointState(name=names, effort=[0.0, 1.0, 2.0])

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import gc
 import os
 import sys
 from collections.abc import Callable, Iterable
@@ -22,6 +23,10 @@ from ..timebase import ns_to_stamp, stamp_to_ns
 #: State, command and signal topics: reliable, with a queue deep enough that a recorder which
 #: pauses to write a chunk loses nothing.
 STATE_QOS = QoSProfile(depth=5000, reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST)
+#: What the controller takes from /joint_states and the plant from /joint_commands: only the newest
+#: sample matters (lockstep has one outstanding; in realtime an old one is worthless), so a
+#: controller that falls behind answers the latest state instead of working through a backlog.
+LATEST_QOS = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST)
 #: /reference: late joiners (a restarted controller) get the latest windows.
 REFERENCE_QOS = QoSProfile(depth=4, reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST,
                            durability=DurabilityPolicy.TRANSIENT_LOCAL)
@@ -118,10 +123,12 @@ def run_node(factory: Callable[[], Node], argv: list[str] | None = None, executo
     code = 0
     try:
         node = factory()
+        gc.freeze()   # start-up objects leave the collector's view: shorter pauses in the 1 kHz loop
         executor = (executor_factory or make_executor)()
         executor.add_node(node)
+        poll = getattr(node, "poll", None)   # a node with its own deadline (the realtime plant)
         while rclpy.ok() and not getattr(node, "done", False):
-            executor.spin_once(timeout_sec=0.1)
+            executor.spin_once(timeout_sec=poll() if poll else 0.1)
         code = int(getattr(node, "exit_code", 0))
     except (KeyboardInterrupt, ExternalShutdownException):
         pass

@@ -25,6 +25,7 @@ from ..timebase import ns_to_seconds
 from ..trajectory import Reference
 from .cdr import CdrError, JointStateView, parse_joint_state
 from .common import (
+    LATEST_QOS,
     REFERENCE_QOS,
     STATE_QOS,
     accept,
@@ -78,7 +79,7 @@ class ControllerNode(Node):
         self.signal_pubs = {topic: self.create_publisher(JointState, f"/controller/{topic}", STATE_QOS)
                             for topic in SIGNAL_TOPICS.values()}   # all up front: a recorder sees them at once
         self.signal_msgs: dict[str, JointState] = {}
-        self.create_subscription(JointState, "/joint_states", self.on_state_bytes, STATE_QOS, raw=True)
+        self.create_subscription(JointState, "/joint_states", self.on_state_bytes, LATEST_QOS, raw=True)
         self.create_subscription(JointTrajectory, "/reference", self.on_reference, REFERENCE_QOS)
         self.add_on_set_parameters_callback(self.on_set_parameters)
         self.get_logger().info(f"control law {self.switcher.active.name} ({self.switcher.active.equations}), "

@@ -31,6 +31,7 @@ from ..scenario import Scenario, fault_from_params, uncertainty_from_params
 from ..timebase import ns_to_seconds, seconds_to_ns
 from .cdr import CdrError, JointStateView, parse_joint_state
 from .common import (
+    LATEST_QOS,
     STATE_QOS,
     accept,
     declare_all,
@@ -107,12 +108,11 @@ class PlantNode(Node):
         self.pub_clock = self.create_publisher(ClockMsg, "/clock", STATE_QOS)
         self.pub_state = self.create_publisher(JointState, "/joint_states", STATE_QOS)
         self.pub_status = self.create_publisher(DiagnosticArray, "/fault_status", STATE_QOS)
-        self.create_subscription(JointState, "/joint_commands", self.on_command, STATE_QOS, raw=True)
+        self.create_subscription(JointState, "/joint_commands", self.on_command, LATEST_QOS, raw=True)
         self.add_on_set_parameters_callback(self.on_set_parameters)
         steady = Clock(clock_type=ClockType.STEADY_TIME)
         self.create_timer(flat["republish_period"], self.on_idle, clock=steady)
-        if self.mode == "realtime":
-            self.create_timer(self.scenario.control_period, self.on_realtime_tick, clock=steady)
+        self.poll = self.realtime_poll if self.mode == "realtime" else None
         self.wait_for = int(flat["wait_for_subscribers"])
         self.get_logger().info(
             f"{self.mode} plant, joints {self.names}, Ts = {self.scenario.control_period} s, "
@@ -288,6 +288,15 @@ class PlantNode(Node):
         elif self.mode == "lockstep" and self.plant.k == self.k_at_idle:
             self.publish_state()  # stalled for a whole period: re-send (a late or restarted controller)
         self.k_at_idle = self.plant.k
+
+    def realtime_poll(self) -> float:
+        """Called by the spin loop between events: step when periods are due; seconds to wait."""
+        self.on_realtime_tick()
+        if self.rt_origin is None:
+            return self.scenario.control_period
+        origin_wall, origin_k = self.rt_origin
+        next_due = origin_wall + (self.plant.k - origin_k + 1) * self.scenario.control_period
+        return max(0.0, next_due - time.perf_counter())
 
     def on_realtime_tick(self) -> None:
         if self.done or not self.published_first:
