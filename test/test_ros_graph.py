@@ -34,6 +34,7 @@ def run_lockstep(graph, law: str, duration: float, *plant_args: str):
     states = graph.watch("/joint_states", JointState)
     graph.refs = graph.watch("/reference", JointTrajectory)
     graph.start("trajectory_node", *SIM)
+    graph.wait_for(lambda: graph.refs, 30, "the first /reference window")   # before the loop can move on
     graph.start("controller_node", *SIM, "-p", f"control_law:={law}")
     plant = graph.start("plant_node", "-p", f"duration:={duration}", "-p", "wait_for_subscribers:=2", *plant_args)
     assert plant.wait(timeout=120) == 0, graph.logs()
