@@ -208,3 +208,19 @@ def test_a_diverging_command_brakes_instead_of_integrating_nan(graph):
     graph.wait_for(lambda: any("integration diverged" in a.status[1].message for a in status), 10, "divergence report")
     assert all(np.all(np.isfinite(m.position)) and np.all(np.isfinite(m.velocity)) for m in states)
     assert plant.poll() is None
+
+
+def test_lockstep_plant_reports_a_dead_controller_and_resumes_with_a_new_one(graph):
+    states = graph.watch("/joint_states", JointState)
+    status = graph.watch("/fault_status", DiagnosticArray)
+    graph.start("trajectory_node", *SIM)
+    ctrl = graph.start("controller_node", *SIM, "-p", "control_law:=ftsmc")
+    graph.start("plant_node", "-p", "duration:=0.0", "-p", "wait_for_subscribers:=2")
+    graph.wait_for(lambda: len(states) > 300, 60, "the loop to run")
+    ctrl.kill()
+    ctrl.wait()
+    graph.wait_for(lambda: any("controller gone" in a.status[1].message for a in list(status)), 10, "stall report")
+    stalled_at = from_stamp(states[-1].header.stamp)
+    graph.start("controller_node", *SIM, "-p", "control_law:=ftsmc")
+    graph.wait_for(lambda: from_stamp(states[-1].header.stamp) > stalled_at + 100_000_000, 30, "resumed steps")
+    graph.wait_for(lambda: status_values(status[-1]).get("plant: run/brake") == "false", 10, "brake released")

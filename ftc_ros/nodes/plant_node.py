@@ -286,7 +286,13 @@ class PlantNode(Node):
         if not self.published_first:
             self.try_first_publish()
         elif self.mode == "lockstep" and self.plant.k == self.k_at_idle:
-            self.publish_state()  # stalled for a whole period: re-send (a late or restarted controller)
+            # stalled for a whole period: time stands still (the arm is held); say so, and re-send the
+            # state for a late or restarted controller
+            if self.started and not self.braked:
+                self.braked = True
+                self.brake_reason = f"no command for the state at t={self.plant.time:g} s (controller gone?)"
+                self.get_logger().warning(f"lockstep: {self.brake_reason}; holding and re-sending the state")
+            self.publish_state()
         self.k_at_idle = self.plant.k
 
     def realtime_poll(self) -> float:
