@@ -132,6 +132,10 @@ def run_node(factory: Callable[[], Node], argv: list[str] | None = None, executo
         code = int(getattr(node, "exit_code", 0))
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
+    except Exception:
+        if node is not None and rclpy.ok():
+            raise
+        # a callback that ran into the shutdown a signal started (its handles are gone): a clean stop
     except (ValueError, FileNotFoundError) as exc:  # bad configuration at start-up
         print(f"[{sys.argv[0]}] error: {exc}", file=sys.stderr)
         code = 2

@@ -67,6 +67,7 @@ class RecorderNode(Node):
         self.send_times = bool(get("send_times"))
         self.params: dict[str, dict] = {}
         self.param_requests: dict[str, object] = {}
+        self.param_clients: dict[str, AsyncParameterClient] = {}
         self.done = False
         for topic in get("topics"):
             type_name = RUN_TOPICS.get(topic)
@@ -103,7 +104,9 @@ class RecorderNode(Node):
         for name in self.param_nodes:
             if name in self.params or name in self.param_requests:
                 continue
-            client = AsyncParameterClient(self, name)
+            if name not in self.param_clients:   # one client per node, made once
+                self.param_clients[name] = AsyncParameterClient(self, name)
+            client = self.param_clients[name]
             if not client.services_are_ready():
                 continue
             self.param_requests[name] = client
