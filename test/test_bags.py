@@ -182,3 +182,18 @@ def test_experiment_with_a_crashing_child_fails_and_leaves_no_process(tmp_path):
         except OSError:
             continue
     assert not leftovers
+
+
+def test_the_rosbags_library_reads_the_bag(recorded):
+    """A third-party reader (rosbags, as used with Foxglove-style tooling) opens the bag directory."""
+    from rosbags.highlevel import AnyReader
+    from rosbags.typesys import Stores, get_typestore
+    out, _ = recorded
+    counts = {}
+    with AnyReader([out / "aftc_stsmc" / "bag"], default_typestore=get_typestore(Stores.ROS2_JAZZY)) as reader:
+        for conn, _, raw in reader.messages():
+            counts[conn.topic] = counts.get(conn.topic, 0) + 1
+            if conn.topic == "/joint_states":
+                last = reader.deserialize(raw, conn.msgtype)
+    assert counts["/joint_states"] == 1501
+    assert (last.header.stamp.sec, last.header.stamp.nanosec) == (1, 500_000_000)
