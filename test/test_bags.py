@@ -50,10 +50,12 @@ def test_bag_deserializes_completely(recorded):
 
 def test_every_published_state_is_in_the_bag(recorded):
     out, _ = recorded
-    steps = int(re.search(r"after (\d+) steps", (out / "aftc_stsmc" / "plant.log").read_text()).group(1))
+    log = (out / "aftc_stsmc" / "plant.log").read_text()
+    steps = int(re.search(r"after (\d+) steps", log).group(1))
+    published = int(re.search(r"(\d+) states published", log).group(1))   # re-sends of an unanswered state too
     run = read_run(out / "aftc_stsmc" / "bag")
     assert steps + 1 == run.samples == 1501
-    assert run.counts["/joint_states"] == steps + 1   # nothing lost, nothing duplicated
+    assert run.counts["/joint_states"] == published >= steps + 1   # nothing lost
 
 
 def test_file_has_the_rosbag2_shape(recorded):
@@ -120,7 +122,8 @@ def test_play_republishes_everything_in_order_with_timing(recorded, graph):
     graph.wait_for(lambda: len(got) >= expected, 10, f"all {expected} replayed states (player: {res.stderr[-200:]})")
     stamps = [m.header.stamp.sec * 10**9 + m.header.stamp.nanosec for m in got]
     assert stamps == sorted(stamps) and len(stamps) == recorded_states.counts["/joint_states"]
-    assert np.array_equal(np.array([m.position for m in got]), recorded_states.q)
+    by_stamp = {m.header.stamp.sec * 10**9 + m.header.stamp.nanosec: list(m.position) for m in got}
+    assert np.array_equal(np.array([by_stamp[k] for k in sorted(by_stamp)]), recorded_states.q)
     played = arrivals[-1] - arrivals[0]
     assert played == pytest.approx(span / rate, rel=0.10)
 
@@ -195,5 +198,5 @@ def test_the_rosbags_library_reads_the_bag(recorded):
             counts[conn.topic] = counts.get(conn.topic, 0) + 1
             if conn.topic == "/joint_states":
                 last = reader.deserialize(raw, conn.msgtype)
-    assert counts["/joint_states"] == 1501
+    assert counts["/joint_states"] >= 1501
     assert (last.header.stamp.sec, last.header.stamp.nanosec) == (1, 500_000_000)

@@ -128,11 +128,13 @@ def test_killed_controller_brakes_the_plant_and_restart_resumes(graph):
     graph.start("plant_node", "-p", "mode:=realtime", "-p", "duration:=0.0", "-p", "command_timeout:=0.05",
                 "-p", "wait_for_subscribers:=2")
     graph.wait_for(lambda: len(states) > 500, 60, "the realtime loop to run")
+    killed_at = from_stamp(states[-1].header.stamp)
     ctrl.kill()
     ctrl.wait()
-    def brake_reports():
+
+    def brake_reports():   # after the kill (a realtime hiccup may have braked briefly before it)
         return [a for a in list(status) if status_values(a).get("plant: run/brake") == "true"
-                and "no command" in a.status[1].message]
+                and "no command" in a.status[1].message and from_stamp(a.header.stamp) >= killed_at]
     graph.wait_for(brake_reports, 10, "brake report")
     braked_at = from_stamp(brake_reports()[0].header.stamp)
     graph.wait_for(lambda: from_stamp(states[-1].header.stamp) > braked_at + 200_000_000, 10, "states while braked")

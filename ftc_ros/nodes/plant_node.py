@@ -97,11 +97,13 @@ class PlantNode(Node):
         self.latencies: deque[float] = deque(maxlen=20000)
         self.sent_wall: dict[int, float] = {}
         self.last_status_key = None
-        self.last_warn = 0.0
+        self.last_warn = self.last_refusal_status = 0.0
+        self.status_dirty = False
         self.published_first = False
         self.last_command_wall = 0.0
         self.rt_origin = None
         self.k_at_idle = -1
+        self.published = 0   # /joint_states messages sent, re-sends included
         self.wall_start = time.perf_counter()
 
         self.clock_msg, self.state_msg = ClockMsg(), JointState(name=self.names)
@@ -132,6 +134,7 @@ class PlantNode(Node):
     def publish_state(self) -> None:
         ns = self.plant.time_ns
         stamp = to_stamp(ns)
+        self.published += 1
         msg = self.state_msg
         msg.header.stamp = stamp
         msg.position = self.plant.q.tolist()
@@ -197,10 +200,18 @@ class PlantNode(Node):
 
     # ----- commands ---------------------------------------------------------------------------
     def warn_throttled(self, text: str) -> None:
+        """A refused command: warn (every 2 s at most) and update /fault_status (10 Hz at most)."""
         now = time.monotonic()
         if now - self.last_warn >= WARN_EVERY_S:
             self.last_warn = now
             self.get_logger().warning(f"{text} (refused so far: {self.refused})")
+        self.status_dirty = True
+        if now - self.last_refusal_status >= STATUS_PERIOD_S:
+            self.publish_status_now()
+
+    def publish_status_now(self) -> None:
+        self.last_refusal_status, self.status_dirty = time.monotonic(), False
+        self.pub_status.publish(self.status_message())
 
     def validate(self, msg: JointStateView) -> np.ndarray | None:
         """The commanded torque in URDF joint order, or None (refused, with a warning)."""
@@ -274,7 +285,7 @@ class PlantNode(Node):
                           f"max {lat.max():.3f} ms over {lat.size} commands")
             self.get_logger().info(f"duration reached at t={self.plant.time:g} s after {self.plant.k} steps in "
                                    f"{wall:.3f} s wall ({self.plant.k / wall:.1f} steps/s); "
-                                   f"refused commands: {self.refused}{timing}")
+                                   f"{self.published} states published; refused commands: {self.refused}{timing}")
             self.maybe_publish_status(force=True)
             self.done = True
 
@@ -283,8 +294,12 @@ class PlantNode(Node):
         """Wall-clock tick: start when subscribers are there, re-send an unanswered state."""
         if self.done:
             return
+        if self.status_dirty:   # a refusal whose report the 10 Hz limit held back
+            self.publish_status_now()
         if not self.published_first:
             self.try_first_publish()
+        elif not self.started:
+            self.publish_state()   # nobody has answered the first state yet: it may have been missed
         elif self.mode == "lockstep" and self.plant.k == self.k_at_idle:
             # stalled for a whole period: time stands still (the arm is held); say so, and re-send the
             # state for a late or restarted controller
