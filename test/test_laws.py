@@ -112,3 +112,20 @@ def test_nn_update_decreases_lyapunov_function_frozen_state(arm):
     # the printed update (dW/dt = -eta S^T M^-1 Psi) leaves the cross term, and V can grow
     printed = -g.eta * np.linalg.solve(m, sig["S"])[:, None] * basis
     assert sig["S"] @ s_dot + g.eta * np.sum(w_tilde * -printed) != pytest.approx(expected, rel=1e-3)
+
+
+def test_gain_change_keeps_the_law_state(arm):
+    """The controller's gain change builds a new law that continues from the old one's state."""
+    sc = Scenario.paper("nn_stsmc", duration=0.2, **{"fault.enabled": False})
+    old = make_law("nn_stsmc", arm, sc.params)
+    simulate(sc, law=old)
+    assert np.any(old.network.weights != 0)
+    new = make_law("nn_stsmc", arm, {**sc.params, "nn_stsmc.eta": 0.02})
+    new.take_state_from(old)
+    assert np.array_equal(new.network.weights, old.network.weights) and new.gains.eta == 0.02
+    aftc_old = make_law("aftc_stsmc", arm, sc.params)
+    simulate(Scenario.paper("aftc_stsmc", duration=0.2), law=aftc_old)
+    aftc_new = make_law("aftc_stsmc", arm, {**sc.params, "aftc_stsmc.k1": 90.0})
+    aftc_new.take_state_from(aftc_old)
+    assert aftc_new.observer.initialised and np.array_equal(aftc_new.observer.z, aftc_old.observer.z)
+    assert np.array_equal(aftc_new.integral, aftc_old.integral)

@@ -6,7 +6,7 @@ from typing import Any
 
 from ..model import RobotModel
 from .aftc_stsmc import AftcStsmc
-from .base import ControlLaw, GainError, build_gains, gains_to_flat
+from .base import ControlLaw, GainError, build_gains
 from .ftsmc import Ftsmc
 from .nn_stsmc import NnStsmc
 from .pftc_stsmc import PftcStsmc
@@ -38,4 +38,4 @@ def make_law(name: str, model: RobotModel, flat: dict[str, Any] | None = None, t
     return law_class(name)(model, gains_for(name, flat or {}, model.n), ts)
 
 
-__all__ = ["LAWS", "LAW_TITLES", "ControlLaw", "GainError", "gains_for", "gains_to_flat", "law_class", "make_law"]
+__all__ = ["LAWS", "LAW_TITLES", "ControlLaw", "GainError", "gains_for", "law_class", "make_law"]

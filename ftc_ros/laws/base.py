@@ -128,15 +128,6 @@ def build_gains(cls: type, prefix: str, flat: dict[str, Any], n: int):
     return cls(**values)
 
 
-def gains_to_flat(gains, prefix: str) -> dict[str, Any]:
-    """Inverse of :func:`build_gains`: ``{prefix.name: float | list[float] | str}``."""
-    out = {}
-    for f in dataclasses.fields(gains):
-        v = getattr(gains, f.name)
-        out[f"{prefix}.{f.name}"] = v.tolist() if isinstance(v, np.ndarray) else v
-    return out
-
-
 class ControlLaw(ABC):
     """A control law with explicit state.
 

@@ -43,7 +43,3 @@ class LawSwitcher:
             self.outgoing = None
             return tau
         return weight * tau + (1.0 - weight) * self.outgoing.step(t, q, qd, ref)
-
-    @property
-    def blending(self) -> bool:
-        return self.outgoing is not None

@@ -152,7 +152,8 @@ class PlantNode(Node):
         self.maybe_publish_status()
 
     def status_key(self):
-        active = tuple(r["active"] for r in self.plant.faults.status(self.plant.time))
+        t = self.plant.time   # evaluated every step: only the onsets, not the fault signals
+        active = tuple(f.active(t) for f in self.plant.faults.faults)
         held = self.braked or not self.started
         return (active, held, held and self.brake_reason, id(self.plant.faults), self.plant.uncertainty is None)
 
