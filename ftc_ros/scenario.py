@@ -88,7 +88,10 @@ def fault_from_params(flat: dict[str, Any], joint_names: list[str], now: float =
     mode = flat.get("fault.onset_mode", "absolute")
     if mode not in ("absolute", "relative"):
         raise FaultError(f"fault.onset_mode must be 'absolute' or 'relative', got {mode!r}")
-    onset = float(flat.get("fault.onset", 0.0)) + (now if mode == "relative" else 0.0)
+    raw_onset = flat.get("fault.onset", 0.0)
+    if isinstance(raw_onset, bool) or not isinstance(raw_onset, (int, float)):
+        raise FaultError(f"parameter fault.onset = {raw_onset!r} is not allowed: fault.onset must be a number")
+    onset = float(raw_onset) + (now if mode == "relative" else 0.0)
     fault = ActuatorFault(
         joint=joint_index(flat.get("fault.joint", joint_names[0]), joint_names),
         onset=onset,
@@ -100,22 +103,37 @@ def fault_from_params(flat: dict[str, Any], joint_names: list[str], now: float =
 
 def uncertainty_from_params(flat: dict[str, Any], n: int) -> Uncertainty | None:
     """Eq. 46 from ``uncertainty.*`` (None when disabled)."""
+    coefficients = [per_joint(flat, f"uncertainty.{k}", n, 0.0) for k in ("coulomb", "viscous")]
     if not flat.get("uncertainty.enabled", False):
         return None
-    return Uncertainty(np.asarray(flat.get("uncertainty.coulomb", [0.0] * n), float),
-                       np.asarray(flat.get("uncertainty.viscous", [0.0] * n), float))
+    return Uncertainty(*coefficients)
+
+
+def per_joint(flat: dict[str, Any], name: str, n: int, default: float | None = None) -> np.ndarray:
+    """A finite per-joint vector parameter, shape (n,); one value is broadcast to every joint."""
+    raw = flat.get(name, [default] * n if default is not None else None)
+    try:
+        arr = np.atleast_1d(np.asarray(raw, dtype=float))
+    except (TypeError, ValueError):
+        raise ValueError(f"parameter {name} = {raw!r} is not allowed: {name} must be numbers") from None
+    if arr.size == 1:
+        arr = np.full(n, arr[0])
+    if arr.shape != (n,) or not np.all(np.isfinite(arr)):
+        raise ValueError(f"parameter {name} = {raw!r} is not allowed: {name} must be {n} finite numbers "
+                         "(one per joint) or 1")
+    return arr
 
 
 def trajectory_from_params(flat: dict[str, Any], n: int) -> CosineTrajectory:
     """Eq. 45-shaped reference from ``trajectory.*``."""
-    amp = np.asarray(flat.get("trajectory.amplitude", CosineTrajectory.paper().amplitude), float)
-    if amp.shape != (n,):
-        raise ValueError(f"trajectory.amplitude needs {n} values, got {amp.size}")
-    offset = flat.get("trajectory.offset")
-    omega = float(flat.get("trajectory.omega", 0.5))
-    if not math.isfinite(omega):
-        raise ValueError("trajectory.omega must be finite")
-    return CosineTrajectory(amp, omega=omega, offset=None if offset is None else np.asarray(offset, float))
+    flat = {"trajectory.amplitude": CosineTrajectory.paper().amplitude.tolist(), **flat}
+    amp = per_joint(flat, "trajectory.amplitude", n)
+    offset = None if flat.get("trajectory.offset") is None else per_joint(flat, "trajectory.offset", n)
+    omega = flat.get("trajectory.omega", 0.5)
+    if isinstance(omega, bool) or not isinstance(omega, (int, float)) or not math.isfinite(omega):
+        raise ValueError(f"parameter trajectory.omega = {omega!r} is not allowed: trajectory.omega must be "
+                         "a finite number")
+    return CosineTrajectory(amp, omega=float(omega), offset=offset)
 
 
 @dataclass

@@ -15,7 +15,9 @@ import numpy as np
 
 from .laws import ControlLaw, make_law
 from .laws.switching import LawSwitcher
+from .messages import Command
 from .metrics import RunSeries
+from .plant_run import PlantRun, SafeRange
 from .scenario import Scenario
 from .timebase import ns_to_seconds
 
@@ -35,9 +37,11 @@ class SimResult(RunSeries):
     signals: dict[str, np.ndarray] = field(default_factory=dict)
     fault_onset: float | None = None
     wall_time_s: float = 0.0
+    run: dict = field(default_factory=dict)
 
     def summary(self, source: str = "simulate") -> dict:
-        return {**super().summary(source), "wall_time_s": self.wall_time_s}
+        return {**super().summary(source), "wall_time_s": self.wall_time_s,
+                "brake_steps": self.run.get("brake_steps", 0), "diverged": self.run.get("brake_steps", 0) > 0}
 
 
 def sample_count(duration: float, control_period: float) -> int:
@@ -58,6 +62,7 @@ def simulate(scenario: Scenario, law: ControlLaw | None = None,
     switcher = LawSwitcher(law, blend_time)
     pending = sorted(switches)
     plant = scenario.make_plant()
+    run = PlantRun(plant, "lockstep", safe=safe_range(scenario))
     traj = scenario.trajectory
     n, total = plant.n, sample_count(scenario.duration, scenario.control_period)
     arrays = {k: np.empty((total, n)) for k in ("q", "qd", "q_ref", "tau_cmd", "tau_delivered")}
@@ -76,15 +81,23 @@ def simulate(scenario: Scenario, law: ControlLaw | None = None,
         t_arr[k] = t
         arrays["q"][k], arrays["qd"][k], arrays["q_ref"][k] = q, qd, ref.q
         arrays["tau_cmd"][k] = tau
-        arrays["tau_delivered"][k] = plant.delivered(t, tau)
+        arrays["tau_delivered"][k] = plant.delivered(t, tau)   # what the actuators give over [t, t + Ts)
         for name, value in switcher.active.signals().items():
             if name not in signals:
                 signals[name] = np.zeros((total, *np.shape(value)))
             signals[name][k] = value
         if k < total - 1:
-            plant.advance(tau)
+            run.offer(Command(plant.time_ns, tau))
         if progress and k % every == 0:
             progress(k / (total - 1))
     onset = min((f.onset for f in scenario.faults.faults), default=None)
     return SimResult(first_law, scenario.model.joint_names, t_arr, signals=signals, fault_onset=onset,
-                     wall_time_s=time.perf_counter() - started, **arrays)
+                     wall_time_s=time.perf_counter() - started, run=run.summary(), **arrays)
+
+
+def safe_range(scenario: Scenario) -> SafeRange:
+    """The plant node's default safety brake for ``scenario``'s arm (URDF limits, ``safety.*``)."""
+    m = scenario.model.model
+    return SafeRange.from_limits(m.lowerPositionLimit, m.upperPositionLimit, m.velocityLimit,
+                                 float(scenario.params.get("safety.position_margin", SafeRange.POSITION_MARGIN)),
+                                 float(scenario.params.get("safety.velocity_factor", SafeRange.VELOCITY_FACTOR)))

@@ -26,3 +26,11 @@ def stamp_to_ns(sec: int, nanosec: int) -> int:
 def ns_to_stamp(ns: int) -> tuple[int, int]:
     """Nanoseconds to (sec, nanosec)."""
     return divmod(ns, NS_PER_S)
+
+
+def stamp_ns(stamp) -> int:
+    """A ``builtin_interfaces/Time`` or ``Duration`` (anything with ``sec`` and ``nanosec``) to ns.
+
+    The one decoder of stamps: rclpy messages and messages decoded from a bag alike.
+    """
+    return stamp_to_ns(stamp.sec, stamp.nanosec)

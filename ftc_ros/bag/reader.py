@@ -15,8 +15,10 @@ import yaml
 from mcap.reader import make_reader
 from mcap_ros2.decoder import DecoderFactory
 
+from ..messages import reference_samples
 from ..metrics import RunSeries
-from ..nodes.topics import SIGNAL_TOPICS
+from ..timebase import stamp_ns
+from ..topics import SIGNAL_TOPICS
 
 NS = 1_000_000_000
 TOPIC_TO_SIGNAL = {f"/controller/{v}": k for k, v in SIGNAL_TOPICS.items()}
@@ -63,10 +65,6 @@ class BagRun(RunSeries):
         return super().summary(source or self.source)
 
 
-def _stamp(header) -> int:
-    return header.stamp.sec * NS + header.stamp.nanosec
-
-
 def _reorder(names, values, order):
     idx = {n: i for i, n in enumerate(names)}
     return [values[idx[n]] for n in order]
@@ -88,16 +86,14 @@ def read_run(bag: str | Path) -> BagRun:
             counts[channel.topic] += 1
             if channel.topic == "/joint_states":
                 names = names or list(msg.name)
-                states[_stamp(msg.header)] = (_reorder(msg.name, msg.position, names),
+                states[stamp_ns(msg.header.stamp)] = (_reorder(msg.name, msg.position, names),
                                               _reorder(msg.name, msg.velocity, names),
                                               _reorder(msg.name, msg.effort, names))
             elif channel.topic == "/reference":
-                base = _stamp(msg.header)
-                for p in msg.points:
-                    ref[base + p.time_from_start.sec * NS + p.time_from_start.nanosec] = (list(msg.joint_names),
-                                                                                        list(p.positions))
+                for p in reference_samples(msg):
+                    ref[p.t_ns] = (p.joint_names, p.positions)
             else:
-                sig[TOPIC_TO_SIGNAL[channel.topic]][_stamp(msg.header)] = list(msg.position)
+                sig[TOPIC_TO_SIGNAL[channel.topic]][stamp_ns(msg.header.stamp)] = list(msg.position)
     if not states:
         raise ValueError(f"{path}: no /joint_states messages")
     stamps = sorted(states)

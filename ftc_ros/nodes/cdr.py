@@ -22,6 +22,7 @@ class CdrError(ValueError):
 @dataclass
 class JointStateView:
     stamp_ns: int
+    frame_id: str
     name: list[str]
     position: np.ndarray
     velocity: np.ndarray
@@ -68,9 +69,9 @@ def parse_joint_state(data: bytes) -> JointStateView:
     try:
         sec, nanosec = struct.unpack_from(e + "iI", body, 0)
         off = 8
-        read_string()                      # frame_id
+        frame_id = read_string()
         names = [read_string() for _ in range(read_u32())]
         position, velocity, effort = read_doubles(), read_doubles(), read_doubles()
     except (struct.error, ValueError, UnicodeDecodeError) as exc:
         raise CdrError(f"malformed JointState: {exc}") from None
-    return JointStateView(sec * 1_000_000_000 + nanosec, names, position, velocity, effort)
+    return JointStateView(sec * 1_000_000_000 + nanosec, frame_id, names, position, velocity, effort)

@@ -4,7 +4,9 @@ from __future__ import annotations
 
 import gc
 import os
+import signal
 import sys
+import threading
 from collections.abc import Callable, Iterable
 from typing import Any
 
@@ -12,13 +14,15 @@ import numpy as np
 import rclpy
 from builtin_interfaces.msg import Time
 from rcl_interfaces.msg import ParameterDescriptor, SetParametersResult
-from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
+from rclpy.exceptions import ParameterException
+from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+from rclpy.signals import SignalHandlerOptions
 
 from ..scenario import load_params_file
-from ..timebase import ns_to_stamp, stamp_to_ns
+from ..timebase import ns_to_stamp, stamp_ns
 
 #: State, command and signal topics: reliable, with a queue deep enough that a recorder which
 #: pauses to write a chunk loses nothing.
@@ -27,6 +31,9 @@ STATE_QOS = QoSProfile(depth=5000, reliability=ReliabilityPolicy.RELIABLE, histo
 #: sample matters (lockstep has one outstanding; in realtime an old one is worthless), so a
 #: controller that falls behind answers the latest state instead of working through a backlog.
 LATEST_QOS = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST)
+#: What the plant takes from /joint_commands: a short queue, drained in full, so that one sender's
+#: flood cannot displace another sender's answer; the run's stamp rules discard what is old.
+COMMAND_QOS = QoSProfile(depth=64, reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST)
 #: /reference: late joiners (a restarted controller) get the latest windows.
 REFERENCE_QOS = QoSProfile(depth=4, reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST,
                            durability=DurabilityPolicy.TRANSIENT_LOCAL)
@@ -76,35 +83,27 @@ def to_stamp(ns: int) -> Time:
     return Time(sec=sec, nanosec=nanosec)
 
 
-def from_stamp(stamp: Time) -> int:
-    return stamp_to_ns(stamp.sec, stamp.nanosec)
-
-
-def order_by_name(names: list[str], values, expected: list[str]) -> np.ndarray | None:
-    """``values`` (paired with ``names``) reordered to ``expected``; None if names differ."""
-    if len(names) != len(expected) or len(values) != len(expected) or set(names) != set(expected):
-        return None
-    if list(names) == expected:
-        return np.asarray(values, dtype=float)
-    index = {n: i for i, n in enumerate(names)}
-    return np.asarray([values[index[n]] for n in expected], dtype=float)
+from_stamp = stamp_ns   # builtin_interfaces/Time -> ns (the core's one decoder of stamps)
 
 
 def node_main(node_name: str, doc: str, defaults: Callable[[], dict], factory: Callable[[], Node],
-              argv: list[str] | None = None, executor_factory=None) -> int:
+              argv: list[str] | None = None, executor_factory=None, docs: dict[str, str] | None = None) -> int:
     """``main()`` of every node: ``--help`` lists the parameters; otherwise :func:`run_node`."""
     argv = sys.argv if argv is None else argv
     if "--help" in argv[1:2] or "-h" in argv[1:2]:
-        print_help(node_name, doc.splitlines()[0], defaults())
+        print_help(node_name, doc.splitlines()[0], defaults(), docs or {})
         return 0
-    return run_node(factory, argv, executor_factory)
+    return run_node(factory, argv, executor_factory, node_name)
 
 
-def print_help(node_name: str, summary: str, defaults: dict[str, Any]) -> None:
-    print(f"{node_name}: {summary}\n\nusage: ros2 run ftc_ros {node_name} [--ros-args -p NAME:=VALUE "
-          "--params-file FILE ...]\n\nparameters (defaults from config/paper.yaml):")
+def print_help(node_name: str, summary: str, defaults: dict[str, Any], docs: dict[str, str]) -> None:
+    summary = summary.split(":", 1)[1].strip() if summary.startswith(node_name + ":") else summary
+    print(f"{node_name}: {summary.replace('``', '')}\n\nusage: ros2 run ftc_ros {node_name} [--ros-args "
+          "-p NAME:=VALUE --params-file FILE ...]\n\nparameters (defaults from config/paper.yaml):")
     for name, value in defaults.items():
         print(f"  {name} = {value!r}")
+        if docs.get(name):
+            print(f"      {docs[name]}")
 
 
 def make_executor():
@@ -116,29 +115,42 @@ def make_executor():
     return EventsExecutor()
 
 
-def run_node(factory: Callable[[], Node], argv: list[str] | None = None, executor_factory=None) -> int:
-    """Standard main: init, spin until the node says it is done or Ctrl-C, shut down cleanly."""
-    rclpy.init(args=argv)
-    node = None
-    code = 0
+def stop_on_signals() -> threading.Event:
+    """SIGINT and SIGTERM set the returned event: the spin loop ends and the node closes in order
+    (rclpy's own handler would shut the context down under a running callback)."""
+    stopping = threading.Event()
+    for sig in (signal.SIGINT, signal.SIGTERM):
+        signal.signal(sig, lambda *_: stopping.set())
+    return stopping
+
+
+def run_node(factory: Callable[[], Node], argv: list[str] | None = None, executor_factory=None,
+             node_name: str = "node") -> int:
+    """Standard main: init, spin until the node says it is done or a signal, shut down cleanly.
+
+    A configuration that cannot start (a refused parameter, a missing file, a malformed
+    ``--params-file``) is one line on stderr naming what is wrong, and exit code 2.
+    """
     try:
-        node = factory()
+        rclpy.init(args=argv, signal_handler_options=SignalHandlerOptions.NO)
+    except Exception as exc:  # noqa: BLE001 - rcl's parser errors have no common Python type
+        print(f"{node_name}: error: cannot start: {str(exc).strip()}", file=sys.stderr)
+        return 2
+    stopping = stop_on_signals()
+    node, code = None, 0
+    try:
+        try:
+            node = factory()
+        except (ValueError, FileNotFoundError, ParameterException) as exc:
+            print(f"{node_name}: error: {exc}", file=sys.stderr)
+            return 2
         gc.freeze()   # start-up objects leave the collector's view: shorter pauses in the 1 kHz loop
         executor = (executor_factory or make_executor)()
         executor.add_node(node)
         poll = getattr(node, "poll", None)   # a node with its own deadline (the realtime plant)
-        while rclpy.ok() and not getattr(node, "done", False):
+        while not stopping.is_set() and rclpy.ok() and not getattr(node, "done", False):
             executor.spin_once(timeout_sec=poll() if poll else 0.1)
         code = int(getattr(node, "exit_code", 0))
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    except Exception:
-        if node is not None and rclpy.ok():
-            raise
-        # a callback that ran into the shutdown a signal started (its handles are gone): a clean stop
-    except (ValueError, FileNotFoundError) as exc:  # bad configuration at start-up
-        print(f"[{sys.argv[0]}] error: {exc}", file=sys.stderr)
-        code = 2
     finally:
         if node is not None:
             close = getattr(node, "close", None)

@@ -8,7 +8,7 @@ for a state's exact time the controller does not act: it waits (lockstep) and wa
 
 from __future__ import annotations
 
-import math
+import os
 import sys
 import time
 
@@ -17,11 +17,14 @@ from rclpy.node import Node
 from sensor_msgs.msg import JointState
 from trajectory_msgs.msg import JointTrajectory
 
-from ..laws import LAWS, GainError, gains_for, law_class
+from ..laws import LAWS, gains_for, law_class
 from ..laws.switching import LawSwitcher
+from ..messages import order_by_name, reference_samples
 from ..model import RobotModel
+from ..params import CONTROLLER_RULES, check_controller, describe
 from ..resources import default_urdf
 from ..timebase import ns_to_seconds
+from ..topics import SIGNAL_TOPICS
 from ..trajectory import Reference
 from .cdr import CdrError, JointStateView, parse_joint_state
 from .common import (
@@ -30,24 +33,15 @@ from .common import (
     STATE_QOS,
     accept,
     declare_all,
-    from_stamp,
     merged_with,
     node_main,
-    order_by_name,
     packaged_defaults,
     refuse,
     to_stamp,
 )
-from .topics import SIGNAL_TOPICS
 
 EXTRA_DEFAULTS = {"robot_description_file": "", "switch_blend_time": 0.1, "publish_signals": True,
-                  "signal_decimation": 10}
-DOCS = {
-    "control_law": f"one of {', '.join(LAWS)}",
-    "switch_blend_time": "s over which the torque is blended from the old to the new law on a switch",
-    "publish_signals": "publish the law's internal signals on /controller/...",
-    "signal_decimation": "publish signals every N-th step (10: 100 Hz at Ts = 1 ms, enough for Figures 4-5)",
-}
+                  "signal_decimation": 10, "max_effort": 1.0e6}
 WARN_EVERY_S = 2.0
 REFERENCE_KEEP_NS = 2_000_000_000
 
@@ -56,16 +50,33 @@ def controller_defaults() -> dict:
     return {**packaged_defaults(prefixes=tuple(LAWS), names=("control_law", "control_period")), **EXTRA_DEFAULTS}
 
 
+def controller_docs() -> dict[str, str]:
+    """Help text of every parameter: the rules', and each gain's own (meaning, rule) from its law."""
+    import dataclasses
+    docs = {name: describe(CONTROLLER_RULES, name) for name in EXTRA_DEFAULTS}
+    docs["control_law"] = f"the active law; one of {', '.join(LAWS)} (changeable at run time)"
+    for law, cls in LAWS.items():
+        for f in dataclasses.fields(cls.Gains):
+            meta = f.metadata
+            rule = meta.get("rule", "")
+            shape = "per joint (one value: every joint)" if meta.get("vector") else "scalar"
+            docs[f"{law}.{f.name}"] = f"{meta.get('doc', '')}; {shape}, {rule}".strip("; ")
+    return docs
+
+
 class ControllerNode(Node):
     """The /controller node."""
 
     def __init__(self):
         super().__init__("controller")
         self.defaults = controller_defaults()
-        declare_all(self, self.defaults, ("control_period", "robot_description_file"), DOCS)
+        declare_all(self, self.defaults, ("control_period", "robot_description_file"), controller_docs())
         flat = merged_with(self, self.defaults, [])
         self.model = RobotModel(flat["robot_description_file"] or default_urdf())
+        check_controller(flat, self.model.n)
         self.names = self.model.joint_names
+        self.max_effort = flat["max_effort"]
+        self.refused_outputs = 0
         self.ts = float(flat["control_period"])
         self.switcher = LawSwitcher(self.build_law(flat["control_law"], flat), flat["switch_blend_time"])
         self.publish_signals, self.decimation = flat["publish_signals"], max(1, int(flat["signal_decimation"]))
@@ -75,7 +86,9 @@ class ControllerNode(Node):
         self.steps = 0
         self.last_warn = 0.0
         self.pub_cmd = self.create_publisher(JointState, "/joint_commands", STATE_QOS)
+        # header.frame_id names this sender: the plant follows one controller when several publish
         self.cmd_msg = JointState(name=self.names)
+        self.cmd_msg.header.frame_id = f"{self.get_fully_qualified_name()}#{os.getpid()}"
         self.signal_pubs = {topic: self.create_publisher(JointState, f"/controller/{topic}", STATE_QOS)
                             for topic in SIGNAL_TOPICS.values()}   # all up front: a recorder sees them at once
         self.signal_msgs: dict[str, JointState] = {}
@@ -96,17 +109,14 @@ class ControllerNode(Node):
 
     # ----- reference ----------------------------------------------------------------------------
     def on_reference(self, msg: JointTrajectory) -> None:
-        base = from_stamp(msg.header.stamp)
-        names = list(msg.joint_names)
-        for point in msg.points:
-            arrays = [order_by_name(names, list(v), self.names)
+        for point in reference_samples(msg):
+            arrays = [order_by_name(point.joint_names, v, self.names)
                       for v in (point.positions, point.velocities, point.accelerations)]
             if any(a is None for a in arrays) or not all(np.all(np.isfinite(a)) for a in arrays):
-                self.warn_throttled(f"ignored a /reference point: joints {names} do not match {self.names} "
-                                    "or positions/velocities/accelerations are missing or non-finite")
+                self.warn_throttled(f"ignored a /reference point: joints {point.joint_names} do not match "
+                                    f"{self.names} or positions/velocities/accelerations are missing or non-finite")
                 return
-            ns = base + point.time_from_start.sec * 1_000_000_000 + point.time_from_start.nanosec
-            self.reference[ns] = Reference(*arrays)
+            self.reference[point.t_ns] = Reference(*arrays)
         if self.pending is not None:
             pending, self.pending = self.pending, None
             self.on_state(pending)
@@ -143,11 +153,25 @@ class ControllerNode(Node):
                                 f"arrives (have {len(self.reference)} samples)")
             return
         tau = self.switcher.step(ns_to_seconds(stamp), q, qd, ref)
+        if not (np.all(np.isfinite(tau)) and np.all(np.abs(tau) <= self.max_effort)):
+            self.refuse_output(stamp, tau)
+            return
         self.send_command(stamp, tau)
         self.answered = (stamp, tau)
         self.steps += 1
         if self.publish_signals and self.steps % self.decimation == 0:
             self.publish_law_signals(to_stamp(stamp))
+
+    def refuse_output(self, stamp: int, tau: np.ndarray) -> None:
+        """The law's own torque is non-finite or beyond ``max_effort``: publish nothing (the plant's
+        brake then holds the arm), say so; the law is reset so that it can start over."""
+        self.refused_outputs += 1
+        self.get_logger().error(
+            f"t={ns_to_seconds(stamp):.6f} s: {self.switcher.active.name} computed {tau.tolist()} Nm "
+            f"(non-finite or beyond max_effort = {self.max_effort:g} Nm): not published, law reset; "
+            f"{self.refused_outputs} outputs refused so far", throttle_duration_sec=2.0)
+        self.switcher.active.reset()
+        self.switcher.outgoing = None
 
     def send_command(self, stamp: int, tau: np.ndarray) -> None:
         self.cmd_msg.header.stamp = to_stamp(stamp)
@@ -172,23 +196,15 @@ class ControllerNode(Node):
     def on_set_parameters(self, params):
         names = {p.name for p in params}
         flat = merged_with(self, self.defaults, params)
-        if "switch_blend_time" in names:
-            bt = flat["switch_blend_time"]
-            if not (math.isfinite(bt) and bt >= 0):
-                return refuse(f"switch_blend_time must be a finite number >= 0, got {bt}")
-        if "signal_decimation" in names and flat["signal_decimation"] < 1:
-            return refuse("signal_decimation must be >= 1")
         try:
-            for law in LAWS:  # every touched law's gains must stay valid
-                if any(n.startswith(law + ".") for n in names):
-                    gains_for(law, flat, self.model.n)
-            target = flat["control_law"]
-            new_law = None
-            active = self.switcher.active.name
-            if target != active or any(n.startswith(active + ".") for n in names):
-                new_law = self.build_law(target, flat)
-        except GainError as exc:
+            check_controller(flat, self.model.n, names)
+        except ValueError as exc:
             return refuse(str(exc))
+        target, active = flat["control_law"], self.switcher.active.name
+        new_law = None
+        if target != active or any(n.startswith(active + ".") for n in names):
+            new_law = self.build_law(target, flat)
+        self.max_effort = flat["max_effort"]
         self.switcher.blend_time = flat["switch_blend_time"]
         self.publish_signals, self.decimation = flat["publish_signals"], int(flat["signal_decimation"])
         if new_law is not None:
@@ -204,7 +220,7 @@ class ControllerNode(Node):
 
 
 def main(argv: list[str] | None = None) -> int:
-    return node_main("controller_node", __doc__, controller_defaults, ControllerNode, argv)
+    return node_main("controller_node", __doc__, controller_defaults, ControllerNode, argv, docs=controller_docs())
 
 
 if __name__ == "__main__":

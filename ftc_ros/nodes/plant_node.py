@@ -1,43 +1,41 @@
 """plant_node: the simulated arm (Pinocchio, Eq. 3), its uncertainty and faults; owns sim time.
 
-Publishes ``/clock``, ``/joint_states`` (effort = torque the actuators deliver after the fault)
-and ``/fault_status``; takes ``/joint_commands``. ``mode``:
-
-- ``lockstep``: advances one control period when the command stamped with the current
-  state's stamp arrives (deterministic; same numbers as ``ftc-ros simulate``).
-- ``realtime``: advances on the wall clock, applying the latest command (zero-order hold);
-  counts deadline misses and command latency.
-
-Before the first command, and in realtime when commands stop for ``command_timeout``, the arm
-is held by a brake (velocity zero, time still advancing in realtime), reported on /fault_status.
+Publishes /clock, /joint_states (effort = torque the actuators deliver after the fault) and
+/fault_status; takes /joint_commands. The run itself (lockstep gate, realtime periods, brake,
+command rules, summary) is the core's :class:`~ftc_ros.plant_run.PlantRun`; this node wires it
+to messages, parameters and diagnostics. ``mode``: ``lockstep`` advances one control period per
+command that answers the current state (deterministic, the numbers of ``ftc-ros simulate``);
+``realtime`` advances on the wall clock and holds the latest command.
 """
 
 from __future__ import annotations
 
-import math
+import json
+import os
 import sys
 import time
-from collections import deque
+from pathlib import Path
 
-import numpy as np
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from rosgraph_msgs.msg import Clock as ClockMsg
 from sensor_msgs.msg import JointState
 
-from ..faults import FaultError
-from ..scenario import Scenario, fault_from_params, uncertainty_from_params
-from ..timebase import ns_to_seconds, seconds_to_ns
-from .cdr import CdrError, JointStateView, parse_joint_state
+from ..messages import CommandError, command_from
+from ..params import PLANT_RULES, check, check_plant, describe
+from ..plant_run import Phase, PlantRun, SafeRange
+from ..scenario import Scenario
+from ..simulator import safe_range
+from ..timebase import seconds_to_ns
+from .cdr import CdrError, parse_joint_state
 from .common import (
-    LATEST_QOS,
+    COMMAND_QOS,
     STATE_QOS,
     accept,
     declare_all,
     merged_with,
     node_main,
-    order_by_name,
     packaged_defaults,
     refuse,
     to_stamp,
@@ -49,18 +47,16 @@ EXTRA_DEFAULTS = {
     "command_timeout": 0.05,
     "wait_for_subscribers": 0,
     "republish_period": 0.2,
+    "clock_period": 0.0,
+    "summary_file": "",
+    "safety.position_margin": SafeRange.POSITION_MARGIN,
+    "safety.velocity_factor": SafeRange.VELOCITY_FACTOR,
     "fault.onset_mode": "absolute",
 }
-READ_ONLY = ("mode", "control_period", "integration_step", "initial_positions", "robot_description_file")
-DOCS = {
-    "mode": "lockstep | realtime (read-only)",
-    "duration": "seconds of sim time, then the node exits with code 0; 0 = run until stopped",
-    "command_timeout": "realtime: brake when no command arrived for this long (s)",
-    "wait_for_subscribers": "do not start before /joint_states has this many subscribers (e.g. a recorder)",
-    "republish_period": "lockstep: wall seconds between re-sends of a state that got no command",
-    "fault.onset_mode": "absolute (onset = fault.onset) | relative (onset = now + fault.onset, when set)",
-}
-STATUS_PERIOD_S = 0.1   # /fault_status at least at 10 Hz of sim time
+READ_ONLY = ("mode", "control_period", "integration_step", "initial_positions", "robot_description_file",
+             "summary_file")
+STATUS_PERIOD_S = 0.1   # /fault_status at least at 10 Hz of sim time ...
+STATUS_WALL_S = 1.0     # ... and at 1 Hz of wall time (a held plant's sim time stands still)
 WARN_EVERY_S = 2.0
 
 
@@ -70,63 +66,86 @@ def plant_defaults() -> dict:
     return {**base, **EXTRA_DEFAULTS}
 
 
+def plant_docs() -> dict[str, str]:
+    return {name: describe(PLANT_RULES, name) for name in plant_defaults()}
+
+
 class PlantNode(Node):
     """The /plant node."""
 
     def __init__(self):
         super().__init__("plant")
         self.defaults = plant_defaults()
-        declare_all(self, self.defaults, READ_ONLY, DOCS)
+        declare_all(self, self.defaults, READ_ONLY, plant_docs())
         flat = merged_with(self, self.defaults, [])
-        self.mode = flat["mode"]
-        if self.mode not in ("lockstep", "realtime"):
-            raise ValueError(f"mode must be 'lockstep' or 'realtime', got {self.mode!r}")
-        flat["robot_description_file"] = flat["robot_description_file"] or None
+        check(PLANT_RULES, flat)   # before anything is built from them: the refusal names the parameter
         self.scenario = Scenario.from_params(flat)
-        self.plant = self.scenario.make_plant()
         self.names = self.scenario.model.joint_names
-        self.duration_ns = seconds_to_ns(flat["duration"])
-        self.command_timeout = flat["command_timeout"]
+        check_plant(flat, self.names)
+        self.plant = self.scenario.make_plant()
+        self.mode = flat["mode"]
+        self.run = PlantRun(self.plant, self.mode, flat["duration"], flat["command_timeout"], safe_range(self.scenario),
+                            source_timeout=max(flat["republish_period"], flat["command_timeout"]),
+                            on_event=self.on_run_event)
         self.status_every = max(1, int(round(STATUS_PERIOD_S / self.scenario.control_period)))
-        self.progress_every = max(1, int(round(1.0 / self.scenario.control_period)))  # a log line per sim second
-        self.tau = np.zeros(self.plant.n)   # command in force (zero-order hold)
-        self.started = self.braked = False
-        self.brake_reason = "waiting for the first command"
-        self.done, self.exit_code = False, 0
-        self.refused = self.deadline_misses = 0
-        self.latencies: deque[float] = deque(maxlen=20000)
-        self.sent_wall: dict[int, float] = {}
-        self.last_status_key = None
-        self.last_warn = self.last_refusal_status = 0.0
-        self.status_dirty = False
-        self.published_first = False
-        self.last_command_wall = 0.0
-        self.rt_origin = None
-        self.k_at_idle = -1
+        self.clock_every = max(1, int(round(flat["clock_period"] / self.scenario.control_period)))
+        self.wait_for = int(flat["wait_for_subscribers"])
+        self.summary_path = Path(flat["summary_file"]) if flat["summary_file"] else None
+        self.exit_code = 0
         self.published = 0   # /joint_states messages sent, re-sends included
-        self.wall_start = time.perf_counter()
+        self.published_first = False
+        self.k_at_idle = -1
+        self.last_status_key = None
+        self.last_status_wall = 0.0
+        self.status_dirty = False
+        self.last_warn: dict[str, float] = {}
+        self.command_publishers: list[str] = []
 
         self.clock_msg, self.state_msg = ClockMsg(), JointState(name=self.names)
         self.pub_clock = self.create_publisher(ClockMsg, "/clock", STATE_QOS)
         self.pub_state = self.create_publisher(JointState, "/joint_states", STATE_QOS)
         self.pub_status = self.create_publisher(DiagnosticArray, "/fault_status", STATE_QOS)
-        self.create_subscription(JointState, "/joint_commands", self.on_command, LATEST_QOS, raw=True)
+        self.create_subscription(JointState, "/joint_commands", self.on_command, COMMAND_QOS, raw=True)
         self.add_on_set_parameters_callback(self.on_set_parameters)
         steady = Clock(clock_type=ClockType.STEADY_TIME)
-        self.create_timer(flat["republish_period"], self.on_idle, clock=steady)
+        self.idle_timer = self.create_timer(flat["republish_period"], self.on_idle, clock=steady)
+        self.create_timer(STATUS_WALL_S, self.on_wall_second, clock=steady)
         self.poll = self.realtime_poll if self.mode == "realtime" else None
-        self.wait_for = int(flat["wait_for_subscribers"])
         self.get_logger().info(
             f"{self.mode} plant, joints {self.names}, Ts = {self.scenario.control_period} s, "
-            f"duration {ns_to_seconds(self.duration_ns)} s, fault {'on' if self.plant.faults else 'off'}, "
+            f"duration {flat['duration']} s, fault {'on' if self.plant.faults else 'off'}, "
             f"uncertainty {'on' if self.plant.uncertainty is not None else 'off'}")
         self.try_first_publish()
 
+    @property
+    def done(self) -> bool:
+        return self.run.done
+
+    # ----- events from the run ----------------------------------------------------------------
+    def on_run_event(self, level: str, text: str) -> None:
+        """Log what the run says, each kind of event at most every 2 s (a flapping brake is a line or
+        two, not one per period); /fault_status follows at 10 Hz at most, none lost."""
+        kind = text.split(" s: ", 1)[-1][:24]   # without the "t=... s: " prefix
+        now = time.monotonic()
+        if now - self.last_warn.get(kind, -1e9) >= WARN_EVERY_S:
+            self.last_warn[kind] = now
+            log = self.get_logger()
+            if level == "error":   # one call site per severity (rclpy refuses a change of severity)
+                log.error(text)
+            elif level == "warning":
+                log.warning(text)
+            else:
+                log.info(text)
+        self.status_dirty = True
+        if now - self.last_status_wall >= STATUS_PERIOD_S:
+            self.publish_status_now()
+
+    def warn_throttled(self, text: str) -> None:
+        self.on_run_event("warning", f"{text} (refused so far: {self.run.counts['refused']})")
+
     # ----- publishing -------------------------------------------------------------------------
     def try_first_publish(self) -> None:
-        if self.published_first:
-            return
-        if self.pub_state.get_subscription_count() < self.wait_for:
+        if self.published_first or self.pub_state.get_subscription_count() < self.wait_for:
             return
         self.published_first = True
         self.publish_state()
@@ -134,41 +153,43 @@ class PlantNode(Node):
     def publish_state(self) -> None:
         ns = self.plant.time_ns
         stamp = to_stamp(ns)
-        self.published += 1
         msg = self.state_msg
         msg.header.stamp = stamp
         msg.position = self.plant.q.tolist()
         msg.velocity = self.plant.qd.tolist()
-        held = self.braked or not self.started
-        effort = np.zeros(self.plant.n) if held else self.plant.delivered(self.plant.time, self.tau)
-        msg.effort = effort.tolist()
+        msg.effort = self.run.delivered().tolist()
         self.pub_state.publish(msg)          # the state first: it is on the controller's critical path
-        self.clock_msg.clock = stamp
-        self.pub_clock.publish(self.clock_msg)
-        if self.mode == "realtime":
-            self.sent_wall[ns] = time.perf_counter()
-            if len(self.sent_wall) > 200:
-                self.sent_wall.pop(next(iter(self.sent_wall)))
+        self.run.note_sent(ns)
+        self.published += 1
+        if self.plant.k % self.clock_every == 0 or self.run.done:
+            self.clock_msg.clock = stamp
+            self.pub_clock.publish(self.clock_msg)
         self.maybe_publish_status()
 
     def status_key(self):
         t = self.plant.time   # evaluated every step: only the onsets, not the fault signals
-        active = tuple(f.active(t) for f in self.plant.faults.faults)
-        held = self.braked or not self.started
-        return (active, held, held and self.brake_reason, id(self.plant.faults), self.plant.uncertainty is None)
+        return (tuple(f.active(t) for f in self.plant.faults.faults), self.run.phase, self.run.hold_reason,
+                id(self.plant.faults), self.plant.uncertainty is None)
 
     def maybe_publish_status(self, force: bool = False) -> None:
         key = self.status_key()
-        if force or key != self.last_status_key or self.plant.k % self.status_every == 0:
+        if force or self.status_dirty or key != self.last_status_key or self.plant.k % self.status_every == 0:
             self.last_status_key = key
-            self.pub_status.publish(self.status_message())
+            self.publish_status_now()
+
+    def publish_status_now(self) -> None:
+        self.status_dirty, self.last_status_wall = False, time.monotonic()
+        self.pub_status.publish(self.status_message())
 
     def status_message(self) -> DiagnosticArray:
-        t = self.plant.time
         arr = DiagnosticArray()
         arr.header.stamp = to_stamp(self.plant.time_ns)
-        fault = DiagnosticStatus(name="plant: actuator fault", hardware_id="tx60l_3dof")
-        rows = self.plant.faults.status(t)
+        arr.status = [self.fault_status(), self.run_status()]
+        return arr
+
+    def fault_status(self) -> DiagnosticStatus:
+        fault = DiagnosticStatus(name="plant: actuator fault", hardware_id=self.scenario.model.urdf_path.stem)
+        rows = self.plant.faults.status(self.plant.time)
         if not rows:
             fault.level, fault.message = DiagnosticStatus.OK, "no fault configured"
         for r in rows:
@@ -183,181 +204,125 @@ class PlantNode(Node):
                 ("joint", joint), ("active", str(r["active"]).lower()), ("onset", f"{r['onset']:.9g}"),
                 ("rho", f"{r['rho']:.9g}"), ("bias", f"{r['bias']:.9g}"))]
         fault.values.append(KeyValue(key="uncertainty", value="on" if self.plant.uncertainty is not None else "off"))
-        run = DiagnosticStatus(name="plant: run", hardware_id="tx60l_3dof")
-        held = self.braked or not self.started
-        run.level = DiagnosticStatus.WARN if held else DiagnosticStatus.OK
-        run.message = f"brake: holding the arm ({self.brake_reason})" if held else f"{self.mode}: running"
-        values = [("mode", self.mode), ("brake", str(held).lower()), ("time", f"{t:.9g}"),
-                  ("steps", str(self.plant.k)), ("refused_commands", str(self.refused))]
+        return fault
+
+    def run_status(self) -> DiagnosticStatus:
+        s = self.summary()
+        run = DiagnosticStatus(name="plant: run", hardware_id=self.scenario.model.urdf_path.stem)
+        held = self.run.holding
+        several = len(self.command_publishers) > 1
+        run.level = DiagnosticStatus.WARN if held or several else DiagnosticStatus.OK
+        if held:
+            run.message = f"brake: holding the arm ({self.run.hold_reason})"
+        elif several:
+            run.message = (f"{self.mode}: running; {len(self.command_publishers)} publishers of /joint_commands "
+                           f"({', '.join(self.command_publishers)}), following {self.run.source!r}")
+        else:
+            run.message = f"{self.mode}: {s['state']}"
+        values = {"mode": s["mode"], "brake": str(held).lower(), "state": s["state"], "hold_reason": s["hold_reason"],
+                  "time": f"{s['time']:.9g}", "steps": s["steps"], "published_states": s["published_states"],
+                  "refused_commands": s["refused"], "stale_commands": s["stale"], "future_commands": s["future"],
+                  "duplicate_commands": s["duplicate"], "foreign_commands": s["foreign"],
+                  "brake_steps": s["brake_steps"], "command_publishers": len(self.command_publishers),
+                  "followed_source": s["followed_source"] or ""}
         if self.mode == "realtime":
-            values += [("deadline_misses", str(self.deadline_misses))]
-            if self.latencies:
-                lat = np.array(self.latencies) * 1e3
-                values += [("latency_p50_ms", f"{np.percentile(lat, 50):.3f}"),
-                           ("latency_p99_ms", f"{np.percentile(lat, 99):.3f}")]
-        run.values = [KeyValue(key=k, value=v) for k, v in values]
-        arr.status = [fault, run]
-        return arr
+            values["deadline_misses"] = s["deadline_misses"]
+            for key in ("late_fraction", "latency_p50_ms", "latency_p99_ms", "latency_max_ms"):
+                if s.get(key) is not None:
+                    values[key] = f"{s[key]:.6g}"
+        run.values = [KeyValue(key=k, value=str(v)) for k, v in values.items()]
+        return run
+
+    def summary(self) -> dict:
+        return {**self.run.summary(), "published_states": self.published, "joint_names": self.names,
+                "command_publishers": self.command_publishers}
+
+    def write_summary(self) -> None:
+        """The run summary as JSON (atomically replaced): what tools read instead of log text."""
+        if self.summary_path is None:
+            return
+        tmp = self.summary_path.with_name(self.summary_path.name + ".tmp")
+        try:
+            tmp.write_text(json.dumps(self.summary(), indent=1))
+            os.replace(tmp, self.summary_path)
+        except OSError as exc:
+            self.on_run_event("error", f"cannot write summary_file {self.summary_path}: {exc}")
 
     # ----- commands ---------------------------------------------------------------------------
-    def warn_throttled(self, text: str) -> None:
-        """A refused command: warn (every 2 s at most) and update /fault_status (10 Hz at most)."""
-        now = time.monotonic()
-        if now - self.last_warn >= WARN_EVERY_S:
-            self.last_warn = now
-            self.get_logger().warning(f"{text} (refused so far: {self.refused})")
-        self.status_dirty = True
-        if now - self.last_refusal_status >= STATUS_PERIOD_S:
-            self.publish_status_now()
-
-    def publish_status_now(self) -> None:
-        self.last_refusal_status, self.status_dirty = time.monotonic(), False
-        self.pub_status.publish(self.status_message())
-
-    def validate(self, msg: JointStateView) -> np.ndarray | None:
-        """The commanded torque in URDF joint order, or None (refused, with a warning)."""
-        tau = order_by_name(msg.name, msg.effort, self.names)
-        if tau is None:
-            self.refused += 1
-            self.warn_throttled(f"refused /joint_commands: names {msg.name} with {len(msg.effort)} efforts; "
-                                f"expected one effort for each of {self.names}")
-            return None
-        if not np.all(np.isfinite(tau)):
-            self.refused += 1
-            self.warn_throttled(f"refused /joint_commands: non-finite effort {tau.tolist()}")
-            return None
-        return tau
-
     def on_command(self, data: bytes) -> None:
-        if self.done:
+        if self.run.done:
             return
         try:
             msg = parse_joint_state(data)
-        except CdrError as exc:
-            self.refused += 1
+            cmd = command_from(msg.stamp_ns, msg.name, msg.effort, self.names, msg.frame_id)
+        except (CdrError, CommandError) as exc:
+            self.run.refuse()
             self.warn_throttled(f"refused /joint_commands: {exc}")
             return
-        tau = self.validate(msg)
-        if tau is None:
+        if self.mode == "lockstep" and not self.published_first:
             return
-        stamp = msg.stamp_ns
-        if self.mode == "lockstep":
-            if stamp == self.plant.time_ns and self.published_first:
-                self.apply_and_step(tau)
-            return
-        sent = self.sent_wall.get(stamp)
-        if sent is not None:
-            self.latencies.append(time.perf_counter() - sent)
-        self.tau, self.last_command_wall = tau, time.perf_counter()
-        if not self.started:
-            self.started = True
-            self.rt_origin = (time.perf_counter(), self.plant.k)
-            self.wall_start = self.rt_origin[0]
-
-    def apply_and_step(self, tau: np.ndarray) -> None:
-        if not self.started:
-            self.wall_start = time.perf_counter()
-        self.tau, self.started, self.braked = tau, True, False
-        self.safe_advance(tau)
-        self.after_step()
-
-    def safe_advance(self, tau: np.ndarray) -> None:
-        """One control period; if the integration leaves the finite numbers, brake where the arm was."""
-        q, qd = self.plant.q, self.plant.qd
-        self.plant.advance(tau)
-        if np.all(np.isfinite(self.plant.q)) and np.all(np.isfinite(self.plant.qd)):
-            return
-        self.plant.q, self.plant.qd = q, np.zeros_like(qd)
-        self.braked, self.brake_reason = True, f"integration diverged under command {tau.tolist()}"
-        self.get_logger().error(f"t={self.plant.time:g} s: {self.brake_reason}; holding the arm",
-                                throttle_duration_sec=2.0)
+        if self.run.offer(cmd):
+            self.after_step()
 
     def after_step(self) -> None:
         self.publish_state()
-        if self.plant.k % self.progress_every == 0:
-            self.get_logger().info(f"progress t={self.plant.time:g} s")
-        if self.duration_ns > 0 and self.plant.time_ns >= self.duration_ns:
-            wall = time.perf_counter() - self.wall_start
-            timing = ""
-            if self.mode == "realtime" and self.latencies:
-                lat = np.array(self.latencies) * 1e3
-                timing = (f"; deadline misses {self.deadline_misses} ({self.deadline_misses / self.plant.k:.2%}); "
-                          f"command latency p50 {np.percentile(lat, 50):.3f} ms p99 {np.percentile(lat, 99):.3f} ms "
-                          f"max {lat.max():.3f} ms over {lat.size} commands")
-            self.get_logger().info(f"duration reached at t={self.plant.time:g} s after {self.plant.k} steps in "
-                                   f"{wall:.3f} s wall ({self.plant.k / wall:.1f} steps/s); "
-                                   f"{self.published} states published; refused commands: {self.refused}{timing}")
+        if self.run.done:
+            s = self.summary()
+            rate = f"{s['steps_per_s']:.1f}" if s["steps_per_s"] else "-"
+            self.get_logger().info(f"run summary: {s['steps']} steps in {s['wall_s']:.3f} s wall ({rate} steps/s), "
+                                   f"{s['published_states']} states published, {s['refused']} commands refused")
             self.maybe_publish_status(force=True)
-            self.done = True
+            self.write_summary()
 
     # ----- timers -----------------------------------------------------------------------------
     def on_idle(self) -> None:
         """Wall-clock tick: start when subscribers are there, re-send an unanswered state."""
-        if self.done:
+        if self.run.done:
             return
-        if self.status_dirty:   # a refusal whose report the 10 Hz limit held back
-            self.publish_status_now()
         if not self.published_first:
             self.try_first_publish()
-        elif not self.started:
-            self.publish_state()   # nobody has answered the first state yet: it may have been missed
         elif self.mode == "lockstep" and self.plant.k == self.k_at_idle:
-            # stalled for a whole period: time stands still (the arm is held); say so, and re-send the
-            # state for a late or restarted controller
-            if self.started and not self.braked:
-                self.braked = True
-                self.brake_reason = f"no command for the state at t={self.plant.time:g} s (controller gone?)"
-                self.get_logger().warning(f"lockstep: {self.brake_reason}; holding and re-sending the state")
+            stalled = "no command for the state"   # a whole period without an answer: time stands still
+            if self.run.phase is Phase.RUNNING or self.run.hold_reason.startswith(stalled):
+                self.run.hold(f"{stalled} at t={self.plant.time:g} s ({self.who_is_missing()})")
+            self.publish_state()   # for a late, restarted or missed controller
+        elif self.mode == "realtime" and self.run.phase is Phase.WAITING:
             self.publish_state()
         self.k_at_idle = self.plant.k
 
+    def who_is_missing(self) -> str:
+        """Why nobody answers, from the graph. A killed node stays in the graph until its DDS lease
+        runs out (seconds), so the reason is refined while the stall lasts."""
+        if self.count_publishers("/joint_commands") == 0:
+            return "no publisher of /joint_commands: controller gone?"
+        if self.count_publishers("/reference") == 0:
+            return "/reference has no publisher: trajectory gone? The controller waits for its reference"
+        return "controller gone or not answering?"
+
+    def on_wall_second(self) -> None:
+        """Once a wall second: /fault_status (also while held), the publishers of commands, the summary."""
+        infos = self.get_publishers_info_by_topic("/joint_commands")   # a killed one stays a few s (DDS lease)
+        self.command_publishers = sorted(f"{i.node_namespace.rstrip('/')}/{i.node_name}" for i in infos)
+        if time.monotonic() - self.last_status_wall >= 0.5 * STATUS_WALL_S or self.status_dirty:
+            self.publish_status_now()
+        self.write_summary()
+
     def realtime_poll(self) -> float:
         """Called by the spin loop between events: step when periods are due; seconds to wait."""
-        self.on_realtime_tick()
-        if self.rt_origin is None:
+        if self.published_first and self.run.tick():
+            self.after_step()
+        deadline = self.run.next_deadline()
+        if deadline is None:
             return self.scenario.control_period
-        origin_wall, origin_k = self.rt_origin
-        next_due = origin_wall + (self.plant.k - origin_k + 1) * self.scenario.control_period
-        return max(0.0, next_due - time.perf_counter())
-
-    def on_realtime_tick(self) -> None:
-        if self.done or not self.published_first:
-            return
-        if not self.started:
-            self.publish_state()
-            return
-        origin_wall, origin_k = self.rt_origin
-        due = origin_k + int((time.perf_counter() - origin_wall) / self.scenario.control_period)
-        steps = due - self.plant.k
-        if steps <= 0:
-            return
-        self.deadline_misses += steps - 1
-        for _ in range(steps):
-            if time.perf_counter() - self.last_command_wall > self.command_timeout:
-                if not self.braked:
-                    self.get_logger().warning(f"no command for {self.command_timeout * 1e3:.0f} ms: brake on")
-                self.braked, self.brake_reason = True, f"no command for over {self.command_timeout * 1e3:.0f} ms"
-                self.plant.hold()
-            else:
-                if self.braked:
-                    self.get_logger().info("commands are back: brake released")
-                self.braked = False
-                self.safe_advance(self.tau)
-            if self.duration_ns > 0 and self.plant.time_ns >= self.duration_ns:
-                break
-        self.after_step()
+        return max(0.0, deadline - time.perf_counter())
 
     # ----- parameters -------------------------------------------------------------------------
     def on_set_parameters(self, params):
         names = {p.name for p in params}
         flat = merged_with(self, self.defaults, params)
-        for key in ("duration", "command_timeout"):
-            if key in names and not (math.isfinite(flat[key]) and flat[key] >= 0):
-                return refuse(f"{key} must be a finite number >= 0, got {flat[key]}")
         try:
-            faults = fault_from_params(flat, self.names, now=self.plant.time)
-            uncertainty = uncertainty_from_params(flat, self.plant.n)
-        except (FaultError, ValueError, TypeError) as exc:
+            faults, uncertainty = check_plant(flat, self.names, names, now=self.plant.time)
+        except ValueError as exc:
             return refuse(str(exc))
         if any(n.startswith(("fault.", "uncertainty.")) for n in names):
             self.plant.faults = faults
@@ -366,18 +331,25 @@ class PlantNode(Node):
                                    f"{[dict(r, joint=self.names[r['joint']]) for r in faults.status(self.plant.time)]}")
             self.last_status_key = None
         if "duration" in names:
-            self.duration_ns = seconds_to_ns(flat["duration"])
+            self.run.set_duration(flat["duration"])
         if "command_timeout" in names:
-            self.command_timeout = flat["command_timeout"]
+            self.run.command_timeout = flat["command_timeout"]
+        if "republish_period" in names:
+            self.idle_timer.timer_period_ns = seconds_to_ns(flat["republish_period"])
+        if "wait_for_subscribers" in names:
+            self.wait_for = int(flat["wait_for_subscribers"])
+        if "clock_period" in names:
+            self.clock_every = max(1, int(round(flat["clock_period"] / self.scenario.control_period)))
         return accept()
 
     def close(self) -> None:
-        """Give reliable publishers a moment to deliver the last samples."""
+        """Write the final summary; give reliable publishers a moment to deliver the last samples."""
+        self.write_summary()
         time.sleep(0.2)
 
 
 def main(argv: list[str] | None = None) -> int:
-    return node_main("plant_node", __doc__, plant_defaults, PlantNode, argv)
+    return node_main("plant_node", __doc__, plant_defaults, PlantNode, argv, docs=plant_docs())
 
 
 if __name__ == "__main__":

@@ -22,8 +22,8 @@ from rclpy.parameter_client import AsyncParameterClient
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
 from ..bag.writer import BagWriter
+from ..topics import RUN_TOPICS
 from .common import declare_all, node_main
-from .topics import RUN_TOPICS
 
 DEFAULTS = {"output": "", "topics": list(RUN_TOPICS), "metadata_file": "", "parameter_nodes": ["/plant", "/controller"],
             "chunk_size": 128 * 1024, "send_times": True}

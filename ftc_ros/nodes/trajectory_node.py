@@ -16,6 +16,7 @@ from rosgraph_msgs.msg import Clock as ClockMsg
 from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 
 from ..model import RobotModel
+from ..params import TRAJECTORY_RULES, check, check_trajectory, describe
 from ..resources import default_urdf
 from ..scenario import trajectory_from_params
 from ..timebase import ns_to_seconds, ns_to_stamp, seconds_to_ns
@@ -31,11 +32,18 @@ from .common import (
 )
 
 EXTRA_DEFAULTS = {"horizon": 0.2, "robot_description_file": ""}
-DOCS = {"horizon": "seconds of reference in each /reference message (read-only)"}
 
 
 def trajectory_defaults() -> dict:
     return {**packaged_defaults(prefixes=("trajectory",), names=("control_period",)), **EXTRA_DEFAULTS}
+
+
+def trajectory_docs() -> dict[str, str]:
+    docs = {name: describe(TRAJECTORY_RULES, name) for name in trajectory_defaults()}
+    docs.update({"trajectory.amplitude": "A of Eq. 45 per joint [rad] (read-only)",
+                 "trajectory.omega": "omega of Eq. 45 [rad/s] (read-only)",
+                 "trajectory.offset": "c of Eq. 45 per joint [rad] (read-only)"})
+    return docs
 
 
 class TrajectoryNode(Node):
@@ -44,14 +52,14 @@ class TrajectoryNode(Node):
     def __init__(self):
         super().__init__("trajectory")
         self.defaults = trajectory_defaults()
-        declare_all(self, self.defaults, tuple(self.defaults), DOCS)
+        declare_all(self, self.defaults, tuple(self.defaults), trajectory_docs())
         flat = merged_with(self, self.defaults, [])
+        check(TRAJECTORY_RULES, flat)
         self.names = RobotModel(flat["robot_description_file"] or default_urdf()).joint_names
+        check_trajectory(flat, len(self.names))
         self.trajectory = trajectory_from_params(flat, len(self.names))
         self.period_ns = seconds_to_ns(flat["control_period"])
         self.window = max(2, int(round(flat["horizon"] / flat["control_period"])))
-        if self.period_ns <= 0:
-            raise ValueError("control_period must be > 0")
         self.next_k = 0  # first sample index not yet published
         self.pub = self.create_publisher(JointTrajectory, "/reference", REFERENCE_QOS)
         self.create_subscription(ClockMsg, "/clock", self.on_clock, CLOCK_QOS)
@@ -81,7 +89,7 @@ class TrajectoryNode(Node):
 
 
 def main(argv: list[str] | None = None) -> int:
-    return node_main("trajectory_node", __doc__, trajectory_defaults, TrajectoryNode, argv)
+    return node_main("trajectory_node", __doc__, trajectory_defaults, TrajectoryNode, argv, docs=trajectory_docs())
 
 
 if __name__ == "__main__":

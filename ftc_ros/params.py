@@ -1,0 +1,162 @@
+"""One rule per node parameter, in one place: checked at start-up and at run time alike.
+
+A rule says what is allowed in words (the text of the refusal) and checks a value. The fault,
+uncertainty, trajectory and gain parameters are checked by building the core objects they
+describe (:mod:`ftc_ros.scenario`, :mod:`ftc_ros.laws`), which raise with a reason; this module
+covers the rest and puts all of it behind :func:`check_plant`, :func:`check_controller` and
+:func:`check_trajectory`.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Iterable
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+
+class ParamError(ValueError):
+    """A parameter value that is not allowed: names the parameter, the value and what is allowed."""
+
+    def __init__(self, name: str, value: Any, allowed: str):
+        self.name, self.value, self.allowed = name, value, allowed
+        super().__init__(f"parameter {name} = {value!r} is not allowed: {name} must be {allowed}")
+
+
+@dataclass(frozen=True)
+class Rule:
+    """What a parameter may hold: ``allowed`` (words), ``check`` (value -> bool), ``doc`` and unit."""
+
+    allowed: str
+    check: Callable[[Any], bool]
+    doc: str = ""
+    unit: str = ""
+
+
+def _number(x: Any) -> bool:
+    return isinstance(x, (int, float)) and not isinstance(x, bool) and math.isfinite(x)
+
+
+def at_least(lo: float, doc: str = "", unit: str = "", strict: bool = False) -> Rule:
+    word = ">" if strict else ">="
+    return Rule(f"a finite number {word} {lo:g}", lambda x: _number(x) and (x > lo if strict else x >= lo), doc, unit)
+
+
+def integer_at_least(lo: int, doc: str = "") -> Rule:
+    return Rule(f"an integer >= {lo}", lambda x: isinstance(x, int) and not isinstance(x, bool) and x >= lo, doc)
+
+
+def choice(options: Iterable[str], doc: str = "") -> Rule:
+    options = tuple(options)
+    return Rule(f"one of {', '.join(options)}", lambda x: x in options, doc)
+
+
+def boolean(doc: str = "") -> Rule:
+    return Rule("true or false", lambda x: isinstance(x, bool), doc)
+
+
+def text(doc: str = "") -> Rule:
+    return Rule("a string", lambda x: isinstance(x, str), doc)
+
+
+def existing_file_or_empty(doc: str = "") -> Rule:
+    return Rule("the path of an existing file (or empty: the packaged one)",
+                lambda x: isinstance(x, str) and (x == "" or Path(x).is_file()), doc)
+
+
+def finite_vector(doc: str = "", unit: str = "") -> Rule:
+    return Rule("a list of finite numbers, one per joint",
+                lambda x: isinstance(x, (list, tuple)) and len(x) > 0 and all(_number(v) for v in x), doc, unit)
+
+
+def check(rules: dict[str, Rule], flat: dict[str, Any], names: Iterable[str] | None = None) -> None:
+    """Raise :class:`ParamError` for the first value in ``names`` (default: all) that breaks its rule."""
+    for name in rules if names is None else names:
+        rule = rules.get(name)
+        if rule is not None and name in flat and not rule.check(flat[name]):
+            raise ParamError(name, flat[name], rule.allowed)
+
+
+PLANT_RULES: dict[str, Rule] = {
+    "mode": choice(("lockstep", "realtime"), "lockstep: one period per answered state; realtime: wall clock "
+                                             "(read-only)"),
+    "duration": at_least(0.0, "sim time after which the node exits with code 0; 0 = run until stopped", "s"),
+    "control_period": at_least(0.0, "control period: the command is held over it (read-only)", "s", strict=True),
+    "integration_step": at_least(0.0, "RK4 step (read-only)", "s", strict=True),
+    "initial_positions": finite_vector("q(0) (read-only)", "rad"),
+    "robot_description_file": existing_file_or_empty("URDF of the arm (read-only)"),
+    "command_timeout": at_least(0.0, "realtime: brake when no command arrived for this long", "s", strict=True),
+    "wait_for_subscribers": integer_at_least(0, "start only when /joint_states has this many subscribers"),
+    "republish_period": at_least(0.01, "lockstep: wall time after which an unanswered state is re-sent and "
+                                       "the stall reported", "s"),
+    "clock_period": at_least(0.0, "sim time between /clock messages; 0 = every control period", "s"),
+    "summary_file": text("write the run summary (JSON) here, every wall second and at the end; empty: none"),
+    "safety.position_margin": at_least(0.0, "brake when a joint passes its URDF limit by more than this", "rad",
+                                       strict=True),
+    "safety.velocity_factor": at_least(1.0, "brake when a joint's speed exceeds this times its URDF limit",
+                                       strict=True),
+    "fault.onset_mode": choice(("absolute", "relative"), "absolute: onset = fault.onset; relative: onset = now + "
+                                                         "fault.onset, when set"),
+}
+
+CONTROLLER_RULES: dict[str, Rule] = {
+    "control_period": at_least(0.0, "control period the law is designed for (read-only)", "s", strict=True),
+    "robot_description_file": existing_file_or_empty("URDF of the arm (read-only)"),
+    "switch_blend_time": at_least(0.0, "on a law switch, the torque is blended from the old to the new law over "
+                                       "this time", "s"),
+    "publish_signals": boolean("publish the law's internal signals on /controller/..."),
+    "signal_decimation": integer_at_least(1, "publish the signals every N-th step (10: 100 Hz at 1 ms)"),
+    "max_effort": at_least(0.0, "refuse the law's own output beyond this |torque| (and any non-finite one): "
+                                "publish nothing, say so; 0 = 1e6", "Nm"),
+}
+
+TRAJECTORY_RULES: dict[str, Rule] = {
+    "control_period": at_least(0.0, "spacing of the reference samples (read-only)", "s", strict=True),
+    "horizon": at_least(0.0, "seconds of reference in each /reference message (read-only)", "s", strict=True),
+    "robot_description_file": existing_file_or_empty("URDF of the arm (read-only)"),
+}
+
+
+def check_plant(flat: dict[str, Any], joint_names: list[str], names: Iterable[str] | None = None,
+                now: float = 0.0) -> tuple:
+    """Every /plant value (or those in ``names``); returns the (faults, uncertainty) they describe."""
+    from .scenario import fault_from_params, uncertainty_from_params
+    check(PLANT_RULES, flat, names)
+    if flat.get("integration_step", 0) > flat.get("control_period", math.inf):
+        raise ParamError("integration_step", flat["integration_step"], "<= control_period")
+    if "initial_positions" in flat and len(flat["initial_positions"]) != len(joint_names):
+        raise ParamError("initial_positions", flat["initial_positions"], f"{len(joint_names)} values, one per joint")
+    return fault_from_params(flat, joint_names, now=now), uncertainty_from_params(flat, len(joint_names))
+
+
+def check_controller(flat: dict[str, Any], n: int, names: Iterable[str] | None = None) -> None:
+    """Every /controller value: the rules above, the law's name and every law's gains."""
+    from .laws import LAWS, GainError, gains_for
+    check(CONTROLLER_RULES, flat, names)
+    law = flat.get("control_law")
+    if law not in LAWS:
+        raise ParamError("control_law", law, f"a known control law; valid laws: {', '.join(LAWS)}")
+    for name in LAWS:   # inactive laws too: a bad gain is refused when it is set, not when it is used
+        try:
+            gains_for(name, flat, n)
+        except GainError as exc:
+            raise ValueError(f"refused: {exc}") from None
+
+
+def check_trajectory(flat: dict[str, Any], n: int) -> None:
+    """Every /trajectory value: the rules above and the Eq. 45 shape they describe."""
+    from .scenario import trajectory_from_params
+    check(TRAJECTORY_RULES, flat)
+    if flat["horizon"] < 2 * flat["control_period"]:
+        raise ParamError("horizon", flat["horizon"], f">= 2 control periods ({2 * flat['control_period']:g} s)")
+    trajectory_from_params(flat, n)
+
+
+def describe(rules: dict[str, Rule], name: str) -> str:
+    """One help line: meaning, unit and what is allowed."""
+    rule = rules.get(name)
+    if rule is None:
+        return ""
+    unit = f" [{rule.unit}]" if rule.unit else ""
+    return f"{rule.doc}{unit}; {rule.allowed}"

@@ -1,0 +1,292 @@
+"""The plant's run without ROS: a state machine around :class:`~ftc_ros.plant.Plant` (Eq. 3).
+
+Phases: ``waiting`` (for the first command), ``running``, ``held`` (with a reason: the brake
+holds the arm still, velocity zero) and ``done`` (``duration`` of sim time reached). Two modes:
+
+- ``lockstep``: one control period per command that answers the current state (its stamp is
+  the state's stamp). Deterministic: ``ftc-ros simulate`` and ``plant_node`` share this code.
+- ``realtime``: control periods fall due on the wall clock; the newest command that answers a
+  state the plant sent is held (zero-order hold); without a command for ``command_timeout``
+  the brake holds the arm while time goes on.
+
+Rules for commands (each counted in :meth:`PlantRun.summary`, never logged per message):
+
+- *stamps*: a command for a stamp the run already answered is a ``duplicate``; one for an
+  older stamp, or (realtime) for a stamp the plant never sent, is ``stale``; one for a stamp
+  ahead of the state is ``future``. None of them is applied.
+- *sources*: the run follows one sender (``Command.source``, the command's frame_id). It adopts
+  the first sender it hears; commands of any other sender are counted as ``foreign`` and not
+  applied, until the followed sender has been silent for ``source_timeout`` wall seconds; then
+  the next sender that answers is followed (a restarted controller takes over).
+
+Safety brake: a control period whose integration leaves the finite numbers or the sane range
+(:class:`SafeRange`: positions beyond the joint limits by far, velocities far beyond the
+URDF's) is not kept: the arm stays where it was, velocity zero, and the run is ``held`` with
+the reason until a period integrates sanely again.
+"""
+
+from __future__ import annotations
+
+import time
+from collections import deque
+from collections.abc import Callable
+from dataclasses import dataclass
+from enum import StrEnum
+
+import numpy as np
+
+from .messages import Command
+from .plant import Plant
+from .timebase import ns_to_seconds, seconds_to_ns
+
+MODES = ("lockstep", "realtime")
+SENT_KEEP = 256               # realtime: states remembered for latency and stale-stamp checks
+Event = Callable[[str, str], None]   # (level "info" | "warning" | "error", text)
+
+
+class Phase(StrEnum):
+    WAITING = "waiting"
+    RUNNING = "running"
+    HELD = "held"
+    DONE = "done"
+
+
+@dataclass(frozen=True)
+class SafeRange:
+    """Where a simulated arm may physically be: q in [lower, upper], |q_dot| <= velocity (n,)."""
+
+    lower: np.ndarray
+    upper: np.ndarray
+    velocity: np.ndarray
+    POSITION_MARGIN = float(np.pi)   # rad beyond a joint limit
+    VELOCITY_FACTOR = 10.0           # times a URDF velocity limit
+
+    @classmethod
+    def from_limits(cls, lower, upper, velocity, position_margin: float = POSITION_MARGIN,
+                    velocity_factor: float = VELOCITY_FACTOR) -> SafeRange:
+        """Joint limits widened by ``position_margin`` rad, velocity limits times ``velocity_factor``.
+
+        Infinite or missing limits (continuous joints) become 1e6 rad and 1e6 rad/s: finite,
+        so that one comparison also catches NaN and infinity.
+        """
+        def finite(a, fill):
+            a = np.asarray(a, float)
+            return np.where(np.isfinite(a) & (np.abs(a) < 1e6), a, fill)
+        vel = finite(velocity, 1e5)
+        vel = np.where(vel > 0, vel, 1e5)
+        return cls(finite(lower, -1e6) - position_margin, finite(upper, 1e6) + position_margin,
+                   vel * velocity_factor)
+
+    def violation(self, q: np.ndarray, qd: np.ndarray) -> str | None:
+        """None when sane, else what is wrong (NaN and infinity fail every comparison)."""
+        if np.all(q >= self.lower) and np.all(q <= self.upper) and np.all(np.abs(qd) <= self.velocity):
+            return None
+        if not (np.all(np.isfinite(q)) and np.all(np.isfinite(qd))):
+            return "integration diverged (non-finite state)"
+        bad_q = np.flatnonzero((q < self.lower) | (q > self.upper))
+        if bad_q.size:
+            j = int(bad_q[0])
+            return (f"joint {j + 1} position {q[j]:.4g} rad left the sane range "
+                    f"[{self.lower[j]:.4g}, {self.upper[j]:.4g}]")
+        j = int(np.flatnonzero(np.abs(qd) > self.velocity)[0])
+        return f"joint {j + 1} velocity {qd[j]:.4g} rad/s beyond {self.velocity[j]:.4g}"
+
+
+class PlantRun:
+    """Drives ``plant`` under commands; see the module docstring for the rules."""
+
+    COUNTERS = ("refused", "stale", "future", "duplicate", "foreign", "brake_steps", "deadline_misses")
+
+    def __init__(self, plant: Plant, mode: str = "lockstep", duration: float = 0.0, command_timeout: float = 0.05,
+                 safe: SafeRange | None = None, source_timeout: float = 0.2, on_event: Event | None = None,
+                 clock: Callable[[], float] = time.perf_counter):
+        if mode not in MODES:
+            raise ValueError(f"mode must be one of {', '.join(MODES)}, got {mode!r}")
+        self.plant, self.mode, self.clock = plant, mode, clock
+        self.duration_ns = seconds_to_ns(duration)
+        self.command_timeout, self.source_timeout = command_timeout, source_timeout
+        self.safe = safe
+        self.on_event = on_event or (lambda level, text: None)
+        self.phase, self.hold_reason = Phase.WAITING, "waiting for the first command"
+        self.tau = np.zeros(plant.n)
+        self.counts = dict.fromkeys(self.COUNTERS, 0)
+        self.source: str | None = None
+        self.source_wall = 0.0
+        self.foreign_sources: set[str] = set()
+        self.answered_ns = -1            # newest stamp whose command was applied
+        self.last_command_wall = 0.0
+        self.rt_origin: tuple[float, int] | None = None
+        self.sent_wall: dict[int, float] = {}
+        self.latencies: deque[float] = deque(maxlen=20000)
+        self.wall_start: float | None = None
+        self.wall_end: float | None = None
+
+    # ----- state ----------------------------------------------------------------------------
+    @property
+    def done(self) -> bool:
+        return self.phase is Phase.DONE
+
+    @property
+    def holding(self) -> bool:
+        """True while the actuators deliver nothing (before the first command, brake on)."""
+        return self.phase in (Phase.WAITING, Phase.HELD)
+
+    def delivered(self) -> np.ndarray:
+        """Torque the actuators deliver at the current sample (Eq. 2), zero while holding."""
+        if self.holding:
+            return np.zeros(self.plant.n)
+        return self.plant.delivered(self.plant.time, self.tau)
+
+    def hold(self, reason: str) -> None:
+        """Enter (or stay in) ``held`` with ``reason``; says so when the reason changes."""
+        if self.phase is Phase.DONE:
+            return
+        if self.phase is not Phase.HELD or reason != self.hold_reason:
+            self.on_event("warning", f"t={self.plant.time:g} s: brake: {reason}")
+        self.phase, self.hold_reason = Phase.HELD, reason
+
+    def _release(self) -> None:
+        if self.phase is Phase.HELD:
+            self.on_event("info", f"t={self.plant.time:g} s: brake released ({self.hold_reason} is over)")
+        if self.phase is not Phase.DONE:
+            self.phase, self.hold_reason = Phase.RUNNING, ""
+
+    def set_duration(self, duration: float) -> None:
+        self.duration_ns = seconds_to_ns(duration)
+
+    # ----- commands -------------------------------------------------------------------------
+    def refuse(self) -> None:
+        """Count a command that could not be decoded or checked (the caller says why)."""
+        self.counts["refused"] += 1
+
+    def offer(self, cmd: Command) -> bool:
+        """Take a checked command; True when the plant stepped (lockstep)."""
+        if self.phase is Phase.DONE:
+            return False
+        now = self.clock()
+        if not self._follows(cmd.source, now):
+            return False
+        if self.mode == "lockstep":
+            return self._offer_lockstep(cmd, now)
+        self._offer_realtime(cmd, now)
+        return False
+
+    def _follows(self, source: str, now: float) -> bool:
+        if self.source is None or source == self.source:
+            self.source, self.source_wall = source, now
+            return True
+        if now - self.source_wall > self.source_timeout:
+            self.on_event("warning", f"following commands from {source!r} now ({self.source!r} has been silent "
+                                     f"for {now - self.source_wall:.2f} s)")
+            self.source, self.source_wall = source, now
+            return True
+        self.counts["foreign"] += 1
+        if source not in self.foreign_sources and len(self.foreign_sources) < 16:
+            self.foreign_sources.add(source)
+            self.on_event("warning", f"a second publisher of commands ({source!r}) while following {self.source!r}: "
+                                     "its commands are counted as foreign and not applied")
+        return False
+
+    def _stamp_rejected(self, stamp: int, current: int) -> None:
+        if stamp == self.answered_ns:
+            self.counts["duplicate"] += 1
+        elif stamp > current:
+            self.counts["future"] += 1
+        else:
+            self.counts["stale"] += 1
+
+    def _offer_lockstep(self, cmd: Command, now: float) -> bool:
+        if cmd.stamp_ns != self.plant.time_ns:
+            self._stamp_rejected(cmd.stamp_ns, self.plant.time_ns)
+            return False
+        if self.wall_start is None:
+            self.wall_start = now
+        self.tau, self.answered_ns = cmd.tau, cmd.stamp_ns
+        self._advance()
+        self._check_done(now)
+        return True
+
+    def _offer_realtime(self, cmd: Command, now: float) -> None:
+        sent = self.sent_wall.get(cmd.stamp_ns)
+        if cmd.stamp_ns <= self.answered_ns or sent is None:
+            self._stamp_rejected(cmd.stamp_ns, self.plant.time_ns)
+            return
+        self.latencies.append(now - sent)
+        self.tau, self.answered_ns, self.last_command_wall = cmd.tau, cmd.stamp_ns, now
+        if self.phase is Phase.WAITING:
+            self.rt_origin, self.wall_start = (now, self.plant.k), now
+            self._release()
+
+    # ----- stepping -------------------------------------------------------------------------
+    def _advance(self) -> None:
+        """One control period with ``self.tau``; the safety brake keeps an insane result out."""
+        plant = self.plant
+        q, qd = plant.q, plant.qd
+        plant.advance(self.tau)
+        problem = self.safe.violation(plant.q, plant.qd) if self.safe is not None else None
+        if problem is None:
+            if self.phase is not Phase.RUNNING:
+                self._release()
+            return
+        plant.q, plant.qd = q, np.zeros_like(qd)
+        self.counts["brake_steps"] += 1
+        self.hold(f"{problem} under command {np.round(self.tau, 6).tolist()}; the arm is held")
+
+    def _check_done(self, now: float) -> bool:
+        if self.duration_ns > 0 and self.plant.time_ns >= self.duration_ns:
+            self.phase, self.hold_reason, self.wall_end = Phase.DONE, "", now
+            self.on_event("info", f"duration reached at t={self.plant.time:g} s after {self.plant.k} steps")
+            return True
+        return False
+
+    def note_sent(self, stamp_ns: int) -> None:
+        """Realtime: the state stamped ``stamp_ns`` went out now (for latency and stamp checks)."""
+        if self.mode == "realtime":
+            self.sent_wall[stamp_ns] = self.clock()
+            if len(self.sent_wall) > SENT_KEEP:
+                self.sent_wall.pop(next(iter(self.sent_wall)))
+
+    def next_deadline(self) -> float | None:
+        """Realtime: wall time at which the next period falls due (None before the start)."""
+        if self.rt_origin is None:
+            return None
+        origin_wall, origin_k = self.rt_origin
+        return origin_wall + (self.plant.k - origin_k + 1) * ns_to_seconds(self.plant.period_ns)
+
+    def tick(self) -> int:
+        """Realtime: step every period due by now (late ones count as deadline misses)."""
+        if self.rt_origin is None or self.phase is Phase.DONE:
+            return 0
+        now = self.clock()
+        origin_wall, origin_k = self.rt_origin
+        due = origin_k + int((now - origin_wall) / ns_to_seconds(self.plant.period_ns)) - self.plant.k
+        if due <= 0:
+            return 0
+        self.counts["deadline_misses"] += due - 1
+        for _ in range(due):
+            if now - self.last_command_wall > self.command_timeout:
+                self.hold(f"no command for over {self.command_timeout * 1e3:.0f} ms")
+                self.plant.hold()
+            else:
+                self._advance()
+            if self._check_done(now):
+                break
+        return due
+
+    # ----- report ---------------------------------------------------------------------------
+    def summary(self) -> dict:
+        """The run as data: phase, counters, timing (what /fault_status and the run summary say)."""
+        end = self.wall_end if self.wall_end is not None else self.clock()
+        wall = end - self.wall_start if self.wall_start is not None else 0.0
+        steps = self.plant.k
+        out = {"mode": self.mode, "state": self.phase.value, "hold_reason": self.hold_reason,
+               "time": self.plant.time, "steps": steps, **self.counts,
+               "followed_source": self.source, "foreign_sources": sorted(self.foreign_sources),
+               "wall_s": wall, "steps_per_s": steps / wall if wall > 0 else None}
+        if self.mode == "realtime":
+            out["late_fraction"] = self.counts["deadline_misses"] / steps if steps else None
+            if self.latencies:
+                lat = np.array(self.latencies) * 1e3
+                out.update(latency_p50_ms=float(np.percentile(lat, 50)), latency_p99_ms=float(np.percentile(lat, 99)),
+                           latency_max_ms=float(lat.max()), latency_samples=int(lat.size))
+        return out
