@@ -63,11 +63,13 @@ def signal_from_params(flat: dict[str, Any], prefix: str) -> Signal:
     kwargs = {k: flat[f"{prefix}.{k}"] for k in SIGNAL_KEYS if f"{prefix}.{k}" in flat}
     for k in ("offset", "amplitude", "omega", "phase"):
         if k in kwargs:
-            try:
-                kwargs[k] = float(kwargs[k])
-            except (TypeError, ValueError):
-                raise FaultError(f"{prefix}.{k} must be a number, got {kwargs[k]!r}") from None
-    return Signal(**kwargs)
+            if isinstance(kwargs[k], bool) or not isinstance(kwargs[k], (int, float)):
+                raise FaultError(f"parameter {prefix}.{k} = {kwargs[k]!r} is not allowed: it must be a number")
+            kwargs[k] = float(kwargs[k])
+    try:
+        return Signal(**kwargs)
+    except FaultError as exc:
+        raise FaultError(f"parameters {prefix}.*: {exc}") from None
 
 
 def joint_index(joint: Any, joint_names: list[str]) -> int:
@@ -92,12 +94,13 @@ def fault_from_params(flat: dict[str, Any], joint_names: list[str], now: float =
     if isinstance(raw_onset, bool) or not isinstance(raw_onset, (int, float)):
         raise FaultError(f"parameter fault.onset = {raw_onset!r} is not allowed: fault.onset must be a number")
     onset = float(raw_onset) + (now if mode == "relative" else 0.0)
-    fault = ActuatorFault(
-        joint=joint_index(flat.get("fault.joint", joint_names[0]), joint_names),
-        onset=onset,
-        rho=signal_from_params(flat, "fault.rho"),
-        bias=signal_from_params(flat, "fault.bias"),
-    )
+    joint = joint_index(flat.get("fault.joint", joint_names[0]), joint_names)
+    rho, bias = signal_from_params(flat, "fault.rho"), signal_from_params(flat, "fault.bias")
+    try:
+        fault = ActuatorFault(joint=joint, onset=onset, rho=rho, bias=bias)
+    except FaultError as exc:
+        raise FaultError(f"fault.rho (form {rho.form}, offset {rho.offset:g}, amplitude {rho.amplitude:g}) "
+                         f"is not allowed: {exc}") from None
     return FaultSet([fault], n=len(joint_names)) if flat.get("fault.enabled", False) else FaultSet()
 
 

@@ -57,6 +57,8 @@ def simulate(scenario: Scenario, law: ControlLaw | None = None,
     ``switches``: (t, law name) pairs; at the first sample with time >= t the law is switched as
     the controller node does (:class:`~ftc_ros.laws.switching.LawSwitcher`, ``blend_time``).
     """
+    if not scenario.duration > 0:
+        raise ValueError(f"duration must be > 0 s to simulate, got {scenario.duration:g}")
     law = law or make_law(scenario.law_name, scenario.model, scenario.params, scenario.control_period)
     first_law = law.name
     switcher = LawSwitcher(law, blend_time)

@@ -175,7 +175,7 @@ def test_experiment_with_a_crashing_child_fails_and_leaves_no_process(tmp_path):
     res = experiment(tmp_path, "--laws", "ftsmc", "--duration", "1", "--set", "ftsmc.lam=[0.6, 0.6]",
                      "--domain-id", str(os.getpid() % 50 + 170), env=env, timeout=120)
     assert res.returncode != 0
-    assert "controller_node" in res.stderr and "exited with code" in res.stderr
+    assert "controller_node" in res.stderr and "exit code 2" in res.stderr and "ftsmc.lam" in res.stderr
     time.sleep(0.5)
     leftovers = []
     for proc in Path("/proc").iterdir():

@@ -12,6 +12,7 @@ from pathlib import Path
 
 import numpy as np
 import yaml
+from mcap.exceptions import McapError
 from mcap.reader import make_reader
 from mcap_ros2.decoder import DecoderFactory
 
@@ -22,6 +23,38 @@ from ..topics import SIGNAL_TOPICS
 
 NS = 1_000_000_000
 TOPIC_TO_SIGNAL = {f"/controller/{v}": k for k, v in SIGNAL_TOPICS.items()}
+MCAP_MAGIC = b"\x89MCAP0\r\n"
+
+
+class BagError(ValueError):
+    """A bag that cannot be read as it is, with what is wrong and what to do."""
+
+
+def check_bag(bag: str | Path):
+    """The summary of a complete MCAP file, or :class:`BagError` saying what is wrong.
+
+    A file that starts like MCAP but has no summary is an unfinished recording (a recorder that
+    was killed, a full disk): ``ftc-ros reindex`` rebuilds what it lacks from what is on disk.
+    """
+    path = mcap_path(bag)
+    size = path.stat().st_size
+    if size == 0:
+        raise BagError(f"{path}: empty file (0 bytes): nothing was recorded")
+    with open(path, "rb") as f:
+        if f.read(len(MCAP_MAGIC)) != MCAP_MAGIC:
+            raise BagError(f"{path}: not an MCAP file (it does not start with the MCAP magic bytes)")
+        f.seek(0)
+        try:
+            summary = make_reader(f).get_summary()
+        except (McapError, ValueError, EOFError, OSError) as exc:
+            summary, why = None, f" ({type(exc).__name__})"
+        else:
+            why = ""
+    if summary is None:
+        where = path.parent if path.parent.name and path.name.startswith(path.parent.name) else path
+        raise BagError(f"{path}: an unfinished recording, without summary and index{why} (a killed recorder or "
+                       f"a full disk); rebuild them with: ftc-ros reindex {where}")
+    return summary
 
 
 def mcap_path(bag: str | Path) -> Path:
@@ -39,6 +72,7 @@ def mcap_path(bag: str | Path) -> Path:
 
 def read_metadata(bag: str | Path) -> dict[str, dict[str, str]]:
     """All MCAP metadata records, name -> {key: value}."""
+    check_bag(bag)
     with open(mcap_path(bag), "rb") as f:
         return {m.name: dict(m.metadata) for m in make_reader(f).iter_metadata()}
 

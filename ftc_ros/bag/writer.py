@@ -74,10 +74,10 @@ class BagWriter:
     """A bag directory ``<dir>/`` with ``<dir-name>_0.mcap`` and ``metadata.yaml``."""
 
     def __init__(self, bag_dir: str | Path, chunk_size: int = DEFAULT_CHUNK_BYTES,
-                 compression: CompressionType = CompressionType.ZSTD):
+                 compression: CompressionType = CompressionType.ZSTD, file_name: str | None = None):
         self.dir = Path(bag_dir)
         self.dir.mkdir(parents=True, exist_ok=True)
-        self.path = self.dir / f"{self.dir.name}_0.mcap"
+        self.path = self.dir / (file_name or f"{self.dir.name}_0.mcap")
         self.stream = _DirectStream(self.path)
         self.writer = Writer(self.stream, chunk_size=chunk_size, compression=compression)
         self.writer.start(profile="ros2", library="ftc_ros recorder (rosbag2-compatible)")
@@ -86,14 +86,17 @@ class BagWriter:
         self.first_ns: int | None = None
         self.last_ns = 0
         self.closed = False
+        self.run_metadata_written = False
 
-    def add_topic(self, name: str, type_name: str, qos_profiles: list[dict], type_hash: str = "") -> int:
+    def add_topic(self, name: str, type_name: str, qos_profiles: list[dict] | str, type_hash: str = "",
+                  schema_data: bytes | None = None) -> int:
+        """A channel for ``name``; ``qos_profiles`` as dicts, or already as rosbag2's YAML text."""
         if name in self.topics:
             return self.topics[name].channel_id
         if type_name not in self.schemas:
             self.schemas[type_name] = self.writer.register_schema(
-                name=type_name, encoding="ros2msg", data=schema_text(type_name).encode())
-        qos = qos_yaml(qos_profiles)
+                name=type_name, encoding="ros2msg", data=schema_data or schema_text(type_name).encode())
+        qos = qos_profiles if isinstance(qos_profiles, str) else qos_yaml(qos_profiles)
         cid = self.writer.register_channel(topic=name, message_encoding="cdr", schema_id=self.schemas[type_name],
                                            metadata={"offered_qos_profiles": qos, "topic_type_hash": type_hash})
         self.topics[name] = _Topic(cid, name, type_name, qos, type_hash)
@@ -106,6 +109,16 @@ class BagWriter:
         if self.first_ns is None or log_ns < self.first_ns:
             self.first_ns = log_ns
         self.last_ns = max(self.last_ns, log_ns)
+
+    def flush(self) -> None:
+        """End the chunk in progress and hand it to the OS: a killed recorder loses only what came
+        after the last flush (``ftc-ros reindex`` rebuilds the summary of what is on disk)."""
+        self.writer.flush()
+
+    def add_run_metadata(self, run_metadata: dict[str, str]) -> None:
+        """The run's ``ftc_ros`` metadata record, written at once (a killed recording keeps it)."""
+        self.writer.add_metadata("ftc_ros", {k: str(v) for k, v in run_metadata.items()})
+        self.run_metadata_written = True
 
     def bag_metadata(self) -> dict:
         start = self.first_ns or 0
@@ -132,9 +145,12 @@ class BagWriter:
             return
         self.closed = True
         info = self.bag_metadata()
-        if run_metadata:
-            self.writer.add_metadata("ftc_ros", {k: str(v) for k, v in run_metadata.items()})
+        if run_metadata and not self.run_metadata_written:
+            self.add_run_metadata(run_metadata)
         self.writer.add_metadata("rosbag2", {"serialized_metadata": yaml.safe_dump(info, sort_keys=False)})
         self.writer.finish()
         self.stream.close()
-        (self.dir / "metadata.yaml").write_text(yaml.safe_dump(info, sort_keys=False))
+        self.write_metadata_yaml(info)
+
+    def write_metadata_yaml(self, info: dict | None = None) -> None:
+        (self.dir / "metadata.yaml").write_text(yaml.safe_dump(info or self.bag_metadata(), sort_keys=False))

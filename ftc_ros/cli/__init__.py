@@ -15,6 +15,7 @@ ROS_COMMANDS = {
     "report": "ftc_ros.cli.report",
     "play": "ftc_ros.cli.play",
     "param": "ftc_ros.cli.param",
+    "reindex": "ftc_ros.bag.reindex",
 }
 
 
@@ -26,8 +27,8 @@ def build_parser() -> argparse.ArgumentParser:
         try:
             mod = __import__(module, fromlist=["register"])
         except ImportError as exc:  # the command exists, but this install lacks what it needs
-            p = sub.add_parser(name, help=f"(unavailable: {exc})")
-            p.set_defaults(func=lambda args, exc=exc: _unavailable(exc))
+            p = sub.add_parser(name, help=f"(unavailable: {exc})", add_help=False)
+            p.set_defaults(func=lambda args, exc=exc: _unavailable(exc), unavailable=True)
             continue
         mod.register(sub)
     return parser
@@ -39,7 +40,10 @@ def _unavailable(exc: Exception) -> int:
 
 
 def main(argv: list[str] | None = None) -> int:
-    args = build_parser().parse_args(argv)
+    parser = build_parser()
+    args, extra = parser.parse_known_args(argv)
+    if extra and not getattr(args, "unavailable", False):   # an unavailable command says why, not this
+        parser.error(f"unrecognized arguments: {' '.join(extra)}")
     try:
         return int(args.func(args) or 0)
     except (ValueError, FileNotFoundError) as exc:

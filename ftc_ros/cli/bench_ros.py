@@ -8,19 +8,16 @@
 
 from __future__ import annotations
 
-import re
 import subprocess
 import sys
 import tempfile
 import time
 from pathlib import Path
 
-from .procs import graph_env, start_node, stop
+import yaml
 
-RATE_RE = re.compile(r"after (\d+) steps in ([0-9.]+) s wall \(([0-9.]+) steps/s\)")
-RT_RE = re.compile(r"deadline misses (\d+) \(([0-9.]+)%\); command latency p50 ([0-9.]+) ms p99 ([0-9.]+) ms "
-                   r"max ([0-9.]+) ms")
-REC_RE = re.compile(r"wrote .* \((\d+) messages")
+from .experiment import read_summary
+from .procs import graph_env, start_node, stop
 
 
 def echo_rate(domain: int, count: int = 3000, extra_env: dict | None = None) -> float:
@@ -36,38 +33,36 @@ def echo_rate(domain: int, count: int = 3000, extra_env: dict | None = None) -> 
 
 
 def run_loop(domain: int, law: str = "nn_stsmc", duration: float = 4.0, plant_args: list[str] = (),
-             record: bool = False, extra_env: dict | None = None, recorder_args: list[str] = ()) -> dict:
-    """One run of the graph; returns what the plant (and recorder) logged."""
+             record: bool = False, extra_env: dict | None = None, recorder_args: list[str] = (),
+             keep: Path | None = None) -> dict:
+    """One run of the graph; returns the plant's run summary (its ``summary_file``, data, not log
+    text), plus ``recorded`` (the bag's metadata.yaml message count) with ``record``."""
     env = graph_env(domain, extra_env)
     with tempfile.TemporaryDirectory() as tmp:
-        log, rec_log = Path(tmp) / "plant.log", Path(tmp) / "rec.log"
+        out = keep or Path(tmp)
+        summary_file, bag = out / "plant_summary.json", out / "bag"
         others = [start_node("trajectory_node", ["-p", "use_sim_time:=true"], env),
                   start_node("controller_node", ["-p", "use_sim_time:=true", "-p", f"control_law:={law}"], env)]
         recorder = None
         if record:
-            recorder = start_node("recorder_node", ["-p", f"output:={tmp}/bag", *recorder_args], env, rec_log)
+            recorder = start_node("recorder_node", ["-p", f"output:={bag}", *recorder_args], env, out / "rec.log")
         subs = 2 if record else 1
         plant = start_node("plant_node", ["-p", f"duration:={duration}", "-p", f"wait_for_subscribers:={subs}",
-                                          *plant_args], env, log)
+                                          "-p", f"summary_file:={summary_file}", *plant_args], env, out / "plant.log")
         try:
             plant.wait(timeout=120 + 20 * duration)
         finally:
             stop([plant, *others])
             if recorder:
                 stop([recorder], timeout=30)
-        text = log.read_text()
-        m = RATE_RE.search(text)
-        if not m:
-            raise RuntimeError(f"plant did not report a rate:\n{text[-2000:]}")
-        out = {"steps": int(m.group(1)), "wall": float(m.group(2)), "rate": float(m.group(3))}
-        rt = RT_RE.search(text)
-        if rt:
-            out.update(misses=int(rt.group(1)), miss_pct=float(rt.group(2)), p50=float(rt.group(3)),
-                       p99=float(rt.group(4)), max=float(rt.group(5)))
+        summary = read_summary(summary_file)
+        if not summary or summary.get("state") != "done":
+            raise RuntimeError(f"the plant did not finish its run:\n{(out / 'plant.log').read_text()[-2000:]}")
         if record:
-            rm = REC_RE.search(rec_log.read_text())
-            out["recorded"] = int(rm.group(1)) if rm else 0
-        return out
+            info = yaml.safe_load((bag / "metadata.yaml").read_text())["rosbag2_bagfile_information"]
+            summary["recorded"] = info["message_count"]
+            summary["bag"] = str(bag)
+        return summary
 
 
 def run_ros_bench(domain: int = 60, duration: float = 5.0, realtime_s: float = 60.0) -> str:
@@ -80,25 +75,26 @@ def run_ros_bench(domain: int = 60, duration: float = 5.0, realtime_s: float = 6
                                             ("lockstep, `nn_stsmc`, light physics (1 RK4 step per period)",
                                              "nn_stsmc", light)]):
         r = run_loop(domain + 1 + i, law, duration, args)
-        rows.append(f"| {label} | {r['rate']:,.0f} | {r['rate'] / rt:.2f} |")
+        rows.append(f"| {label} | {r['steps_per_s']:,.0f} | {r['steps_per_s'] / rt:.2f} |")
     rt2 = echo_rate(domain + 9)
     rows.append(f"| bare rclpy round trip again (drift check) | {rt2:,.0f} | {rt2 / rt:.2f} |")
     rows += ["", "| recorder (`nn_stsmc` lockstep), pairs run back to back | without [steps/s] | with [steps/s] | "
              "slowdown | recorded msg/s |", "| --- | --- | --- | --- | --- |"]
     slowdowns = []
-    variants = [("send times (default)", []), ("send_times:=false", ["-p", "send_times:=false"])] * 2
-    for i, (label, rec_args) in enumerate(variants):
+    for i, label in enumerate(["pair 1", "pair 2", "pair 3"]):
         base = run_loop(domain + 20 + 2 * i, "nn_stsmc", duration)
-        rec = run_loop(domain + 21 + 2 * i, "nn_stsmc", duration, record=True, recorder_args=rec_args)
+        rec = run_loop(domain + 21 + 2 * i, "nn_stsmc", duration, record=True)
         slowdowns.append((label, 1 - rec["rate"] / base["rate"]))
-        rows.append(f"| {label} | {base['rate']:,.0f} | {rec['rate']:,.0f} | {slowdowns[-1][1]:.1%} | "
-                    f"{rec['recorded'] / rec['wall']:,.0f} |")
+        rows.append(f"| {label} | {base['steps_per_s']:,.0f} | {rec['steps_per_s']:,.0f} | {slowdowns[-1][1]:.1%} | "
+                    f"{rec['recorded'] / rec['wall_s']:,.0f} |")
     if realtime_s > 0:
-        r = run_loop(domain + 10, "nn_stsmc", realtime_s, ["-p", "mode:=realtime"])
-        rows += ["", f"Realtime at 1 kHz for {realtime_s:g} s (`nn_stsmc`): {r['steps']} steps in {r['wall']:.1f} s; "
-                 f"command latency p50 {r.get('p50', float('nan')):.3f} ms, p99 {r.get('p99', float('nan')):.3f} ms, "
-                 f"max {r.get('max', float('nan')):.3f} ms; deadline misses {r.get('misses', 0)} "
-                 f"({r.get('miss_pct', 0):.2f} % of periods)."]
+        r = run_loop(domain + 10, "nn_stsmc", realtime_s, ["-p", "mode:=realtime"], record=True)
+        rows += ["", f"Realtime at 1 kHz for {realtime_s:g} s (`nn_stsmc`, recorder on): {r['steps']} steps in "
+                 f"{r['wall_s']:.1f} s; {r['published_states']} states published; command latency "
+                 f"p50 {r.get('latency_p50_ms') or float('nan'):.3f} ms, "
+                 f"p99 {r.get('latency_p99_ms') or float('nan'):.3f} ms, "
+                 f"max {r.get('latency_max_ms') or float('nan'):.3f} ms; deadline misses {r['deadline_misses']} "
+                 f"({100 * (r.get('late_fraction') or 0):.2f} % of periods)."]
     return "\n".join(rows)
 
 

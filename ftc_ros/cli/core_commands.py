@@ -2,17 +2,19 @@
 
 from __future__ import annotations
 
-import json
 import multiprocessing
 import sys
 from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
+import yaml
+
+from .. import jsonio
 from ..laws import LAWS
 from ..scenario import Scenario, load_params_file
 from ..simulator import SimResult, simulate
 from ..tables import metrics_markdown, table2_markdown
-from .overrides import apply_overrides, parse_override
+from .overrides import apply_overrides
 
 
 def add_scenario_options(p) -> None:
@@ -28,6 +30,10 @@ def add_scenario_options(p) -> None:
 def scenario_params(args, law: str) -> dict:
     flat = load_params_file(args.params_file)
     flat["control_law"] = law
+    for option in ("duration", "control_period"):
+        value = getattr(args, option)
+        if value is not None and not (value > 0 and value < 1e6):
+            raise ValueError(f"--{option.replace('_', '-')} must be a positive number of seconds, got {value:g}")
     if args.duration is not None:
         flat["duration"] = args.duration
     if args.control_period is not None:
@@ -76,8 +82,7 @@ def cmd_simulate(args) -> int:
         from ..figures import write_figures
         write_figures({r.law: r for r in results}, Path(args.plots))
     if args.json:
-        json.dump({"runs": summaries}, sys.stdout, indent=1)
-        print()
+        print(jsonio.dumps({"runs": summaries}))
         return 0
     print(f"Table 2 (MSE, rad^2): ours from `ftc-ros simulate`, {summaries[0]['samples']} samples, "
           f"{summaries[0]['duration_s']:g} s")
@@ -90,16 +95,27 @@ def cmd_simulate(args) -> int:
     return 0
 
 
+def parse_values(text: str) -> list:
+    """``--values``: a YAML flow list without its brackets, e.g. ``0.1,0.2`` or ``[80,80,110],[100,100,130]``."""
+    try:
+        values = yaml.safe_load(f"[{text}]")
+    except yaml.YAMLError as exc:
+        raise ValueError(f"--values {text!r} is not a comma-separated list of values (YAML flow style): "
+                         f"{str(exc).splitlines()[0]}") from None
+    if not values:
+        raise ValueError("--values needs at least one value")
+    return values
+
+
 def cmd_sweep(args) -> int:
     name = args.param
-    values = [parse_override(f"{name}={v}")[1] for v in args.values.split(",")]
+    values = parse_values(args.values)
     base = scenario_params(args, args.law)
     sets = [dict(base, **{name: v}) for v in values]
     results = run_many(sets, args.jobs, label=lambda f: f"{args.law} {name}={f[name]}")
     rows = [{"value": v, **r.summary("simulate")} for v, r in zip(values, results)]
     if args.json:
-        json.dump({"law": args.law, "param": name, "runs": rows}, sys.stdout, indent=1)
-        print()
+        print(jsonio.dumps({"law": args.law, "param": name, "runs": rows}))
         return 0
     joints = list(rows[0]["mse"])
     print(f"| {name} | " + " | ".join(f"MSE {j}" for j in joints) + " | " +

@@ -10,13 +10,13 @@ A child that dies makes the run stop with its log and a non-zero exit, with no p
 from __future__ import annotations
 
 import json
-import re
 import sys
 import time
 from pathlib import Path
 
 import yaml
 
+from .. import jsonio
 from ..bag.reader import read_run
 from ..laws import LAWS
 from ..report import write_report
@@ -25,7 +25,6 @@ from ..scenario import load_params_file
 from ..tables import table2_markdown
 from .procs import graph_env, start_node, stop
 
-PROGRESS_RE = re.compile(r"progress t=([0-9.]+)")
 DOMAIN_DEFAULT = 42
 
 
@@ -66,36 +65,50 @@ def run_law(law: str, out: Path, duration: float, params_file: Path, env: dict, 
         procs["controller"] = start_node("controller_node", [*common, "-p", "use_sim_time:=true", "-p",
                                                              f"control_law:={law}"], env, logs["controller"])
         procs["plant"] = start_node("plant_node", [*common, "-p", f"duration:={duration}", "-p",
-                                                   "wait_for_subscribers:=2"], env, logs["plant"])
-        _wait_for_plant(law, procs, logs, duration, timeout)
+                                                   "wait_for_subscribers:=2", "-p",
+                                                   f"summary_file:={run_dir / 'plant_summary.json'}"],
+                                    env, logs["plant"])
+        _wait_for_plant(law, procs, logs, duration, timeout, run_dir / "plant_summary.json")
     finally:
         order = [procs[k] for k in ("plant", "controller", "trajectory") if k in procs]
         stop(order)
         if "recorder" in procs:
             stop([procs["recorder"]], timeout=30)
     rc = procs["recorder"].returncode
-    if rc not in (0, -2):
-        raise ChildFailed(f"recorder exited with {rc}:\n{_tail(logs['recorder'])}")
+    if rc != 0:
+        raise ChildFailed(f"recorder_node exited with code {rc}; its log {logs['recorder']} ends:\n"
+                          f"{_tail(logs['recorder'])}")
     return bag
 
 
-def _wait_for_plant(law, procs, logs, duration, timeout) -> None:
-    start, shown = time.monotonic(), -1
+def read_summary(path: Path) -> dict | None:
+    """The plant's run summary (``summary_file``), None while there is none yet."""
+    try:
+        return json.loads(path.read_text())
+    except (OSError, ValueError):
+        return None
+
+
+def _wait_for_plant(law, procs, logs, duration, timeout, summary_file: Path) -> None:
+    """Until the plant is done; a node that dies stops the run, naming it and its log."""
+    start, shown = time.monotonic(), None
     while True:
         for name, p in procs.items():
             rc = p.poll()
             if rc is None or (name == "plant" and rc == 0):
                 continue
-            raise ChildFailed(f"{name}_node of the {law} run exited with code {rc}:\n{_tail(logs[name])}")
+            raise ChildFailed(f"{name}_node of the {law} run died (exit code {rc}); its log {logs[name]} ends:\n"
+                              f"{_tail(logs[name])}")
         if procs["plant"].poll() == 0:
             print(f"\r  {law}: {duration:g}/{duration:g} s of sim time done{' ' * 20}", file=sys.stderr)
             return
-        found = PROGRESS_RE.findall(logs["plant"].read_text(errors="replace")) if logs["plant"].exists() else []
-        if found and int(float(found[-1])) != shown:
-            shown = int(float(found[-1]))
-            rate = float(found[-1]) / max(1e-9, time.monotonic() - start)
-            print(f"\r  {law}: t = {float(found[-1]):5.1f}/{duration:g} s ({rate:.2f}x real time)",
-                  end="", file=sys.stderr, flush=True)
+        summary = read_summary(summary_file) or {}
+        t = summary.get("time")
+        if t is not None and int(t) != shown:
+            shown = int(t)
+            held = f", held: {summary['hold_reason']}" if summary.get("state") == "held" else ""
+            print(f"\r  {law}: t = {t:5.1f}/{duration:g} s ({t / max(1e-9, time.monotonic() - start):.2f}x real "
+                  f"time){held}", end="", file=sys.stderr, flush=True)
         if time.monotonic() - start > timeout:
             raise ChildFailed(f"the {law} run did not finish in {timeout:g} s:\n{_tail(logs['plant'])}")
         time.sleep(0.2)
@@ -106,6 +119,12 @@ def cmd_experiment(args) -> int:
     bad = [n for n in laws if n not in LAWS]
     if bad:
         raise ValueError(f"unknown control law(s) {bad}; valid laws: {', '.join(LAWS)}")
+    if args.duration is not None and not (args.duration > 0 and args.duration < 1e6):
+        raise ValueError(f"--duration must be > 0 s of sim time, got {args.duration:g}")
+    if Path(args.out).exists() and not Path(args.out).is_dir():
+        raise ValueError(f"--out {args.out} is a file, not a directory")
+    if not args.timeout > 0:
+        raise ValueError(f"--timeout must be > 0 s, got {args.timeout:g}")
     params_file = Path(args.params_file) if args.params_file else default_params_file()
     duration = args.duration if args.duration is not None else float(load_params_file(params_file)["duration"])
     out = Path(args.out)
@@ -126,7 +145,7 @@ def cmd_experiment(args) -> int:
     summaries = [r.summary() for r in runs.values()]
     how = "ftc-ros experiment --out " + str(out) + (f" --duration {args.duration:g}" if args.duration else "")
     report = write_report(runs, summaries, out, "ftc_ros: the paper's experiment over ROS 2", how)
-    (out / "table2.json").write_text(json.dumps({"runs": summaries}, indent=1))
+    (out / "table2.json").write_text(jsonio.dumps({"runs": summaries}))
     print(f"\nTable 2 (MSE, rad^2), ours over ROS / paper ({summaries[0]['samples']} samples each):")
     print(table2_markdown(summaries))
     print(f"\nbags, figures and {report} are under {out}/", file=sys.stderr)

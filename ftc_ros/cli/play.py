@@ -14,7 +14,7 @@ import time
 
 from mcap.reader import make_reader
 
-from ..bag.reader import mcap_path
+from ..bag.reader import check_bag, mcap_path
 
 
 def _msg_class(type_name: str):
@@ -35,18 +35,16 @@ def play(bag: str, rate: float = 1.0, topics: list[str] | None = None, loop: boo
     """Replay; returns the number of messages published."""
     import rclpy
     from rclpy.duration import Duration
+    from rclpy.signals import SignalHandlerOptions
     if not rate > 0:
         raise ValueError(f"--rate must be > 0, got {rate}")
     path = mcap_path(bag)
-    rclpy.init()
+    summary = check_bag(path)   # a bad or unfinished file: one line saying what is wrong
+    rclpy.init(signal_handler_options=SignalHandlerOptions.NO)   # Ctrl-C: KeyboardInterrupt, then a clean stop
     node = rclpy.create_node("ftc_ros_player")
     pubs: dict[int, object] = {}
     sent = 0
     try:
-        with open(path, "rb") as f:
-            summary = make_reader(f).get_summary()
-        if summary is None:
-            raise ValueError(f"{path} has no summary (unfinished recording?)")
         channels = {cid: ch for cid, ch in summary.channels.items() if not topics or ch.topic in topics}
         for cid, ch in channels.items():
             type_name = summary.schemas[ch.schema_id].name
@@ -66,7 +64,8 @@ def play(bag: str, rate: float = 1.0, topics: list[str] | None = None, loop: boo
         pass
     finally:
         node.destroy_node()
-        rclpy.shutdown()
+        if rclpy.ok():
+            rclpy.shutdown()
     return sent
 
 

@@ -2,10 +2,10 @@
 
 from __future__ import annotations
 
-import json
 import sys
 from pathlib import Path
 
+from .. import jsonio
 from ..bag.reader import read_run
 from ..report import write_report
 from ..tables import metrics_markdown, table2_markdown
@@ -23,8 +23,7 @@ def cmd_report(args) -> int:
                               "ftc-ros report " + " ".join(args.bags) + f" --plots {args.plots}")
         print(f"figures and {report} written", file=sys.stderr)
     if args.json:
-        json.dump({"runs": summaries}, sys.stdout, indent=1)
-        print()
+        print(jsonio.dumps({"runs": summaries}))
         return 0
     print(table2_markdown(summaries))
     print()

@@ -21,7 +21,7 @@ from ..laws import LAWS, gains_for, law_class
 from ..laws.switching import LawSwitcher
 from ..messages import order_by_name, reference_samples
 from ..model import RobotModel
-from ..params import CONTROLLER_RULES, check_controller, describe
+from ..params import CONTROLLER_RULES, check, check_controller, describe
 from ..resources import default_urdf
 from ..timebase import ns_to_seconds
 from ..topics import SIGNAL_TOPICS
@@ -72,6 +72,7 @@ class ControllerNode(Node):
         self.defaults = controller_defaults()
         declare_all(self, self.defaults, ("control_period", "robot_description_file"), controller_docs())
         flat = merged_with(self, self.defaults, [])
+        check(CONTROLLER_RULES, flat)
         self.model = RobotModel(flat["robot_description_file"] or default_urdf())
         check_controller(flat, self.model.n)
         self.names = self.model.joint_names

@@ -10,7 +10,6 @@ command that answers the current state (deterministic, the numbers of ``ftc-ros 
 
 from __future__ import annotations
 
-import json
 import os
 import sys
 import time
@@ -22,6 +21,7 @@ from rclpy.node import Node
 from rosgraph_msgs.msg import Clock as ClockMsg
 from sensor_msgs.msg import JointState
 
+from .. import jsonio
 from ..messages import CommandError, command_from
 from ..params import PLANT_RULES, check, check_plant, describe
 from ..plant_run import Phase, PlantRun, SafeRange
@@ -243,7 +243,7 @@ class PlantNode(Node):
             return
         tmp = self.summary_path.with_name(self.summary_path.name + ".tmp")
         try:
-            tmp.write_text(json.dumps(self.summary(), indent=1))
+            tmp.write_text(jsonio.dumps(self.summary()))
             os.replace(tmp, self.summary_path)
         except OSError as exc:
             self.on_run_event("error", f"cannot write summary_file {self.summary_path}: {exc}")

@@ -1,10 +1,14 @@
 """recorder_node: records the run's topics to an MCAP bag, as ``ros2 bag record -s mcap`` would.
 
-Raw subscriptions (no deserialization on the hot path); message log time = receive time,
-publish time = send time; per-channel QoS and type hash taken from the publishers on the graph.
-Chunks are small and go straight to disk (a crash loses at most the last one); SIGINT or SIGTERM
-finish the file (summary, index, metadata). The run's parameters (fetched from /plant and
-/controller, plus an optional ``metadata_file``) go into an MCAP metadata record ``ftc_ros``.
+Raw subscriptions, drained in batches every ``batch_period`` (the recorder does not wake for
+each of the ~3,000 messages a second; the reliable queues of ``queue_depth`` hold them in
+between); message log time = receive time, publish time = send time; per-channel QoS and type
+hash taken from the publishers on the graph. The chunk in progress goes to disk at least every
+``flush_period``, so a killed recorder loses at most that much (``ftc-ros reindex`` rebuilds the
+summary); SIGINT or SIGTERM finish the file (summary, index, metadata). The run's parameters
+(fetched from /plant and /controller, plus an optional ``metadata_file``) go into an MCAP
+metadata record ``ftc_ros`` as soon as they are known. A write that fails (a full disk) is
+reported on /rosout; the recorder keeps what it wrote and exits with code 1.
 """
 
 from __future__ import annotations
@@ -26,12 +30,12 @@ from ..topics import RUN_TOPICS
 from .common import declare_all, node_main
 
 DEFAULTS = {"output": "", "topics": list(RUN_TOPICS), "metadata_file": "", "parameter_nodes": ["/plant", "/controller"],
-            "chunk_size": 128 * 1024, "send_times": True}
+            "chunk_size": 128 * 1024, "batch_period": 0.05, "flush_period": 0.5, "queue_depth": 5000}
 DOCS = {"output": "bag directory (default bag_<date>_<time>)", "topics": "topics to record",
         "metadata_file": "YAML of extra run metadata to store", "parameter_nodes": "nodes whose parameters are stored",
-        "send_times": "store each message's send time (SingleThreadedExecutor); false: publish time = receive "
-                      "time, with rclpy's faster EventsExecutor (read-only)"}
-RECORD_QOS = QoSProfile(depth=2000, reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST)
+        "chunk_size": "bytes of messages per MCAP chunk", "batch_period": "wall s between drains of the queues",
+        "flush_period": "wall s between writes of the chunk in progress to disk (what a kill may lose)",
+        "queue_depth": "messages each topic's reliable queue holds between drains"}
 LATCHED_QOS = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST,
                          durability=DurabilityPolicy.TRANSIENT_LOCAL)
 
@@ -62,37 +66,69 @@ class RecorderNode(Node):
                 raise FileNotFoundError(f"metadata_file not found: {path}")
             self.extra = {str(k): v if isinstance(v, str) else yaml.safe_dump(v) for k, v in
                           (yaml.safe_load(path.read_text()) or {}).items()}
+        for name in ("batch_period", "flush_period"):
+            if not 0 < get(name) <= 10:
+                raise ValueError(f"parameter {name} = {get(name)!r} is not allowed: {name} must be in (0, 10] s")
+        if get("queue_depth") < 1 or get("chunk_size") < 1024:
+            raise ValueError("queue_depth must be >= 1 and chunk_size >= 1024 bytes")
+        unknown = [t for t in get("topics") if t not in RUN_TOPICS]
+        if unknown:
+            raise ValueError(f"parameter topics: unknown topic(s) {unknown}; the recorder knows {list(RUN_TOPICS)}")
         self.bag = BagWriter(out, chunk_size=int(get("chunk_size")))
         self.param_nodes = list(get("parameter_nodes"))
-        self.send_times = bool(get("send_times"))
         self.params: dict[str, dict] = {}
         self.param_requests: dict[str, object] = {}
         self.param_clients: dict[str, AsyncParameterClient] = {}
-        self.done = False
+        self.done, self.exit_code, self.failed = False, 0, None
+        # The subscriptions live on a node that no executor waits on: nothing wakes per message;
+        # drain() takes what the queues hold, every batch_period.
+        self.inbox = Node("recorder_inbox", context=self.context)
+        record_qos = QoSProfile(depth=int(get("queue_depth")), reliability=ReliabilityPolicy.RELIABLE,
+                                history=HistoryPolicy.KEEP_LAST)
+        self.subs = []
         for topic in get("topics"):
-            type_name = RUN_TOPICS.get(topic)
-            if type_name is None:
-                raise ValueError(f"unknown topic {topic!r}: the recorder knows {list(RUN_TOPICS)}")
-            qos = LATCHED_QOS if topic == "/reference" else RECORD_QOS
-            self.create_subscription(get_message(type_name), topic, self._callback(topic, type_name), qos, raw=True)
+            type_name = RUN_TOPICS[topic]
+            qos = LATCHED_QOS if topic == "/reference" else record_qos
+            sub = self.inbox.create_subscription(get_message(type_name), topic, lambda _m: None, qos, raw=True)
+            self.subs.append((topic, type_name, sub))
+        self.create_timer(get("batch_period"), self.drain)
+        self.create_timer(get("flush_period"), self.flush)
         self.create_timer(0.5, self.fetch_parameters)
         self.get_logger().info(f"recording {len(get('topics'))} topics to {self.bag.path}")
 
-    def _callback(self, topic: str, type_name: str):
-        write = self.bag.write
+    def drain(self) -> None:
+        """Write every message waiting in the queues (log time = receive, publish time = send)."""
+        if self.failed is not None:
+            return
+        try:
+            for topic, type_name, sub in self.subs:
+                while True:
+                    taken = sub.handle.take_message(sub.msg_type, True)
+                    if taken is None:
+                        break
+                    data, info = taken
+                    if topic not in self.bag.topics:
+                        self.register(topic, type_name)
+                    now = time.time_ns()
+                    self.bag.write(topic, data, info.get("received_timestamp") or now,
+                                   info.get("source_timestamp") or now)
+        except OSError as exc:
+            self.fail(exc)
 
-        def with_info(data: bytes, info: dict) -> None:
-            if topic not in self.bag.topics:
-                self.register(topic, type_name)
-            write(topic, data, info.get("received_timestamp") or time.time_ns(),
-                  info.get("source_timestamp") or time.time_ns())
+    def flush(self) -> None:
+        if self.failed is None:
+            try:
+                self.bag.flush()
+            except OSError as exc:
+                self.fail(exc)
 
-        def without_info(data: bytes) -> None:  # EventsExecutor: no message info with raw messages
-            if topic not in self.bag.topics:
-                self.register(topic, type_name)
-            now = time.time_ns()
-            write(topic, data, now, now)
-        return with_info if self.send_times else without_info
+    def fail(self, exc: OSError) -> None:
+        """A write failed (full disk, I/O error): say so on /rosout, keep what is written, stop (exit 1)."""
+        self.failed, self.done, self.exit_code = exc, True, 1
+        total = sum(t.count for t in self.bag.topics.values())
+        self.get_logger().error(f"cannot write {self.bag.path}: {exc.strerror or exc}; stopping the recording. "
+                                f"What is on disk (up to the last complete chunk of {total} messages) is kept; "
+                                f"if the file cannot be finished, run: ftc-ros reindex {self.bag.dir}")
 
     def register(self, topic: str, type_name: str) -> None:
         infos = self.get_publishers_info_by_topic(topic)
@@ -114,8 +150,15 @@ class RecorderNode(Node):
 
     def _got_names(self, name, client, fut) -> None:
         names = list(fut.result().result.names)
-        client.get_parameters(names, callback=lambda f: self.params.__setitem__(
-            name, {k: parameter_value_to_python(v) for k, v in zip(names, f.result().values)}))
+        client.get_parameters(names, callback=lambda f: self._got_values(name, names, f))
+
+    def _got_values(self, name, names, fut) -> None:
+        self.params[name] = {k: parameter_value_to_python(v) for k, v in zip(names, fut.result().values)}
+        if len(self.params) == len(self.param_nodes) and self.failed is None:
+            try:   # into the bag at once: a killed recording keeps the run's parameters
+                self.bag.add_run_metadata(self.run_metadata())
+            except OSError as exc:
+                self.fail(exc)
 
     def run_metadata(self) -> dict[str, str]:
         meta = dict(self.extra)
@@ -128,16 +171,20 @@ class RecorderNode(Node):
         return meta
 
     def close(self) -> None:
-        self.bag.close(self.run_metadata())
+        self.drain()
+        try:
+            self.bag.close(self.run_metadata())
+        except OSError as exc:
+            self.fail(exc)
+            return
+        finally:
+            self.inbox.destroy_node()
         counts = {t.name: t.count for t in self.bag.topics.values()}
-        print(f"[recorder] wrote {self.bag.path} ({sum(counts.values())} messages: {counts})", flush=True)
+        self.get_logger().info(f"wrote {self.bag.path} ({sum(counts.values())} messages: {counts})")
 
 
 def main(argv: list[str] | None = None) -> int:
-    argv = sys.argv if argv is None else argv
-    single = "send_times:=false" not in " ".join(argv)   # message info needs SingleThreadedExecutor
-    return node_main("recorder_node", __doc__, lambda: DEFAULTS, RecorderNode, argv,
-                     SingleThreadedExecutor if single else None)
+    return node_main("recorder_node", __doc__, lambda: DEFAULTS, RecorderNode, argv, SingleThreadedExecutor, DOCS)
 
 
 if __name__ == "__main__":
