@@ -25,7 +25,7 @@ setup(
     extras_require={
         "sim": ["numpy", "pin", "pyyaml", "mcap", "mcap-ros2-support", "matplotlib"],
         "ros-wheels": ["ros-jazzy-rclpy[fastrtps]", "ros-jazzy-common-interfaces", "ros-jazzy-rosgraph-msgs"],
-        "test": ["pytest", "ruff", "wheel", "rosbags"],
+        "test": ["pytest", "ruff", "wheel", "rosbags", "hypothesis"],
     },
     zip_safe=False,
     maintainer="ftc_ros developers",

@@ -38,9 +38,11 @@ def _number(x: Any) -> bool:
     return isinstance(x, (int, float)) and not isinstance(x, bool) and math.isfinite(x)
 
 
-def at_least(lo: float, doc: str = "", unit: str = "", strict: bool = False) -> Rule:
+def at_least(lo: float, doc: str = "", unit: str = "", strict: bool = False, hi: float = 1e9) -> Rule:
+    """A finite number >= lo (> lo with ``strict``) and <= hi (default 1e9: no overflow downstream)."""
     word = ">" if strict else ">="
-    return Rule(f"a finite number {word} {lo:g}", lambda x: _number(x) and (x > lo if strict else x >= lo), doc, unit)
+    return Rule(f"a finite number {word} {lo:g} and <= {hi:g}",
+                lambda x: _number(x) and (x > lo if strict else x >= lo) and x <= hi, doc, unit)
 
 
 def integer_at_least(lo: int, doc: str = "") -> Rule:
@@ -86,16 +88,16 @@ PLANT_RULES: dict[str, Rule] = {
     "integration_step": at_least(0.0, "RK4 step (read-only)", "s", strict=True),
     "initial_positions": finite_vector("q(0) (read-only)", "rad"),
     "robot_description_file": existing_file_or_empty("URDF of the arm (read-only)"),
-    "command_timeout": at_least(0.0, "realtime: brake when no command arrived for this long", "s", strict=True),
+    "command_timeout": at_least(0.0, "realtime: brake when no command arrived for this long", "s", strict=True,
+                                hi=3600.0),
     "wait_for_subscribers": integer_at_least(0, "start only when /joint_states has this many subscribers"),
     "republish_period": at_least(0.01, "lockstep: wall time after which an unanswered state is re-sent and "
-                                       "the stall reported", "s"),
-    "clock_period": at_least(0.0, "sim time between /clock messages; 0 = every control period", "s"),
+                                       "the stall reported", "s", hi=3600.0),
+    "clock_period": at_least(0.0, "sim time between /clock messages; 0 = every control period", "s", hi=3600.0),
     "summary_file": text("write the run summary (JSON) here, every wall second and at the end; empty: none"),
     "safety.position_margin": at_least(0.0, "brake when a joint passes its URDF limit by more than this", "rad",
                                        strict=True),
-    "safety.velocity_factor": at_least(1.0, "brake when a joint's speed exceeds this times its URDF limit",
-                                       strict=True),
+    "safety.velocity_factor": at_least(1.0, "brake when a joint's speed exceeds this times its URDF limit"),
     "fault.onset_mode": choice(("absolute", "relative"), "absolute: onset = fault.onset; relative: onset = now + "
                                                          "fault.onset, when set"),
 }
@@ -104,11 +106,11 @@ CONTROLLER_RULES: dict[str, Rule] = {
     "control_period": at_least(0.0, "control period the law is designed for (read-only)", "s", strict=True),
     "robot_description_file": existing_file_or_empty("URDF of the arm (read-only)"),
     "switch_blend_time": at_least(0.0, "on a law switch, the torque is blended from the old to the new law over "
-                                       "this time", "s"),
+                                       "this time", "s", hi=3600.0),
     "publish_signals": boolean("publish the law's internal signals on /controller/..."),
     "signal_decimation": integer_at_least(1, "publish the signals every N-th step (10: 100 Hz at 1 ms)"),
     "max_effort": at_least(0.0, "refuse the law's own output beyond this |torque| (and any non-finite one): "
-                                "publish nothing, say so; 0 = 1e6", "Nm"),
+                                "publish nothing, say so", "Nm", strict=True),
 }
 
 TRAJECTORY_RULES: dict[str, Rule] = {

@@ -1,0 +1,125 @@
+"""The plant's run (core, no ROS): phases, the lockstep gate, stamp and source rules, realtime
+periods, the safety brake and the summary."""
+
+import numpy as np
+import pytest
+
+from ftc_ros.messages import Command, CommandError, command_from
+from ftc_ros.plant_run import Phase, PlantRun, SafeRange
+from ftc_ros.scenario import Scenario
+from ftc_ros.simulator import safe_range, simulate
+
+PERIOD = 1_000_000
+
+
+class FakeClock:
+    def __init__(self):
+        self.t = 100.0
+
+    def __call__(self):
+        return self.t
+
+
+def make_run(mode="lockstep", duration=0.0, **kw):
+    sc = Scenario.paper("ftsmc", duration=1.0)
+    clock = FakeClock()
+    events = []
+    run = PlantRun(sc.make_plant(), mode, duration, safe=safe_range(sc), clock=clock,
+                   on_event=lambda level, text: events.append((level, text)), **kw)
+    return run, clock, events
+
+
+def cmd(stamp, tau=(0.0, 1.0, 2.0), source="a"):
+    return Command(stamp, np.array(tau, float), source)
+
+
+def test_lockstep_steps_only_on_the_current_stamp_and_counts_the_rest():
+    run, clock, _ = make_run()
+    assert run.phase is Phase.WAITING and run.holding
+    assert run.offer(cmd(0))
+    assert run.phase is Phase.RUNNING and run.plant.k == 1
+    assert not run.offer(cmd(0))              # the state already answered: duplicate
+    assert not run.offer(cmd(5 * PERIOD))     # ahead of the state: future
+    assert run.offer(cmd(PERIOD)) and run.offer(cmd(2 * PERIOD))
+    assert not run.offer(cmd(PERIOD))         # an old one: stale
+    assert (run.counts["duplicate"], run.counts["future"], run.counts["stale"]) == (1, 1, 1)
+    assert run.plant.k == 3
+
+
+def test_the_run_follows_one_source_and_a_silent_one_is_replaced():
+    run, clock, events = make_run(source_timeout=0.2)
+    assert run.offer(cmd(0, source="first"))
+    assert not run.offer(cmd(PERIOD, source="second"))      # foreign while "first" answers
+    assert run.counts["foreign"] == 1 and run.plant.k == 1
+    assert any("second publisher" in text for _, text in events)
+    clock.t += 0.1
+    assert run.offer(cmd(PERIOD, source="first"))
+    clock.t += 0.5                                           # "first" silent for longer than the timeout
+    assert run.offer(cmd(2 * PERIOD, source="second"))
+    assert run.source == "second" and run.summary()["foreign_sources"] == ["second"]
+
+
+def test_the_safety_brake_keeps_the_arm_sane_under_an_absurd_command():
+    run, clock, events = make_run()
+    q0 = run.plant.q.copy()
+    run.offer(cmd(0, tau=(1e7, -1e7, 1e7)))
+    assert run.phase is Phase.HELD and ("sane range" in run.hold_reason or "velocity" in run.hold_reason)
+    assert np.array_equal(run.plant.q, q0) and np.all(run.plant.qd == 0.0)
+    assert run.counts["brake_steps"] == 1 and np.all(run.delivered() == 0.0)
+    run.offer(cmd(PERIOD, tau=(0.0, 0.0, 0.0)))               # a sane command: released
+    assert run.phase is Phase.RUNNING and run.hold_reason == ""
+    assert any("brake released" in text for _, text in events)
+
+
+def test_safe_range_catches_nan_and_infinity_and_names_the_joint():
+    safe = SafeRange.from_limits([-3.14] * 3, [3.14] * 3, [10.0] * 3)
+    assert safe.violation(np.zeros(3), np.zeros(3)) is None
+    assert "non-finite" in safe.violation(np.array([0, np.nan, 0]), np.zeros(3))
+    assert "joint 2 position" in safe.violation(np.array([0, 7.0, 0]), np.zeros(3))
+    assert "joint 3 velocity" in safe.violation(np.zeros(3), np.array([0, 0, 101.0]))
+    assert safe.violation(np.zeros(3), np.array([0, 0, -np.inf])) is not None
+
+
+def test_realtime_applies_only_answers_to_states_it_sent():
+    run, clock, _ = make_run("realtime", command_timeout=0.05)
+    run.note_sent(0)
+    run.offer(cmd(10**18))                                    # a stamp never sent: not applied
+    run.offer(cmd(0, tau=(0.0, 5.0, 0.0)))
+    assert run.phase is Phase.RUNNING and run.tau[1] == 5.0
+    run.offer(cmd(0, tau=(0.0, 9.0, 0.0)))                    # the same state again: duplicate
+    assert run.tau[1] == 5.0
+    assert (run.counts["future"], run.counts["duplicate"]) == (1, 1)
+    clock.t += 0.0035                                         # three periods due
+    assert run.tick() == 3 and run.counts["deadline_misses"] == 2
+    clock.t += 0.1                                            # no command for 100 ms: brake
+    run.tick()
+    assert run.phase is Phase.HELD and "no command" in run.hold_reason and np.all(run.plant.qd == 0.0)
+
+
+def test_done_after_duration_and_summary_is_data():
+    run, clock, _ = make_run(duration=0.003)
+    for k in range(3):
+        run.offer(cmd(k * PERIOD))
+    assert run.done and not run.offer(cmd(3 * PERIOD))
+    s = run.summary()
+    assert s["state"] == "done" and s["steps"] == 3 and s["time"] == pytest.approx(0.003)
+    for key in ("refused", "stale", "future", "duplicate", "foreign", "brake_steps", "deadline_misses"):
+        assert isinstance(s[key], int)
+
+
+def test_command_from_checks_names_lengths_and_finiteness():
+    names = ["joint1", "joint2", "joint3"]
+    good = command_from(7, ["joint3", "joint1", "joint2"], [3.0, 1.0, 2.0], names, "src")
+    assert good.tau.tolist() == [1.0, 2.0, 3.0] and good.source == "src"
+    for bad in [(names[:2], [1.0, 2.0]), (names, [1.0, np.nan, 2.0]), (["a", "b", "c"], [1.0, 2.0, 3.0]),
+                (names, [1.0, 2.0])]:
+        with pytest.raises(CommandError):
+            command_from(0, *bad, names)
+
+
+def test_simulate_brakes_a_diverging_law_instead_of_returning_nan():
+    sc = Scenario.paper("ftsmc", duration=0.2, **{"ftsmc.k1": [1e9, 1e9, 1e9]})
+    res = simulate(sc)
+    assert np.all(np.isfinite(res.q)) and np.all(np.abs(res.q) < 7.0)
+    s = res.summary()
+    assert s["brake_steps"] > 0 and s["diverged"] is True
