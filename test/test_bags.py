@@ -1,7 +1,7 @@
 """Record, replay and report: MCAP bags written as rosbag2 writes them."""
 
+import json
 import os
-import re
 import signal
 import subprocess
 import sys
@@ -50,9 +50,9 @@ def test_bag_deserializes_completely(recorded):
 
 def test_every_published_state_is_in_the_bag(recorded):
     out, _ = recorded
-    log = (out / "aftc_stsmc" / "plant.log").read_text()
-    steps = int(re.search(r"after (\d+) steps", log).group(1))
-    published = int(re.search(r"(\d+) states published", log).group(1))   # re-sends of an unanswered state too
+    summary = json.loads((out / "aftc_stsmc" / "plant_summary.json").read_text())   # the run as data
+    steps, published = summary["steps"], summary["published_states"]   # re-sends of an unanswered state too
+    assert summary["state"] == "done" and summary["refused"] == 0
     run = read_run(out / "aftc_stsmc" / "bag")
     assert steps + 1 == run.samples == 1501
     assert run.counts["/joint_states"] == published >= steps + 1   # nothing lost

@@ -6,12 +6,14 @@ import sys
 from pathlib import Path
 
 from .. import jsonio
-from ..bag.reader import read_run
+from ..bag.reader import check_bag, read_run
 from ..report import write_report
 from ..tables import metrics_markdown, table2_markdown
 
 
 def cmd_report(args) -> int:
+    for bag in args.bags:   # every file checked before any work: a bad one is one line, rc 2
+        check_bag(bag)
     runs = {}
     for bag in args.bags:
         print(f"reading {bag} ...", file=sys.stderr, flush=True)

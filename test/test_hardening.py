@@ -1,0 +1,329 @@
+"""Nothing breaks it: bad start-up configurations, floods, intruders, dying peers, killed recorders,
+full disks, bad files and Ctrl-C, each on real node processes."""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import resource
+import signal
+import subprocess
+import sys
+import threading
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+from diagnostic_msgs.msg import DiagnosticArray
+from sensor_msgs.msg import JointState
+
+from ftc_ros.bag.reader import BagError, check_bag, read_run
+from ftc_ros.cli.procs import NODE_MODULES
+from ftc_ros.nodes.common import from_stamp
+
+SIM = ("-p", "use_sim_time:=true")
+NAMES = ["joint1", "joint2", "joint3"]
+
+
+def status_values(arr: DiagnosticArray) -> dict:
+    return {f"{s.name}/{kv.key}": kv.value for s in arr.status for kv in s.values}
+
+
+def run_values(status: list) -> dict:
+    return status_values(status[-1]) if status else {}
+
+
+def cli(*args, env=None, timeout=120):
+    return subprocess.run([sys.executable, "-m", "ftc_ros.cli", *args], capture_output=True, text=True,
+                          timeout=timeout, env=env)
+
+
+def start_loop(graph, law="ftsmc", *plant_args):
+    states = graph.watch("/joint_states", JointState)
+    status = graph.watch("/fault_status", DiagnosticArray)
+    graph.start("trajectory_node", *SIM)
+    ctrl = graph.start("controller_node", *SIM, "-p", f"control_law:={law}")
+    plant = graph.start("plant_node", "-p", "duration:=0.0", "-p", "wait_for_subscribers:=2", *plant_args)
+    graph.wait_for(lambda: len(states) > 300, 60, "the loop to run")
+    return states, status, ctrl, plant
+
+
+# ----- start-up ---------------------------------------------------------------------------------
+BAD_STARTS = [
+    ("plant_node", ["-p", "mode:=bogus"], "mode"),
+    ("controller_node", ["-p", "control_law:=pid"], "valid laws"),
+    ("plant_node", ["-p", "robot_description_file:=/nonexistent/arm.urdf"], "robot_description_file"),
+    ("controller_node", ["-p", "robot_description_file:=/nonexistent/arm.urdf"], "robot_description_file"),
+    ("trajectory_node", ["-p", "robot_description_file:=/nonexistent/arm.urdf"], "robot_description_file"),
+    ("controller_node", ["-p", "switch_blend_time:=-1.0"], "switch_blend_time"),
+    ("plant_node", ["-p", "duration:=-5.0"], "duration"),
+    ("plant_node", ["-p", "command_timeout:=-1.0"], "command_timeout"),
+    ("plant_node", ["-p", "republish_period:=0.0"], "republish_period"),
+    ("plant_node", ["-p", "duration:=abc"], "duration"),
+    ("controller_node", ["-p", "pftc_stsmc.k:=[-1.0]"], "pftc_stsmc.k"),          # an inactive law's gain
+    ("plant_node", ["-p", "fault.rho.offset:=1.5"], "fault.rho"),
+    ("plant_node", ["-p", "uncertainty.coulomb:=[1.0, 2.0]"], "uncertainty.coulomb"),
+    ("trajectory_node", ["-p", "horizon:=0.0"], "horizon"),
+    ("recorder_node", ["-p", "topics:=[/nonsense]"], "topics"),
+    ("plant_node", ["--params-file", "/nonexistent/params.yaml"], "params file"),
+]
+
+
+def test_every_bad_start_up_configuration_exits_2_and_names_what_is_wrong(graph, tmp_path):
+    malformed = tmp_path / "malformed.yaml"
+    malformed.write_text("/**:\n  ros__parameters:\n    duration: [1.0\n")
+    mistyped = tmp_path / "mistyped.yaml"
+    mistyped.write_text("/**:\n  ros__parameters:\n    duration: twenty\n")
+    cases = BAD_STARTS + [("plant_node", ["--params-file", str(malformed)], "params file"),
+                          ("plant_node", ["--params-file", str(mistyped)], "duration")]
+    procs = [(n, a, w, subprocess.Popen([sys.executable, "-m", NODE_MODULES[n], "--ros-args", *a], env=graph.env,
+                                        stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True))
+             for n, a, w in cases]
+    failures = []
+    for name, args, word, p in procs:
+        out, _ = p.communicate(timeout=60)
+        last = out.strip().splitlines()[-1] if out.strip() else ""
+        if p.returncode != 2 or word not in last or "Traceback" in out:
+            failures.append(f"{name} {args}: rc={p.returncode}: {out[-400:]}")
+    assert not failures, "\n".join(failures)
+
+
+# ----- floods and intruders ---------------------------------------------------------------------
+def test_a_command_flood_never_wedges_the_lockstep_loop(graph):
+    states, status, _, _ = start_loop(graph, "ftsmc")
+    flood = graph.publisher("/joint_commands", JointState)
+    nan = JointState(name=NAMES, effort=[math.nan] * 3)
+    sent, stop_at = [0], time.monotonic() + 4.0
+
+    def flooder():
+        while time.monotonic() < stop_at:
+            nan.header.stamp = states[-1].header.stamp   # the latest state's own stamp, as in the report
+            flood.publish(nan)
+            sent[0] += 1
+    thread = threading.Thread(target=flooder)
+    thread.start()
+    thread.join()
+    ended, n_at_end = time.monotonic(), from_stamp(states[-1].header.stamp)
+    graph.wait_for(lambda: from_stamp(states[-1].header.stamp) > n_at_end + 100_000_000, 5, "steps after the flood")
+    first_steps = time.monotonic() - ended
+    assert first_steps < 1.0 + 0.5, f"recovered only {first_steps:.2f} s after the flood ended"   # 100 steps
+    graph.wait_for(lambda: int(run_values(status).get("plant: run/refused_commands", 0)) > 100, 10,
+                   "refusals counted")
+    assert sent[0] > 5000, sent[0]
+
+
+def test_a_second_controller_is_reported_and_the_arm_stays_sane(graph):
+    states, status, _, _ = start_loop(graph, "nn_stsmc")
+    graph.start("controller_node", *SIM, "-p", "control_law:=ftsmc")
+    graph.wait_for(lambda: int(run_values(status).get("plant: run/foreign_commands", 0)) > 50, 30,
+                   "foreign commands counted")
+    graph.wait_for(lambda: run_values(status).get("plant: run/command_publishers") == "2", 10, "two publishers")
+    assert "2 publishers of /joint_commands" in status[-1].status[1].message
+    n = len(states)
+    graph.wait_for(lambda: len(states) > n + 1500, 30, "1.5 s more of the loop")
+    q = np.array([m.position for m in list(states)])
+    assert np.all(np.abs(q) < 2.0), np.abs(q).max()   # the reference stays within 1 rad
+
+
+def test_an_absurd_command_holds_the_arm_in_a_sane_range(graph):
+    states = graph.watch("/joint_states", JointState)
+    status = graph.watch("/fault_status", DiagnosticArray)
+    graph.start("plant_node", "-p", "duration:=0.0")
+    pub = graph.publisher("/joint_commands", JointState)
+    graph.wait_for(lambda: states, 30, "the first state")
+    for _ in range(5):   # finite, but it would throw the arm around at thousands of rad/s
+        cmd = JointState(name=NAMES, effort=[1e7, -1e7, 1e7])
+        cmd.header.stamp = states[-1].header.stamp
+        pub.publish(cmd)
+        n = len(states)
+        graph.wait_for(lambda n=n: len(states) > n, 10, "the next state")
+    graph.wait_for(lambda: "sane range" in status[-1].status[1].message or "velocity" in status[-1].status[1].message,
+                   10, "a brake report")
+    graph.wait_for(lambda: int(run_values(status)["plant: run/brake_steps"]) >= 5, 5, "every brake step counted")
+    assert all(np.all(np.abs(m.position) < 1e-9) and np.all(np.array(m.velocity) == 0.0) for m in states)
+
+
+def test_realtime_counts_stale_and_future_stamps_and_applies_neither(graph):
+    states = graph.watch("/joint_states", JointState)
+    status = graph.watch("/fault_status", DiagnosticArray)
+    graph.start("plant_node", "-p", "mode:=realtime", "-p", "duration:=0.0", "-p", "fault.enabled:=false")
+    pub = graph.publisher("/joint_commands", JointState)
+    graph.wait_for(lambda: states, 30, "the first state")
+    start = JointState(name=NAMES, effort=[0.0, 0.0, 0.0])   # answers state 0: the run starts, then brakes
+    start.header.stamp = states[0].header.stamp
+    pub.publish(start)
+    graph.wait_for(lambda: run_values(status).get("plant: run/brake") == "true"
+                   and "no command" in status[-1].status[1].message, 10, "the brake after the timeout")
+    n = len(states)
+    for sec, nanosec in [(0, 5), (1_000_000_000, 0)] * 20:   # older than the state (never sent), far ahead
+        cmd = JointState(name=NAMES, effort=[50.0, 50.0, 50.0])
+        cmd.header.stamp.sec, cmd.header.stamp.nanosec = sec, nanosec
+        pub.publish(cmd)
+        time.sleep(0.005)
+    graph.wait_for(lambda: int(run_values(status).get("plant: run/stale_commands", 0)) >= 20
+                   and int(run_values(status).get("plant: run/future_commands", 0)) >= 20, 10, "stamps counted")
+    assert all(abs(e) < 1.0 for m in states[n:] for e in m.effort)   # none of them was applied
+
+
+# ----- dying peers ------------------------------------------------------------------------------
+def test_a_held_plant_reports_on_a_wall_clock_rate_to_a_late_monitor(graph):
+    states, status, ctrl, _ = start_loop(graph, "ftsmc")
+    ctrl.kill()
+    ctrl.wait()
+    time.sleep(2.0)
+    late = []
+    graph.watch("/fault_status", DiagnosticArray, arrivals=late)
+    graph.wait_for(lambda: len(late) >= 2, 3.5, "two reports to a monitor that joined during the hold")
+    assert late[1] - late[0] <= 1.5
+    graph.wait_for(lambda: run_values(status).get("plant: run/brake") == "true", 5, "brake")
+    assert "no command for the state" in status[-1].status[1].message
+
+
+def test_experiment_names_a_killed_node_and_leaves_no_process(tmp_path):
+    marker = f"ftc-kill-{os.getpid()}-{time.time_ns()}"
+    env = dict(os.environ, FTC_TEST_MARKER=marker)
+    proc = subprocess.Popen([sys.executable, "-m", "ftc_ros.cli", "experiment", "--out", str(tmp_path), "--laws",
+                             "ftsmc", "--duration", "30", "--domain-id", str(os.getpid() % 40 + 60)], env=env,
+                            stderr=subprocess.PIPE, text=True)
+    summary = tmp_path / "ftsmc" / "plant_summary.json"
+    deadline = time.monotonic() + 90
+    while not (summary.exists() and json.loads(summary.read_text() or "{}").get("time", 0) > 0.5):
+        assert time.monotonic() < deadline and proc.poll() is None, "the run did not start"
+        time.sleep(0.2)
+    controllers = [p for p in Path("/proc").iterdir() if p.name.isdigit() and _has(p, marker, b"controller_node")]
+    assert controllers
+    os.kill(int(controllers[0].name), signal.SIGKILL)
+    _, err = proc.communicate(timeout=60)
+    assert proc.returncode != 0
+    assert "controller_node" in err and "died" in err and "controller.log" in err
+    time.sleep(0.5)
+    assert not [p for p in Path("/proc").iterdir() if p.name.isdigit() and _has(p, marker)]
+
+
+def _has(proc: Path, marker: str, cmd: bytes = b"") -> bool:
+    try:
+        return marker.encode() in (proc / "environ").read_bytes() and cmd in (proc / "cmdline").read_bytes()
+    except OSError:
+        return False
+
+
+# ----- bags -------------------------------------------------------------------------------------
+def test_a_killed_recorder_loses_at_most_a_second_and_reindex_makes_the_bag_whole(graph, tmp_path):
+    bag = tmp_path / "bag"
+    rec = graph.start("recorder_node", "-p", f"output:={bag}")
+    states = graph.watch("/joint_states", JointState)
+    graph.start("trajectory_node", *SIM)
+    graph.start("controller_node", *SIM, "-p", "control_law:=ftsmc")
+    graph.start("plant_node", "-p", "duration:=0.0", "-p", "wait_for_subscribers:=3")
+    graph.wait_for(lambda: len(states) > 1500, 60, "the recorded loop to run")
+    killed_wall = time.time_ns()
+    rec.send_signal(signal.SIGKILL)
+    rec.wait()
+    with pytest.raises(BagError, match="ftc-ros reindex"):
+        check_bag(bag)
+    report = cli("report", str(bag), env=graph.env)
+    assert report.returncode == 2 and "ftc-ros reindex" in report.stderr and "Traceback" not in report.stderr
+    done = cli("reindex", str(bag), env=graph.env)
+    assert done.returncode == 0, done.stderr
+    assert (bag / "metadata.yaml").is_file()
+    run = read_run(bag)   # Table 2 from the rescued bag
+    assert run.samples > 1000 and run.law == "ftsmc"
+    from mcap.reader import make_reader
+    with open(next(bag.glob("*.mcap")), "rb") as f:
+        last = max(m.log_time for _, _, m in make_reader(f).iter_messages(topics=["/joint_states"]))
+    assert killed_wall - last < 1_000_000_000, (killed_wall - last) / 1e9
+    from rosbags.highlevel import AnyReader
+    from rosbags.typesys import Stores, get_typestore
+    with AnyReader([bag], default_typestore=get_typestore(Stores.ROS2_JAZZY)) as reader:
+        assert sum(1 for _ in reader.messages()) > 1000
+
+
+def test_a_full_disk_stops_the_recorder_with_an_error_and_keeps_what_it_wrote(graph, tmp_path):
+    bag = tmp_path / "bag"
+    limit = 150_000   # bytes a file may grow to (RLIMIT_FSIZE): a disk that fills up
+    log = tmp_path / "rec.log"
+    with open(log, "w") as out:
+        rec = subprocess.Popen([sys.executable, "-m", NODE_MODULES["recorder_node"], "--ros-args", "-p",
+                                f"output:={bag}"], env=graph.env, stdout=out, stderr=subprocess.STDOUT,
+                               preexec_fn=lambda: resource.setrlimit(resource.RLIMIT_FSIZE, (limit, limit)))
+    states, _, _, plant = start_loop(graph, "ftsmc", "-p", "wait_for_subscribers:=2")
+    assert rec.wait(timeout=60) == 1
+    text = log.read_text()
+    assert "cannot write" in text and "Traceback" not in text
+    assert plant.poll() is None                     # the rest of the graph keeps running
+    n = len(states)
+    graph.wait_for(lambda: len(states) > n + 200, 10, "the loop after the recorder died")
+    assert cli("reindex", str(bag), env=graph.env).returncode == 0
+    assert read_run(bag).samples > 100
+
+
+@pytest.mark.parametrize("content", [b"", b"garbage, not a bag at all", b"\x89MCAP0\r\n\x01\x02\x03"])
+def test_report_and_play_on_a_bad_file_say_one_line_and_exit_2(tmp_path, content):
+    bad = tmp_path / "bad.mcap"
+    bad.write_bytes(content)
+    for args in (["report", str(bad)], ["play", str(bad)]):
+        res = cli(*args)
+        lines = [line for line in res.stderr.splitlines() if line.strip()]
+        assert res.returncode == 2 and len(lines) == 1 and "bad.mcap" in lines[0], (args, res.stderr)
+
+
+# ----- clean exits ------------------------------------------------------------------------------
+@pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM])
+def test_every_node_stops_cleanly_on_a_signal(graph, tmp_path, sig):
+    rec = graph.start("recorder_node", "-p", f"output:={tmp_path / 'bag'}")
+    states, _, ctrl, plant = start_loop(graph, "nn_stsmc", "-p", "wait_for_subscribers:=3")
+    for proc in list(graph.procs.values()):
+        proc.send_signal(sig)
+    for name, proc in list(graph.procs.items()):
+        assert proc.wait(timeout=30) == 0, name
+        text = Path(proc.log_path).read_text()
+        assert "Traceback" not in text and "FATAL" not in text, (name, text[-2000:])
+    assert rec.returncode == 0 and (tmp_path / "bag" / "metadata.yaml").is_file()
+
+
+def test_play_loop_stops_cleanly_on_ctrl_c(graph, tmp_path):
+    from rclpy.serialization import serialize_message
+
+    from ftc_ros.bag.writer import BagWriter
+    writer = BagWriter(tmp_path / "bag")
+    writer.add_topic("/joint_states", "sensor_msgs/msg/JointState", [{}])
+    for k in range(200):
+        writer.write("/joint_states", serialize_message(JointState(name=NAMES)), k * 10_000_000, k * 10_000_000)
+    writer.close()
+    proc = subprocess.Popen([sys.executable, "-m", "ftc_ros.cli", "play", str(tmp_path / "bag"), "--loop"],
+                            env=graph.env, stderr=subprocess.PIPE, text=True)
+    time.sleep(4.0)
+    proc.send_signal(signal.SIGINT)
+    _, err = proc.communicate(timeout=30)
+    assert "Traceback" not in err and proc.returncode in (0, 130), err
+
+
+# ----- command line -----------------------------------------------------------------------------
+def test_command_line_refuses_bad_values_in_one_line(tmp_path):
+    a_file = tmp_path / "a_file"
+    a_file.write_text("x")
+    for args in (["experiment", "--duration", "-1"], ["experiment", "--out", str(a_file)],
+                 ["simulate", "--duration", "-1"], ["simulate", "--duration", "0"],
+                 ["sweep", "--law", "ftsmc", "--param", "ftsmc.k1", "--values", "[1,2"]):
+        res = cli(*args, timeout=60)
+        assert res.returncode == 2 and "Traceback" not in res.stderr and res.stderr.count("\n") <= 2, (args, res)
+
+
+def test_json_is_strict_and_list_valued_sweeps_work():
+    def strict(text):
+        return json.loads(text, parse_constant=lambda c: pytest.fail(f"non-strict JSON constant {c}"))
+    short = strict(cli("simulate", "--law", "ftsmc", "--duration", "0.5", "--json").stdout)   # ends before the fault
+    assert short["runs"][0]["max_abs_error_after_fault"]["joint1"] is None
+    res = cli("sweep", "--law", "ftsmc", "--param", "ftsmc.k1", "--values", "[80,80,110],[100,100,130]",
+              "--duration", "0.3", "--json")
+    assert res.returncode == 0, res.stderr
+    assert [r["value"] for r in strict(res.stdout)["runs"]] == [[80, 80, 110], [100, 100, 130]]
+
+
+def test_an_unavailable_subcommand_says_why():
+    code = ("import sys; sys.modules['ftc_ros.cli.experiment'] = None\n"
+            "from ftc_ros.cli import main; sys.exit(main(['experiment', '--laws', 'x']))")
+    res = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
+    assert res.returncode == 2 and "needs a module that is not installed" in res.stderr, res.stderr
