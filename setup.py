@@ -1,8 +1,27 @@
 """ament_python package ftc_ros (colcon build, or pip install into a venv with the ros-jazzy wheels)."""
 
+import importlib.util
 from glob import glob
+from pathlib import Path
 
 from setuptools import find_packages, setup
+from setuptools.command.build_py import build_py
+
+
+class BuildPyWithNativeStep(build_py):
+    """Also compile the plant's RK4 step (ftc_ros/native/plant_step.cpp) where Pinocchio's C++
+    headers are found (colcon build on a ROS install, a wheel built beside the pin wheel); where
+    they are not, the plant integrates in numpy and this says so."""
+
+    def run(self):
+        super().run()
+        spec = importlib.util.spec_from_file_location("ftc_native_build", Path("ftc_ros/native/build.py"))
+        builder = importlib.util.module_from_spec(spec)
+        spec.loader.exec_module(builder)
+        try:
+            builder.build(Path(self.build_lib) / PACKAGE / "native")
+        except RuntimeError as exc:
+            print(f"ftc_ros: compiled plant step not built ({exc}); the plant integrates in numpy")
 
 PACKAGE = "ftc_ros"
 NODES = ["plant_node", "controller_node", "trajectory_node", "recorder_node"]
@@ -26,8 +45,12 @@ setup(
         "sim": ["numpy", "pin", "pyyaml", "mcap", "mcap-ros2-support", "matplotlib"],
         "ros-wheels": ["ros-jazzy-rclpy[fastrtps]", "ros-jazzy-common-interfaces", "ros-jazzy-rosgraph-msgs"],
         "test": ["pytest", "ruff", "wheel", "rosbags", "hypothesis"],
+        # Eigen's headers for the compiled plant step (ftc_ros/native); pin brings Pinocchio's
+        "native": ["cmeel-eigen"],
     },
     zip_safe=False,
+    cmdclass={"build_py": BuildPyWithNativeStep},
+    package_data={PACKAGE: ["native/plant_step.cpp"]},
     maintainer="ftc_ros developers",
     maintainer_email="ftc-ros@example.com",
     description="Fault-tolerant synchronous TSMC with a Chebyshev neural network, on ROS 2",

@@ -25,7 +25,7 @@ def chebyshev(x: np.ndarray, order: int) -> np.ndarray:
 
 def normalise(x: np.ndarray, lower: np.ndarray, upper: np.ndarray) -> np.ndarray:
     """Eq. 29: map [lower, upper] onto [-1, 1], clipping values outside."""
-    return np.clip((2.0 * x - (upper + lower)) / (upper - lower), -1.0, 1.0)
+    return np.minimum(np.maximum((2.0 * x - (upper + lower)) / (upper - lower), -1.0), 1.0)
 
 
 class ChebyshevNetwork:

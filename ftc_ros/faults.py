@@ -109,12 +109,17 @@ class FaultSet:
         self.faults = tuple(faults)
 
     def delivered_table(self, times: np.ndarray, tau: np.ndarray) -> np.ndarray:
-        """tau_t at each of ``times`` (shape (m,)) for a held command ``tau``: shape (m, n)."""
-        out = np.tile(tau, (times.size, 1))
+        """tau_t at each of ``times`` (shape (m,), ascending) for a held command ``tau``: shape (m, n)."""
+        out = np.empty((times.size, tau.size))
+        out[:] = tau
         for f in self.faults:
-            on = times >= f.onset
-            if np.any(on):
-                j = f.joint
+            if times[-1] < f.onset:   # times ascend: the fault is not on yet
+                continue
+            j = f.joint
+            if times[0] >= f.onset:
+                out[:, j] = (1.0 - f.rho.values(times, f.onset)) * tau[j] + f.bias.values(times, f.onset)
+            else:
+                on = times >= f.onset
                 out[on, j] = (1.0 - f.rho.values(times[on], f.onset)) * tau[j] + f.bias.values(times[on], f.onset)
         return out
 

@@ -3,7 +3,9 @@
     M(q) q_ddot + H(q, q_dot) + Xi(q, q_dot) = (I - rho(t)) tau + f(t)          (Eq. 3)
 
 Fixed-step RK4 (default 0.1 ms) under a zero-order hold of the commanded torque over one
-control period (default 1 ms). Faults are evaluated at the integrator's stage times.
+control period (default 1 ms). Faults are evaluated at the integrator's stage times. The RK4
+loop runs compiled (:mod:`ftc_ros.native`, Pinocchio's C++ ABA) when that library is built, else
+in numpy; both do the same arithmetic in the same order.
 """
 
 from __future__ import annotations
@@ -13,6 +15,7 @@ import pinocchio as pin
 
 from .faults import FaultSet
 from .model import RobotModel
+from .native import NativeIntegrator
 from .timebase import ns_to_seconds, seconds_to_ns
 from .uncertainty import Uncertainty
 
@@ -34,6 +37,7 @@ class Plant:
         self.h = ns_to_seconds(self.period_ns) / self.substeps
         self.set_uncertainty(uncertainty)
         self._pin_model, self._pin_data = model.model, model.model.createData()
+        self._native = NativeIntegrator.create(model.model)
         self.q0 = np.zeros(self.n) if q0 is None else np.asarray(q0, float).copy()
         self.qd0 = np.zeros(self.n) if qd0 is None else np.asarray(qd0, float).copy()
         self.reset()
@@ -76,6 +80,10 @@ class Plant:
         h, m = self.h, self.substeps
         stages = self.time + (0.5 * h) * np.arange(2 * m + 1)
         loads = self.faults.delivered_table(stages, np.asarray(tau, float))
+        if self._native is not None:
+            self.q, self.qd = self._native.advance(self.q, self.qd, loads, self._coulomb, self._viscous, h, m)
+            self.k += 1
+            return
         f, x = self.derivative, np.concatenate((self.q, self.qd))
         half, sixth = 0.5 * h, h / 6.0
         for j in range(m):
@@ -87,6 +95,11 @@ class Plant:
             x = x + sixth * (k1 + 2.0 * (k2 + k3) + k4)
         self.q, self.qd = x[: self.n].copy(), x[self.n:].copy()
         self.k += 1
+
+    @property
+    def backend(self) -> str:
+        """``native`` (compiled RK4 step) or ``numpy``."""
+        return "numpy" if self._native is None else "native"
 
     def hold(self) -> None:
         """Brake: one control period passes with the arm held still."""

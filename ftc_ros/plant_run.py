@@ -79,7 +79,7 @@ class SafeRange:
 
     def violation(self, q: np.ndarray, qd: np.ndarray) -> str | None:
         """None when sane, else what is wrong (NaN and infinity fail every comparison)."""
-        if np.all(q >= self.lower) and np.all(q <= self.upper) and np.all(np.abs(qd) <= self.velocity):
+        if ((q >= self.lower) & (q <= self.upper) & (np.abs(qd) <= self.velocity)).all():
             return None
         if not (np.all(np.isfinite(q)) and np.all(np.isfinite(qd))):
             return "integration diverged (non-finite state)"
@@ -279,7 +279,8 @@ class PlantRun:
         end = self.wall_end if self.wall_end is not None else self.clock()
         wall = end - self.wall_start if self.wall_start is not None else 0.0
         steps = self.plant.k
-        out = {"mode": self.mode, "state": self.phase.value, "hold_reason": self.hold_reason,
+        out = {"mode": self.mode, "integrator": self.plant.backend, "state": self.phase.value,
+               "hold_reason": self.hold_reason,
                "time": self.plant.time, "steps": steps, **self.counts,
                "followed_source": self.source, "foreign_sources": sorted(self.foreign_sources),
                "wall_s": wall, "steps_per_s": steps / wall if wall > 0 else None}

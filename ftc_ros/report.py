@@ -4,12 +4,12 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from .figures import write_figures
 from .tables import metrics_markdown, table2_markdown
 
 
 def write_report(runs: dict, summaries: list[dict], out_dir: Path, title: str, how: str) -> Path:
     """Figures 3-5 and ``report.md`` into ``out_dir``; returns the report's path."""
+    from .figures import write_figures  # matplotlib: imported only when figures are drawn
     out_dir.mkdir(parents=True, exist_ok=True)
     figures = write_figures(runs, out_dir)
     lines = [f"# {title}", "", f"Made by `{how}`.", "",

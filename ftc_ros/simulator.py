@@ -40,7 +40,7 @@ class SimResult(RunSeries):
     run: dict = field(default_factory=dict)
 
     def summary(self, source: str = "simulate") -> dict:
-        return {**super().summary(source), "wall_time_s": self.wall_time_s,
+        return {**super().summary(source), "wall_time_s": self.wall_time_s, "integrator": self.run.get("integrator"),
                 "brake_steps": self.run.get("brake_steps", 0), "diverged": self.run.get("brake_steps", 0) > 0}
 
 

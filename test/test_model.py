@@ -58,3 +58,22 @@ def test_missing_urdf_is_a_clear_error(tmp_path):
     from ftc_ros.model import RobotModel
     with pytest.raises(FileNotFoundError, match="URDF not found"):
         RobotModel(tmp_path / "nope.urdf")
+
+
+def test_the_compiled_plant_step_gives_the_numbers_of_the_numpy_one():
+    """ftc_ros.native (C++ RK4, Pinocchio's C++ ABA) against Plant's numpy loop, bit for bit,
+    over 300 periods through the fault onset, uncertainty on."""
+    from ftc_ros.native import backend
+    from ftc_ros.scenario import Scenario
+    if backend() != "native":
+        pytest.skip("the compiled plant step is not built here (python -m ftc_ros.native)")
+    sc = Scenario.paper("ftsmc", **{"fault.onset": 0.1})
+    fast, slow = sc.make_plant(), sc.make_plant()
+    slow._native = None
+    assert (fast.backend, slow.backend) == ("native", "numpy")
+    rng = np.random.default_rng(7)
+    for _ in range(300):
+        tau = rng.normal(0, 30, 3)
+        fast.advance(tau)
+        slow.advance(tau)
+        assert np.array_equal(fast.q, slow.q) and np.array_equal(fast.qd, slow.qd)

@@ -49,6 +49,8 @@ def main(argv: list[str] | None = None) -> int:
     except (ValueError, FileNotFoundError) as exc:
         print(f"ftc-ros {args.command}: error: {exc}", file=sys.stderr)
         return 2
+    except ImportError as exc:   # an optional dependency, imported when first needed
+        return _unavailable(exc)
     except KeyboardInterrupt:
         print(f"ftc-ros {args.command}: interrupted", file=sys.stderr)
         return 130

@@ -23,8 +23,9 @@ def add_scenario_options(p) -> None:
     p.add_argument("--params-file", help="ROS 2 parameter file (default: the packaged config/paper.yaml)")
     p.add_argument("--set", action="append", metavar="NAME=VALUE",
                    help="override one parameter, e.g. --set nn_stsmc.eta=0.02 --set fault.enabled=false")
-    p.add_argument("--jobs", type=int, default=min(2, multiprocessing.cpu_count()),
-                   help="laws simulated in parallel processes (default: up to 2)")
+    p.add_argument("--jobs", type=int, default=2 * multiprocessing.cpu_count(),
+                   help="runs simulated in parallel processes (default: twice the cores, so that time-slicing "
+                        "evens out runs of unequal length)")
 
 
 def scenario_params(args, law: str) -> dict:

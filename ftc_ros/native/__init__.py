@@ -1,0 +1,113 @@
+"""The compiled plant step (``plant_step.cpp``): RK4 of Eq. 3 with Pinocchio's C++ ABA, from Python.
+
+:class:`NativeIntegrator` takes a Pinocchio model (copied to C++ exactly: joint types, placements,
+inertias, armature, gravity) and advances a state over one control period given the delivered
+torques at the RK4 stage times. Its arithmetic is the one of :meth:`ftc_ros.plant.Plant.advance`
+in numpy, operation by operation, so both give the same numbers (a test pins it). The library is
+built by ``python -m ftc_ros.native`` (``scripts/setup-venv`` runs it; ``setup.py`` tries it on
+``colcon build`` and wheels); without it, or with ``FTC_ROS_NATIVE=0``, the plant integrates in
+numpy. ``backend()`` says which one runs.
+"""
+
+from __future__ import annotations
+
+import ctypes
+import os
+from pathlib import Path
+
+import numpy as np
+
+from .build import LIBRARY_NAME
+
+_KINDS = {"JointModelRX": 0, "JointModelRY": 1, "JointModelRZ": 2, "JointModelPX": 3, "JointModelPY": 4,
+          "JointModelPZ": 5, "JointModelRevoluteUnaligned": 6, "JointModelPrismaticUnaligned": 7}
+_lib = None
+_tried = False
+_DOUBLES = ctypes.POINTER(ctypes.c_double)
+
+
+def library_path() -> Path:
+    return Path(__file__).with_name(LIBRARY_NAME)
+
+
+def _load():
+    global _lib, _tried
+    if _tried:
+        return _lib
+    _tried = True
+    path = library_path()
+    if os.environ.get("FTC_ROS_NATIVE", "1") == "0" or not path.is_file():
+        return None
+    import pinocchio  # noqa: F401 - loads libpinocchio_default, which the library links against
+    lib = ctypes.CDLL(str(path))
+    lib.ftc_plant_new.restype = ctypes.c_void_p
+    lib.ftc_plant_new.argtypes = [ctypes.c_int, ctypes.POINTER(ctypes.c_int), ctypes.POINTER(ctypes.c_int),
+                                  _DOUBLES, _DOUBLES]
+    lib.ftc_plant_free.argtypes = [ctypes.c_void_p]
+    lib.ftc_plant_advance.argtypes = [ctypes.c_void_p, ctypes.c_void_p, ctypes.c_void_p, ctypes.c_void_p,
+                                      ctypes.c_void_p, ctypes.c_double, ctypes.c_int, ctypes.c_void_p]
+    lib.ftc_plant_advance.restype = None
+    _lib = lib
+    return lib
+
+
+def backend() -> str:
+    """``native`` when the compiled step is loaded, else ``numpy``."""
+    return "native" if _load() is not None else "numpy"
+
+
+def _model_arrays(model) -> tuple[list[int], list[int], np.ndarray] | None:
+    """Joint parents, kinds and geometry rows for ``plant_step.cpp``; None for an unsupported joint."""
+    parents, kinds, rows = [], [], []
+    for i in range(1, model.njoints):
+        joint = model.joints[i]
+        kind = _KINDS.get(joint.shortname())
+        if kind is None or joint.nq != 1:
+            return None
+        axis = np.asarray(joint.extract().axis, float) if kind >= 6 else np.zeros(3)
+        placement, inertia = model.jointPlacements[i], model.inertias[i]
+        i3 = inertia.inertia
+        sym = [i3[0, 0], i3[0, 1], i3[1, 1], i3[0, 2], i3[1, 2], i3[2, 2]]   # Symmetric3's data order
+        rows.append(np.concatenate((axis, placement.rotation.ravel(), placement.translation, [inertia.mass],
+                                    inertia.lever, sym, [model.armature[model.idx_vs[i]]])))
+        parents.append(int(model.parents[i]))
+        kinds.append(kind)
+    return parents, kinds, np.ascontiguousarray(rows, dtype=float)
+
+
+class NativeIntegrator:
+    """RK4 over one control period in C++; ``None`` from :meth:`create` when it cannot run."""
+
+    def __init__(self, lib, handle, n: int):
+        self._lib, self._handle, self.n = lib, handle, n
+        self._x = np.zeros(2 * n)
+        self._work = np.zeros(10 * n)
+        self._x_ptr, self._work_ptr = self._x.ctypes.data, self._work.ctypes.data
+
+    @classmethod
+    def create(cls, model) -> NativeIntegrator | None:
+        lib = _load()
+        arrays = _model_arrays(model) if lib is not None else None
+        if arrays is None:
+            return None
+        parents, kinds, geometry = arrays
+        n = len(parents)
+        gravity = np.concatenate((model.gravity.linear, model.gravity.angular))
+        handle = lib.ftc_plant_new(n, (ctypes.c_int * n)(*parents), (ctypes.c_int * n)(*kinds),
+                                   geometry.ctypes.data_as(_DOUBLES), gravity.ctypes.data_as(_DOUBLES))
+        return cls(lib, handle, n) if handle else None
+
+    def advance(self, q: np.ndarray, qd: np.ndarray, loads: np.ndarray, coulomb: np.ndarray, viscous: np.ndarray,
+                h: float, substeps: int) -> tuple[np.ndarray, np.ndarray]:
+        """(q, q_dot) after ``substeps`` RK4 steps of ``h``; ``loads`` (2 substeps + 1, n) C-contiguous."""
+        n = self.n
+        x = self._x
+        x[:n], x[n:] = q, qd
+        self._lib.ftc_plant_advance(self._handle, self._x_ptr, loads.ctypes.data, coulomb.ctypes.data,
+                                    viscous.ctypes.data, h, substeps, self._work_ptr)
+        return x[:n].copy(), x[n:].copy()
+
+    def __del__(self):
+        if getattr(self, "_handle", None):
+            self._lib.ftc_plant_free(self._handle)
+            self._handle = None

@@ -1,0 +1,121 @@
+// One control period of the plant, paper Eq. 3, integrated by RK4 in C++ with Pinocchio's ABA.
+//
+//     q_ddot = ABA(q, q_dot, tau_t - Xi(q, q_dot)),   Xi_i = c_i sgn(q_i) + b_i q_dot_i   (Eq. 3, 46)
+//
+// The same arithmetic, in the same order, as ftc_ros.plant.Plant.advance (numpy): elementwise
+// operations without fused multiply-add (-ffp-contract=off), and Pinocchio's own compiled ABA
+// instantiation (libpinocchio_default), on a copy of the Python model (joint types, placements,
+// inertias, armature and gravity copied exactly, so that ABA sees the same numbers).
+// The delivered torques tau_t at the RK4 stage times (Eq. 2) come from Python (one fault model).
+// A plain C ABI, loaded with ctypes (ftc_ros/native/__init__.py).
+
+#include <string>
+
+#include <pinocchio/algorithm/aba.hpp>
+#include <pinocchio/multibody.hpp>
+
+namespace {
+
+using Vec = Eigen::VectorXd;
+using CRef = Eigen::Ref<const Vec>;
+
+struct NativePlant {
+  pinocchio::Model model;
+  pinocchio::Data data;
+  Vec q, v, tau;
+  int n = 0;
+};
+
+inline double sign(double x) { return x > 0.0 ? 1.0 : (x < 0.0 ? -1.0 : x); }  // np.sign: 0 -> 0, nan -> nan
+
+// d/dt [q, q_dot] for state x = [q, q_dot] (2n) and delivered torque load (n), into out (2n).
+inline void derivative(NativePlant& p, const double* x, const double* load, const double* coulomb,
+                       const double* viscous, double* out) {
+  const int n = p.n;
+  for (int i = 0; i < n; ++i) {
+    p.q[i] = x[i];
+    p.v[i] = x[n + i];
+    const double xi = coulomb[i] * sign(x[i]) + viscous[i] * x[n + i];
+    p.tau[i] = load[i] - xi;
+  }
+  const Vec& a = pinocchio::aba<double, 0, pinocchio::JointCollectionDefaultTpl, CRef, CRef, CRef>(
+      p.model, p.data, CRef(p.q), CRef(p.v), CRef(p.tau), pinocchio::Convention::LOCAL);
+  for (int i = 0; i < n; ++i) {
+    out[i] = x[n + i];
+    out[n + i] = a[i];
+  }
+}
+
+}  // namespace
+
+extern "C" {
+
+// A serial model of n joints. Per joint i (0-based): parent[i] (0 = universe, else 1-based
+// joint index), kind[i] (0..2: revolute about x, y, z; 3..5: prismatic along x, y, z; 6: revolute
+// about an unaligned axis, 7: prismatic along one), and 26 doubles in geometry[26 i ...]:
+// axis (3), placement rotation (9, row-major), translation (3), mass (1), lever (3), inertia
+// about the centre of mass as Pinocchio's Symmetric3 data (xx, xy, yy, xz, yz, zz; 6),
+// armature (1). gravity: 6 doubles (linear, angular). Returns nullptr on an unknown kind.
+void* ftc_plant_new(int n, const int* parent, const int* kind, const double* geometry, const double* gravity) {
+  auto* p = new NativePlant;
+  using namespace pinocchio;
+  for (int i = 0; i < n; ++i) {
+    const double* g = geometry + 26 * i;
+    const Eigen::Vector3d axis(g[0], g[1], g[2]);
+    Eigen::Matrix3d rot;
+    rot << g[3], g[4], g[5], g[6], g[7], g[8], g[9], g[10], g[11];
+    const SE3 placement(rot, Eigen::Vector3d(g[12], g[13], g[14]));
+    const std::string name = "joint" + std::to_string(i + 1);
+    JointIndex id;
+    switch (kind[i]) {
+      case 0: id = p->model.addJoint(parent[i], JointModelRX(), placement, name); break;
+      case 1: id = p->model.addJoint(parent[i], JointModelRY(), placement, name); break;
+      case 2: id = p->model.addJoint(parent[i], JointModelRZ(), placement, name); break;
+      case 3: id = p->model.addJoint(parent[i], JointModelPX(), placement, name); break;
+      case 4: id = p->model.addJoint(parent[i], JointModelPY(), placement, name); break;
+      case 5: id = p->model.addJoint(parent[i], JointModelPZ(), placement, name); break;
+      case 6: id = p->model.addJoint(parent[i], JointModelRevoluteUnaligned(axis), placement, name); break;
+      case 7: id = p->model.addJoint(parent[i], JointModelPrismaticUnaligned(axis), placement, name); break;
+      default: delete p; return nullptr;
+    }
+    Symmetric3 inertia;
+    inertia.data() << g[19], g[20], g[21], g[22], g[23], g[24];
+    p->model.inertias[id] = Inertia(g[15], Eigen::Vector3d(g[16], g[17], g[18]), inertia);
+    p->model.armature[p->model.idx_vs[id]] = g[25];
+  }
+  p->model.gravity = Motion(Eigen::Vector3d(gravity[0], gravity[1], gravity[2]),
+                            Eigen::Vector3d(gravity[3], gravity[4], gravity[5]));
+  p->data = Data(p->model);
+  p->n = p->model.nv;
+  p->q.setZero(p->n);
+  p->v.setZero(p->n);
+  p->tau.setZero(p->n);
+  return p;
+}
+
+void ftc_plant_free(void* plant) { delete static_cast<NativePlant*>(plant); }
+
+int ftc_plant_nv(void* plant) { return static_cast<NativePlant*>(plant)->n; }
+
+// x (2n) is advanced in place over m RK4 steps of h; loads is (2m + 1, n) row-major: the delivered
+// torque at the stage times t_k + i h / 2. work must hold 10 n doubles.
+void ftc_plant_advance(void* plant, double* x, const double* loads, const double* coulomb, const double* viscous,
+                       double h, int m, double* work) {
+  NativePlant& p = *static_cast<NativePlant*>(plant);
+  const int n = p.n, w = 2 * n;
+  double *k1 = work, *k2 = work + w, *k3 = work + 2 * w, *k4 = work + 3 * w, *y = work + 4 * w;
+  const double half = 0.5 * h, sixth = h / 6.0;
+  for (int j = 0; j < m; ++j) {
+    const double* mid = loads + (2 * j + 1) * n;
+    derivative(p, x, loads + 2 * j * n, coulomb, viscous, k1);
+    for (int i = 0; i < w; ++i) y[i] = x[i] + half * k1[i];
+    derivative(p, y, mid, coulomb, viscous, k2);
+    for (int i = 0; i < w; ++i) y[i] = x[i] + half * k2[i];
+    derivative(p, y, mid, coulomb, viscous, k3);
+    for (int i = 0; i < w; ++i) y[i] = x[i] + h * k3[i];
+    derivative(p, y, loads + (2 * j + 2) * n, coulomb, viscous, k4);
+    for (int i = 0; i < w; ++i) x[i] = x[i] + sixth * (((k1[i] + 2.0 * (k2[i] + k3[i]))) + k4[i]);
+  }
+}
+
+}  // extern "C"
