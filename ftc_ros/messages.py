@@ -1,17 +1,15 @@
-"""Message contents without ROS: joints matched by name, commands checked, /reference decoded.
+"""Message contents without ROS: joints matched by name, commands checked, /reference samples kept.
 
-Duck-typed on the fields of the ROS messages, so that the nodes (rclpy messages, the fast CDR
-view) and the bag reader (``mcap_ros2`` decoded messages) share one decoder of each.
+Fed by the CDR decoders of :mod:`ftc_ros.cdr`, so that the nodes and the bag reader share one
+decoder of each message kind.
 """
 
 from __future__ import annotations
 
-from collections.abc import Iterator, Sequence
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
-
-from .timebase import stamp_ns
 
 
 class CommandError(ValueError):
@@ -54,24 +52,42 @@ def command_from(stamp: int, names: Sequence[str], effort, expected: Sequence[st
     return Command(int(stamp), tau, source)
 
 
-@dataclass(frozen=True)
-class ReferenceSample:
-    """One /reference point at absolute time ``t_ns``, arrays in the message's joint order."""
+class ReferenceBook:
+    """Reference samples (q_d, q_d_dot, q_d_ddot of Eq. 45) by absolute time, from /reference windows.
 
-    t_ns: int
-    joint_names: list[str]
-    positions: list[float]
-    velocities: list[float]
-    accelerations: list[float]
-
-
-def reference_samples(msg) -> Iterator[ReferenceSample]:
-    """The points of a trajectory_msgs/JointTrajectory window at their absolute times.
-
-    A window's ``header.stamp`` is t0; each point's time is t0 + ``time_from_start``.
+    A window (:class:`~ftc_ros.cdr.TrajectoryView`) holds the samples at t0 + time_from_start;
+    they are reordered to ``joint_names`` once per window and looked up by the state's stamp.
+    Samples older than ``keep_ns`` before the newest lookup are dropped.
     """
-    base = stamp_ns(msg.header.stamp)
-    names = list(msg.joint_names)
-    for p in msg.points:
-        yield ReferenceSample(base + stamp_ns(p.time_from_start), names, list(p.positions),
-                              list(p.velocities), list(p.accelerations))
+
+    def __init__(self, joint_names: Sequence[str], keep_ns: int = 2_000_000_000):
+        self.joint_names, self.keep_ns = list(joint_names), keep_ns
+        self._index: dict[int, tuple[tuple[np.ndarray, np.ndarray, np.ndarray], int]] = {}
+
+    def __len__(self) -> int:
+        return len(self._index)
+
+    def add(self, window) -> None:
+        """Add a window; raises ValueError (with the reason) for other joints or non-finite samples."""
+        names = list(window.joint_names)
+        if sorted(names) != sorted(self.joint_names) or len(names) != len(self.joint_names):
+            raise ValueError(f"/reference joints {names} do not match {self.joint_names}")
+        order = [names.index(j) for j in self.joint_names]
+        arrays = tuple(np.ascontiguousarray(a[:, order], dtype=float)
+                       for a in (window.positions, window.velocities, window.accelerations))
+        if not all(np.isfinite(a).all() for a in arrays):
+            raise ValueError("/reference samples must be finite")
+        for i, ns in enumerate((window.stamp_ns + window.time_from_start_ns).tolist()):
+            self._index[ns] = (arrays, i)
+
+    def at(self, ns: int):
+        """The :class:`~ftc_ros.trajectory.Reference` at ``ns``, or None if no window holds it."""
+        from .trajectory import Reference
+        hit = self._index.get(ns)
+        if hit is None:
+            return None
+        if len(self._index) > 4096:
+            for old in [k for k in self._index if k < ns - self.keep_ns]:
+                del self._index[old]
+        (q, qd, qdd), i = hit
+        return Reference(q[i], qd[i], qdd[i])

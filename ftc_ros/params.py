@@ -94,6 +94,9 @@ PLANT_RULES: dict[str, Rule] = {
     "republish_period": at_least(0.01, "lockstep: wall time after which an unanswered state is re-sent and "
                                        "the stall reported", "s", hi=3600.0),
     "clock_period": at_least(0.0, "sim time between /clock messages; 0 = every control period", "s", hi=3600.0),
+    "thread_priority": Rule("an integer in 0..99", lambda x: isinstance(x, int) and not isinstance(x, bool)
+                            and 0 <= x <= 99, "SCHED_FIFO priority of the process (as ros2_control's); 0 = normal "
+                                              "scheduling (read-only)"),
     "summary_file": text("write the run summary (JSON) here, every wall second and at the end; empty: none"),
     "safety.position_margin": at_least(0.0, "brake when a joint passes its URDF limit by more than this", "rad",
                                        strict=True),
@@ -109,6 +112,9 @@ CONTROLLER_RULES: dict[str, Rule] = {
                                        "this time", "s", hi=3600.0),
     "publish_signals": boolean("publish the law's internal signals on /controller/..."),
     "signal_decimation": integer_at_least(1, "publish the signals every N-th step (10: 100 Hz at 1 ms)"),
+    "thread_priority": Rule("an integer in 0..99", lambda x: isinstance(x, int) and not isinstance(x, bool)
+                            and 0 <= x <= 99, "SCHED_FIFO priority of the process (as ros2_control's); 0 = normal "
+                                              "scheduling (read-only)"),
     "max_effort": at_least(0.0, "refuse the law's own output beyond this |torque| (and any non-finite one): "
                                 "publish nothing, say so", "Nm", strict=True),
 }

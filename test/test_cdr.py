@@ -5,7 +5,7 @@ import pytest
 from rclpy.serialization import serialize_message
 from sensor_msgs.msg import JointState
 
-from ftc_ros.nodes.cdr import CdrError, parse_joint_state
+from ftc_ros.cdr import CdrError, parse_joint_state
 
 RNG = np.random.default_rng(11)
 
@@ -25,3 +25,22 @@ def test_truncated_bytes_are_an_error():
     data = serialize_message(JointState(name=["a", "b"], position=[1.0, 2.0]))
     with pytest.raises(CdrError):
         parse_joint_state(data[:-9])
+
+
+def test_trajectory_decoder_matches_rclpy():
+    from builtin_interfaces.msg import Duration
+    from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
+
+    from ftc_ros.cdr import parse_joint_trajectory
+    msg = JointTrajectory(joint_names=["a", "bb", "ccc"])
+    msg.header.stamp.sec, msg.header.stamp.nanosec, msg.header.frame_id = 3, 5, "world"
+    values = RNG.normal(size=(7, 3, 3))
+    for i, (p, v, a) in enumerate(values):
+        msg.points.append(JointTrajectoryPoint(positions=p.tolist(), velocities=v.tolist(), accelerations=a.tolist(),
+                                               effort=[1.0] * (i % 2), time_from_start=Duration(sec=i, nanosec=7 * i)))
+    view = parse_joint_trajectory(serialize_message(msg))
+    assert view.stamp_ns == 3_000_000_005 and view.joint_names == ["a", "bb", "ccc"]
+    assert view.time_from_start_ns.tolist() == [i * 1_000_000_000 + 7 * i for i in range(7)]
+    assert np.array_equal(view.positions, values[:, 0]) and np.array_equal(view.accelerations, values[:, 2])
+    with pytest.raises(CdrError):
+        parse_joint_trajectory(serialize_message(msg)[:150])

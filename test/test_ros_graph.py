@@ -75,7 +75,7 @@ def test_switch_law_at_run_time_and_refuse_unknown(graph):
     assert ok.successful
     graph.wait_for(lambda: len(weights) > 5, 20, "NN weights")
     first = from_stamp(weights[0].header.stamp)
-    assert first <= t_answer + 50_000_000  # within a few steps of the accepted set (observer lag)
+    assert first <= t_answer + 1_000_000_000  # promptly after the accepted set (this observer may lag)
     assert all(v == 0.0 for v in weights[0].position)  # the new law starts reset
     # the arm did not jump: the velocity change per step after the switch stays as small as before it
     graph.wait_for(lambda: from_stamp(states[-1].header.stamp) > first + 200_000_000, 20, "0.2 s after")

@@ -1,7 +1,7 @@
 """Read a run back from a bag: the time series behind Table 2 and Figures 3-5.
 
-The bag is read with the plain ``mcap`` reader and decoded with ``mcap_ros2`` (no rclpy), so
-the report runs on any machine with the ``sim`` extras.
+The bag is read with the plain ``mcap`` reader and decoded with the nodes' own CDR decoders
+(:mod:`ftc_ros.cdr`, no rclpy), so the report runs on any machine with the ``sim`` extras.
 """
 
 from __future__ import annotations
@@ -14,11 +14,10 @@ import numpy as np
 import yaml
 from mcap.exceptions import McapError
 from mcap.reader import make_reader
-from mcap_ros2.decoder import DecoderFactory
 
-from ..messages import reference_samples
+from ..cdr import CdrError, parse_joint_state, parse_joint_trajectory
+from ..messages import ReferenceBook, order_by_name
 from ..metrics import RunSeries
-from ..timebase import stamp_ns
 from ..topics import SIGNAL_TOPICS
 
 NS = 1_000_000_000
@@ -99,44 +98,46 @@ class BagRun(RunSeries):
         return super().summary(source or self.source)
 
 
-def _reorder(names, values, order):
-    idx = {n: i for i, n in enumerate(names)}
-    return [values[idx[n]] for n in order]
-
-
 def read_run(bag: str | Path) -> BagRun:
-    """Decode /joint_states, /reference and /controller/* of a bag into a :class:`BagRun`."""
+    """Decode /joint_states, /reference and /controller/* of a bag into a :class:`BagRun` (with the
+    nodes' own CDR decoders, :mod:`ftc_ros.cdr`)."""
     path = mcap_path(bag)
     meta = read_metadata(path)
     states: dict[int, tuple] = {}
-    ref: dict[int, list] = {}
-    sig: dict[str, dict[int, list]] = defaultdict(dict)
+    windows = []
+    sig: dict[str, dict[int, np.ndarray]] = defaultdict(dict)
     counts: dict[str, int] = defaultdict(int)
     names: list[str] | None = None
     with open(path, "rb") as f:
-        reader = make_reader(f, decoder_factories=[DecoderFactory()])
-        for _, channel, _, msg in reader.iter_decoded_messages(
-                topics=["/joint_states", "/reference", *TOPIC_TO_SIGNAL]):
+        for _, channel, message in make_reader(f).iter_messages(topics=["/joint_states", "/reference",
+                                                                         *TOPIC_TO_SIGNAL]):
             counts[channel.topic] += 1
+            try:
+                if channel.topic == "/reference":
+                    windows.append(parse_joint_trajectory(message.data))
+                    continue
+                msg = parse_joint_state(message.data)
+            except CdrError as exc:
+                raise BagError(f"{path}: a {channel.topic} message cannot be decoded: {exc}") from None
             if channel.topic == "/joint_states":
                 names = names or list(msg.name)
-                states[stamp_ns(msg.header.stamp)] = (_reorder(msg.name, msg.position, names),
-                                              _reorder(msg.name, msg.velocity, names),
-                                              _reorder(msg.name, msg.effort, names))
-            elif channel.topic == "/reference":
-                for p in reference_samples(msg):
-                    ref[p.t_ns] = (p.joint_names, p.positions)
+                states[msg.stamp_ns] = tuple(order_by_name(msg.name, v, names)
+                                             for v in (msg.position, msg.velocity, msg.effort))
             else:
-                sig[TOPIC_TO_SIGNAL[channel.topic]][stamp_ns(msg.header.stamp)] = list(msg.position)
+                sig[TOPIC_TO_SIGNAL[channel.topic]][msg.stamp_ns] = msg.position
     if not states:
-        raise ValueError(f"{path}: no /joint_states messages")
+        raise BagError(f"{path}: no /joint_states messages")
+    book = ReferenceBook(names, keep_ns=1 << 62)
+    for window in windows:
+        book.add(window)
     stamps = sorted(states)
-    missing = [s for s in stamps if s not in ref]
+    refs = [book.at(s) for s in stamps]
+    missing = [s for s, r in zip(stamps, refs) if r is None]
     if missing:
-        raise ValueError(f"{path}: /reference has no sample for {len(missing)} of {len(stamps)} states "
-                         f"(first at t={missing[0] / NS:g} s)")
+        raise BagError(f"{path}: /reference has no sample for {len(missing)} of {len(stamps)} states "
+                       f"(first at t={missing[0] / NS:g} s)")
     arr = lambda i: np.array([states[s][i] for s in stamps])  # noqa: E731
-    q_ref = np.array([_reorder(ref[s][0], ref[s][1], names) for s in stamps])
+    q_ref = np.array([r.q for r in refs])
     signals, signal_times = {}, {}
     n = len(names)
     for key, series in sig.items():

@@ -41,8 +41,9 @@ def run_loop(domain: int, law: str = "nn_stsmc", duration: float = 4.0, plant_ar
     with tempfile.TemporaryDirectory() as tmp:
         out = keep or Path(tmp)
         summary_file, bag = out / "plant_summary.json", out / "bag"
-        others = [start_node("trajectory_node", ["-p", "use_sim_time:=true"], env),
-                  start_node("controller_node", ["-p", "use_sim_time:=true", "-p", f"control_law:={law}"], env)]
+        others = [start_node("trajectory_node", ["-p", "use_sim_time:=true"], env, out / "trajectory.log"),
+                  start_node("controller_node", ["-p", "use_sim_time:=true", "-p", f"control_law:={law}"], env,
+                             out / "controller.log")]
         recorder = None
         if record:
             recorder = start_node("recorder_node", ["-p", f"output:={bag}", *recorder_args], env, out / "rec.log")

@@ -115,6 +115,21 @@ def make_executor():
     return EventsExecutor()
 
 
+def set_thread_priority(node: Node, priority: int) -> None:
+    """SCHED_FIFO at ``priority`` for every thread of this process (the middleware's receive
+    threads deliver the messages), as ros2_control's controller manager does (``thread_priority``,
+    50 by default); 0 = normal scheduling. Without the permission it says so once and runs on
+    (Linux keeps 5 % of each second for other tasks: sched_rt_runtime_us)."""
+    if priority <= 0:
+        return
+    try:
+        for tid in os.listdir("/proc/self/task"):
+            os.sched_setscheduler(int(tid), os.SCHED_FIFO, os.sched_param(priority))
+    except (PermissionError, OSError, AttributeError) as exc:
+        node.get_logger().warning(f"could not enable SCHED_FIFO at priority {priority} ({exc}); running with "
+                                  "normal scheduling: realtime deadlines may be missed on a busy machine")
+
+
 def stop_on_signals() -> threading.Event:
     """SIGINT and SIGTERM set the returned event: the spin loop ends and the node closes in order
     (rclpy's own handler would shut the context down under a running callback)."""

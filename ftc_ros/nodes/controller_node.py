@@ -17,16 +17,15 @@ from rclpy.node import Node
 from sensor_msgs.msg import JointState
 from trajectory_msgs.msg import JointTrajectory
 
+from ..cdr import CdrError, JointStateView, parse_joint_state, parse_joint_trajectory
 from ..laws import LAWS, gains_for, law_class
 from ..laws.switching import LawSwitcher
-from ..messages import order_by_name, reference_samples
+from ..messages import ReferenceBook, order_by_name
 from ..model import RobotModel
 from ..params import CONTROLLER_RULES, check, check_controller, describe
 from ..resources import default_urdf
 from ..timebase import ns_to_seconds
 from ..topics import SIGNAL_TOPICS
-from ..trajectory import Reference
-from .cdr import CdrError, JointStateView, parse_joint_state
 from .common import (
     LATEST_QOS,
     REFERENCE_QOS,
@@ -37,13 +36,13 @@ from .common import (
     node_main,
     packaged_defaults,
     refuse,
+    set_thread_priority,
     to_stamp,
 )
 
 EXTRA_DEFAULTS = {"robot_description_file": "", "switch_blend_time": 0.1, "publish_signals": True,
-                  "signal_decimation": 10, "max_effort": 1.0e6}
+                  "signal_decimation": 10, "max_effort": 1.0e6, "thread_priority": 50}
 WARN_EVERY_S = 2.0
-REFERENCE_KEEP_NS = 2_000_000_000
 
 
 def controller_defaults() -> dict:
@@ -70,7 +69,8 @@ class ControllerNode(Node):
     def __init__(self):
         super().__init__("controller")
         self.defaults = controller_defaults()
-        declare_all(self, self.defaults, ("control_period", "robot_description_file"), controller_docs())
+        declare_all(self, self.defaults, ("control_period", "robot_description_file", "thread_priority"),
+                    controller_docs())
         flat = merged_with(self, self.defaults, [])
         check(CONTROLLER_RULES, flat)
         self.model = RobotModel(flat["robot_description_file"] or default_urdf())
@@ -78,10 +78,11 @@ class ControllerNode(Node):
         self.names = self.model.joint_names
         self.max_effort = flat["max_effort"]
         self.refused_outputs = 0
+        set_thread_priority(self, flat["thread_priority"])
         self.ts = float(flat["control_period"])
         self.switcher = LawSwitcher(self.build_law(flat["control_law"], flat), flat["switch_blend_time"])
         self.publish_signals, self.decimation = flat["publish_signals"], max(1, int(flat["signal_decimation"]))
-        self.reference: dict[int, Reference] = {}
+        self.reference = ReferenceBook(self.names)
         self.pending: JointStateView | None = None
         self.answered: tuple[int, np.ndarray] | None = None
         self.steps = 0
@@ -94,7 +95,7 @@ class ControllerNode(Node):
                             for topic in SIGNAL_TOPICS.values()}   # all up front: a recorder sees them at once
         self.signal_msgs: dict[str, JointState] = {}
         self.create_subscription(JointState, "/joint_states", self.on_state_bytes, LATEST_QOS, raw=True)
-        self.create_subscription(JointTrajectory, "/reference", self.on_reference, REFERENCE_QOS)
+        self.create_subscription(JointTrajectory, "/reference", self.on_reference, REFERENCE_QOS, raw=True)
         self.add_on_set_parameters_callback(self.on_set_parameters)
         self.get_logger().info(f"control law {self.switcher.active.name} ({self.switcher.active.equations}), "
                                f"joints {self.names}, Ts = {self.ts} s")
@@ -109,25 +110,17 @@ class ControllerNode(Node):
             self.get_logger().warning(text)
 
     # ----- reference ----------------------------------------------------------------------------
-    def on_reference(self, msg: JointTrajectory) -> None:
-        for point in reference_samples(msg):
-            arrays = [order_by_name(point.joint_names, v, self.names)
-                      for v in (point.positions, point.velocities, point.accelerations)]
-            if any(a is None for a in arrays) or not all(np.all(np.isfinite(a)) for a in arrays):
-                self.warn_throttled(f"ignored a /reference point: joints {point.joint_names} do not match "
-                                    f"{self.names} or positions/velocities/accelerations are missing or non-finite")
-                return
-            self.reference[point.t_ns] = Reference(*arrays)
+    def on_reference(self, data: bytes) -> None:
+        """A /reference window (raw CDR: decoding 201 points as rclpy objects costs milliseconds,
+        which the 1 kHz loop cannot spare)."""
+        try:
+            self.reference.add(parse_joint_trajectory(data))
+        except (CdrError, ValueError) as exc:
+            self.warn_throttled(f"ignored a /reference window: {exc}")
+            return
         if self.pending is not None:
             pending, self.pending = self.pending, None
             self.on_state(pending)
-
-    def reference_at(self, ns: int) -> Reference | None:
-        ref = self.reference.get(ns)
-        if ref is not None and len(self.reference) > 4096:
-            for old in [k for k in self.reference if k < ns - REFERENCE_KEEP_NS]:
-                del self.reference[old]
-        return ref
 
     # ----- control ------------------------------------------------------------------------------
     def on_state_bytes(self, data: bytes) -> None:
@@ -147,7 +140,7 @@ class ControllerNode(Node):
             self.warn_throttled(f"ignored /joint_states: joints {msg.name} do not match {self.names} "
                                 "or position/velocity are missing or non-finite")
             return
-        ref = self.reference_at(stamp)
+        ref = self.reference.at(stamp)
         if ref is None:
             self.pending = msg
             self.warn_throttled(f"no /reference sample for t={ns_to_seconds(stamp):.6f} s: not acting until one "

@@ -22,13 +22,13 @@ from rosgraph_msgs.msg import Clock as ClockMsg
 from sensor_msgs.msg import JointState
 
 from .. import jsonio
+from ..cdr import CdrError, parse_joint_state
 from ..messages import CommandError, command_from
 from ..params import PLANT_RULES, check, check_plant, describe
 from ..plant_run import Phase, PlantRun, SafeRange
 from ..scenario import Scenario
 from ..simulator import safe_range
 from ..timebase import seconds_to_ns
-from .cdr import CdrError, parse_joint_state
 from .common import (
     COMMAND_QOS,
     STATE_QOS,
@@ -38,6 +38,7 @@ from .common import (
     node_main,
     packaged_defaults,
     refuse,
+    set_thread_priority,
     to_stamp,
 )
 
@@ -47,14 +48,15 @@ EXTRA_DEFAULTS = {
     "command_timeout": 0.05,
     "wait_for_subscribers": 0,
     "republish_period": 0.2,
-    "clock_period": 0.0,
+    "clock_period": 0.01,
+    "thread_priority": 50,
     "summary_file": "",
     "safety.position_margin": SafeRange.POSITION_MARGIN,
     "safety.velocity_factor": SafeRange.VELOCITY_FACTOR,
     "fault.onset_mode": "absolute",
 }
 READ_ONLY = ("mode", "control_period", "integration_step", "initial_positions", "robot_description_file",
-             "summary_file")
+             "summary_file", "thread_priority")
 STATUS_PERIOD_S = 0.1   # /fault_status at least at 10 Hz of sim time ...
 STATUS_WALL_S = 1.0     # ... and at 1 Hz of wall time (a held plant's sim time stands still)
 WARN_EVERY_S = 2.0
@@ -111,6 +113,8 @@ class PlantNode(Node):
         self.idle_timer = self.create_timer(flat["republish_period"], self.on_idle, clock=steady)
         self.create_timer(STATUS_WALL_S, self.on_wall_second, clock=steady)
         self.poll = self.realtime_poll if self.mode == "realtime" else None
+        set_thread_priority(self, flat["thread_priority"])
+        self.misses_at_second = (0, 0)
         self.get_logger().info(
             f"{self.mode} plant, joints {self.names}, Ts = {self.scenario.control_period} s, "
             f"duration {flat['duration']} s, fault {'on' if self.plant.faults else 'off'}, "
@@ -303,9 +307,20 @@ class PlantNode(Node):
         """Once a wall second: /fault_status (also while held), the publishers of commands, the summary."""
         infos = self.get_publishers_info_by_topic("/joint_commands")   # a killed one stays a few s (DDS lease)
         self.command_publishers = sorted(f"{i.node_namespace.rstrip('/')}/{i.node_name}" for i in infos)
+        self.check_deadlines()
         if time.monotonic() - self.last_status_wall >= 0.5 * STATUS_WALL_S or self.status_dirty:
             self.publish_status_now()
         self.write_summary()
+
+    def check_deadlines(self) -> None:
+        """Realtime: warn when more than 5 % of the last second's periods were stepped late."""
+        misses, steps = self.run.counts["deadline_misses"], self.plant.k
+        d_miss, d_steps = misses - self.misses_at_second[0], steps - self.misses_at_second[1]
+        self.misses_at_second = (misses, steps)
+        if self.mode == "realtime" and d_steps > 0 and d_miss > 0.05 * d_steps:
+            self.on_run_event("warning", f"realtime: {d_miss / d_steps:.0%} of the last second's periods were "
+                                         f"stepped late ({d_miss} of {d_steps}): the loop cannot keep up with "
+                                         f"{1 / self.scenario.control_period:g} Hz here")
 
     def realtime_poll(self) -> float:
         """Called by the spin loop between events: step when periods are due; seconds to wait."""
