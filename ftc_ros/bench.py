@@ -26,15 +26,50 @@ def _per_call_us(fn, repeat: int) -> float:
     return best * 1e6
 
 
+def machine_availability(seconds: float = 5.0, period: float = 1e-3) -> dict:
+    """How often this machine lets a busy thread run: the gaps a tight loop sees between clock reads.
+
+    On a virtual machine whose virtual CPUs the host deschedules, a thread that never sleeps still
+    misses whole periods; that fraction bounds what any 1 kHz loop here can achieve.
+    """
+    end = time.perf_counter() + seconds
+    last, gaps = time.perf_counter(), []
+    while True:
+        now = time.perf_counter()
+        if now - last > period / 2:
+            gaps.append(now - last)
+        last = now
+        if now > end:
+            break
+    lost = sum(int(g / period) for g in gaps if g > period)
+    return {"seconds": seconds, "late_fraction": lost / (seconds / period), "max_gap_ms": max(gaps, default=0) * 1e3,
+            "gaps_over_5ms": sum(g > 5e-3 for g in gaps)}
+
+
+def plant_period_us(repeat: int) -> dict[str, float]:
+    """One control period (10 RK4 steps, fault active) with the compiled step and with numpy."""
+    sc = Scenario.paper("nn_stsmc")
+    out = {}
+    tau = np.array([1.0, 20.0, 3.0])
+    for backend in ("native", "numpy"):
+        plant = sc.make_plant()
+        if backend == "numpy":
+            plant._native = None
+        elif plant.backend != "native":
+            continue
+        plant.k = 6000   # inside the fault window, so the fault is evaluated
+        out[backend] = _per_call_us(lambda p=plant: (p.advance(tau), setattr(p, "k", 6000)), repeat)
+    return out
+
+
 def run_core_bench(duration: float = 20.0, repeat: int = 2000) -> str:
     sc = Scenario.paper("nn_stsmc")
     plant = sc.make_plant()
     q, qd = np.array([-0.1, -0.05, -0.02]), np.array([0.05, 0.02, 0.01])
     ref = sc.trajectory(6.0)
     rows = ["| item | us per call |", "| --- | --- |"]
-    plant.k = 6000  # inside the fault window, so the fault is evaluated
-    plant_us = _per_call_us(lambda: (plant.advance(np.array([1.0, 20.0, 3.0])), setattr(plant, "k", 6000)), repeat // 4)
-    rows.append(f"| plant step (one 1 ms control period = {plant.substeps} RK4 steps) | {plant_us:.1f} |")
+    for backend, us in plant_period_us(repeat // 4).items():
+        rows.append(f"| plant period (1 ms = {plant.substeps} RK4 steps), `{backend}` integrator | {us:.1f} |")
     for name in LAWS:
         law = make_law(name, sc.model, sc.params, sc.control_period)
         us = _per_call_us(lambda law=law: law.step(6.0, q, qd, ref), repeat)

@@ -95,7 +95,8 @@ class SafeRange:
 class PlantRun:
     """Drives ``plant`` under commands; see the module docstring for the rules."""
 
-    COUNTERS = ("refused", "stale", "future", "duplicate", "foreign", "brake_steps", "deadline_misses")
+    COUNTERS = ("refused", "stale", "future", "duplicate", "foreign", "brake_steps", "deadline_misses",
+                "answered_in_period")
 
     def __init__(self, plant: Plant, mode: str = "lockstep", duration: float = 0.0, command_timeout: float = 0.05,
                  safe: SafeRange | None = None, source_timeout: float = 0.2, on_event: Event | None = None,
@@ -212,6 +213,8 @@ class PlantRun:
             self._stamp_rejected(cmd.stamp_ns, self.plant.time_ns)
             return
         self.latencies.append(now - sent)
+        if now - sent < ns_to_seconds(self.plant.period_ns):
+            self.counts["answered_in_period"] += 1
         self.tau, self.answered_ns, self.last_command_wall = cmd.tau, cmd.stamp_ns, now
         if self.phase is Phase.WAITING:
             self.rt_origin, self.wall_start = (now, self.plant.k), now

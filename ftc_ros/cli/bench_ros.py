@@ -1,13 +1,22 @@
 """ROS benchmarks, measured side by side in one run (docs/performance.md).
 
-- bare rclpy round trip between two processes (the DDS baseline);
-- lockstep steps/s of the three-process loop (plant + trajectory + controller), also with the
-  plant's physics made light (1 ms RK4 step) to isolate what the nodes add, and with a recorder;
-- realtime mode at 1 kHz: command latency p50/p99 and deadline misses.
+- the machine itself: how often a busy thread is not scheduled (a virtual machine's host takes
+  its CPUs away), which bounds any 1 kHz loop here;
+- the bare rclpy round trip between two processes (the DDS baseline) and the lockstep loop's
+  steps/s against it; the recorder's cost in alternating pairs;
+- realtime at 1 kHz with the recorder on: periods on time, states published, commands answering
+  before the next period, latency; and every law's Table 2 MSE from its realtime bag against the
+  lockstep numbers (``simulate``, bit-identical to lockstep);
+- the recorder under a flood, and ``ftc-ros play --rate 4`` of a paper bag;
+- CPU per process in each run ("where the time goes").
+
+Every figure comes from data (the plant's ``summary_file``, the bag's ``metadata.yaml``), never
+from log text.
 """
 
 from __future__ import annotations
 
+import os
 import subprocess
 import sys
 import tempfile
@@ -18,6 +27,8 @@ import yaml
 
 from .experiment import read_summary
 from .procs import graph_env, start_node, stop
+
+TICKS = os.sysconf("SC_CLK_TCK")
 
 
 def echo_rate(domain: int, count: int = 3000, extra_env: dict | None = None) -> float:
@@ -32,71 +43,235 @@ def echo_rate(domain: int, count: int = 3000, extra_env: dict | None = None) -> 
         stop([server])
 
 
+def cpu_seconds(pid: int) -> float:
+    """User + system CPU time of a live process (0 when it is gone)."""
+    try:
+        fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
+    except OSError:
+        return 0.0
+    return (int(fields[11]) + int(fields[12])) / TICKS
+
+
 def run_loop(domain: int, law: str = "nn_stsmc", duration: float = 4.0, plant_args: list[str] = (),
              record: bool = False, extra_env: dict | None = None, recorder_args: list[str] = (),
              keep: Path | None = None) -> dict:
-    """One run of the graph; returns the plant's run summary (its ``summary_file``, data, not log
-    text), plus ``recorded`` (the bag's metadata.yaml message count) with ``record``."""
+    """One run of the graph; returns the plant's run summary (its ``summary_file``: data, not log
+    text), ``cpu`` (CPU s per node while the plant ran) and, with ``record``, ``recorded`` (the
+    bag's metadata.yaml message count) and ``bag``."""
     env = graph_env(domain, extra_env)
+    tmp = tempfile.TemporaryDirectory() if keep is None else None
+    out = keep or Path(tmp.name)
+    out.mkdir(parents=True, exist_ok=True)
+    summary_file, bag = out / "plant_summary.json", out / "bag"
+    procs = {"trajectory": start_node("trajectory_node", ["-p", "use_sim_time:=true"], env, out / "trajectory.log"),
+             "controller": start_node("controller_node", ["-p", "use_sim_time:=true", "-p", f"control_law:={law}"],
+                                      env, out / "controller.log")}
+    if record:
+        procs["recorder"] = start_node("recorder_node", ["-p", f"output:={bag}", *recorder_args], env,
+                                       out / "recorder.log")
+    procs["plant"] = start_node("plant_node", ["-p", f"duration:={duration}", "-p",
+                                               f"wait_for_subscribers:={2 if record else 1}", "-p",
+                                               f"summary_file:={summary_file}", *plant_args], env, out / "plant.log")
+    try:
+        deadline = time.monotonic() + 120 + 20 * duration
+        cpu = {}
+        while procs["plant"].poll() is None and time.monotonic() < deadline:
+            cpu = {name: cpu_seconds(p.pid) for name, p in procs.items()}   # the last sample before the end
+            time.sleep(0.2)
+    finally:
+        stop([procs[k] for k in ("plant", "controller", "trajectory")])
+        if record:
+            stop([procs["recorder"]], timeout=30)
+    summary = read_summary(summary_file)
+    if not summary or summary.get("state") != "done":
+        raise RuntimeError(f"the plant did not finish its run:\n{(out / 'plant.log').read_text()[-2000:]}")
+    summary["cpu"] = cpu
+    if record:
+        info = yaml.safe_load((bag / "metadata.yaml").read_text())["rosbag2_bagfile_information"]
+        summary["recorded"] = info["message_count"]
+        summary["bag"] = str(bag)
+    summary["_tmp"] = tmp   # the bag lives as long as the summary
+    return summary
+
+
+def cpu_row(label: str, r: dict) -> str:
+    wall = r["wall_s"] or 1.0
+    parts = ", ".join(f"{name} {100 * s / wall:.0f} %" for name, s in sorted(r["cpu"].items()))
+    return f"| {label} | {parts} |"
+
+
+def realtime_figures(r: dict, period: float = 1e-3) -> dict:
+    """The issue's four realtime figures from a run summary."""
+    steps = r["steps"]
+    return {"on_time": 1 - r["deadline_misses"] / steps, "published": r["published_states"] / steps,
+            "answered": r["answered_in_period"] / max(1, r["published_states"]),
+            "p50": r.get("latency_p50_ms"), "p99": r.get("latency_p99_ms"), "max": r.get("latency_max_ms")}
+
+
+def recorder_flood(domain: int, rate: float = 25_000.0, seconds: float = 4.0) -> dict:
+    """Publish JointState at ``rate`` msg/s for ``seconds`` to a recorder; count what it wrote."""
+    import rclpy
+    from rclpy.serialization import serialize_message
+    from sensor_msgs.msg import JointState
+
+    from ..nodes.common import STATE_QOS
+    env = graph_env(domain)
     with tempfile.TemporaryDirectory() as tmp:
-        out = keep or Path(tmp)
-        summary_file, bag = out / "plant_summary.json", out / "bag"
-        others = [start_node("trajectory_node", ["-p", "use_sim_time:=true"], env, out / "trajectory.log"),
-                  start_node("controller_node", ["-p", "use_sim_time:=true", "-p", f"control_law:={law}"], env,
-                             out / "controller.log")]
-        recorder = None
-        if record:
-            recorder = start_node("recorder_node", ["-p", f"output:={bag}", *recorder_args], env, out / "rec.log")
-        subs = 2 if record else 1
-        plant = start_node("plant_node", ["-p", f"duration:={duration}", "-p", f"wait_for_subscribers:={subs}",
-                                          "-p", f"summary_file:={summary_file}", *plant_args], env, out / "plant.log")
-        try:
-            plant.wait(timeout=120 + 20 * duration)
-        finally:
-            stop([plant, *others])
-            if recorder:
-                stop([recorder], timeout=30)
-        summary = read_summary(summary_file)
-        if not summary or summary.get("state") != "done":
-            raise RuntimeError(f"the plant did not finish its run:\n{(out / 'plant.log').read_text()[-2000:]}")
-        if record:
-            info = yaml.safe_load((bag / "metadata.yaml").read_text())["rosbag2_bagfile_information"]
-            summary["recorded"] = info["message_count"]
-            summary["bag"] = str(bag)
-        return summary
+        rec = start_node("recorder_node", ["-p", f"output:={tmp}/bag", "-p", "topics:=[/joint_states]"], env,
+                         Path(tmp) / "rec.log")
+        ctx = rclpy.Context()
+        rclpy.init(context=ctx, domain_id=domain)
+        node = rclpy.create_node("bench_flood", context=ctx)
+        pub = node.create_publisher(JointState, "/joint_states", STATE_QOS)
+        data = serialize_message(JointState(name=["joint1", "joint2", "joint3"], position=[0.1] * 3,
+                                            velocity=[0.2] * 3, effort=[0.3] * 3))
+        deadline = time.monotonic() + 30
+        while pub.get_subscription_count() < 1 and time.monotonic() < deadline:
+            time.sleep(0.05)
+        time.sleep(1.0)
+        sent, start = 0, time.perf_counter()
+        total = int(rate * seconds)
+        while sent < total:
+            due = start + sent / rate
+            if time.perf_counter() < due:
+                time.sleep(max(0.0, due - time.perf_counter()))
+            for _ in range(50):
+                pub.publish(data)
+                sent += 1
+        achieved = sent / (time.perf_counter() - start)
+        time.sleep(1.0)
+        node.destroy_node()
+        rclpy.shutdown(context=ctx)
+        stop([rec], timeout=30)
+        info = yaml.safe_load((Path(tmp) / "bag" / "metadata.yaml").read_text())["rosbag2_bagfile_information"]
+    return {"sent": sent, "recorded": info["message_count"], "rate": achieved}
 
 
-def run_ros_bench(domain: int = 60, duration: float = 5.0, realtime_s: float = 60.0) -> str:
-    rows = ["| measurement | steps (round trips) / s | ratio to round trip |", "| --- | --- | --- |"]
+def replay(domain: int, bag: str, rate: float = 4.0) -> dict:
+    """``ftc-ros play BAG --rate R`` to a recorder: messages received and the replay's wall span."""
+    from mcap.reader import make_reader
+
+    from ..bag.reader import mcap_path
+    env = graph_env(domain)
+    with open(mcap_path(bag), "rb") as f:
+        stats = make_reader(f).get_summary().statistics
+    span = (stats.message_end_time - stats.message_start_time) / 1e9
+    with tempfile.TemporaryDirectory() as tmp:
+        rec = start_node("recorder_node", ["-p", f"output:={tmp}/bag"], env, Path(tmp) / "rec.log")
+        res = subprocess.run([sys.executable, "-m", "ftc_ros.cli", "play", str(bag), "--rate", str(rate),
+                              "--wait-for-subscribers", "1", "--report", f"{tmp}/play.yaml"], env=env,
+                             capture_output=True, text=True, timeout=300)
+        stop([rec], timeout=30)
+        if res.returncode != 0:
+            raise RuntimeError(res.stderr[-2000:])
+        played = yaml.safe_load(Path(f"{tmp}/play.yaml").read_text())
+        info = yaml.safe_load((Path(tmp) / "bag" / "metadata.yaml").read_text())["rosbag2_bagfile_information"]
+    return {"messages": stats.message_count, "sent": played["sent"], "received": info["message_count"],
+            "span": span, "wall": played["wall_s"], "target": span / rate}
+
+
+def run_ros_bench(domain: int = 60, duration: float = 5.0, realtime_s: float = 60.0, plot: Path | None = None) -> str:
+    from ..bench import machine_availability
+    rows, cpu_rows = [], ["| run | CPU per process (% of one core over the run) |", "| --- | --- |"]
+    avail = machine_availability(5.0)
+    rows += [f"Machine: a busy thread that never sleeps found {100 * avail['late_fraction']:.1f} % of 1 ms periods "
+             f"taken from it in 5 s (max gap {avail['max_gap_ms']:.0f} ms, {avail['gaps_over_5ms']} gaps over "
+             "5 ms): the ceiling of any 1 kHz loop on this machine.", ""]
+    rows += ["| measurement | steps (round trips) / s | ratio to round trip |", "| --- | --- | --- |"]
     rt = echo_rate(domain)
     rows.append(f"| bare rclpy round trip (JointState ping-pong, 2 processes) | {rt:,.0f} | 1.00 |")
-    light = ["-p", "integration_step:=0.001"]
-    for i, (label, law, args) in enumerate([("lockstep, `ftsmc`", "ftsmc", []),
-                                            ("lockstep, `nn_stsmc`", "nn_stsmc", []),
-                                            ("lockstep, `nn_stsmc`, light physics (1 RK4 step per period)",
-                                             "nn_stsmc", light)]):
-        r = run_loop(domain + 1 + i, law, duration, args)
-        rows.append(f"| {label} | {r['steps_per_s']:,.0f} | {r['steps_per_s'] / rt:.2f} |")
+    for i, law in enumerate(("ftsmc", "nn_stsmc")):
+        r = run_loop(domain + 1 + i, law, duration)
+        rows.append(f"| lockstep, `{law}` (3 processes) | {r['steps_per_s']:,.0f} | {r['steps_per_s'] / rt:.2f} |")
+        cpu_rows.append(cpu_row(f"lockstep `{law}`, {r['steps_per_s']:,.0f} steps/s", r))
     rt2 = echo_rate(domain + 9)
     rows.append(f"| bare rclpy round trip again (drift check) | {rt2:,.0f} | {rt2 / rt:.2f} |")
-    rows += ["", "| recorder (`nn_stsmc` lockstep), pairs run back to back | without [steps/s] | with [steps/s] | "
+    rows += ["", "| recorder (`nn_stsmc` lockstep), alternating pairs | without [steps/s] | with [steps/s] | "
              "slowdown | recorded msg/s |", "| --- | --- | --- | --- | --- |"]
-    slowdowns = []
-    for i, label in enumerate(["pair 1", "pair 2", "pair 3"]):
+    for i in range(3):
         base = run_loop(domain + 20 + 2 * i, "nn_stsmc", duration)
         rec = run_loop(domain + 21 + 2 * i, "nn_stsmc", duration, record=True)
-        slowdowns.append((label, 1 - rec["rate"] / base["rate"]))
-        rows.append(f"| {label} | {base['steps_per_s']:,.0f} | {rec['steps_per_s']:,.0f} | {slowdowns[-1][1]:.1%} | "
-                    f"{rec['recorded'] / rec['wall_s']:,.0f} |")
+        rows.append(f"| pair {i + 1} | {base['steps_per_s']:,.0f} | {rec['steps_per_s']:,.0f} | "
+                    f"{1 - rec['steps_per_s'] / base['steps_per_s']:.1%} | {rec['recorded'] / rec['wall_s']:,.0f} |")
+        if i == 0:
+            cpu_rows.append(cpu_row("lockstep `nn_stsmc` with recorder", rec))
+    figures = {}
     if realtime_s > 0:
         r = run_loop(domain + 10, "nn_stsmc", realtime_s, ["-p", "mode:=realtime"], record=True)
-        rows += ["", f"Realtime at 1 kHz for {realtime_s:g} s (`nn_stsmc`, recorder on): {r['steps']} steps in "
-                 f"{r['wall_s']:.1f} s; {r['published_states']} states published; command latency "
-                 f"p50 {r.get('latency_p50_ms') or float('nan'):.3f} ms, "
-                 f"p99 {r.get('latency_p99_ms') or float('nan'):.3f} ms, "
-                 f"max {r.get('latency_max_ms') or float('nan'):.3f} ms; deadline misses {r['deadline_misses']} "
-                 f"({100 * (r.get('late_fraction') or 0):.2f} % of periods)."]
+        f = figures["nn_stsmc"] = realtime_figures(r)
+        cpu_rows.append(cpu_row(f"realtime `nn_stsmc` {realtime_s:g} s with recorder", r))
+        rows += ["", f"Realtime at 1 kHz for {realtime_s:g} s (`nn_stsmc`, recorder on): {r['steps']} periods in "
+                 f"{r['wall_s']:.1f} s; **{100 * f['on_time']:.1f} % stepped on time** (machine ceiling "
+                 f"{100 * (1 - avail['late_fraction']):.1f} %); {100 * f['published']:.1f} % of periods published a "
+                 f"state; {100 * f['answered']:.1f} % of states answered before the next period; command latency "
+                 f"p50 {f['p50']:.3f} ms, p99 {f['p99']:.3f} ms, max {f['max']:.1f} ms; safety brake steps "
+                 f"{r['brake_steps']}; {r['recorded']} messages recorded."]
+        rows += ["", "| law | realtime 20 s: on time | p99 latency [ms] | MSE realtime / lockstep, joints 1-3 |",
+                 "| --- | --- | --- | --- |"]
+        rows += realtime_mse_rows(domain + 40, figures)
+    rows += ["", "| recorder flood | sent | recorded | msg/s |", "| --- | --- | --- | --- |"]
+    for i, rate in enumerate((20_000.0, 40_000.0)):
+        fl = recorder_flood(domain + 50 + i, rate)
+        rows.append(f"| JointState at {rate:,.0f} msg/s for 4 s | {fl['sent']:,} | {fl['recorded']:,} | "
+                    f"{fl['rate']:,.0f} |")
+    paper = run_loop(domain + 60, "nn_stsmc", 20.0, record=True)
+    rows += ["", "| `ftc-ros play` of a 20 s paper bag | messages | sent | received by a recorder | wall s | "
+             "target s (span / rate) | off by |", "| --- | --- | --- | --- | --- | --- | --- |"]
+    for rate in (2.0, 4.0):
+        pl = replay(domain + 61 + int(rate), paper["bag"], rate)
+        rows.append(f"| `--rate {rate:g}` | {pl['messages']:,} | {pl['sent']:,} | {pl['received']:,} | "
+                    f"{pl['wall']:.2f} | {pl['target']:.2f} | {100 * (pl['wall'] / pl['target'] - 1):+.1f} % |")
+    avail2 = machine_availability(5.0)
+    rows += ["", f"Machine again at the end: {100 * avail2['late_fraction']:.1f} % of 1 ms periods taken from a busy "
+             f"thread (max gap {avail2['max_gap_ms']:.0f} ms).", "", "Where the time goes:", "", *cpu_rows]
+    if plot and figures:
+        plot_realtime(figures, avail, plot)
+        rows += ["", f"![realtime]({plot.name})"]
     return "\n".join(rows)
+
+
+def realtime_mse_rows(domain: int, figures: dict) -> list[str]:
+    """Each law 20 s in realtime with the recorder; its bag's MSE against the lockstep numbers."""
+    from ..bag.reader import read_run
+    from ..laws import LAWS
+    from ..scenario import Scenario
+    from ..simulator import simulate
+    rows = []
+    for i, law in enumerate(LAWS):
+        r = run_loop(domain + i, law, 20.0, ["-p", "mode:=realtime"], record=True)
+        ours = read_run(r["bag"]).metrics()["mse"]
+        lock = simulate(Scenario.paper(law)).metrics()["mse"]   # bit-identical to lockstep over ROS (tested)
+        f = realtime_figures(r)
+        figures.setdefault(law, f)
+        ratios = " / ".join(f"{ours[j] / lock[j]:.2f}" for j in lock)
+        rows.append(f"| `{law}` | {100 * f['on_time']:.1f} % | {f['p99']:.2f} | {ratios} |")
+    return rows
+
+
+def plot_realtime(figures: dict, avail: dict, path: Path) -> None:
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    laws = list(figures)
+    fig, (a, b) = plt.subplots(1, 2, figsize=(10, 3.6))
+    x = range(len(laws))
+    for k, (key, label) in enumerate((("on_time", "stepped on time"), ("published", "state published"),
+                                      ("answered", "answered in the period"))):
+        a.bar([i + 0.27 * (k - 1) for i in x], [100 * figures[law][key] for law in laws], 0.27, label=label)
+    a.axhline(100 * (1 - avail["late_fraction"]), color="k", ls="--", lw=1, label="machine ceiling (busy thread)")
+    a.axhline(99, color="r", ls=":", lw=1, label="issue target 99 %")
+    a.set_xticks(list(x), laws)
+    a.set_ylim(80, 100.5)
+    a.set_ylabel("% of 1 ms periods")
+    a.legend(fontsize=7, loc="lower left")
+    b.bar(laws, [figures[law]["p99"] for law in laws], color="tab:purple")
+    b.axhline(2.0, color="r", ls=":", lw=1, label="target p99 < 2 ms")
+    b.set_ylabel("p99 state-to-command latency [ms]")
+    b.legend(fontsize=7)
+    fig.suptitle("Realtime at 1 kHz, recorder on (ftc-ros bench ros)", fontsize=10)
+    fig.tight_layout()
+    fig.savefig(path, dpi=130)
+    plt.close(fig)
 
 
 if __name__ == "__main__":

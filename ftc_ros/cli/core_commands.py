@@ -139,7 +139,7 @@ def cmd_bench(args) -> int:
         print()
     if args.what in ("ros", "all"):
         from .bench_ros import run_ros_bench
-        print(run_ros_bench(realtime_s=args.realtime))
+        print(run_ros_bench(realtime_s=args.realtime, plot=Path(args.plot) if args.plot else None))
     return 0
 
 
@@ -164,4 +164,5 @@ def register(sub) -> None:
     p.add_argument("--realtime", type=float, default=60.0, help="seconds of the realtime run (0: skip)")
     p.add_argument("--duration", type=float, help="scenario length for the steps/s figure (default 20)")
     p.add_argument("--repeat", type=int, default=2000, help="steps timed per micro-benchmark")
+    p.add_argument("--plot", metavar="PNG", help="ros: also draw the realtime figures into PNG")
     p.set_defaults(func=cmd_bench)

@@ -11,7 +11,9 @@ from __future__ import annotations
 import importlib
 import sys
 import time
+from pathlib import Path
 
+import yaml
 from mcap.reader import make_reader
 
 from ..bag.reader import check_bag, mcap_path
@@ -31,8 +33,9 @@ def _qos_for(topic: str):
 
 
 def play(bag: str, rate: float = 1.0, topics: list[str] | None = None, loop: bool = False,
-         progress: bool = True, wait_for_subscribers: int = 0) -> int:
-    """Replay; returns the number of messages published."""
+         progress: bool = True, wait_for_subscribers: int = 0, report: str | None = None) -> int:
+    """Replay; returns the number of messages published. ``report``: a YAML file for the figures
+    (messages sent, wall seconds from the first to the last publication)."""
     import rclpy
     from rclpy.duration import Duration
     from rclpy.signals import SignalHandlerOptions
@@ -54,10 +57,14 @@ def play(bag: str, rate: float = 1.0, topics: list[str] | None = None, loop: boo
         while wait_for_subscribers and time.monotonic() < deadline and \
                 min(p.get_subscription_count() for p in pubs.values()) < wait_for_subscribers:
             time.sleep(0.05)
+        started = time.monotonic()
         while True:
             sent += _play_once(path, pubs, rate, progress)
             if not loop:
                 break
+        if report:
+            Path(report).write_text(yaml.safe_dump({"sent": sent, "wall_s": time.monotonic() - started,
+                                                    "rate": rate}))
         for pub in pubs.values():  # reliable delivery of the last messages before the node goes
             pub.wait_for_all_acked(Duration(seconds=5))
     except KeyboardInterrupt:
@@ -92,7 +99,8 @@ def _play_once(path, pubs, rate, progress) -> int:
 
 
 def cmd_play(args) -> int:
-    play(args.bag, args.rate, args.topics, args.loop, wait_for_subscribers=args.wait_for_subscribers)
+    play(args.bag, args.rate, args.topics, args.loop, wait_for_subscribers=args.wait_for_subscribers,
+         report=args.report)
     return 0
 
 
@@ -104,4 +112,5 @@ def register(sub) -> None:
     p.add_argument("--loop", action="store_true", help="replay until interrupted")
     p.add_argument("--wait-for-subscribers", type=int, default=0, metavar="N",
                    help="start only when every replayed topic has N subscribers (up to 30 s)")
+    p.add_argument("--report", metavar="FILE", help="write messages sent and wall time (YAML) to FILE")
     p.set_defaults(func=cmd_play)

@@ -231,6 +231,7 @@ class PlantNode(Node):
                   "followed_source": s["followed_source"] or ""}
         if self.mode == "realtime":
             values["deadline_misses"] = s["deadline_misses"]
+            values["answered_in_period"] = s["answered_in_period"]
             for key in ("late_fraction", "latency_p50_ms", "latency_p99_ms", "latency_max_ms"):
                 if s.get(key) is not None:
                     values[key] = f"{s[key]:.6g}"
