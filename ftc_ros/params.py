@@ -97,6 +97,9 @@ PLANT_RULES: dict[str, Rule] = {
     "thread_priority": Rule("an integer in 0..99", lambda x: isinstance(x, int) and not isinstance(x, bool)
                             and 0 <= x <= 99, "SCHED_FIFO priority of the process (as ros2_control's); 0 = normal "
                                               "scheduling (read-only)"),
+    "realtime_policy": choice(("slip", "catch_up"), "realtime, after a stall of the plant itself: slip = step one "
+                                                    "period and let sim time fall behind the wall clock; catch_up = "
+                                                    "integrate every missed period under the held command (read-only)"),
     "summary_file": text("write the run summary (JSON) here, every wall second and at the end; empty: none"),
     "safety.position_margin": at_least(0.0, "brake when a joint passes its URDF limit by more than this", "rad",
                                        strict=True),

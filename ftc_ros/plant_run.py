@@ -40,6 +40,7 @@ from .plant import Plant
 from .timebase import ns_to_seconds, seconds_to_ns
 
 MODES = ("lockstep", "realtime")
+POLICIES = ("slip", "catch_up")   # realtime: what a late plant does with the periods it missed
 SENT_KEEP = 256               # realtime: states remembered for latency and stale-stamp checks
 Event = Callable[[str, str], None]   # (level "info" | "warning" | "error", text)
 
@@ -100,9 +101,13 @@ class PlantRun:
 
     def __init__(self, plant: Plant, mode: str = "lockstep", duration: float = 0.0, command_timeout: float = 0.05,
                  safe: SafeRange | None = None, source_timeout: float = 0.2, on_event: Event | None = None,
-                 clock: Callable[[], float] = time.perf_counter):
+                 clock: Callable[[], float] = time.perf_counter, policy: str = "slip"):
         if mode not in MODES:
             raise ValueError(f"mode must be one of {', '.join(MODES)}, got {mode!r}")
+        if policy not in POLICIES:
+            raise ValueError(f"realtime policy must be one of {', '.join(POLICIES)}, got {policy!r}")
+        self.policy = policy
+        self.slipped_periods = 0
         self.plant, self.mode, self.clock = plant, mode, clock
         self.duration_ns = seconds_to_ns(duration)
         self.command_timeout, self.source_timeout = command_timeout, source_timeout
@@ -257,15 +262,30 @@ class PlantRun:
         return origin_wall + (self.plant.k - origin_k + 1) * ns_to_seconds(self.plant.period_ns)
 
     def tick(self) -> int:
-        """Realtime: step every period due by now (late ones count as deadline misses)."""
+        """Realtime: step the periods due by now; late ones count as deadline misses.
+
+        ``catch_up`` policy: integrate every due period at once under the held command, as a
+        physical arm would move on while nobody commands it. ``slip`` (default): after a stall of
+        the plant itself (its process was not scheduled), step one period and let sim time slip
+        behind the wall clock by the rest, as a simulator whose real-time factor drops below 1;
+        the controller then answers every period, instead of the arm running open-loop through
+        tens of milliseconds that the simulation, not the controller, lost.
+        """
         if self.rt_origin is None or self.phase is Phase.DONE:
             return 0
         now = self.clock()
+        period = ns_to_seconds(self.plant.period_ns)
         origin_wall, origin_k = self.rt_origin
-        due = origin_k + int((now - origin_wall) / ns_to_seconds(self.plant.period_ns)) - self.plant.k
+        due = origin_k + int((now - origin_wall) / period) - self.plant.k
         if due <= 0:
             return 0
         self.counts["deadline_misses"] += due - 1
+        if self.policy == "slip" and due > 1:
+            self.slipped_periods += due - 1
+            self.rt_origin = (now - period, self.plant.k)   # the next period falls due one period from now
+            # the stall was the plant's own, not the controller's: no brake for it
+            self.last_command_wall = max(self.last_command_wall, now - period)
+            due = 1
         for _ in range(due):
             if now - self.last_command_wall > self.command_timeout:
                 self.hold(f"no command for over {self.command_timeout * 1e3:.0f} ms")
@@ -288,7 +308,10 @@ class PlantRun:
                "followed_source": self.source, "foreign_sources": sorted(self.foreign_sources),
                "wall_s": wall, "steps_per_s": steps / wall if wall > 0 else None}
         if self.mode == "realtime":
-            out["late_fraction"] = self.counts["deadline_misses"] / steps if steps else None
+            wall_periods = steps + self.slipped_periods
+            out.update(policy=self.policy, slipped_periods=self.slipped_periods,
+                       late_fraction=self.counts["deadline_misses"] / wall_periods if wall_periods else None,
+                       real_time_factor=steps / wall_periods if wall_periods else None)
             if self.latencies:
                 lat = np.array(self.latencies) * 1e3
                 out.update(latency_p50_ms=float(np.percentile(lat, 50)), latency_p99_ms=float(np.percentile(lat, 99)),

@@ -81,7 +81,7 @@ def test_safe_range_catches_nan_and_infinity_and_names_the_joint():
 
 
 def test_realtime_applies_only_answers_to_states_it_sent():
-    run, clock, _ = make_run("realtime", command_timeout=0.05)
+    run, clock, _ = make_run("realtime", command_timeout=0.05, policy="catch_up")
     run.note_sent(0)
     run.offer(cmd(10**18))                                    # a stamp never sent: not applied
     run.offer(cmd(0, tau=(0.0, 5.0, 0.0)))
@@ -123,3 +123,18 @@ def test_simulate_brakes_a_diverging_law_instead_of_returning_nan():
     assert np.all(np.isfinite(res.q)) and np.all(np.abs(res.q) < 7.0)
     s = res.summary()
     assert s["brake_steps"] > 0 and s["diverged"] is True
+
+
+def test_realtime_slip_steps_one_period_after_a_stall_of_its_own():
+    run, clock, _ = make_run("realtime", command_timeout=0.05)   # policy "slip", the default
+    run.note_sent(0)
+    run.offer(cmd(0, tau=(0.0, 5.0, 0.0)))
+    clock.t += 0.0405                                         # the plant was not scheduled for 40 ms
+    assert run.tick() == 1 and run.plant.k == 1               # one period, not forty open-loop ones
+    assert run.counts["deadline_misses"] == 39 and run.phase is Phase.RUNNING   # no brake: the stall was ours
+    clock.t += 0.0004
+    assert run.tick() == 0                                    # the schedule moved with it
+    clock.t += 0.0007
+    assert run.tick() == 1
+    s = run.summary()
+    assert s["slipped_periods"] == 39 and s["real_time_factor"] == pytest.approx(2 / 41)

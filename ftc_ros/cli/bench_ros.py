@@ -103,7 +103,7 @@ def cpu_row(label: str, r: dict) -> str:
 def realtime_figures(r: dict, period: float = 1e-3) -> dict:
     """The issue's four realtime figures from a run summary."""
     steps = r["steps"]
-    return {"on_time": 1 - r["deadline_misses"] / steps, "published": r["published_states"] / steps,
+    return {"on_time": 1 - r["late_fraction"], "published": min(1.0, r["published_states"] / steps),
             "answered": r["answered_in_period"] / max(1, r["published_states"]),
             "p50": r.get("latency_p50_ms"), "p99": r.get("latency_p99_ms"), "max": r.get("latency_max_ms")}
 
@@ -201,7 +201,8 @@ def run_ros_bench(domain: int = 60, duration: float = 5.0, realtime_s: float = 6
         f = figures["nn_stsmc"] = realtime_figures(r)
         cpu_rows.append(cpu_row(f"realtime `nn_stsmc` {realtime_s:g} s with recorder", r))
         rows += ["", f"Realtime at 1 kHz for {realtime_s:g} s (`nn_stsmc`, recorder on): {r['steps']} periods in "
-                 f"{r['wall_s']:.1f} s; **{100 * f['on_time']:.1f} % stepped on time** (machine ceiling "
+                 f"{r['wall_s']:.1f} s (real-time factor {r['real_time_factor']:.3f}, policy `{r['policy']}`); "
+                 f"**{100 * f['on_time']:.1f} % of wall periods stepped on time** (machine ceiling "
                  f"{100 * (1 - avail['late_fraction']):.1f} %); {100 * f['published']:.1f} % of periods published a "
                  f"state; {100 * f['answered']:.1f} % of states answered before the next period; command latency "
                  f"p50 {f['p50']:.3f} ms, p99 {f['p99']:.3f} ms, max {f['max']:.1f} ms; safety brake steps "

@@ -50,13 +50,14 @@ EXTRA_DEFAULTS = {
     "republish_period": 0.2,
     "clock_period": 0.01,
     "thread_priority": 50,
+    "realtime_policy": "slip",
     "summary_file": "",
     "safety.position_margin": SafeRange.POSITION_MARGIN,
     "safety.velocity_factor": SafeRange.VELOCITY_FACTOR,
     "fault.onset_mode": "absolute",
 }
 READ_ONLY = ("mode", "control_period", "integration_step", "initial_positions", "robot_description_file",
-             "summary_file", "thread_priority")
+             "summary_file", "thread_priority", "realtime_policy")
 STATUS_PERIOD_S = 0.1   # /fault_status at least at 10 Hz of sim time ...
 STATUS_WALL_S = 1.0     # ... and at 1 Hz of wall time (a held plant's sim time stands still)
 WARN_EVERY_S = 2.0
@@ -88,7 +89,7 @@ class PlantNode(Node):
         self.mode = flat["mode"]
         self.run = PlantRun(self.plant, self.mode, flat["duration"], flat["command_timeout"], safe_range(self.scenario),
                             source_timeout=max(flat["republish_period"], flat["command_timeout"]),
-                            on_event=self.on_run_event)
+                            on_event=self.on_run_event, policy=flat["realtime_policy"])
         self.status_every = max(1, int(round(STATUS_PERIOD_S / self.scenario.control_period)))
         self.clock_every = max(1, int(round(flat["clock_period"] / self.scenario.control_period)))
         self.wait_for = int(flat["wait_for_subscribers"])
@@ -232,7 +233,7 @@ class PlantNode(Node):
         if self.mode == "realtime":
             values["deadline_misses"] = s["deadline_misses"]
             values["answered_in_period"] = s["answered_in_period"]
-            for key in ("late_fraction", "latency_p50_ms", "latency_p99_ms", "latency_max_ms"):
+            for key in ("late_fraction", "real_time_factor", "latency_p50_ms", "latency_p99_ms", "latency_max_ms"):
                 if s.get(key) is not None:
                     values[key] = f"{s[key]:.6g}"
         run.values = [KeyValue(key=k, value=str(v)) for k, v in values.items()]
