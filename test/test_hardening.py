@@ -327,3 +327,38 @@ def test_an_unavailable_subcommand_says_why():
             "from ftc_ros.cli import main; sys.exit(main(['experiment', '--laws', 'x']))")
     res = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
     assert res.returncode == 2 and "needs a module that is not installed" in res.stderr, res.stderr
+
+
+# ----- a loop that cannot keep up ---------------------------------------------------------------
+def test_a_starved_realtime_loop_says_so_and_never_commands_a_runaway_torque(graph):
+    commands = graph.watch("/joint_commands", JointState)
+    states = graph.watch("/joint_states", JointState)
+    status = graph.watch("/fault_status", DiagnosticArray)
+    graph.start("trajectory_node", *SIM)
+    ctrl = graph.start("controller_node", *SIM, "-p", "control_law:=nn_stsmc")
+    plant = graph.start("plant_node", "-p", "mode:=realtime", "-p", "duration:=0.0", "-p", "wait_for_subscribers:=2")
+    graph.wait_for(lambda: len(states) > 500, 60, "the realtime loop to run")
+    for _ in range(6):   # starve both on purpose: 120 ms stops of the controller, then of the plant
+        for proc in (ctrl, plant):
+            os.kill(proc.pid, signal.SIGSTOP)
+            time.sleep(0.12)
+            os.kill(proc.pid, signal.SIGCONT)
+            time.sleep(0.3)
+    graph.wait_for(lambda: "stepped late" in Path(plant.log_path).read_text(), 10, "a warning with the miss rate")
+    values = run_values(status)
+    assert float(values["plant: run/late_fraction"]) > 0 and float(values["plant: run/real_time_factor"]) < 1
+    assert any("no command" in a.status[1].message for a in list(status))   # the brake held through the stops
+    efforts = np.array([m.effort for m in list(commands)])
+    assert np.all(np.isfinite(efforts)) and np.abs(efforts).max() < 1e6
+    assert np.all(np.abs(np.array([m.position for m in list(states)])) < 2.0)   # stayed on the reference
+
+
+def test_the_controller_refuses_its_own_runaway_output_and_the_plant_holds(graph):
+    states, status, ctrl, _ = start_loop(graph, "ftsmc")
+    commands = graph.watch("/joint_commands", JointState)
+    assert graph.set_params("/controller", max_effort=1.0)[0].successful   # far below what the law needs
+    graph.wait_for(lambda: "not published" in Path(ctrl.log_path).read_text(), 10, "the refusal")
+    n = len(commands)
+    time.sleep(1.0)
+    assert all(np.abs(m.effort).max() <= 1.0 for m in list(commands)[n:])   # nothing beyond it went out
+    graph.wait_for(lambda: run_values(status).get("plant: run/brake") == "true", 10, "the plant's brake")
