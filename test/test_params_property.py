@@ -52,38 +52,25 @@ def _build(ros, cls):
         rn.Node.__init__ = original
 
 
-@pytest.fixture(scope="module")
-def plant(ros):
-    from ftc_ros.nodes.plant_node import PlantNode
-    node = _build(ros, PlantNode)
-    yield node
-    node.destroy_node()
+def _node_fixture(class_path: str, doc: str = ""):
+    """A module-scoped fixture: one node of ``package.module:Class`` in the test's context."""
+    module, name = class_path.split(":")
+
+    @pytest.fixture(scope="module")
+    def fixture(ros):
+        import importlib
+        node = _build(ros, getattr(importlib.import_module(module), name))
+        yield node
+        node.destroy_node()
+    fixture.__doc__ = doc
+    return fixture
 
 
-@pytest.fixture(scope="module")
-def fresh_plant(ros):
-    """A plant of its own for the command properties (the parameter properties change duration)."""
-    from ftc_ros.nodes.plant_node import PlantNode
-    node = _build(ros, PlantNode)
-    node.run.set_duration(0.0)
-    yield node
-    node.destroy_node()
-
-
-@pytest.fixture(scope="module")
-def controller(ros):
-    from ftc_ros.nodes.controller_node import ControllerNode
-    node = _build(ros, ControllerNode)
-    yield node
-    node.destroy_node()
-
-
-@pytest.fixture(scope="module")
-def trajectory(ros):
-    from ftc_ros.nodes.trajectory_node import TrajectoryNode
-    node = _build(ros, TrajectoryNode)
-    yield node
-    node.destroy_node()
+plant = _node_fixture("ftc_ros.nodes.plant_node:PlantNode")
+fresh_plant = _node_fixture("ftc_ros.nodes.plant_node:PlantNode",
+                            "A plant of its own for the command properties (the parameter properties change it).")
+controller = _node_fixture("ftc_ros.nodes.controller_node:ControllerNode")
+trajectory = _node_fixture("ftc_ros.nodes.trajectory_node:TrajectoryNode")
 
 
 # ----- values -----------------------------------------------------------------------------------
@@ -262,6 +249,7 @@ efforts_st = st.one_of(st.lists(st.floats(-100, 100), min_size=3, max_size=3), s
 @given(st.data())
 def test_joint_commands_fields(fresh_plant, data):
     plant = fresh_plant
+    plant.run.set_duration(0.0)
     plant.published_first = True
     run, q, qd, k = plant.run, plant.plant.q.copy(), plant.plant.qd.copy(), plant.plant.k
     current = plant.plant.time_ns
