@@ -120,3 +120,4 @@ def parse_joint_trajectory(data: bytes) -> TrajectoryView:
         raise CdrError(f"JointTrajectory points need positions, velocities and accelerations for each of {names}")
     arrays = [np.array([row[k] for row in rows]).reshape(m, n) for k in range(3)]
     return TrajectoryView(stamp, names, times, *arrays)
+

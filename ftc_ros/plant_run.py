@@ -283,8 +283,8 @@ class PlantRun:
         if self.policy == "slip" and due > 1:
             self.slipped_periods += due - 1
             self.rt_origin = (now - period, self.plant.k)   # the next period falls due one period from now
-            # the stall was the plant's own, not the controller's: no brake for it
-            self.last_command_wall = max(self.last_command_wall, now - period)
+            # the command timeout counts the plant's running time only: the stall was the plant's own
+            self.last_command_wall += (due - 1) * period
             due = 1
         for _ in range(due):
             if now - self.last_command_wall > self.command_timeout:

@@ -138,3 +138,17 @@ def test_realtime_slip_steps_one_period_after_a_stall_of_its_own():
     assert run.tick() == 1
     s = run.summary()
     assert s["slipped_periods"] == 39 and s["real_time_factor"] == pytest.approx(2 / 41)
+
+
+def test_a_stall_of_the_plant_does_not_revive_a_dead_controllers_command():
+    run, clock, _ = make_run("realtime", command_timeout=0.05)
+    run.note_sent(0)
+    run.offer(cmd(0, tau=(0.0, 50.0, 0.0)))
+    clock.t += 0.0805                   # the controller died at once; 80 ms of periods, stepped as they fall due
+    for _ in range(80):
+        clock.t += 0.001
+        run.tick()
+    assert run.phase is Phase.HELD
+    clock.t += 0.040                    # now the plant itself stalls for 40 ms
+    run.tick()
+    assert run.phase is Phase.HELD and np.all(run.plant.qd == 0.0)   # still braked, not driven by the old command
