@@ -20,6 +20,7 @@ from .metrics import RunSeries
 from .plant_run import PlantRun, SafeRange
 from .scenario import Scenario
 from .timebase import ns_to_seconds
+from .trajectory import Reference
 
 
 @dataclass
@@ -72,9 +73,10 @@ def simulate(scenario: Scenario, law: ControlLaw | None = None,
     signals: dict[str, np.ndarray] = {}
     started = time.perf_counter()
     every = max(1, total // 20)
+    ref_q, ref_qd, ref_qdd = traj.samples(np.array([ns_to_seconds(k * plant.period_ns) for k in range(total)]))
     for k in range(total):
         t = ns_to_seconds(plant.time_ns)
-        ref = traj(t)
+        ref = Reference(ref_q[k], ref_qd[k], ref_qdd[k])
         q, qd = plant.q, plant.qd
         while pending and t >= pending[0][0]:
             name = pending.pop(0)[1]

@@ -43,6 +43,14 @@ class CosineTrajectory:
         a, w = self.amplitude, self.omega
         return Reference(a * c + self.offset, -a * w * s, -a * w * w * c)
 
+    def samples(self, t: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(q_d, q_d_dot, q_d_ddot) at many times at once, shape (m, n) each: the same operations,
+        in the same order, as :meth:`__call__` (the simulator and the trajectory node use this)."""
+        arg = self.omega * np.asarray(t, float) + self.phase
+        c, s = np.cos(arg)[:, None], np.sin(arg)[:, None]
+        a, w = self.amplitude, self.omega
+        return a * c + self.offset, -a * w * s, -a * w * w * c
+
     @classmethod
     def paper(cls) -> CosineTrajectory:
         """Eq. 45."""

@@ -109,8 +109,11 @@ def test_fault_injected_at_run_time(graph):
     graph.wait_for(lambda: len(states) > n + 200 and len(commands) > n_cmd + 200, 20, "more states and commands")
     cmd = {from_stamp(m.header.stamp): np.array(m.effort) for m in list(commands)}
     period = 1_000_000
-    deltas = [m.effort[1] - cmd[from_stamp(m.header.stamp) - period][1]
-              for m in states[n + 50:] if from_stamp(m.header.stamp) - period in cmd]
+    onset = min(float(status_values(a)["plant: actuator fault/onset"]) for a in list(status)
+                if any("fault active on joint2" in s.message for s in a.status))
+    after = [m for m in list(states) if from_stamp(m.header.stamp) > round(onset * 1e9) + period]   # by stamp:
+    deltas = [m.effort[1] - cmd[from_stamp(m.header.stamp) - period][1]        # this observer may lag the plant
+              for m in after if from_stamp(m.header.stamp) - period in cmd]
     assert len(deltas) > 100, (len(states), len(commands), n, n_cmd)
     assert np.allclose(deltas, 30.0, atol=1e-9)   # effort = command + bias on joint 2
     before = [m.effort[1] - cmd[from_stamp(m.header.stamp) - period][1]

@@ -83,6 +83,8 @@ class NativeIntegrator:
         self._x = np.zeros(2 * n)
         self._work = np.zeros(10 * n)
         self._x_ptr, self._work_ptr = self._x.ctypes.data, self._work.ctypes.data
+        self._loads = np.zeros((0, n))
+        self._coefficients: tuple = (None, None, 0, 0)   # (coulomb, viscous, their addresses)
 
     @classmethod
     def create(cls, model) -> NativeIntegrator | None:
@@ -103,8 +105,18 @@ class NativeIntegrator:
         n = self.n
         x = self._x
         x[:n], x[n:] = q, qd
-        self._lib.ftc_plant_advance(self._handle, self._x_ptr, loads.ctypes.data, coulomb.ctypes.data,
-                                    viscous.ctypes.data, h, substeps, self._work_ptr)
+        if self._loads.shape != loads.shape:   # buffers whose addresses are taken once (ctypes is slow at it)
+            self._loads = np.zeros(loads.shape)
+            self._loads_ptr = self._loads.ctypes.data
+        self._loads[...] = loads
+        c, v, c_ptr, v_ptr = self._coefficients
+        if c is not coulomb or v is not viscous:
+            c, v = np.ascontiguousarray(coulomb, float), np.ascontiguousarray(viscous, float)
+            self._coefficients = (coulomb, viscous, c.ctypes.data, v.ctypes.data)
+            self._keep = (c, v)
+            c_ptr, v_ptr = self._coefficients[2:]
+        self._lib.ftc_plant_advance(self._handle, self._x_ptr, self._loads_ptr, c_ptr, v_ptr, h, substeps,
+                                    self._work_ptr)
         return x[:n].copy(), x[n:].copy()
 
     def __del__(self):

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import sys
 
+import numpy as np
 from builtin_interfaces.msg import Duration
 from rclpy.node import Node
 from rosgraph_msgs.msg import Clock as ClockMsg
@@ -78,11 +79,12 @@ class TrajectoryNode(Node):
         msg = JointTrajectory()
         msg.header.stamp = to_stamp(base_ns)
         msg.joint_names = self.names
+        q, qd, qdd = self.trajectory.samples(np.array([ns_to_seconds((k0 + i) * self.period_ns)
+                                                       for i in range(self.window + 1)]))
         for i in range(self.window + 1):
-            ref = self.trajectory(ns_to_seconds((k0 + i) * self.period_ns))
             sec, nanosec = ns_to_stamp(i * self.period_ns)
             msg.points.append(JointTrajectoryPoint(
-                positions=ref.q.tolist(), velocities=ref.qd.tolist(), accelerations=ref.qdd.tolist(),
+                positions=q[i].tolist(), velocities=qd[i].tolist(), accelerations=qdd[i].tolist(),
                 time_from_start=Duration(sec=sec, nanosec=nanosec)))
         self.pub.publish(msg)
         self.next_k = k0 + self.window
