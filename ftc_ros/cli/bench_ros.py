@@ -54,7 +54,7 @@ def cpu_seconds(pid: int) -> float:
 
 def run_loop(domain: int, law: str = "nn_stsmc", duration: float = 4.0, plant_args: list[str] = (),
              record: bool = False, extra_env: dict | None = None, recorder_args: list[str] = (),
-             keep: Path | None = None) -> dict:
+             keep: Path | None = None, controller_args: list[str] = ()) -> dict:
     """One run of the graph; returns the plant's run summary (its ``summary_file``: data, not log
     text), ``cpu`` (CPU s per node while the plant ran) and, with ``record``, ``recorded`` (the
     bag's metadata.yaml message count) and ``bag``."""
@@ -64,8 +64,8 @@ def run_loop(domain: int, law: str = "nn_stsmc", duration: float = 4.0, plant_ar
     out.mkdir(parents=True, exist_ok=True)
     summary_file, bag = out / "plant_summary.json", out / "bag"
     procs = {"trajectory": start_node("trajectory_node", ["-p", "use_sim_time:=true"], env, out / "trajectory.log"),
-             "controller": start_node("controller_node", ["-p", "use_sim_time:=true", "-p", f"control_law:={law}"],
-                                      env, out / "controller.log")}
+             "controller": start_node("controller_node", ["-p", "use_sim_time:=true", "-p", f"control_law:={law}",
+                                                          *controller_args], env, out / "controller.log")}
     if record:
         procs["recorder"] = start_node("recorder_node", ["-p", f"output:={bag}", *recorder_args], env,
                                        out / "recorder.log")
