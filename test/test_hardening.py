@@ -362,3 +362,19 @@ def test_the_controller_refuses_its_own_runaway_output_and_the_plant_holds(graph
     time.sleep(1.0)
     assert all(np.abs(m.effort).max() <= 1.0 for m in list(commands)[n:])   # nothing beyond it went out
     graph.wait_for(lambda: run_values(status).get("plant: run/brake") == "true", 10, "the plant's brake")
+
+
+def test_a_killed_trajectory_holds_the_lockstep_plant_and_a_new_one_resumes_it(graph):
+    states = graph.watch("/joint_states", JointState)
+    status = graph.watch("/fault_status", DiagnosticArray)
+    traj = graph.start("trajectory_node", *SIM)
+    graph.start("controller_node", *SIM, "-p", "control_law:=ftsmc")
+    graph.start("plant_node", "-p", "duration:=0.0", "-p", "wait_for_subscribers:=2")
+    graph.wait_for(lambda: len(states) > 300, 60, "the loop to run")
+    traj.kill()
+    traj.wait()
+    graph.wait_for(lambda: run_values(status).get("plant: run/brake") == "true", 15, "the hold")
+    held_at = from_stamp(states[-1].header.stamp)
+    graph.start("trajectory_node", *SIM)
+    graph.wait_for(lambda: from_stamp(states[-1].header.stamp) > held_at + 100_000_000, 30, "steps again")
+    graph.wait_for(lambda: run_values(status).get("plant: run/brake") == "false", 10, "brake released")

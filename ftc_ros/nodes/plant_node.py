@@ -155,7 +155,9 @@ class PlantNode(Node):
         self.published_first = True
         self.publish_state()
 
-    def publish_state(self) -> None:
+    def publish_state(self, with_clock: bool = False) -> None:
+        """The state (and, every ``clock_period`` or when asked, /clock: a re-sent state carries it,
+        so that a node that joins during a hold learns the time)."""
         ns = self.plant.time_ns
         stamp = to_stamp(ns)
         msg = self.state_msg
@@ -166,7 +168,7 @@ class PlantNode(Node):
         self.pub_state.publish(msg)          # the state first: it is on the controller's critical path
         self.run.note_sent(ns)
         self.published += 1
-        if self.plant.k % self.clock_every == 0 or self.run.done:
+        if with_clock or self.plant.k % self.clock_every == 0 or self.run.done:
             self.clock_msg.clock = stamp
             self.pub_clock.publish(self.clock_msg)
         self.maybe_publish_status()
@@ -291,7 +293,7 @@ class PlantNode(Node):
             stalled = "no command for the state"   # a whole period without an answer: time stands still
             if self.run.phase is Phase.RUNNING or self.run.hold_reason.startswith(stalled):
                 self.run.hold(f"{stalled} at t={self.plant.time:g} s ({self.who_is_missing()})")
-            self.publish_state()   # for a late, restarted or missed controller
+            self.publish_state(with_clock=True)   # for a late, restarted or missed controller or trajectory
         elif self.mode == "realtime" and self.run.phase is Phase.WAITING:
             self.publish_state()
         self.k_at_idle = self.plant.k
