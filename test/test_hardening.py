@@ -358,10 +358,11 @@ def test_the_controller_refuses_its_own_runaway_output_and_the_plant_holds(graph
     commands = graph.watch("/joint_commands", JointState)
     assert graph.set_params("/controller", max_effort=1.0)[0].successful   # far below what the law needs
     graph.wait_for(lambda: "not published" in Path(ctrl.log_path).read_text(), 10, "the refusal")
+    graph.wait_for(lambda: run_values(status).get("plant: run/brake") == "true", 10, "the plant's brake")
+    time.sleep(0.5)   # what was published before the refusal has reached this (slower) observer by now
     n = len(commands)
     time.sleep(1.0)
     assert all(np.abs(m.effort).max() <= 1.0 for m in list(commands)[n:])   # nothing beyond it went out
-    graph.wait_for(lambda: run_values(status).get("plant: run/brake") == "true", 10, "the plant's brake")
 
 
 def test_a_killed_trajectory_holds_the_lockstep_plant_and_a_new_one_resumes_it(graph):
