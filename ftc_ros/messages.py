@@ -57,7 +57,7 @@ class ReferenceBook:
 
     A window (:class:`~ftc_ros.cdr.TrajectoryView`) holds the samples at t0 + time_from_start;
     they are reordered to ``joint_names`` once per window and looked up by the state's stamp.
-    Samples older than ``keep_ns`` before the newest lookup are dropped.
+    Samples older than ``keep_ns`` before a new window's start are dropped.
     """
 
     def __init__(self, joint_names: Sequence[str], keep_ns: int = 2_000_000_000):
@@ -79,6 +79,9 @@ class ReferenceBook:
             raise ValueError("/reference samples must be finite")
         for i, ns in enumerate((window.stamp_ns + window.time_from_start_ns).tolist()):
             self._index[ns] = (arrays, i)
+        if len(self._index) > 4096:   # here, not in at(): a window comes at 5-10 Hz, a state at 1 kHz
+            for old in [k for k in self._index if k < window.stamp_ns - self.keep_ns]:
+                del self._index[old]
 
     def at(self, ns: int):
         """The :class:`~ftc_ros.trajectory.Reference` at ``ns``, or None if no window holds it."""
@@ -86,8 +89,5 @@ class ReferenceBook:
         hit = self._index.get(ns)
         if hit is None:
             return None
-        if len(self._index) > 4096:
-            for old in [k for k in self._index if k < ns - self.keep_ns]:
-                del self._index[old]
         (q, qd, qdd), i = hit
         return Reference(q[i], qd[i], qdd[i])

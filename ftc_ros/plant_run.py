@@ -126,6 +126,7 @@ class PlantRun:
         self.latencies: deque[float] = deque(maxlen=20000)
         self.wall_start: float | None = None
         self.wall_end: float | None = None
+        self._stats, self._stats_at = {}, -1e9
 
     # ----- state ----------------------------------------------------------------------------
     @property
@@ -312,8 +313,17 @@ class PlantRun:
             out.update(policy=self.policy, slipped_periods=self.slipped_periods,
                        late_fraction=self.counts["deadline_misses"] / wall_periods if wall_periods else None,
                        real_time_factor=steps / wall_periods if wall_periods else None)
-            if self.latencies:
-                lat = np.array(self.latencies) * 1e3
-                out.update(latency_p50_ms=float(np.percentile(lat, 50)), latency_p99_ms=float(np.percentile(lat, 99)),
-                           latency_max_ms=float(lat.max()), latency_samples=int(lat.size))
+            out.update(self._latency_stats(fresh=self.phase is Phase.DONE))
         return out
+
+    def _latency_stats(self, fresh: bool = False) -> dict:
+        """Percentiles of the command latency; recomputed at most once a wall second (the status
+        asks at 10 Hz from inside the 1 kHz loop, and 20,000 samples cost a millisecond)."""
+        now = self.clock()
+        if self.latencies and (fresh or now - self._stats_at >= 1.0):
+            lat = np.array(self.latencies) * 1e3
+            self._stats = {"latency_p50_ms": float(np.percentile(lat, 50)),
+                           "latency_p99_ms": float(np.percentile(lat, 99)),
+                           "latency_max_ms": float(lat.max()), "latency_samples": int(lat.size)}
+            self._stats_at = now
+        return self._stats

@@ -19,6 +19,7 @@ import yaml
 from .faults import ActuatorFault, FaultError, FaultSet, Signal
 from .model import RobotModel
 from .plant import Plant
+from .plant_run import SafeRange
 from .resources import default_params_file, default_urdf
 from .trajectory import CosineTrajectory
 from .uncertainty import Uncertainty
@@ -180,6 +181,13 @@ class Scenario:
         flat["control_law"] = law
         flat.update(overrides)
         return cls.from_params(flat)
+
+    def safe_range(self) -> SafeRange:
+        """The safety brake's sane range for this arm: its URDF limits widened by ``safety.*``."""
+        m = self.model.model
+        return SafeRange.from_limits(m.lowerPositionLimit, m.upperPositionLimit, m.velocityLimit,
+                                     float(self.params.get("safety.position_margin", SafeRange.POSITION_MARGIN)),
+                                     float(self.params.get("safety.velocity_factor", SafeRange.VELOCITY_FACTOR)))
 
     def make_plant(self) -> Plant:
         return Plant(self.model, self.faults, self.uncertainty, self.control_period, self.integration_step, q0=self.q0)

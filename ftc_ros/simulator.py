@@ -17,7 +17,7 @@ from .laws import ControlLaw, make_law
 from .laws.switching import LawSwitcher
 from .messages import Command
 from .metrics import RunSeries
-from .plant_run import PlantRun, SafeRange
+from .plant_run import PlantRun
 from .scenario import Scenario
 from .timebase import ns_to_seconds
 from .trajectory import Reference
@@ -65,7 +65,7 @@ def simulate(scenario: Scenario, law: ControlLaw | None = None,
     switcher = LawSwitcher(law, blend_time)
     pending = sorted(switches)
     plant = scenario.make_plant()
-    run = PlantRun(plant, "lockstep", safe=safe_range(scenario))
+    run = PlantRun(plant, "lockstep", safe=scenario.safe_range())
     traj = scenario.trajectory
     n, total = plant.n, sample_count(scenario.duration, scenario.control_period)
     arrays = {k: np.empty((total, n)) for k in ("q", "qd", "q_ref", "tau_cmd", "tau_delivered")}
@@ -98,10 +98,3 @@ def simulate(scenario: Scenario, law: ControlLaw | None = None,
     return SimResult(first_law, scenario.model.joint_names, t_arr, signals=signals, fault_onset=onset,
                      wall_time_s=time.perf_counter() - started, run=run.summary(), **arrays)
 
-
-def safe_range(scenario: Scenario) -> SafeRange:
-    """The plant node's default safety brake for ``scenario``'s arm (URDF limits, ``safety.*``)."""
-    m = scenario.model.model
-    return SafeRange.from_limits(m.lowerPositionLimit, m.upperPositionLimit, m.velocityLimit,
-                                 float(scenario.params.get("safety.position_margin", SafeRange.POSITION_MARGIN)),
-                                 float(scenario.params.get("safety.velocity_factor", SafeRange.VELOCITY_FACTOR)))

@@ -7,7 +7,7 @@ import pytest
 from ftc_ros.messages import Command, CommandError, command_from
 from ftc_ros.plant_run import Phase, PlantRun, SafeRange
 from ftc_ros.scenario import Scenario
-from ftc_ros.simulator import safe_range, simulate
+from ftc_ros.simulator import simulate
 
 PERIOD = 1_000_000
 
@@ -24,7 +24,7 @@ def make_run(mode="lockstep", duration=0.0, **kw):
     sc = Scenario.paper("ftsmc", duration=1.0)
     clock = FakeClock()
     events = []
-    run = PlantRun(sc.make_plant(), mode, duration, safe=safe_range(sc), clock=clock,
+    run = PlantRun(sc.make_plant(), mode, duration, safe=sc.safe_range(), clock=clock,
                    on_event=lambda level, text: events.append((level, text)), **kw)
     return run, clock, events
 

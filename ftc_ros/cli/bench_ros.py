@@ -52,15 +52,13 @@ def cpu_seconds(pid: int) -> float:
     return (int(fields[11]) + int(fields[12])) / TICKS
 
 
-def run_loop(domain: int, law: str = "nn_stsmc", duration: float = 4.0, plant_args: list[str] = (),
+def run_loop(domain: int, out: Path, law: str = "nn_stsmc", duration: float = 4.0, plant_args: list[str] = (),
              record: bool = False, extra_env: dict | None = None, recorder_args: list[str] = (),
-             keep: Path | None = None, controller_args: list[str] = ()) -> dict:
-    """One run of the graph; returns the plant's run summary (its ``summary_file``: data, not log
-    text), ``cpu`` (CPU s per node while the plant ran) and, with ``record``, ``recorded`` (the
-    bag's metadata.yaml message count) and ``bag``."""
+             controller_args: list[str] = ()) -> dict:
+    """One run of the graph, its logs (and bag) in ``out``; returns the plant's run summary (its
+    ``summary_file``: data, not log text), ``cpu`` (CPU s per node while the plant ran) and, with
+    ``record``, ``recorded`` (the bag's metadata.yaml message count) and ``bag``."""
     env = graph_env(domain, extra_env)
-    tmp = tempfile.TemporaryDirectory() if keep is None else None
-    out = keep or Path(tmp.name)
     out.mkdir(parents=True, exist_ok=True)
     summary_file, bag = out / "plant_summary.json", out / "bag"
     procs = {"trajectory": start_node("trajectory_node", ["-p", "use_sim_time:=true"], env, out / "trajectory.log"),
@@ -90,7 +88,6 @@ def run_loop(domain: int, law: str = "nn_stsmc", duration: float = 4.0, plant_ar
         info = yaml.safe_load((bag / "metadata.yaml").read_text())["rosbag2_bagfile_information"]
         summary["recorded"] = info["message_count"]
         summary["bag"] = str(bag)
-    summary["_tmp"] = tmp   # the bag lives as long as the summary
     return summary
 
 
@@ -171,6 +168,11 @@ def replay(domain: int, bag: str, rate: float = 4.0) -> dict:
 
 
 def run_ros_bench(domain: int = 60, duration: float = 5.0, realtime_s: float = 60.0, plot: Path | None = None) -> str:
+    with tempfile.TemporaryDirectory(prefix="ftc_ros_bench_") as tmp:
+        return _ros_bench(Path(tmp), domain, duration, realtime_s, plot)
+
+
+def _ros_bench(tmp: Path, domain: int, duration: float, realtime_s: float, plot: Path | None) -> str:
     from ..bench import machine_availability
     rows, cpu_rows = [], ["| run | CPU per process (% of one core over the run) |", "| --- | --- |"]
     avail = machine_availability(5.0)
@@ -181,7 +183,7 @@ def run_ros_bench(domain: int = 60, duration: float = 5.0, realtime_s: float = 6
     rt = echo_rate(domain)
     rows.append(f"| bare rclpy round trip (JointState ping-pong, 2 processes) | {rt:,.0f} | 1.00 |")
     for i, law in enumerate(("ftsmc", "nn_stsmc")):
-        r = run_loop(domain + 1 + i, law, duration)
+        r = run_loop(domain + 1 + i, tmp / f"lock{i}", law, duration)
         rows.append(f"| lockstep, `{law}` (3 processes) | {r['steps_per_s']:,.0f} | {r['steps_per_s'] / rt:.2f} |")
         cpu_rows.append(cpu_row(f"lockstep `{law}`, {r['steps_per_s']:,.0f} steps/s", r))
     rt2 = echo_rate(domain + 9)
@@ -189,15 +191,15 @@ def run_ros_bench(domain: int = 60, duration: float = 5.0, realtime_s: float = 6
     rows += ["", "| recorder (`nn_stsmc` lockstep), alternating pairs | without [steps/s] | with [steps/s] | "
              "slowdown | recorded msg/s |", "| --- | --- | --- | --- | --- |"]
     for i in range(3):
-        base = run_loop(domain + 20 + 2 * i, "nn_stsmc", duration)
-        rec = run_loop(domain + 21 + 2 * i, "nn_stsmc", duration, record=True)
+        base = run_loop(domain + 20 + 2 * i, tmp / f"pair{i}a", "nn_stsmc", duration)
+        rec = run_loop(domain + 21 + 2 * i, tmp / f"pair{i}b", "nn_stsmc", duration, record=True)
         rows.append(f"| pair {i + 1} | {base['steps_per_s']:,.0f} | {rec['steps_per_s']:,.0f} | "
                     f"{1 - rec['steps_per_s'] / base['steps_per_s']:.1%} | {rec['recorded'] / rec['wall_s']:,.0f} |")
         if i == 0:
             cpu_rows.append(cpu_row("lockstep `nn_stsmc` with recorder", rec))
     figures = {}
     if realtime_s > 0:
-        r = run_loop(domain + 10, "nn_stsmc", realtime_s, ["-p", "mode:=realtime"], record=True)
+        r = run_loop(domain + 10, tmp / "rt", "nn_stsmc", realtime_s, ["-p", "mode:=realtime"], record=True)
         f = figures["nn_stsmc"] = realtime_figures(r)
         cpu_rows.append(cpu_row(f"realtime `nn_stsmc` {realtime_s:g} s with recorder", r))
         rows += ["", f"Realtime at 1 kHz for {realtime_s:g} s (`nn_stsmc`, recorder on): {r['steps']} periods in "
@@ -209,13 +211,14 @@ def run_ros_bench(domain: int = 60, duration: float = 5.0, realtime_s: float = 6
                  f"{r['brake_steps']}; {r['recorded']} messages recorded."]
         rows += ["", "| law | realtime 20 s: on time | p99 latency [ms] | MSE realtime / lockstep, joints 1-3 |",
                  "| --- | --- | --- | --- |"]
-        rows += realtime_mse_rows(domain + 40, figures)
+        rows += realtime_mse_rows(domain + 40, tmp, figures)
+        rows += realtime_variant_rows(domain + 45, tmp)
     rows += ["", "| recorder flood | sent | recorded | msg/s |", "| --- | --- | --- | --- |"]
     for i, rate in enumerate((20_000.0, 40_000.0)):
         fl = recorder_flood(domain + 50 + i, rate)
         rows.append(f"| JointState at {rate:,.0f} msg/s for 4 s | {fl['sent']:,} | {fl['recorded']:,} | "
                     f"{fl['rate']:,.0f} |")
-    paper = run_loop(domain + 60, "nn_stsmc", 20.0, record=True)
+    paper = run_loop(domain + 60, tmp / "paper", "nn_stsmc", 20.0, record=True)
     rows += ["", "| `ftc-ros play` of a 20 s paper bag | messages | sent | received by a recorder | wall s | "
              "target s (span / rate) | off by |", "| --- | --- | --- | --- | --- | --- | --- |"]
     for rate in (2.0, 4.0):
@@ -231,7 +234,7 @@ def run_ros_bench(domain: int = 60, duration: float = 5.0, realtime_s: float = 6
     return "\n".join(rows)
 
 
-def realtime_mse_rows(domain: int, figures: dict) -> list[str]:
+def realtime_mse_rows(domain: int, tmp: Path, figures: dict) -> list[str]:
     """Each law 20 s in realtime with the recorder; its bag's MSE against the lockstep numbers."""
     from ..bag.reader import read_run
     from ..laws import LAWS
@@ -239,13 +242,35 @@ def realtime_mse_rows(domain: int, figures: dict) -> list[str]:
     from ..simulator import simulate
     rows = []
     for i, law in enumerate(LAWS):
-        r = run_loop(domain + i, law, 20.0, ["-p", "mode:=realtime"], record=True)
+        r = run_loop(domain + i, tmp / f"rt_{law}", law, 20.0, ["-p", "mode:=realtime"], record=True)
         ours = read_run(r["bag"]).metrics()["mse"]
         lock = simulate(Scenario.paper(law)).metrics()["mse"]   # bit-identical to lockstep over ROS (tested)
         f = realtime_figures(r)
         figures.setdefault(law, f)
         ratios = " / ".join(f"{ours[j] / lock[j]:.2f}" for j in lock)
         rows.append(f"| `{law}` | {100 * f['on_time']:.1f} % | {f['p99']:.2f} | {ratios} |")
+    return rows
+
+
+def realtime_variant_rows(domain: int, tmp: Path) -> list[str]:
+    """`nn_stsmc` 20 s in realtime with the recorder: the defaults against the old catch-up policy
+    and against normal scheduling, one after another."""
+    from ..bag.reader import read_run
+    from ..scenario import Scenario
+    from ..simulator import simulate
+    lock = simulate(Scenario.paper("nn_stsmc")).metrics()["mse"]
+    rows = ["", "| realtime 20 s, `nn_stsmc`, recorder on | on time | p99 latency [ms] | brake steps | "
+            "MSE realtime / lockstep, joints 1-3 |", "| --- | --- | --- | --- | --- |"]
+    variants = [("defaults (`realtime_policy: slip`, `thread_priority: 50`)", [], []),
+                ("`realtime_policy:=catch_up`", ["-p", "realtime_policy:=catch_up"], []),
+                ("`thread_priority:=0` (plant and controller)", ["-p", "thread_priority:=0"],
+                 ["-p", "thread_priority:=0"])]
+    for i, (label, plant_args, ctrl_args) in enumerate(variants):
+        r = run_loop(domain + i, tmp / f"variant{i}", "nn_stsmc", 20.0, ["-p", "mode:=realtime", *plant_args],
+                     record=True, controller_args=ctrl_args)
+        ours, f = read_run(r["bag"]).metrics()["mse"], realtime_figures(r)
+        ratios = " / ".join(f"{ours[j] / lock[j]:.3g}" for j in lock)
+        rows.append(f"| {label} | {100 * f['on_time']:.1f} % | {f['p99']:.2f} | {r['brake_steps']} | {ratios} |")
     return rows
 
 

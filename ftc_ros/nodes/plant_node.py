@@ -27,7 +27,6 @@ from ..messages import CommandError, command_from
 from ..params import PLANT_RULES, check, check_plant, describe
 from ..plant_run import Phase, PlantRun, SafeRange
 from ..scenario import Scenario
-from ..simulator import safe_range
 from ..timebase import seconds_to_ns
 from .common import (
     COMMAND_QOS,
@@ -87,7 +86,8 @@ class PlantNode(Node):
         check_plant(flat, self.names)
         self.plant = self.scenario.make_plant()
         self.mode = flat["mode"]
-        self.run = PlantRun(self.plant, self.mode, flat["duration"], flat["command_timeout"], safe_range(self.scenario),
+        self.run = PlantRun(self.plant, self.mode, flat["duration"], flat["command_timeout"],
+                            self.scenario.safe_range(),
                             source_timeout=max(flat["republish_period"], flat["command_timeout"]),
                             on_event=self.on_run_event, policy=flat["realtime_policy"])
         self.status_every = max(1, int(round(STATUS_PERIOD_S / self.scenario.control_period)))
@@ -318,12 +318,12 @@ class PlantNode(Node):
 
     def check_deadlines(self) -> None:
         """Realtime: warn when more than 5 % of the last second's periods were stepped late."""
-        misses, steps = self.run.counts["deadline_misses"], self.plant.k
-        d_miss, d_steps = misses - self.misses_at_second[0], steps - self.misses_at_second[1]
-        self.misses_at_second = (misses, steps)
-        if self.mode == "realtime" and d_steps > 0 and d_miss > 0.05 * d_steps:
-            self.on_run_event("warning", f"realtime: {d_miss / d_steps:.0%} of the last second's periods were "
-                                         f"stepped late ({d_miss} of {d_steps}): the loop cannot keep up with "
+        misses, periods = self.run.counts["deadline_misses"], self.plant.k + self.run.slipped_periods
+        d_miss, d_periods = misses - self.misses_at_second[0], periods - self.misses_at_second[1]
+        self.misses_at_second = (misses, periods)
+        if self.mode == "realtime" and d_periods > 0 and d_miss > 0.05 * d_periods:
+            self.on_run_event("warning", f"realtime: {d_miss / d_periods:.0%} of the last second's periods were "
+                                         f"stepped late ({d_miss} of {d_periods}): the loop cannot keep up with "
                                          f"{1 / self.scenario.control_period:g} Hz here")
 
     def realtime_poll(self) -> float:
