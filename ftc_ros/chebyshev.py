@@ -36,6 +36,7 @@ class ChebyshevNetwork:
             raise ValueError(f"Chebyshev order must be >= 1, got {order}")
         self.n, self.order = n, order
         self.upper = np.array([bound_eps, bound_eps_dot], dtype=float)
+        self._bounds = (float(bound_eps), float(bound_eps_dot))
         self.weights = np.zeros((n, (order + 1) ** 2))
 
     def reset(self) -> None:
@@ -43,9 +44,10 @@ class ChebyshevNetwork:
 
     def basis(self, eps: np.ndarray, eps_dot: np.ndarray) -> np.ndarray:
         """Psi_i(X_i) for every joint, shape (n, (order + 1)^2)."""
-        x = normalise(np.stack([eps, eps_dot], axis=1), -self.upper, self.upper)  # (n, 2)
-        t = chebyshev(x.ravel(), self.order).reshape(self.n, 2, self.order + 1)
-        return (t[:, 0, :, None] * t[:, 1, None, :]).reshape(self.n, -1)
+        b_eps, b_dot = self._bounds
+        x = np.concatenate((normalise(eps, -b_eps, b_eps), normalise(eps_dot, -b_dot, b_dot)))
+        t = chebyshev(x, self.order)   # rows 0..n-1: eps, n..2n-1: eps_dot
+        return (t[: self.n, :, None] * t[self.n:, None, :]).reshape(self.n, -1)
 
     def output(self, psi: np.ndarray) -> np.ndarray:
         """zeta_hat_i = W_i^T Psi_i, shape (n,)."""

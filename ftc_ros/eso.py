@@ -50,6 +50,7 @@ class ExtendedStateObserver:
         self.ad, self.bd = zoh_discretise(a, b, ts)
         self.n = n
         self.z = np.zeros((3, n))
+        self._inputs = np.zeros((2, n))   # [q, f_hat], reused each period
         self.initialised = False
 
     def reset(self) -> None:
@@ -71,4 +72,5 @@ class ExtendedStateObserver:
 
     def update(self, q: np.ndarray, f_hat: np.ndarray) -> None:
         """Advance one control period with q and f_hat held."""
-        self.z = self.ad @ self.z + self.bd @ np.stack([q, f_hat])
+        self._inputs[0], self._inputs[1] = q, f_hat
+        self.z = self.ad @ self.z + self.bd @ self._inputs

@@ -35,6 +35,7 @@ class Plant:
             raise ValueError(f"integration_step must be > 0, got {integration_step}")
         self.substeps = max(1, int(round(control_period / integration_step)))
         self.h = ns_to_seconds(self.period_ns) / self.substeps
+        self._stage_offsets = (0.5 * self.h) * np.arange(2 * self.substeps + 1)   # RK4 stage times in a period
         self.set_uncertainty(uncertainty)
         self._pin_model, self._pin_data = model.model, model.model.createData()
         self._native = NativeIntegrator.create(model.model)
@@ -78,7 +79,7 @@ class Plant:
         t_k + i h / 2, i = 0..2 * substeps.
         """
         h, m = self.h, self.substeps
-        stages = self.time + (0.5 * h) * np.arange(2 * m + 1)
+        stages = self.time + self._stage_offsets
         loads = self.faults.delivered_table(stages, np.asarray(tau, float))
         if self._native is not None:
             self.q, self.qd = self._native.advance(self.q, self.qd, loads, self._coulomb, self._viscous, h, m)

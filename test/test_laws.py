@@ -129,3 +129,16 @@ def test_gain_change_keeps_the_law_state(arm):
     aftc_new.take_state_from(aftc_old)
     assert aftc_new.observer.initialised and np.array_equal(aftc_new.observer.z, aftc_old.observer.z)
     assert np.array_equal(aftc_new.integral, aftc_old.integral)
+
+
+@pytest.mark.filterwarnings("ignore:invalid value encountered:RuntimeWarning")   # the gufunc's own flag
+def test_solve_is_numpys_solve_bit_for_bit_and_still_refuses_a_singular_matrix():
+    """laws.base.solve skips np.linalg.solve's wrapper, not its LAPACK call (same bits)."""
+    from ftc_ros.laws.base import solve
+    rng = np.random.default_rng(7)
+    for _ in range(200):
+        a = rng.normal(size=(3, 3))
+        m, b = a @ a.T + 0.1 * np.eye(3), rng.normal(size=3)
+        assert np.array_equal(solve(m, b), np.linalg.solve(m, b))
+    with pytest.raises(np.linalg.LinAlgError):
+        solve(np.zeros((3, 3)), np.ones(3))

@@ -19,7 +19,7 @@ import numpy as np
 
 from ..eso import ExtendedStateObserver
 from ..sync import sync_matrix
-from .base import ControlLaw, RemarkGains, power_rate, scalar_field, sig_power, switching, vector_field
+from .base import ControlLaw, RemarkGains, power_rate, scalar_field, sig_power, solve, switching, vector_field
 
 
 @dataclass(frozen=True)
@@ -73,7 +73,7 @@ class AftcStsmc(ControlLaw):
                  + g.k1 * switching(s, g.delta, g.sat_mode) - phi_hat)
         tau = m @ accel + h
         self._signals = {"e": e, "eps": eps, "E": big_e, "S": s, "phi_hat": phi_hat}
-        f_hat = np.linalg.solve(m, tau - self.model.bias(q, self.observer.x2_hat))
+        f_hat = solve(m, tau - self.model.bias(q, self.observer.x2_hat))
         self.observer.update(q, f_hat)
         self.integral = self.integral + self.ts * eps_pow
         return tau

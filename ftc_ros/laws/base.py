@@ -43,6 +43,25 @@ def power_rate(x: np.ndarray, x_dot: np.ndarray, lam: np.ndarray, limit: float) 
     return clip(u, limit)
 
 
+try:   # the LAPACK gesv gufunc behind np.linalg.solve, without its Python wrapper
+    from numpy.linalg._umath_linalg import solve1 as _gesv
+except ImportError:  # pragma: no cover - a numpy without the private module
+    _gesv = None
+
+
+def solve(m: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """np.linalg.solve(m, b) for one (n, n) system, same LAPACK call and bits, a third of the cost.
+
+    The wrapper's error state is what costs; it is only needed when the result is not finite
+    (a singular or non-finite M), so then the call is repeated through numpy to raise or warn.
+    """
+    if _gesv is not None:
+        x = _gesv(m, b, signature="dd->d")
+        if np.isfinite(x).all():
+            return x
+    return np.linalg.solve(m, b)
+
+
 def clip(x: np.ndarray, limit: float) -> np.ndarray:
     """np.clip(x, -limit, limit) at a third of its cost on small arrays (NaN stays NaN)."""
     return np.minimum(np.maximum(x, -limit), limit)

@@ -15,10 +15,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-import numpy as np
-
 from ..chebyshev import ChebyshevNetwork
-from .base import scalar_field
+from .base import scalar_field, solve
 from .synchronous import SynchronousLaw, SyncSurfaceGains
 
 
@@ -53,7 +51,7 @@ class NnStsmc(SynchronousLaw):
         zeta_hat = self.network.output(basis)
         self._signals = {"e": st.e, "eps": st.eps, "S": st.s, "zeta_hat": zeta_hat,
                          "weights": self.network.weights.copy()}
-        self.network.weights += (self.ts / self.gains.eta) * np.linalg.solve(st.m, st.s)[:, None] * basis
+        self.network.weights += (self.ts / self.gains.eta) * solve(st.m, st.s)[:, None] * basis
         return st.tau0 + st.tau1 + zeta_hat
 
     def state_arrays(self):
