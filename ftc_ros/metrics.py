@@ -53,10 +53,26 @@ class RunSeries:
     def metrics(self) -> dict:
         return tracking_metrics(self.t, self.e, self.fault_onset, self.joint_names)
 
+    @property
+    def law_switches(self) -> list[dict]:
+        """The run's changes of ``control_law`` (``{"t", "value", ...}``), in time order."""
+        return [e for e in getattr(self, "events", ()) if e["name"] == "control_law"]
+
+    @property
+    def title(self) -> str:
+        """What actually ran: ``nn_stsmc``, or ``nn_stsmc -> aftc_stsmc at 12.3 s``."""
+        return " -> ".join([self.law] + [f"{e['value']} at {e['t']:.1f} s" for e in self.law_switches])
+
     def summary(self, source: str) -> dict:
-        """One run in the contract's JSON shape, plus the metrics."""
-        return {"control_law": self.law, "source": source, "duration_s": float(self.t[-1] - self.t[0]),
-                "samples": self.samples, **self.metrics()}
+        """One run in the contract's JSON shape, plus the metrics, what changed while it ran, and
+        whether it is the paper's scenario (only then is it compared with the printed Table 2)."""
+        from .paper import paper_differences
+        duration = float(self.t[-1] - self.t[0])
+        events = list(getattr(self, "events", ()))
+        differences = paper_differences(self.law, getattr(self, "params", {}) or {}, duration, events)
+        return {"control_law": self.law, "title": self.title, "source": source, "duration_s": duration,
+                "samples": self.samples, **self.metrics(), "events": events,
+                "comparable_to_paper": not differences, "paper_differences": differences}
 
 
 def error_correlation(e: np.ndarray) -> float:

@@ -7,3 +7,46 @@ TABLE2 = {
     "pftc_stsmc": {"joint1": 8.4325e-9, "joint2": 1.7215e-8, "joint3": 1.0103e-8},
     "nn_stsmc": {"joint1": 8.4292e-10, "joint2": 2.2357e-9, "joint3": 3.4783e-9},
 }
+
+#: The scenario parameters Table 2 depends on, besides the law's own gains.
+SCENARIO_PREFIXES = ("fault.", "uncertainty.", "trajectory.")
+SCENARIO_NAMES = ("control_period", "integration_step", "initial_positions", "duration")
+
+
+def _same(ours, paper) -> bool:
+    """Equal as configured values (a one-element gain list stands for every joint; 2 == joint2)."""
+    import numpy as np
+    if isinstance(paper, str) or isinstance(ours, str):
+        return str(ours) == str(paper) or f"joint{ours}" == str(paper)
+    if isinstance(paper, bool) or isinstance(ours, bool):
+        return ours is paper or ours == paper
+    try:
+        a, b = np.atleast_1d(np.asarray(ours, float)), np.atleast_1d(np.asarray(paper, float))
+        return bool(np.array_equal(np.broadcast_to(a, np.broadcast_shapes(a.shape, b.shape)),
+                                   np.broadcast_to(b, np.broadcast_shapes(a.shape, b.shape))))
+    except (TypeError, ValueError):
+        return ours == paper
+
+
+def paper_differences(law: str, params: dict, duration_s: float | None = None, events=()) -> list[str]:
+    """Why a run is not the paper's Table 2 scenario (empty: it is, and may be compared).
+
+    ``params``: the run's flat parameters; ``duration_s``: its sampled span; ``events``: changes made
+    while it ran (``{"t", "node", "name", "value"}``), each of which makes it another experiment.
+    """
+    from .scenario import load_params_file
+    ref = load_params_file()
+    reasons = []
+    if law not in TABLE2:
+        reasons.append(f"{law} is not one of the paper's four laws")
+    names = [k for k in ref if k.startswith((*SCENARIO_PREFIXES, f"{law}.")) or k in SCENARIO_NAMES]
+    for name in names:
+        if name == "duration" and duration_s is not None:
+            continue
+        if name in params and not _same(params[name], ref[name]):
+            reasons.append(f"{name} = {params[name]!r} (paper: {ref[name]!r})")
+    if duration_s is not None and abs(duration_s - float(ref["duration"])) > 1e-6:
+        reasons.append(f"{duration_s:g} s sampled (paper: {float(ref['duration']):g} s)")
+    for e in events:
+        reasons.append(f"{e['node']} {e['name']} set to {e['value']!r} at {e['t']:.3f} s")
+    return reasons

@@ -81,13 +81,12 @@ def check(rules: dict[str, Rule], flat: dict[str, Any], names: Iterable[str] | N
 
 
 PLANT_RULES: dict[str, Rule] = {
-    "mode": choice(("lockstep", "realtime"), "lockstep: one period per answered state; realtime: wall clock "
-                                             "(read-only)"),
+    "mode": choice(("lockstep", "realtime"), "lockstep: one period per answered state; realtime: wall clock"),
     "duration": at_least(0.0, "sim time after which the node exits with code 0; 0 = run until stopped", "s"),
-    "control_period": at_least(0.0, "control period: the command is held over it (read-only)", "s", strict=True),
-    "integration_step": at_least(0.0, "RK4 step (read-only)", "s", strict=True),
-    "initial_positions": finite_vector("q(0) (read-only)", "rad"),
-    "robot_description_file": existing_file_or_empty("URDF of the arm (read-only)"),
+    "control_period": at_least(0.0, "control period: the command is held over it", "s", strict=True),
+    "integration_step": at_least(0.0, "RK4 step", "s", strict=True),
+    "initial_positions": finite_vector("q(0)", "rad"),
+    "robot_description_file": existing_file_or_empty("URDF of the arm"),
     "command_timeout": at_least(0.0, "realtime: brake when no command arrived for this long", "s", strict=True,
                                 hi=3600.0),
     "wait_for_subscribers": integer_at_least(0, "start only when /joint_states has this many subscribers"),
@@ -96,10 +95,10 @@ PLANT_RULES: dict[str, Rule] = {
     "clock_period": at_least(0.0, "sim time between /clock messages; 0 = every control period", "s", hi=3600.0),
     "thread_priority": Rule("an integer in 0..99", lambda x: isinstance(x, int) and not isinstance(x, bool)
                             and 0 <= x <= 99, "SCHED_FIFO priority of the process (as ros2_control's); 0 = normal "
-                                              "scheduling (read-only)"),
+                                              "scheduling"),
     "realtime_policy": choice(("slip", "catch_up"), "realtime, after a stall of the plant itself: slip = step one "
                                                     "period and let sim time fall behind the wall clock; catch_up = "
-                                                    "integrate every missed period under the held command (read-only)"),
+                                                    "integrate every missed period under the held command"),
     "summary_file": text("write the run summary (JSON) here, every wall second and at the end; empty: none"),
     "safety.position_margin": at_least(0.0, "brake when a joint passes its URDF limit by more than this", "rad",
                                        strict=True),
@@ -109,23 +108,23 @@ PLANT_RULES: dict[str, Rule] = {
 }
 
 CONTROLLER_RULES: dict[str, Rule] = {
-    "control_period": at_least(0.0, "control period the law is designed for (read-only)", "s", strict=True),
-    "robot_description_file": existing_file_or_empty("URDF of the arm (read-only)"),
+    "control_period": at_least(0.0, "control period the law is designed for", "s", strict=True),
+    "robot_description_file": existing_file_or_empty("URDF of the arm"),
     "switch_blend_time": at_least(0.0, "on a law switch, the torque is blended from the old to the new law over "
                                        "this time", "s", hi=3600.0),
     "publish_signals": boolean("publish the law's internal signals on /controller/..."),
     "signal_decimation": integer_at_least(1, "publish the signals every N-th step (10: 100 Hz at 1 ms)"),
     "thread_priority": Rule("an integer in 0..99", lambda x: isinstance(x, int) and not isinstance(x, bool)
                             and 0 <= x <= 99, "SCHED_FIFO priority of the process (as ros2_control's); 0 = normal "
-                                              "scheduling (read-only)"),
+                                              "scheduling"),
     "max_effort": at_least(0.0, "refuse the law's own output beyond this |torque| (and any non-finite one): "
                                 "publish nothing, say so", "Nm", strict=True),
 }
 
 TRAJECTORY_RULES: dict[str, Rule] = {
-    "control_period": at_least(0.0, "spacing of the reference samples (read-only)", "s", strict=True),
-    "horizon": at_least(0.0, "seconds of reference in each /reference message (read-only)", "s", strict=True),
-    "robot_description_file": existing_file_or_empty("URDF of the arm (read-only)"),
+    "control_period": at_least(0.0, "spacing of the reference samples", "s", strict=True),
+    "horizon": at_least(0.0, "seconds of reference in each /reference message", "s", strict=True),
+    "robot_description_file": existing_file_or_empty("URDF of the arm"),
 }
 
 

@@ -37,6 +37,8 @@ class SimResult(RunSeries):
     tau_delivered: np.ndarray
     signals: dict[str, np.ndarray] = field(default_factory=dict)
     fault_onset: float | None = None
+    params: dict = field(default_factory=dict)
+    events: list = field(default_factory=list)
     wall_time_s: float = 0.0
     run: dict = field(default_factory=dict)
 
@@ -71,6 +73,7 @@ def simulate(scenario: Scenario, law: ControlLaw | None = None,
     arrays = {k: np.empty((total, n)) for k in ("q", "qd", "q_ref", "tau_cmd", "tau_delivered")}
     t_arr = np.empty(total)
     signals: dict[str, np.ndarray] = {}
+    events: list[dict] = []
     started = time.perf_counter()
     every = max(1, total // 20)
     ref_q, ref_qd, ref_qdd = traj.samples(np.array([ns_to_seconds(k * plant.period_ns) for k in range(total)]))
@@ -80,6 +83,7 @@ def simulate(scenario: Scenario, law: ControlLaw | None = None,
         q, qd = plant.q, plant.qd
         while pending and t >= pending[0][0]:
             name = pending.pop(0)[1]
+            events.append({"t": t, "node": "/controller", "name": "control_law", "value": name})
             switcher.switch_to(make_law(name, scenario.model, scenario.params, scenario.control_period))
         tau = switcher.step(t, q, qd, ref)
         t_arr[k] = t
@@ -96,5 +100,6 @@ def simulate(scenario: Scenario, law: ControlLaw | None = None,
             progress(k / (total - 1))
     onset = min((f.onset for f in scenario.faults.faults), default=None)
     return SimResult(first_law, scenario.model.joint_names, t_arr, signals=signals, fault_onset=onset,
+                     params=dict(scenario.params), events=events,
                      wall_time_s=time.perf_counter() - started, run=run.summary(), **arrays)
 

@@ -200,3 +200,21 @@ def test_the_rosbags_library_reads_the_bag(recorded):
                 last = reader.deserialize(raw, conn.msgtype)
     assert counts["/joint_states"] >= 1501
     assert (last.header.stamp.sec, last.header.stamp.nanosec) == (1, 500_000_000)
+
+
+def test_the_run_says_what_made_it(recorded):
+    """Provenance: the full command (--laws, --set), the overrides, URDF digest, commit, domain id."""
+    import hashlib
+    out, _ = recorded
+    run_yaml = yaml.safe_load((out / "aftc_stsmc" / "run.yaml").read_text())
+    prov = run_yaml["provenance"]
+    assert "--laws aftc_stsmc" in prov["command"] and f"--set fault.onset={ONSET}" in prov["command"]
+    assert prov["overrides"] == {"fault.onset": ONSET} and run_yaml["overrides"] == [f"fault.onset={ONSET}"]
+    assert prov["urdf_sha256"] == hashlib.sha256(Path(prov["urdf"]).read_bytes()).hexdigest()
+    assert prov["ros_domain_id"] == str(os.getpid() % 50 + 120) and prov["machine"]["cpus"] >= 1
+    assert prov["git_commit"] is None or len(prov["git_commit"]) >= 40
+    bag_prov = yaml.safe_load(read_metadata(out / "aftc_stsmc" / "bag")["ftc_ros"]["provenance"])
+    assert bag_prov["command"] == prov["command"]
+    report = (out / "report.md").read_text()
+    assert f"Made by `{prov['command']}`" in report and "not the paper's scenario" in report
+    assert f"fault.onset = {ONSET}" in report and "/ not compared" in report

@@ -93,6 +93,13 @@ class BagRun(RunSeries):
     signal_times: dict[str, np.ndarray] = field(default_factory=dict)
     metadata: dict = field(default_factory=dict)
     counts: dict[str, int] = field(default_factory=dict)
+    params: dict = field(default_factory=dict)
+    events: list = field(default_factory=list)
+
+    @property
+    def provenance(self) -> dict:
+        """What made the run (:mod:`ftc_ros.provenance`), as the recorder stored it."""
+        return yaml.safe_load(self.metadata.get("ftc_ros", {}).get("provenance", "") or "{}") or {}
 
     def summary(self, source: str | None = None) -> dict:
         return super().summary(source or self.source)
@@ -108,11 +115,16 @@ def read_run(bag: str | Path) -> BagRun:
     sig: dict[str, dict[int, np.ndarray]] = defaultdict(dict)
     counts: dict[str, int] = defaultdict(int)
     names: list[str] | None = None
+    events: list[dict] = []
     with open(path, "rb") as f:
-        for _, channel, message in make_reader(f).iter_messages(topics=["/joint_states", "/reference",
-                                                                         *TOPIC_TO_SIGNAL]):
+        for schema, channel, message in make_reader(f).iter_messages(
+                topics=["/joint_states", "/reference", "/parameter_events", *TOPIC_TO_SIGNAL], log_time_order=True):
             counts[channel.topic] += 1
             try:
+                if channel.topic == "/parameter_events":
+                    sim_ns = max(states) if states else 0   # log-time order: the state last recorded
+                    events += parameter_changes(decode(schema, message.data), sim_ns / NS)
+                    continue
                 if channel.topic == "/reference":
                     windows.append(parse_joint_trajectory(message.data))
                     continue
@@ -145,8 +157,55 @@ def read_run(bag: str | Path) -> BagRun:
         values = np.array([series[s] for s in ts])
         signals[key] = values.reshape(len(ts), n, -1) if key == "weights" else values
         signal_times[key] = np.array(ts) / NS
-    params = yaml.safe_load(meta.get("ftc_ros", {}).get("parameters/plant", "") or "{}") or {}
-    onset = float(params["fault.onset"]) if params.get("fault.enabled") else None
-    law = meta.get("ftc_ros", {}).get("control_law", "unknown")
-    return BagRun(str(bag), law, names, np.array(stamps) / NS, arr(0), arr(1), q_ref, arr(2), onset,
-                  signals, signal_times, meta, dict(counts))
+    params = run_parameters(meta)
+    law = meta.get("ftc_ros", {}).get("control_law", params.get("control_law", "unknown"))
+    return BagRun(str(bag), law, names, np.array(stamps) / NS, arr(0), arr(1), q_ref, arr(2),
+                  fault_onset(params, events), signals, signal_times, meta, dict(counts), params, events)
+
+
+def run_parameters(meta: dict) -> dict:
+    """The nodes' parameters at the start of the run, merged (/trajectory, /plant, /controller)."""
+    out: dict = {}
+    for node in ("trajectory", "plant", "controller"):
+        out.update(yaml.safe_load(meta.get("ftc_ros", {}).get(f"parameters/{node}", "") or "{}") or {})
+    return out
+
+
+def fault_onset(params: dict, events: list[dict]) -> float | None:
+    """When the fault acted: the configured onset, or the time it was switched on while running."""
+    enabled, onset = bool(params.get("fault.enabled")), params.get("fault.onset")
+    relative = params.get("fault.onset_mode") == "relative"
+    for e in events:
+        if e["node"] != "/plant":
+            continue
+        if e["name"] == "fault.onset":
+            onset = e["t"] + float(e["value"]) if relative else e["value"]
+        elif e["name"] == "fault.enabled" and e["value"] and not enabled:
+            enabled = True   # switched on while running: it acts from then (or from a later onset)
+            onset = e["t"] if onset is None or relative else max(e["t"], float(onset))
+    return float(onset) if enabled and onset is not None else None
+
+
+_DECODERS: dict[int, object] = {}
+
+
+def decode(schema, data: bytes):
+    """A message decoded through its own schema (``mcap_ros2``), for the types we have no CDR reader of."""
+    from mcap_ros2.decoder import DecoderFactory
+    if schema.id not in _DECODERS:
+        _DECODERS[schema.id] = DecoderFactory().decoder_for("cdr", schema)
+    return _DECODERS[schema.id](data)
+
+
+def parameter_value(v):
+    """rcl_interfaces/ParameterValue -> Python (type codes of ParameterType)."""
+    fields = {1: "bool_value", 2: "integer_value", 3: "double_value", 4: "string_value", 5: "byte_array_value",
+              6: "bool_array_value", 7: "integer_array_value", 8: "double_array_value", 9: "string_array_value"}
+    value = getattr(v, fields.get(v.type, "string_value"), None)
+    return list(value) if isinstance(value, (list, tuple, bytes)) else value
+
+
+def parameter_changes(event, t: float) -> list[dict]:
+    """The changed parameters of one ParameterEvent (declarations at start-up are not changes)."""
+    return [{"t": t, "node": event.node, "name": p.name, "value": parameter_value(p.value)}
+            for p in event.changed_parameters if event.node in ("/plant", "/controller", "/trajectory")]

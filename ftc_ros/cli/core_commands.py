@@ -9,12 +9,14 @@ from pathlib import Path
 
 import yaml
 
-from .. import jsonio
+from .. import jsonio, provenance
+from ..ensemble import perturbed_params, spread
 from ..laws import LAWS
+from ..node_params import check_known
 from ..scenario import Scenario, load_params_file
 from ..simulator import SimResult, simulate
 from ..tables import metrics_markdown, table2_markdown
-from .overrides import apply_overrides
+from .overrides import apply_overrides, parse_overrides
 
 
 def add_scenario_options(p) -> None:
@@ -23,6 +25,9 @@ def add_scenario_options(p) -> None:
     p.add_argument("--params-file", help="ROS 2 parameter file (default: the packaged config/paper.yaml)")
     p.add_argument("--set", action="append", metavar="NAME=VALUE",
                    help="override one parameter, e.g. --set nn_stsmc.eta=0.02 --set fault.enabled=false")
+    p.add_argument("--ensemble", type=int, default=0, metavar="N",
+                   help="also run N copies with q(0) perturbed by 1e-14 rad (seeded) and show the MSE's mean and "
+                        "spread where it exceeds the printed precision (default 0: none)")
     p.add_argument("--jobs", type=int, default=2 * multiprocessing.cpu_count(),
                    help="runs simulated in parallel processes (default: twice the cores, so that time-slicing "
                         "evens out runs of unequal length)")
@@ -75,15 +80,33 @@ def resolve_laws(names: list[str]) -> list[str]:
     return names
 
 
+def add_ensembles(summaries: list[dict], param_sets: list[dict], runs: int, jobs: int) -> None:
+    """Attach ``ensemble`` (:func:`ftc_ros.ensemble.spread`) to each summary, from ``runs`` perturbed copies."""
+    if runs < 2:
+        if runs == 1:
+            raise ValueError("--ensemble needs at least 2 runs to measure a spread")
+        return
+    sets = []
+    for flat in param_sets:
+        sets += perturbed_params(flat, runs, Scenario.from_params(flat).model.n)
+    results = run_many(sets, jobs, label=lambda f: f"{f['control_law']} ensemble")
+    for i, summary in enumerate(summaries):
+        members = [r.metrics()["mse"] for r in results[i * runs:(i + 1) * runs]]
+        summary["ensemble"] = spread(members)
+
+
 def cmd_simulate(args) -> int:
     laws = resolve_laws(args.law)
-    results = run_many([scenario_params(args, law) for law in laws], args.jobs)
+    param_sets = [scenario_params(args, law) for law in laws]
+    results = run_many(param_sets, args.jobs)
     summaries = [r.summary("simulate") for r in results]
+    add_ensembles(summaries, param_sets, args.ensemble, args.jobs)
     if args.plots:
         from ..figures import write_figures
         write_figures({r.law: r for r in results}, Path(args.plots))
     if args.json:
-        print(jsonio.dumps({"runs": summaries}))
+        print(jsonio.dumps({"runs": summaries, "provenance": provenance.collect(
+            sys.argv, parse_overrides(args.set), args.params_file, program="ftc-ros")}))
         return 0
     print(f"Table 2 (MSE, rad^2): ours from `ftc-ros simulate`, {summaries[0]['samples']} samples, "
           f"{summaries[0]['duration_s']:g} s")
@@ -110,6 +133,7 @@ def parse_values(text: str) -> list:
 
 def cmd_sweep(args) -> int:
     name = args.param
+    check_known([name])
     values = parse_values(args.values)
     base = scenario_params(args, args.law)
     sets = [dict(base, **{name: v}) for v in values]

@@ -10,19 +10,22 @@ A child that dies makes the run stop with its log and a non-zero exit, with no p
 from __future__ import annotations
 
 import json
+import os
 import sys
 import time
 from pathlib import Path
 
 import yaml
 
-from .. import jsonio
+from .. import jsonio, provenance
 from ..bag.reader import read_run
 from ..laws import LAWS
 from ..report import write_report
 from ..resources import default_params_file, default_urdf
 from ..scenario import load_params_file
 from ..tables import table2_markdown
+from .core_commands import add_ensembles
+from .overrides import parse_overrides
 from .procs import graph_env, start_node, stop
 
 DOMAIN_DEFAULT = 42
@@ -37,7 +40,7 @@ def _tail(path: Path, lines: int = 15) -> str:
 
 
 def run_law(law: str, out: Path, duration: float, params_file: Path, env: dict, timeout: float,
-            overrides: list[str] = ()) -> Path:
+            overrides: list[str] = (), provenance: dict | None = None) -> Path:
     """One recorded run of ``law``; returns the bag directory."""
     run_dir = out / law
     run_dir.mkdir(parents=True, exist_ok=True)
@@ -48,22 +51,28 @@ def run_law(law: str, out: Path, duration: float, params_file: Path, env: dict, 
         bag.rmdir()
     meta = run_dir / "run.yaml"
     meta.write_text(yaml.safe_dump({"control_law": law, "duration": duration, "params_file": str(params_file),
-                                    "urdf": str(default_urdf()), "started": time.strftime("%Y-%m-%dT%H:%M:%S")}))
+                                    "urdf": str(default_urdf()), "started": time.strftime("%Y-%m-%dT%H:%M:%S"),
+                                    "overrides": list(overrides),
+                                    "provenance": {**(provenance or {}), "ros_domain_id": env["ROS_DOMAIN_ID"]}},
+                                   sort_keys=False))
     common = ["--params-file", str(params_file)]
     for item in overrides:
-        name, sep, value = item.partition("=")
-        if not sep:
-            raise ValueError(f"--set expects NAME=VALUE, got {item!r}")
+        name, _, value = item.partition("=")
         common += ["-p", f"{name}:={value}"]
     logs = {name: run_dir / f"{name}.log" for name in ("recorder", "trajectory", "controller", "plant")}
     procs = {}
     try:
-        procs["recorder"] = start_node("recorder_node", ["-p", f"output:={bag}", "-p", f"metadata_file:={meta}"],
+        ready = run_dir / "recorder.ready"
+        ready.unlink(missing_ok=True)
+        procs["recorder"] = start_node("recorder_node", ["-p", f"output:={bag}", "-p", f"metadata_file:={meta}",
+                                                         "-p", f"ready_file:={ready}", "-p",
+                                                         "ready_topics:=[/joint_commands, /reference]"],
                                        env, logs["recorder"])
         procs["trajectory"] = start_node("trajectory_node", [*common, "-p", "use_sim_time:=true"], env,
                                          logs["trajectory"])
         procs["controller"] = start_node("controller_node", [*common, "-p", "use_sim_time:=true", "-p",
                                                              f"control_law:={law}"], env, logs["controller"])
+        _wait_for_file(ready, procs, logs, law, timeout=60.0)   # the recorder has seen controller and trajectory
         procs["plant"] = start_node("plant_node", [*common, "-p", f"duration:={duration}", "-p",
                                                    "wait_for_subscribers:=2", "-p",
                                                    f"summary_file:={run_dir / 'plant_summary.json'}"],
@@ -79,6 +88,20 @@ def run_law(law: str, out: Path, duration: float, params_file: Path, env: dict, 
         raise ChildFailed(f"recorder_node exited with code {rc}; its log {logs['recorder']} ends:\n"
                           f"{_tail(logs['recorder'])}")
     return bag
+
+
+def _wait_for_file(path: Path, procs: dict, logs: dict, law: str, timeout: float) -> None:
+    """Until ``path`` exists; a node that dies meanwhile, or the timeout, stops the run."""
+    deadline = time.monotonic() + timeout
+    while not path.exists():
+        for name, p in procs.items():
+            if p.poll() is not None:
+                raise ChildFailed(f"{name}_node of the {law} run died (exit code {p.returncode}) while starting; "
+                                  f"its log {logs[name]} ends:\n{_tail(logs[name])}")
+        if time.monotonic() > deadline:
+            raise ChildFailed(f"the recorder of the {law} run did not see the controller and the trajectory in "
+                              f"{timeout:g} s:\n{_tail(logs['recorder'])}")
+        time.sleep(0.05)
 
 
 def read_summary(path: Path) -> dict | None:
@@ -125,7 +148,9 @@ def cmd_experiment(args) -> int:
         raise ValueError(f"--out {args.out} is a file, not a directory")
     if not args.timeout > 0:
         raise ValueError(f"--timeout must be > 0 s, got {args.timeout:g}")
+    overrides = parse_overrides(args.set)   # refused here, before any node starts
     params_file = Path(args.params_file) if args.params_file else default_params_file()
+    record = provenance.collect(sys.argv, overrides, params_file, program="ftc-ros")
     duration = args.duration if args.duration is not None else float(load_params_file(params_file)["duration"])
     out = Path(args.out)
     env = graph_env(args.domain_id)
@@ -134,7 +159,8 @@ def cmd_experiment(args) -> int:
         print(f"[{i + 1}/{len(laws)}] {law}: plant, trajectory, controller and recorder on ROS_DOMAIN_ID "
               f"{args.domain_id}", file=sys.stderr, flush=True)
         try:
-            bags.append(run_law(law, out, duration, params_file, env, args.timeout, args.set or []))
+            bags.append(run_law(law, out, duration, params_file, env, args.timeout, args.set or [],
+                                {**record, "ros_domain_id": str(args.domain_id)}))
         except ChildFailed as exc:
             print(f"\nftc-ros experiment: {exc}", file=sys.stderr)
             return 1
@@ -143,8 +169,14 @@ def cmd_experiment(args) -> int:
         run = read_run(bag)
         runs[run.law] = run
     summaries = [r.summary() for r in runs.values()]
-    how = "ftc-ros experiment --out " + str(out) + (f" --duration {args.duration:g}" if args.duration else "")
-    report = write_report(runs, summaries, out, "ftc_ros: the paper's experiment over ROS 2", how)
+    if args.ensemble:
+        print(f"ensemble: {args.ensemble} in-process runs per law with q(0) perturbed by 1e-14 rad, for the spread "
+              "of each MSE", file=sys.stderr, flush=True)
+        sets = [{**load_params_file(params_file), "control_law": r.law, "duration": duration, **overrides}
+                for r in runs.values()]
+        add_ensembles(summaries, sets, args.ensemble, 2 * os.cpu_count())
+    record["ros_domain_id"] = str(args.domain_id)
+    report = write_report(runs, summaries, out, "ftc_ros: the paper's experiment over ROS 2", record)
     (out / "table2.json").write_text(jsonio.dumps({"runs": summaries}))
     print(f"\nTable 2 (MSE, rad^2), ours over ROS / paper ({summaries[0]['samples']} samples each):")
     print(table2_markdown(summaries))
@@ -162,4 +194,7 @@ def register(sub) -> None:
     p.add_argument("--timeout", type=float, default=900.0, help="wall seconds a run may take")
     p.add_argument("--set", action="append", metavar="NAME=VALUE",
                    help="a parameter for every node (-p NAME:=VALUE), e.g. --set fault.onset=2.0")
+    p.add_argument("--ensemble", type=int, default=8, metavar="N",
+                   help="N in-process runs per law with q(0) perturbed by 1e-14 rad, to show the spread of an MSE "
+                        "that is not defined to the printed precision (default 8; 0: none)")
     p.set_defaults(func=cmd_experiment)

@@ -19,9 +19,14 @@ def parse_override(text: str) -> tuple[str, Any]:
     return name.strip(), value
 
 
+def parse_overrides(items: list[str] | None) -> dict[str, Any]:
+    """Every ``--set``, checked: a name that no node declares is refused with the closest valid ones."""
+    from ..node_params import check_known
+    parsed = dict(parse_override(item) for item in items or [])
+    check_known(parsed)
+    return parsed
+
+
 def apply_overrides(flat: dict[str, Any], items: list[str] | None) -> dict[str, Any]:
-    out = dict(flat)
-    for item in items or []:
-        name, value = parse_override(item)
-        out[name] = value
-    return out
+    """``flat`` with the ``--set`` items applied (after :func:`parse_overrides`' checks)."""
+    return {**flat, **parse_overrides(items)}

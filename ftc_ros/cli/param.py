@@ -1,4 +1,4 @@
-"""``ftc-ros param get|set|list NODE [NAME] [VALUE]``: ``ros2 param`` for machines without ros2cli.
+"""``ftc-ros param get|set|list|describe NODE [NAME] [VALUE]``: ``ros2 param`` without ros2cli.
 
 Talks to the node's standard parameter services (``<node>/get_parameters``, ``set_parameters``,
 ``list_parameters``) and prints what ``ros2 param`` prints. Values are parsed as YAML, as
@@ -40,13 +40,19 @@ def _wait(rclpy, helper, future, timeout: float):
 
 
 def cmd_param(args) -> int:
+    if args.action == "describe" and args.offline:
+        return _describe_offline(args)
     try:
         rclpy, helper, client = _client(args.node, args.timeout)
     except TimeoutError as exc:
+        if args.action == "describe":   # our own nodes can be described from the package
+            print(f"{exc}; described from the installed package instead", file=sys.stderr)
+            return _describe_offline(args)
         print(str(exc), file=sys.stderr)
         return 1
     try:
-        return {"get": _get, "set": _set, "list": _list}[args.action](rclpy, helper, client, args)
+        return {"get": _get, "set": _set, "list": _list, "describe": _describe}[args.action](rclpy, helper, client,
+                                                                                            args)
     except TimeoutError as exc:
         print(str(exc), file=sys.stderr)
         return 1
@@ -91,6 +97,35 @@ def _set(rclpy, helper, client, args) -> int:
     return 1
 
 
+def _describe(rclpy, helper, client, args) -> int:
+    """What ``ros2 param describe`` prints, from the node's describe_parameters service."""
+    if not args.name:
+        print("param describe needs NAME", file=sys.stderr)
+        return 2
+    res = _wait(rclpy, helper, client.describe_parameters([args.name]), args.timeout)
+    if not res.descriptors or res.descriptors[0].type == 0:
+        print(f"Parameter not set: {args.name}")
+        return 1
+    d = res.descriptors[0]
+    print(f"Parameter name: {d.name}\n  Type: {TYPE_NAMES.get(d.type, 'Unknown')}\n  Description: {d.description}\n"
+          f"  Constraints:\n    Read only: {str(d.read_only).lower()}")
+    return 0
+
+
+def _describe_offline(args) -> int:
+    """The same description from :mod:`ftc_ros.node_params` (no running node needed), plus the default."""
+    from ..node_params import node_params
+    if not args.name:
+        print("param describe needs NAME", file=sys.stderr)
+        return 2
+    d = node_params(args.node).describe(args.name)
+    unit = f" [{d['unit']}]" if d["unit"] else ""
+    print(f"Parameter name: {d['name']}\n  Type: {d['type']}\n  Description: {d['doc']}{unit}\n"
+          f"  Allowed: {d['allowed']}\n  Default: {d['default']!r}\n  Constraints:\n"
+          f"    Read only: {str(d['read_only']).lower()}")
+    return 0
+
+
 def _list(rclpy, helper, client, args) -> int:
     res = _wait(rclpy, helper, client.list_parameters(), args.timeout)
     for name in sorted(res.result.names):
@@ -99,10 +134,17 @@ def _list(rclpy, helper, client, args) -> int:
 
 
 def register(sub) -> None:
-    p = sub.add_parser("param", help="get, set or list a node's parameters (like ros2 param)")
-    p.add_argument("action", choices=["get", "set", "list"])
+    p = sub.add_parser("param", help="get, set, list or describe a node's parameters (like ros2 param)",
+                       description="get, set, list or describe the parameters of a running node through its "
+                                   "parameter services, as ros2 param does. describe also works without a "
+                                   "running node for /plant, /controller and /trajectory (--offline, or when the "
+                                   "node does not answer).")
+    p.add_argument("action", choices=["get", "set", "list", "describe"])
     p.add_argument("node", help="node name, e.g. /controller")
-    p.add_argument("name", nargs="?")
-    p.add_argument("value", nargs="?")
-    p.add_argument("--timeout", type=float, default=10.0, help="seconds to wait for the node")
+    p.add_argument("name", nargs="?", help="parameter name, e.g. nn_stsmc.eta (get, set, describe)")
+    p.add_argument("value", nargs="?", help="set: the value, parsed as YAML (6 is an integer, which a double "
+                                            "parameter takes as 6.0; [1.0, 2.0] a double array)")
+    p.add_argument("--timeout", type=float, default=10.0, help="seconds to wait for the node (default 10)")
+    p.add_argument("--offline", action="store_true", help="describe: from the installed package, without asking "
+                                                          "a running node")
     p.set_defaults(func=cmd_param)

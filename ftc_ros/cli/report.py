@@ -5,7 +5,7 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
-from .. import jsonio
+from .. import jsonio, provenance
 from ..bag.reader import check_bag, read_run
 from ..report import write_report
 from ..tables import metrics_markdown, table2_markdown
@@ -21,8 +21,8 @@ def cmd_report(args) -> int:
         runs[run.law if run.law not in runs else f"{run.law} ({bag})"] = run
     summaries = [r.summary() for r in runs.values()]
     if args.plots:
-        report = write_report(runs, summaries, Path(args.plots), "ftc_ros: the paper's experiment from bags",
-                              "ftc-ros report " + " ".join(args.bags) + f" --plots {args.plots}")
+        report = write_report(runs, summaries, Path(args.plots), "ftc_ros: runs read back from bags",
+                              provenance.collect(sys.argv, program="ftc-ros", params_file=""))
         print(f"figures and {report} written", file=sys.stderr)
     if args.json:
         print(jsonio.dumps({"runs": summaries}))

@@ -36,6 +36,13 @@ class AftcStsmcGains(RemarkGains):
     eso_a2: float = scalar_field(3.0, doc="observer gain alpha2 (Eq. 52)")
     eso_a3: float = scalar_field(1.0, doc="observer gain alpha3 (Eq. 52)")
     eso_eps: float = scalar_field(0.01, rule="unit_open", doc="observer epsilon (Eq. 52); poles at -1/eps")
+    e_floor: float = scalar_field(0.0, rule="nonnegative",
+                                  doc="not in the paper (0 = the paper's law): |E| in the Remark 1 term of Eq. 51 "
+                                      "is taken no smaller than this, bounding its gain (the sensitivity study of "
+                                      "docs/reproduction.md)")
+    eps_floor: float = scalar_field(0.0, rule="nonnegative",
+                                    doc="not in the paper (0 = the paper's law): the same for |eps| in the other "
+                                        "Remark 1 term of Eq. 51")
 
 
 class AftcStsmc(ControlLaw):
@@ -68,8 +75,8 @@ class AftcStsmc(ControlLaw):
         big_e_dot = g.alpha * ed + g.beta * eps_pow
         s = big_e_dot + g.gamma * sig_power(big_e, g.lam)
         phi_hat = self.observer.phi_hat.copy()
-        accel = (ref.qdd + g.beta / g.alpha * power_rate(eps, eps_dot, g.lam, g.u_s)
-                 + g.gamma / g.alpha * power_rate(big_e, big_e_dot, g.lam, g.u_s)
+        accel = (ref.qdd + g.beta / g.alpha * power_rate(eps, eps_dot, g.lam, g.u_s, g.eps_floor)
+                 + g.gamma / g.alpha * power_rate(big_e, big_e_dot, g.lam, g.u_s, g.e_floor)
                  + g.k1 * switching(s, g.delta, g.sat_mode) - phi_hat)
         tau = m @ accel + h
         self._signals = {"e": e, "eps": eps, "E": big_e, "S": s, "phi_hat": phi_hat}

@@ -28,13 +28,14 @@ def sig_power(x: np.ndarray, lam: np.ndarray) -> np.ndarray:
     return np.abs(x) ** lam * np.sign(x)
 
 
-def power_rate(x: np.ndarray, x_dot: np.ndarray, lam: np.ndarray, limit: float) -> np.ndarray:
+def power_rate(x: np.ndarray, x_dot: np.ndarray, lam: np.ndarray, limit: float, floor: float = 0.0) -> np.ndarray:
     """Remark 1 (Eq. 53, symmetric): clip(lambda |x|^(lambda-1) x_dot, -u_s, u_s).
 
     This is d/dt [x]^Lambda (Definition 3), singular at x = 0 for lambda < 1; there the clip
-    takes the sign of x_dot (0 when x_dot = 0 too).
+    takes the sign of x_dot (0 when x_dot = 0 too). ``floor`` > 0 (not in the paper) evaluates
+    |x| no smaller than it, which bounds the gain lambda |x|^(lambda-1) by lambda floor^(lambda-1).
     """
-    ax = np.abs(x)
+    ax = np.abs(x) if floor <= 0.0 else np.maximum(np.abs(x), floor)
     if ax.all():   # the usual case, without the cost of np.errstate (same arithmetic)
         return clip(lam * ax ** (lam - 1.0) * x_dot, limit)
     with np.errstate(divide="ignore", invalid="ignore"):

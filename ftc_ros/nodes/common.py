@@ -21,7 +21,6 @@ from rclpy.parameter import Parameter
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 from rclpy.signals import SignalHandlerOptions
 
-from ..scenario import load_params_file
 from ..timebase import ns_to_stamp, stamp_ns
 
 #: State, command and signal topics: reliable, with a queue deep enough that a recorder which
@@ -41,20 +40,34 @@ REFERENCE_QOS = QoSProfile(depth=4, reliability=ReliabilityPolicy.RELIABLE, hist
 CLOCK_QOS = QoSProfile(depth=1, reliability=ReliabilityPolicy.BEST_EFFORT, history=HistoryPolicy.KEEP_LAST)
 
 
-def packaged_defaults(prefixes: Iterable[str] = (), names: Iterable[str] = ()) -> dict[str, Any]:
-    """Defaults from the packaged config/paper.yaml: keys under ``prefixes`` plus ``names``."""
-    flat = load_params_file()
-    prefixes, names = tuple(prefixes), set(names)
-    return {k: v for k, v in flat.items() if k in names or any(k.startswith(p + ".") for p in prefixes)}
+def as_declared(param: Parameter, declared: Parameter.Type) -> Parameter:
+    """An integer (array) given for a double (array) parameter, as that double: ``fault.onset 6``
+    means 6.0, as users of ``ros2 param set`` and ``-p name:=6`` expect. Anything else unchanged."""
+    t = Parameter.Type
+    if declared == t.DOUBLE and param.type_ == t.INTEGER:
+        return Parameter(param.name, t.DOUBLE, float(param.value))
+    if declared == t.DOUBLE_ARRAY and param.type_ == t.INTEGER_ARRAY:
+        return Parameter(param.name, t.DOUBLE_ARRAY, [float(v) for v in param.value])
+    return param
 
 
 def declare_all(node: Node, defaults: dict[str, Any], read_only: Iterable[str] = (),
                 docs: dict[str, str] | None = None) -> None:
-    """Declare each parameter with its default (its type follows the default's)."""
+    """Declare each parameter with its default (its type follows the default's); integers given
+    for doubles, on the command line or later, are taken as doubles (:func:`as_declared`)."""
     read_only, docs = set(read_only), docs or {}
+    overrides = getattr(node, "_parameter_overrides", {})   # -p NAME:=VALUE and --params-file values
     for name, value in defaults.items():
+        declared = Parameter.Type.from_parameter_value(value)
+        if name in overrides:
+            overrides[name] = as_declared(overrides[name], declared)
         desc = ParameterDescriptor(description=docs.get(name, ""), read_only=name in read_only)
         node.declare_parameter(name, value, desc)
+
+    def coerce(params: list[Parameter]) -> list[Parameter]:
+        return [as_declared(p, node.get_parameter(p.name).type_) if node.has_parameter(p.name) else p
+                for p in params]
+    node.add_pre_set_parameters_callback(coerce)
 
 
 def current_params(node: Node, names: Iterable[str]) -> dict[str, Any]:

@@ -18,11 +18,12 @@ from sensor_msgs.msg import JointState
 from trajectory_msgs.msg import JointTrajectory
 
 from ..cdr import CdrError, JointStateView, parse_joint_state, parse_joint_trajectory
-from ..laws import LAWS, gains_for, law_class
+from ..laws import gains_for, law_class
 from ..laws.switching import LawSwitcher
 from ..messages import ReferenceBook, order_by_name
 from ..model import RobotModel
-from ..params import CONTROLLER_RULES, check, check_controller, describe
+from ..node_params import CONTROLLER_READ_ONLY, controller_defaults, node_params
+from ..params import CONTROLLER_RULES, check, check_controller
 from ..resources import default_urdf
 from ..timebase import ns_to_seconds
 from ..topics import SIGNAL_TOPICS
@@ -34,33 +35,16 @@ from .common import (
     declare_all,
     merged_with,
     node_main,
-    packaged_defaults,
     refuse,
     set_thread_priority,
     to_stamp,
 )
 
-EXTRA_DEFAULTS = {"robot_description_file": "", "switch_blend_time": 0.1, "publish_signals": True,
-                  "signal_decimation": 10, "max_effort": 1.0e6, "thread_priority": 50}
 WARN_EVERY_S = 2.0
 
 
-def controller_defaults() -> dict:
-    return {**packaged_defaults(prefixes=tuple(LAWS), names=("control_law", "control_period")), **EXTRA_DEFAULTS}
-
-
 def controller_docs() -> dict[str, str]:
-    """Help text of every parameter: the rules', and each gain's own (meaning, rule) from its law."""
-    import dataclasses
-    docs = {name: describe(CONTROLLER_RULES, name) for name in EXTRA_DEFAULTS}
-    docs["control_law"] = f"the active law; one of {', '.join(LAWS)} (changeable at run time)"
-    for law, cls in LAWS.items():
-        for f in dataclasses.fields(cls.Gains):
-            meta = f.metadata
-            rule = meta.get("rule", "")
-            shape = "per joint (one value: every joint)" if meta.get("vector") else "scalar"
-            docs[f"{law}.{f.name}"] = f"{meta.get('doc', '')}; {shape}, {rule}".strip("; ")
-    return docs
+    return node_params("controller").docs()
 
 
 class ControllerNode(Node):
@@ -69,7 +53,7 @@ class ControllerNode(Node):
     def __init__(self):
         super().__init__("controller")
         self.defaults = controller_defaults()
-        declare_all(self, self.defaults, ("control_period", "robot_description_file", "thread_priority"),
+        declare_all(self, self.defaults, CONTROLLER_READ_ONLY,
                     controller_docs())
         flat = merged_with(self, self.defaults, [])
         check(CONTROLLER_RULES, flat)

@@ -24,8 +24,9 @@ from sensor_msgs.msg import JointState
 from .. import jsonio
 from ..cdr import CdrError, parse_joint_state
 from ..messages import CommandError, command_from
-from ..params import PLANT_RULES, check, check_plant, describe
-from ..plant_run import Phase, PlantRun, SafeRange
+from ..node_params import PLANT_READ_ONLY, node_params, plant_defaults
+from ..params import PLANT_RULES, check, check_plant
+from ..plant_run import Phase, PlantRun
 from ..scenario import Scenario
 from ..timebase import seconds_to_ns
 from .common import (
@@ -35,41 +36,19 @@ from .common import (
     declare_all,
     merged_with,
     node_main,
-    packaged_defaults,
     refuse,
     set_thread_priority,
     to_stamp,
 )
 
-EXTRA_DEFAULTS = {
-    "mode": "lockstep",
-    "robot_description_file": "",
-    "command_timeout": 0.05,
-    "wait_for_subscribers": 0,
-    "republish_period": 0.2,
-    "clock_period": 0.01,
-    "thread_priority": 50,
-    "realtime_policy": "slip",
-    "summary_file": "",
-    "safety.position_margin": SafeRange.POSITION_MARGIN,
-    "safety.velocity_factor": SafeRange.VELOCITY_FACTOR,
-    "fault.onset_mode": "absolute",
-}
-READ_ONLY = ("mode", "control_period", "integration_step", "initial_positions", "robot_description_file",
-             "summary_file", "thread_priority", "realtime_policy")
+READ_ONLY = PLANT_READ_ONLY
 STATUS_PERIOD_S = 0.1   # /fault_status at least at 10 Hz of sim time ...
 STATUS_WALL_S = 1.0     # ... and at 1 Hz of wall time (a held plant's sim time stands still)
 WARN_EVERY_S = 2.0
 
 
-def plant_defaults() -> dict:
-    base = packaged_defaults(prefixes=("fault", "uncertainty"),
-                             names=("control_period", "integration_step", "duration", "initial_positions"))
-    return {**base, **EXTRA_DEFAULTS}
-
-
 def plant_docs() -> dict[str, str]:
-    return {name: describe(PLANT_RULES, name) for name in plant_defaults()}
+    return node_params("plant").docs()
 
 
 class PlantNode(Node):

@@ -26,16 +26,21 @@ from rclpy.parameter_client import AsyncParameterClient
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
 from ..bag.writer import BagWriter
+from ..provenance import collect, sha256
 from ..topics import RUN_TOPICS
 from .common import declare_all, node_main
 
-DEFAULTS = {"output": "", "topics": list(RUN_TOPICS), "metadata_file": "", "parameter_nodes": ["/plant", "/controller"],
+DEFAULTS = {"output": "", "topics": list(RUN_TOPICS), "metadata_file": "",
+            "parameter_nodes": ["/plant", "/controller", "/trajectory"], "ready_file": "", "ready_topics": [""],
             "chunk_size": 128 * 1024, "batch_period": 0.05, "flush_period": 0.5, "queue_depth": 5000}
 DOCS = {"output": "bag directory (default bag_<date>_<time>)", "topics": "topics to record",
         "metadata_file": "YAML of extra run metadata to store", "parameter_nodes": "nodes whose parameters are stored",
         "chunk_size": "bytes of messages per MCAP chunk", "batch_period": "wall s between drains of the queues",
         "flush_period": "wall s between writes of the chunk in progress to disk (what a kill may lose)",
-        "queue_depth": "messages each topic's reliable queue holds between drains"}
+        "queue_depth": "messages each topic's reliable queue holds between drains",
+        "ready_file": "written (a line per topic) once this recorder sees a publisher of every ready_topics topic: "
+                      "a launcher starts the plant after it, so that no sample is lost to discovery",
+        "ready_topics": "topics whose publishers must be seen before ready_file is written"}
 LATCHED_QOS = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST,
                          durability=DurabilityPolicy.TRANSIENT_LOCAL)
 
@@ -60,6 +65,7 @@ class RecorderNode(Node):
         get = lambda n: self.get_parameter(n).value  # noqa: E731
         out = get("output") or time.strftime("bag_%Y_%m_%d-%H_%M_%S")
         self.extra = {}
+        self.provenance = collect(sys.argv, program="recorder_node", params_file="", subprocesses=False)
         if get("metadata_file"):
             path = Path(get("metadata_file"))
             if not path.is_file():
@@ -94,7 +100,18 @@ class RecorderNode(Node):
         self.create_timer(get("batch_period"), self.drain)
         self.create_timer(get("flush_period"), self.flush)
         self.create_timer(0.5, self.fetch_parameters)
+        self.ready_file = Path(get("ready_file")) if get("ready_file") else None
+        self.ready_topics = [t for t in get("ready_topics") if t]
+        if self.ready_file:
+            self.ready_timer = self.create_timer(0.05, self.check_ready)
         self.get_logger().info(f"recording {len(get('topics'))} topics to {self.bag.path}")
+
+    def check_ready(self) -> None:
+        """Write ``ready_file`` once every ``ready_topics`` topic has a publisher in this node's graph."""
+        counts = {t: self.count_publishers(t) for t in self.ready_topics}
+        if all(counts.values()):
+            self.ready_file.write_text("".join(f"{t} {c}\n" for t, c in counts.items()))
+            self.destroy_timer(self.ready_timer)
 
     def drain(self) -> None:
         """Write every message waiting in the queues (log time = receive, publish time = send)."""
@@ -162,6 +179,11 @@ class RecorderNode(Node):
 
     def run_metadata(self) -> dict[str, str]:
         meta = dict(self.extra)
+        if "provenance" not in meta:   # recorded by hand: what the recorder can know of the run
+            urdf = self.params.get("/plant", {}).get("robot_description_file")
+            if urdf:
+                self.provenance.update(urdf=urdf, urdf_sha256=sha256(urdf))
+            meta["provenance"] = yaml.safe_dump(self.provenance, sort_keys=False)
         for name, values in self.params.items():
             meta[f"parameters{name}"] = yaml.safe_dump(
                 {k: list(v) if not isinstance(v, (str, int, float, bool)) else v for k, v in sorted(values.items())})

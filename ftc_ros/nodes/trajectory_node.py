@@ -17,7 +17,8 @@ from rosgraph_msgs.msg import Clock as ClockMsg
 from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 
 from ..model import RobotModel
-from ..params import TRAJECTORY_RULES, check, check_trajectory, describe
+from ..node_params import node_params, trajectory_defaults
+from ..params import TRAJECTORY_RULES, check, check_trajectory
 from ..resources import default_urdf
 from ..scenario import trajectory_from_params
 from ..timebase import ns_to_seconds, ns_to_stamp, seconds_to_ns
@@ -28,23 +29,12 @@ from .common import (
     from_stamp,
     merged_with,
     node_main,
-    packaged_defaults,
     to_stamp,
 )
 
-EXTRA_DEFAULTS = {"horizon": 0.2, "robot_description_file": ""}
-
-
-def trajectory_defaults() -> dict:
-    return {**packaged_defaults(prefixes=("trajectory",), names=("control_period",)), **EXTRA_DEFAULTS}
-
 
 def trajectory_docs() -> dict[str, str]:
-    docs = {name: describe(TRAJECTORY_RULES, name) for name in trajectory_defaults()}
-    docs.update({"trajectory.amplitude": "A of Eq. 45 per joint [rad] (read-only)",
-                 "trajectory.omega": "omega of Eq. 45 [rad/s] (read-only)",
-                 "trajectory.offset": "c of Eq. 45 per joint [rad] (read-only)"})
-    return docs
+    return node_params("trajectory").docs()
 
 
 class TrajectoryNode(Node):
