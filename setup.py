@@ -58,5 +58,12 @@ setup(
     entry_points={
         "console_scripts": [f"{name} = {PACKAGE}.nodes.{name}:main" for name in NODES]
         + ["ftc-ros = ftc_ros.cli:main"],
+        # the built-in laws, registered as a plugin package registers its own (docs/extending.md)
+        "ftc_ros.laws": [
+            "ftsmc = ftc_ros.laws.ftsmc:Ftsmc",
+            "aftc_stsmc = ftc_ros.laws.aftc_stsmc:AftcStsmc",
+            "pftc_stsmc = ftc_ros.laws.pftc_stsmc:PftcStsmc",
+            "nn_stsmc = ftc_ros.laws.nn_stsmc:NnStsmc",
+        ],
     },
 )

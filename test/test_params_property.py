@@ -92,17 +92,21 @@ def as_parameter(name, value):
 
 
 def type_ok(default, value) -> bool:
-    """ROS parameters keep the type of their default (declared statically)."""
+    """ROS parameters keep the type of their default (declared statically); an integer (array) is taken
+    for a double (array), as ``ros2 param set NODE fault.onset 6`` users expect."""
+    integer = lambda x: isinstance(x, int) and not isinstance(x, bool)  # noqa: E731
     if isinstance(default, bool):
         return isinstance(value, bool)
     if isinstance(default, float):
-        return isinstance(value, float)
+        return isinstance(value, float) or integer(value)
     if isinstance(default, int):
         return isinstance(value, int) and not isinstance(value, bool)
     if isinstance(default, str):
         return isinstance(value, str)
     if isinstance(default, list):
         kind = type(default[0])
+        if kind is float and isinstance(value, list) and value and all(integer(v) for v in value):
+            return True
         return isinstance(value, list) and all(type(v) is kind for v in value)
     raise AssertionError(default)
 

@@ -87,6 +87,7 @@ class BagWriter:
         self.last_ns = 0
         self.closed = False
         self.run_metadata_written = False
+        self.last_run_metadata: dict[str, str] | None = None
 
     def add_topic(self, name: str, type_name: str, qos_profiles: list[dict] | str, type_hash: str = "",
                   schema_data: bytes | None = None) -> int:
@@ -116,8 +117,13 @@ class BagWriter:
         self.writer.flush()
 
     def add_run_metadata(self, run_metadata: dict[str, str]) -> None:
-        """The run's ``ftc_ros`` metadata record, written at once (a killed recording keeps it)."""
-        self.writer.add_metadata("ftc_ros", {k: str(v) for k, v in run_metadata.items()})
+        """The run's ``ftc_ros`` metadata record, written at once (a killed recording keeps it). Written
+        again when it grows (a node's parameters arrive later): readers take the last record of a name."""
+        record = {k: str(v) for k, v in run_metadata.items()}
+        if record == self.last_run_metadata:
+            return
+        self.writer.add_metadata("ftc_ros", record)
+        self.last_run_metadata = record
         self.run_metadata_written = True
 
     def bag_metadata(self) -> dict:
@@ -145,8 +151,8 @@ class BagWriter:
             return
         self.closed = True
         info = self.bag_metadata()
-        if run_metadata and not self.run_metadata_written:
-            self.add_run_metadata(run_metadata)
+        if run_metadata:
+            self.add_run_metadata(run_metadata)   # nothing new is written when it is what was written
         self.writer.add_metadata("rosbag2", {"serialized_metadata": yaml.safe_dump(info, sort_keys=False)})
         self.writer.finish()
         self.stream.close()

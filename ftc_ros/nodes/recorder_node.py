@@ -171,7 +171,7 @@ class RecorderNode(Node):
 
     def _got_values(self, name, names, fut) -> None:
         self.params[name] = {k: parameter_value_to_python(v) for k, v in zip(names, fut.result().values)}
-        if len(self.params) == len(self.param_nodes) and self.failed is None:
+        if self.failed is None:   # each node's parameters as they come (a node may never come)
             try:   # into the bag at once: a killed recording keeps the run's parameters
                 self.bag.add_run_metadata(self.run_metadata())
             except OSError as exc:
