@@ -159,3 +159,14 @@ def test_integers_for_doubles_and_run_time_changes_are_recorded(graph, tmp_path)
     report = (out / "report.md").read_text()
     assert f"**{run.title}**" in report and "`/controller` `control_law` = `'aftc_stsmc'`" in report
     assert np.isfinite(summary["mse"]["joint1"])
+
+
+def test_every_command_and_flag_has_help():
+    import argparse
+
+    from ftc_ros.cli import build_parser
+    sub = next(a for a in build_parser()._actions if isinstance(a, argparse._SubParsersAction))
+    for name, parser in sub.choices.items():
+        assert parser.description, name
+        for action in parser._actions:
+            assert action.help or action.dest == "help", (name, action.dest)

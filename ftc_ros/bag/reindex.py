@@ -97,6 +97,8 @@ def cmd_reindex(args) -> int:
 
 
 def register(sub) -> None:
-    p = sub.add_parser("reindex", help="rebuild summary, index and metadata.yaml of a killed recording")
+    p = sub.add_parser("reindex", help="rebuild summary, index and metadata.yaml of a killed recording",
+                       description="Rebuild the summary, index and metadata.yaml of a recording that was killed "
+                                   "or hit a full disk, from what is on disk (as ros2 bag reindex does).")
     p.add_argument("bag", metavar="BAG_DIR", help="bag directory (or its .mcap file)")
     p.set_defaults(func=cmd_reindex)

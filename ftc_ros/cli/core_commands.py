@@ -168,23 +168,34 @@ def cmd_bench(args) -> int:
 
 
 def register(sub) -> None:
-    p = sub.add_parser("simulate", help="the paper's scenario in one process (no ROS graph)")
+    p = sub.add_parser("simulate", help="the paper's scenario in one process (no ROS graph)",
+                       description="Run the scenario of the parameter file (default: the paper's) in one process, "
+                                   "with the same plant, laws and run rules as the ROS nodes (lockstep over ROS "
+                                   "gives the same numbers bit for bit), and print Table 2.")
     p.add_argument("--law", nargs="+", default=["all"], help=f"{' | '.join(LAWS)} | all (default all)")
-    p.add_argument("--json", action="store_true", help="one JSON object, as in the interface contract")
-    p.add_argument("--plots", metavar="DIR", help="also write Figures 3-5 as PNG into DIR")
+    p.add_argument("--json", action="store_true", help="one JSON object, as in the interface contract, with the "
+                                                         "run's provenance")
+    p.add_argument("--plots", metavar="DIR", help="also write Figures 3-5 (PNG 300 dpi, PDF, SVG) into DIR")
     add_scenario_options(p)
     p.set_defaults(func=cmd_simulate)
 
-    p = sub.add_parser("sweep", help="MSE per joint for several values of one parameter")
-    p.add_argument("--law", required=True, choices=list(LAWS))
+    p = sub.add_parser("sweep", help="MSE per joint for several values of one parameter",
+                       description="Simulate one law for each value of one parameter (in parallel processes) and "
+                                   "print the MSE and peak error per joint for each.")
+    p.add_argument("--law", required=True, choices=list(LAWS), help="the law to run")
     p.add_argument("--param", required=True, help="parameter name, e.g. nn_stsmc.eta")
     p.add_argument("--values", required=True, help="comma-separated values, e.g. 0.001,0.01,0.1")
-    p.add_argument("--json", action="store_true")
+    p.add_argument("--json", action="store_true", help='one JSON object: {"law", "param", "runs": [{"value", '
+                                                         '"mse", ...}]}')
     add_scenario_options(p)
     p.set_defaults(func=cmd_sweep)
 
-    p = sub.add_parser("bench", help="benchmarks: the core (us per step) and the ROS loop (steps/s, latency)")
-    p.add_argument("what", nargs="?", choices=["core", "ros", "all"], default="core")
+    p = sub.add_parser("bench", help="benchmarks: the core (us per step) and the ROS loop (steps/s, latency)",
+                       description="Benchmarks, printed as markdown tables with every ratio measured side by side "
+                                   "in one run (docs/performance.md has the latest output).")
+    p.add_argument("what", nargs="?", choices=["core", "ros", "all"], default="core",
+                   help="core: plant period, control steps, scenario steps/s; ros: the DDS graph (lockstep, "
+                        "realtime, recorder, replay); all: both (default core)")
     p.add_argument("--realtime", type=float, default=60.0, help="seconds of the realtime run (0: skip)")
     p.add_argument("--duration", type=float, help="scenario length for the steps/s figure (default 20)")
     p.add_argument("--repeat", type=int, default=2000, help="steps timed per micro-benchmark")

@@ -185,7 +185,11 @@ def cmd_experiment(args) -> int:
 
 
 def register(sub) -> None:
-    p = sub.add_parser("experiment", help="the paper's experiment over ROS: one recorded run per law, then report")
+    p = sub.add_parser("experiment", help="the paper's experiment over ROS: one recorded run per law, then report",
+                       description="For each law: start recorder, trajectory, controller and plant as separate "
+                                   "processes (lockstep, on their own ROS_DOMAIN_ID), record one MCAP bag, stop "
+                                   "them cleanly; then Table 2, Figures 3-5 and report.md from the bags, with "
+                                   "each law's MSE spread from an in-process ensemble and the run's provenance.")
     p.add_argument("--laws", nargs="+", help=f"default: all ({', '.join(LAWS)})")
     p.add_argument("--out", default="runs", help="output directory (default runs/)")
     p.add_argument("--duration", type=float, help="seconds of sim time (default: the params file's, 20)")

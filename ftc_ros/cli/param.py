@@ -139,7 +139,7 @@ def register(sub) -> None:
                                    "parameter services, as ros2 param does. describe also works without a "
                                    "running node for /plant, /controller and /trajectory (--offline, or when the "
                                    "node does not answer).")
-    p.add_argument("action", choices=["get", "set", "list", "describe"])
+    p.add_argument("action", choices=["get", "set", "list", "describe"], help="what to do")
     p.add_argument("node", help="node name, e.g. /controller")
     p.add_argument("name", nargs="?", help="parameter name, e.g. nn_stsmc.eta (get, set, describe)")
     p.add_argument("value", nargs="?", help="set: the value, parsed as YAML (6 is an integer, which a double "

@@ -105,8 +105,10 @@ def cmd_play(args) -> int:
 
 
 def register(sub) -> None:
-    p = sub.add_parser("play", help="replay a bag with its original timing and /clock")
-    p.add_argument("bag")
+    p = sub.add_parser("play", help="replay a bag with its original timing and /clock",
+                       description="Publish a bag's messages onto the graph with their recorded timing (scaled "
+                                   "by --rate) and /clock, as ros2 bag play does.")
+    p.add_argument("bag", help="bag directory or .mcap file")
     p.add_argument("--rate", type=float, default=1.0, help="speed factor (default 1)")
     p.add_argument("--topics", nargs="+", help="only these topics")
     p.add_argument("--loop", action="store_true", help="replay until interrupted")

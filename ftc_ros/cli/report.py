@@ -34,8 +34,12 @@ def cmd_report(args) -> int:
 
 
 def register(sub) -> None:
-    p = sub.add_parser("report", help="Table 2 and Figures 3-5 from bags")
+    p = sub.add_parser("report", help="Table 2 and Figures 3-5 from bags",
+                       description="Table 2 and Figures 3-5 from recorded bags: each run titled by what ran (law "
+                                   "switches and fault changes from the recorded /parameter_events, marked on "
+                                   "every time axis), compared with the paper only when it is the paper's "
+                                   "scenario, with the provenance the recorder stored.")
     p.add_argument("bags", nargs="+", metavar="BAG", help="bag directories or .mcap files")
     p.add_argument("--json", action="store_true", help="one JSON object, as in the interface contract")
-    p.add_argument("--plots", metavar="DIR", help="write PNG figures and report.md into DIR")
+    p.add_argument("--plots", metavar="DIR", help="write the figures (PNG 300 dpi, PDF, SVG) and report.md into DIR")
     p.set_defaults(func=cmd_report)
