@@ -135,6 +135,8 @@ def test_integers_for_doubles_and_run_time_changes_are_recorded(graph, tmp_path)
     graph.start("controller_node", "-p", "use_sim_time:=true", "-p", "control_law:=nn_stsmc")
     graph.start("plant_node", "-p", "duration:=0.0", "-p", "wait_for_subscribers:=3", "-p", "fault.onset:=6")
     graph.wait_for(lambda: len(states) > 200, 60, "the loop to run")
+    stored = lambda: "stored the parameters of /controller" in rec.log_path.read_text()  # noqa: E731
+    graph.wait_for(stored, 30, "the recorder to store the run's parameters")
     assert graph.get_param("/plant", "fault.onset") == 6.0
     assert all(r.successful for r in graph.set_params("/plant", fault__onset=7)), "an integer for a double"
     assert graph.get_param("/plant", "fault.onset") == 7.0

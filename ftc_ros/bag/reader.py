@@ -116,6 +116,7 @@ def read_run(bag: str | Path) -> BagRun:
     counts: dict[str, int] = defaultdict(int)
     names: list[str] | None = None
     events: list[dict] = []
+    declared: dict[str, dict] = {}   # node -> values declared at its start (its initial parameters)
     with open(path, "rb") as f:
         for schema, channel, message in make_reader(f).iter_messages(
                 topics=["/joint_states", "/reference", "/parameter_events", *TOPIC_TO_SIGNAL], log_time_order=True):
@@ -123,7 +124,9 @@ def read_run(bag: str | Path) -> BagRun:
             try:
                 if channel.topic == "/parameter_events":
                     sim_ns = max(states) if states else 0   # log-time order: the state last recorded
-                    events += parameter_changes(decode(schema, message.data), sim_ns / NS)
+                    event = decode(schema, message.data)
+                    events += parameter_changes(event, sim_ns / NS)
+                    declared.setdefault(event.node, {}).update(parameter_declarations(event))
                     continue
                 if channel.topic == "/reference":
                     windows.append(parse_joint_trajectory(message.data))
@@ -158,7 +161,10 @@ def read_run(bag: str | Path) -> BagRun:
         signals[key] = values.reshape(len(ts), n, -1) if key == "weights" else values
         signal_times[key] = np.array(ts) / NS
     params = run_parameters(meta)
-    law = meta.get("ftc_ros", {}).get("control_law", params.get("control_law", "unknown"))
+    for node in ("/trajectory", "/plant", "/controller"):   # the values at start, where they were recorded
+        params.update(declared.get(node, {}))
+    law = declared.get("/controller", {}).get("control_law") or meta.get("ftc_ros", {}).get(
+        "control_law", params.get("control_law", "unknown"))
     return BagRun(str(bag), law, names, np.array(stamps) / NS, arr(0), arr(1), q_ref, arr(2),
                   fault_onset(params, events), signals, signal_times, meta, dict(counts), params, events)
 
@@ -203,6 +209,11 @@ def parameter_value(v):
               6: "bool_array_value", 7: "integer_array_value", 8: "double_array_value", 9: "string_array_value"}
     value = getattr(v, fields.get(v.type, "string_value"), None)
     return list(value) if isinstance(value, (list, tuple, bytes)) else value
+
+
+def parameter_declarations(event) -> dict:
+    """The parameters a node declared (their values at its start), from one ParameterEvent."""
+    return {p.name: parameter_value(p.value) for p in event.new_parameters}
 
 
 def parameter_changes(event, t: float) -> list[dict]:

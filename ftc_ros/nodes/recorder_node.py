@@ -99,7 +99,7 @@ class RecorderNode(Node):
             self.subs.append((topic, type_name, sub))
         self.create_timer(get("batch_period"), self.drain)
         self.create_timer(get("flush_period"), self.flush)
-        self.create_timer(0.5, self.fetch_parameters)
+        self.create_timer(0.1, self.fetch_parameters)
         self.ready_file = Path(get("ready_file")) if get("ready_file") else None
         self.ready_topics = [t for t in get("ready_topics") if t]
         if self.ready_file:
@@ -171,6 +171,7 @@ class RecorderNode(Node):
 
     def _got_values(self, name, names, fut) -> None:
         self.params[name] = {k: parameter_value_to_python(v) for k, v in zip(names, fut.result().values)}
+        self.get_logger().info(f"stored the parameters of {name} ({len(names)})")
         if self.failed is None:   # each node's parameters as they come (a node may never come)
             try:   # into the bag at once: a killed recording keeps the run's parameters
                 self.bag.add_run_metadata(self.run_metadata())
