@@ -24,7 +24,7 @@ class BuildPyWithNativeStep(build_py):
             print(f"ftc_ros: compiled plant step not built ({exc}); the plant integrates in numpy")
 
 PACKAGE = "ftc_ros"
-NODES = ["plant_node", "controller_node", "trajectory_node", "recorder_node"]
+NODES = ["plant_node", "controller_node", "trajectory_node", "recorder_node", "foxglove_node"]
 
 setup(
     name=PACKAGE,
@@ -35,6 +35,7 @@ setup(
         (f"share/{PACKAGE}", ["package.xml"]),
         (f"share/{PACKAGE}/urdf", glob("urdf/*.urdf")),
         (f"share/{PACKAGE}/config", glob("config/*.yaml")),
+        (f"share/{PACKAGE}/foxglove", glob("foxglove/*.json")),
         # `ros2 run` looks in <prefix>/lib/<pkg>/; a wheel ignores setup.cfg's
         # install_scripts, so the node launchers travel as data files (see conventions.md).
         (f"lib/{PACKAGE}", [f"ftc_ros/entry/{name}" for name in NODES]),
@@ -44,7 +45,9 @@ setup(
     extras_require={
         "sim": ["numpy", "pin", "pyyaml", "mcap", "mcap-ros2-support", "matplotlib"],
         "ros-wheels": ["ros-jazzy-rclpy[fastrtps]", "ros-jazzy-common-interfaces", "ros-jazzy-rosgraph-msgs"],
-        "test": ["pytest", "ruff", "wheel", "rosbags", "hypothesis"],
+        "test": ["pytest", "ruff", "wheel", "rosbags", "hypothesis", "websockets"],
+        # the live view (foxglove_node): Foxglove's WebSocket server
+        "live": ["foxglove-sdk"],
         # Eigen's headers for the compiled plant step (ftc_ros/native); pin brings Pinocchio's
         "native": ["cmeel-eigen"],
     },

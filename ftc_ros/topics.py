@@ -19,5 +19,12 @@ RUN_TOPICS = {
     "/reference": "trajectory_msgs/msg/JointTrajectory",
     "/fault_status": "diagnostic_msgs/msg/DiagnosticArray",
     "/parameter_events": "rcl_interfaces/msg/ParameterEvent",
+    "/robot_description": "std_msgs/msg/String",
     **{f"/controller/{topic}": "sensor_msgs/msg/JointState" for topic in SIGNAL_TOPICS.values()},
 }
+
+#: What a recorder and the live view derive from /joint_states with the URDF of /robot_description
+#: when no node publishes it (the tf2_msgs package is not among the wheels): robot_state_publisher's.
+DERIVED_TOPICS = {"/tf": "tf2_msgs/msg/TFMessage", "/tf_static": "tf2_msgs/msg/TFMessage"}
+#: Transient local topics: a late subscriber gets the last sample.
+LATCHED_TOPICS = ("/reference", "/robot_description")

@@ -218,3 +218,36 @@ def test_the_run_says_what_made_it(recorded):
     report = (out / "report.md").read_text()
     assert f"Made by `{prov['command']}`" in report and "not the paper's scenario" in report
     assert f"fault.onset = {ONSET}" in report and "/ not compared" in report
+
+
+def test_the_bag_is_on_sim_time_and_carries_the_arm(recorded):
+    """Log times are sim time (a 1.5 s run spans 1.5 s), /robot_description is in it, and /tf holds
+    robot_state_publisher's link poses of every recorded state (Pinocchio FK)."""
+    from ftc_ros.kinematics import LinkPoses
+    from ftc_ros.resources import default_urdf
+    out, _ = recorded
+    bag = out / "aftc_stsmc" / "bag"
+    info = yaml.safe_load((bag / "metadata.yaml").read_text())["rosbag2_bagfile_information"]
+    assert info["duration"]["nanoseconds"] == int(DURATION * 1e9)
+    assert info["starting_time"]["nanoseconds_since_epoch"] == 0
+    positions, tfs, described = {}, {}, None
+    for m in read_ros2_messages(str(bag / "bag_0.mcap")):
+        if m.channel.topic == "/joint_states":
+            stamp = m.ros_msg.header.stamp.sec * 10**9 + m.ros_msg.header.stamp.nanosec
+            assert m.log_time_ns == stamp   # the sample's sim time
+            positions[stamp] = np.array(m.ros_msg.position)
+        elif m.channel.topic == "/tf":
+            stamp = m.ros_msg.transforms[0].header.stamp
+            tfs[stamp.sec * 10**9 + stamp.nanosec] = m.ros_msg
+        elif m.channel.topic == "/robot_description":
+            described = m.ros_msg.data
+    assert described == default_urdf().read_text() and set(tfs) == set(positions)
+    poses = LinkPoses(default_urdf())
+    for stamp in sorted(positions)[::100]:
+        by_child = {t.child_frame_id: t for t in tfs[stamp].transforms}
+        rel = poses.moving_transforms(positions[stamp])
+        for t in rel:
+            got = by_child[t.child].transform
+            assert np.allclose([got.translation.x, got.translation.y, got.translation.z], t.translation, atol=1e-15)
+            assert np.allclose([got.rotation.x, got.rotation.y, got.rotation.z, got.rotation.w], t.rotation,
+                               atol=1e-15)

@@ -65,6 +65,7 @@ def run_law(law: str, out: Path, duration: float, params_file: Path, env: dict, 
         ready = run_dir / "recorder.ready"
         ready.unlink(missing_ok=True)
         procs["recorder"] = start_node("recorder_node", ["-p", f"output:={bag}", "-p", f"metadata_file:={meta}",
+                                                         "-p", "use_sim_time:=true",
                                                          "-p", f"ready_file:={ready}", "-p",
                                                          "ready_topics:=[/joint_commands, /reference]"],
                                        env, logs["recorder"])

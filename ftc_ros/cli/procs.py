@@ -14,6 +14,7 @@ NODE_MODULES = {
     "controller_node": "ftc_ros.nodes.controller_node",
     "trajectory_node": "ftc_ros.nodes.trajectory_node",
     "recorder_node": "ftc_ros.nodes.recorder_node",
+    "foxglove_node": "ftc_ros.nodes.foxglove_node",
 }
 
 

@@ -40,6 +40,7 @@ from .common import (
     set_thread_priority,
     to_stamp,
 )
+from .description import RobotDescription
 
 READ_ONLY = PLANT_READ_ONLY
 STATUS_PERIOD_S = 0.1   # /fault_status at least at 10 Hz of sim time ...
@@ -99,6 +100,7 @@ class PlantNode(Node):
             f"{self.mode} plant, joints {self.names}, Ts = {self.scenario.control_period} s, "
             f"duration {flat['duration']} s, fault {'on' if self.plant.faults else 'off'}, "
             f"uncertainty {'on' if self.plant.uncertainty is not None else 'off'}")
+        self.description = RobotDescription(self, self.scenario.model.urdf_path)
         self.try_first_publish()
 
     @property
@@ -150,6 +152,7 @@ class PlantNode(Node):
         if with_clock or self.plant.k % self.clock_every == 0 or self.run.done:
             self.clock_msg.clock = stamp
             self.pub_clock.publish(self.clock_msg)
+            self.description.publish_tf(self.plant.q, ns)   # /tf at the clock's rate, off the critical path
         self.maybe_publish_status()
 
     def status_key(self):

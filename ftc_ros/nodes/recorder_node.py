@@ -14,11 +14,13 @@ reported on /rosout; the recorder keeps what it wrote and exits with code 1.
 from __future__ import annotations
 
 import importlib
+import struct
 import sys
 import time
 from pathlib import Path
 
 import yaml
+from rclpy.clock import Clock, ClockType
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.parameter import parameter_value_to_python
@@ -26,8 +28,12 @@ from rclpy.parameter_client import AsyncParameterClient
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
 from ..bag.writer import BagWriter
+from ..cdr import parse_joint_state
+from ..kinematics import LinkPoses
+from ..messages import order_by_name
 from ..provenance import collect, sha256
-from ..topics import RUN_TOPICS
+from ..tfmsg import encode_tf, parse_string, tf_schema_text, tf_type_hash
+from ..topics import DERIVED_TOPICS, LATCHED_TOPICS, RUN_TOPICS
 from .common import declare_all, node_main
 
 DEFAULTS = {"output": "", "topics": list(RUN_TOPICS), "metadata_file": "",
@@ -43,6 +49,39 @@ DOCS = {"output": "bag directory (default bag_<date>_<time>)", "topics": "topics
         "ready_topics": "topics whose publishers must be seen before ready_file is written"}
 LATCHED_QOS = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST,
                          durability=DurabilityPolicy.TRANSIENT_LOCAL)
+
+
+def tf2_missing() -> bool:
+    try:
+        import tf2_msgs.msg  # noqa: F401
+    except ImportError:
+        return True
+    return False
+
+
+def header_stamp_ns(data: bytes) -> int:
+    """The stamp that opens a Clock or a Header-first message (int32 sec, uint32 nanosec after the
+    4-byte CDR encapsulation header)."""
+    end = "<" if data[1] & 1 else ">"
+    sec, nanosec = struct.unpack_from(end + "iI", data, 4)
+    return sec * 1_000_000_000 + nanosec
+
+
+class TfDeriver:
+    """The link poses of the URDF a /robot_description carries, at each recorded /joint_states."""
+
+    def __init__(self):
+        self.poses: LinkPoses | None = None
+        self.names: list[str] = []
+
+    def start(self, urdf_xml: str) -> None:
+        self.poses = LinkPoses(xml=urdf_xml)
+        self.names = [str(n) for n in self.poses.model.names[1:]]
+
+    def encode(self, msg) -> bytes | None:
+        """/tf of one state; None when its joints are not the URDF's."""
+        q = order_by_name(msg.name, msg.position, self.names)
+        return None if q is None else encode_tf(self.poses.moving_transforms(q), msg.stamp_ns)
 
 
 def get_message(type_name: str):
@@ -81,6 +120,9 @@ class RecorderNode(Node):
         if unknown:
             raise ValueError(f"parameter topics: unknown topic(s) {unknown}; the recorder knows {list(RUN_TOPICS)}")
         self.bag = BagWriter(out, chunk_size=int(get("chunk_size")))
+        self.sim_time, self.sim_now = bool(get("use_sim_time")), 0
+        self.wall = Clock(clock_type=ClockType.STEADY_TIME)   # timers on wall time: sim time may stand still
+        self.tf = TfDeriver() if tf2_missing() else None   # with tf2_msgs, /tf is recorded from the graph
         self.param_nodes = list(get("parameter_nodes"))
         self.params: dict[str, dict] = {}
         self.param_requests: dict[str, object] = {}
@@ -94,16 +136,16 @@ class RecorderNode(Node):
         self.subs = []
         for topic in get("topics"):
             type_name = RUN_TOPICS[topic]
-            qos = LATCHED_QOS if topic == "/reference" else record_qos
+            qos = LATCHED_QOS if topic in LATCHED_TOPICS else record_qos
             sub = self.inbox.create_subscription(get_message(type_name), topic, lambda _m: None, qos, raw=True)
             self.subs.append((topic, type_name, sub))
-        self.create_timer(get("batch_period"), self.drain)
-        self.create_timer(get("flush_period"), self.flush)
-        self.create_timer(0.1, self.fetch_parameters)
+        self.create_timer(get("batch_period"), self.drain, clock=self.wall)
+        self.create_timer(get("flush_period"), self.flush, clock=self.wall)
+        self.create_timer(0.1, self.fetch_parameters, clock=self.wall)
         self.ready_file = Path(get("ready_file")) if get("ready_file") else None
         self.ready_topics = [t for t in get("ready_topics") if t]
         if self.ready_file:
-            self.ready_timer = self.create_timer(0.05, self.check_ready)
+            self.ready_timer = self.create_timer(0.05, self.check_ready, clock=self.wall)
         self.get_logger().info(f"recording {len(get('topics'))} topics to {self.bag.path}")
 
     def check_ready(self) -> None:
@@ -114,23 +156,46 @@ class RecorderNode(Node):
             self.destroy_timer(self.ready_timer)
 
     def drain(self) -> None:
-        """Write every message waiting in the queues (log time = receive, publish time = send)."""
+        """Write every message waiting in the queues, in the order received (log time = receive time,
+        or with ``use_sim_time`` the sim time then: the newest /clock or /joint_states stamp; publish
+        time = send time), and the /tf and /tf_static derived from them."""
         if self.failed is not None:
             return
+        batch = []
+        for topic, type_name, sub in self.subs:
+            while (taken := sub.handle.take_message(sub.msg_type, True)) is not None:
+                data, info = taken
+                now = time.time_ns()
+                batch.append((info.get("received_timestamp") or now, topic, type_name, data,
+                              info.get("source_timestamp") or now))
+        batch.sort(key=lambda m: m[0])
         try:
-            for topic, type_name, sub in self.subs:
-                while True:
-                    taken = sub.handle.take_message(sub.msg_type, True)
-                    if taken is None:
-                        break
-                    data, info = taken
-                    if topic not in self.bag.topics:
-                        self.register(topic, type_name)
-                    now = time.time_ns()
-                    self.bag.write(topic, data, info.get("received_timestamp") or now,
-                                   info.get("source_timestamp") or now)
+            for received, topic, type_name, data, sent in batch:
+                if topic in ("/clock", "/joint_states"):
+                    self.sim_now = max(self.sim_now, header_stamp_ns(data))
+                log_ns = self.sim_now if self.sim_time else received
+                if topic not in self.bag.topics:
+                    self.register(topic, type_name)
+                self.bag.write(topic, data, log_ns, sent)
+                if self.tf is not None:
+                    self.derive(topic, data, log_ns, sent)
         except OSError as exc:
             self.fail(exc)
+
+    def derive(self, topic: str, data: bytes, log_ns: int, sent: int) -> None:
+        """/tf_static from /robot_description, /tf from each /joint_states (robot_state_publisher's)."""
+        if topic == "/robot_description" and self.tf.poses is None:
+            self.tf.start(parse_string(data))
+            for name in DERIVED_TOPICS:   # robot_state_publisher's QoS: /tf volatile, /tf_static transient local
+                qos = {"history": 1, "depth": 100 if name == "/tf" else 1, "reliability": 1,
+                       "durability": 2 if name == "/tf" else 1, "liveliness": 1}
+                self.bag.add_topic(name, DERIVED_TOPICS[name], [qos], tf_type_hash(),
+                                   schema_data=tf_schema_text().encode())
+            self.bag.write("/tf_static", encode_tf(self.tf.poses.static_transforms(), log_ns), log_ns, sent)
+        elif topic == "/joint_states" and self.tf.poses is not None:
+            tf = self.tf.encode(parse_joint_state(data))
+            if tf is not None:
+                self.bag.write("/tf", tf, log_ns, sent)
 
     def flush(self) -> None:
         if self.failed is None:

@@ -1,0 +1,75 @@
+"""Link poses for /tf, as robot_state_publisher computes them from /joint_states (no ROS).
+
+For every URDF joint the transform from its parent link to its child link: the joint's origin
+times its motion at q, here from Pinocchio's forward kinematics (oMf of the two links' frames,
+T = oMf(parent)^-1 oMf(child)). Fixed joints do not move: they go to /tf_static once; the
+moving ones to /tf for every state, stamped with the state's stamp.
+"""
+
+from __future__ import annotations
+
+import xml.etree.ElementTree as ET
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import pinocchio as pin
+
+
+@dataclass(frozen=True)
+class Transform:
+    """One parent -> child transform: translation (3,) in m, rotation quaternion (x, y, z, w)."""
+
+    parent: str
+    child: str
+    translation: tuple[float, float, float]
+    rotation: tuple[float, float, float, float]
+
+
+def urdf_joints(urdf: str | Path, xml: str | None = None) -> list[tuple[str, str, str, str]]:
+    """(joint name, type, parent link, child link) of every joint, in the file's (or ``xml``'s) order."""
+    root = ET.fromstring(xml) if xml is not None else ET.parse(str(urdf)).getroot()
+    out = []
+    for j in root.findall("joint"):
+        out.append((j.get("name"), j.get("type"), j.find("parent").get("link"), j.find("child").get("link")))
+    return out
+
+
+class LinkPoses:
+    """Transforms of a URDF's joints at a configuration q (shape (n,) in the model's joint order)."""
+
+    def __init__(self, urdf: str | Path | None = None, model: pin.Model | None = None, xml: str | None = None):
+        """From a URDF file, or from its text ``xml`` (the /robot_description a node received)."""
+        if model is None:
+            model = pin.buildModelFromXML(xml) if xml is not None else pin.buildModelFromUrdf(str(urdf))
+        self.model, self.data = model, model.createData()
+        joints = urdf_joints(urdf, xml)
+        frame = {self.model.frames[i].name: i for i in range(len(self.model.frames))}
+        missing = [link for _, _, p, c in joints for link in (p, c) if link not in frame]
+        if missing:
+            raise ValueError(f"{urdf}: links {sorted(set(missing))} have no Pinocchio frame")
+        self.moving = [(p, c, frame[p], frame[c]) for _, kind, p, c in joints if kind != "fixed"]
+        self.fixed = [(p, c, frame[p], frame[c]) for _, kind, p, c in joints if kind == "fixed"]
+
+    def _pairs(self, q: np.ndarray, pairs) -> list[Transform]:
+        pin.framesForwardKinematics(self.model, self.data, np.asarray(q, float))
+        out = []
+        for parent, child, ip, ic in pairs:
+            rel = self.data.oMf[ip].actInv(self.data.oMf[ic])
+            quat = pin.Quaternion(rel.rotation)   # stored x, y, z, w
+            out.append(Transform(parent, child, tuple(float(v) for v in rel.translation),
+                                 (float(quat.x), float(quat.y), float(quat.z), float(quat.w))))
+        return out
+
+    def moving_transforms(self, q: np.ndarray) -> list[Transform]:
+        """/tf at q: one transform per non-fixed joint, parent link -> child link."""
+        return self._pairs(q, self.moving)
+
+    def static_transforms(self) -> list[Transform]:
+        """/tf_static: the fixed joints (independent of q)."""
+        return self._pairs(pin.neutral(self.model), self.fixed)
+
+    def world_pose(self, link: str, q: np.ndarray) -> pin.SE3:
+        """Placement of ``link`` in the model's root frame at q (for checking a chain of transforms)."""
+        pin.framesForwardKinematics(self.model, self.data, np.asarray(q, float))
+        return self.data.oMf[self.model.getFrameId(link)].copy()

@@ -1,0 +1,51 @@
+"""/robot_description and, where tf2_msgs is installed, /tf and /tf_static: what robot_state_publisher
+would publish for the plant's arm, computed with Pinocchio (:mod:`ftc_ros.kinematics`)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from rclpy.node import Node
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+from std_msgs.msg import String
+
+from ..kinematics import LinkPoses
+from .common import to_stamp
+
+LATCHED = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST,
+                     durability=DurabilityPolicy.TRANSIENT_LOCAL)
+
+
+class RobotDescription:
+    """Publishes the URDF once (transient local) and, with tf2_msgs, the link poses of each q."""
+
+    def __init__(self, node: Node, urdf: Path):
+        self.node = node
+        node.create_publisher(String, "/robot_description", LATCHED).publish(String(data=urdf.read_text()))
+        try:
+            from geometry_msgs.msg import TransformStamped
+            from tf2_msgs.msg import TFMessage
+        except ImportError:   # the PyPI wheels have no tf2_msgs: bags and the live view derive /tf themselves
+            self.pub_tf = None
+            return
+        self.TFMessage, self.TransformStamped = TFMessage, TransformStamped
+        self.poses = LinkPoses(urdf)
+        self.pub_tf = node.create_publisher(TFMessage, "/tf", 100)
+        static = node.create_publisher(TFMessage, "/tf_static", LATCHED)
+        static.publish(self._message(self.poses.static_transforms(), 0))
+
+    def _message(self, transforms, ns: int):
+        msg = self.TFMessage()
+        for t in transforms:
+            ts = self.TransformStamped()
+            ts.header.stamp, ts.header.frame_id, ts.child_frame_id = to_stamp(ns), t.parent, t.child
+            (ts.transform.translation.x, ts.transform.translation.y, ts.transform.translation.z) = t.translation
+            r = ts.transform.rotation
+            r.x, r.y, r.z, r.w = t.rotation
+            msg.transforms.append(ts)
+        return msg
+
+    def publish_tf(self, q, ns: int) -> None:
+        """/tf at q, stamped ``ns`` (when tf2_msgs is installed)."""
+        if self.pub_tf is not None:
+            self.pub_tf.publish(self._message(self.poses.moving_transforms(q), ns))

@@ -1,0 +1,122 @@
+"""tf2_msgs/msg/TFMessage and std_msgs/msg/String in CDR, with their ros2msg schemas (no ROS).
+
+The ``tf2_msgs`` Python package is not among the wheels here, so /tf and /tf_static are written
+into bags (and served to Foxglove) from these bytes: exactly what rclpy would serialize (XCDR1,
+little endian; a test checks the layout against ``mcap_ros2``'s decoder). The schema text is the
+rosbag2 one: the type's .msg, then each dependency after a line of 80 '='.
+"""
+
+from __future__ import annotations
+
+import copy
+import hashlib
+import json
+import struct
+from collections.abc import Iterable
+
+from .bag.schema import SEPARATOR, _share_dirs, msg_text, schema_text
+from .kinematics import Transform
+from .timebase import ns_to_stamp
+
+TF_TYPE = "tf2_msgs/msg/TFMessage"
+TF_MSG = "geometry_msgs/TransformStamped[] transforms\n"
+STRING_TYPE = "std_msgs/msg/String"
+_TF_DEPS = [("geometry_msgs", "TransformStamped"), ("std_msgs", "Header"), ("builtin_interfaces", "Time"),
+            ("geometry_msgs", "Transform"), ("geometry_msgs", "Vector3"), ("geometry_msgs", "Quaternion")]
+
+
+def tf_schema_text() -> str:
+    """The ros2msg schema of tf2_msgs/msg/TFMessage with its dependencies' .msg texts."""
+    parts = [TF_MSG.rstrip("\n")]
+    for pkg, name in _TF_DEPS:
+        parts += [SEPARATOR, f"MSG: {pkg}/{name}", msg_text(pkg, name).rstrip("\n")]
+    return "\n".join(parts) + "\n"
+
+
+def _rihs01(description: dict) -> str:
+    """REP 2011 type hash of a type description (rosidl's: default values out, fixed JSON layout)."""
+    h = copy.deepcopy(description)
+    for td in (h["type_description"], *h["referenced_type_descriptions"]):
+        for f in td["fields"]:
+            f.pop("default_value", None)
+    text = json.dumps(h, ensure_ascii=True, allow_nan=False, indent=None, separators=(", ", ": "), sort_keys=False)
+    return "RIHS01_" + hashlib.sha256(text.encode()).hexdigest()
+
+
+def tf_type_hash() -> str:
+    """The RIHS01 hash of tf2_msgs/msg/TFMessage, from geometry_msgs' own type description."""
+    for share in _share_dirs():
+        path = share / "geometry_msgs" / "msg" / "TransformStamped.json"
+        if path.is_file():
+            stamped = json.loads(path.read_text())["type_description_msg"]
+            break
+    else:
+        return ""
+    field = {"name": "transforms", "type": {"type_id": 145, "capacity": 0, "string_capacity": 0,   # sequence<nested>
+                                            "nested_type_name": "geometry_msgs/msg/TransformStamped"},
+             "default_value": ""}
+    refs = sorted([stamped["type_description"], *stamped["referenced_type_descriptions"]],
+                  key=lambda t: t["type_name"])
+    return _rihs01({"type_description": {"type_name": TF_TYPE, "fields": [field]}, "referenced_type_descriptions": refs})
+
+
+def schema_for(type_name: str) -> str:
+    """ros2msg schema text of any type the stack writes, tf2_msgs included."""
+    return tf_schema_text() if type_name == TF_TYPE else schema_text(type_name)
+
+
+class _Writer:
+    """XCDR1 little-endian writer; alignment relative to the byte after the encapsulation header."""
+
+    def __init__(self):
+        self.buf = bytearray(b"\x00\x01\x00\x00")
+
+    def align(self, n: int) -> None:
+        self.buf += b"\x00" * ((-(len(self.buf) - 4)) % n)
+
+    def u32(self, v: int) -> None:
+        self.align(4)
+        self.buf += struct.pack("<I", v)
+
+    def i32(self, v: int) -> None:
+        self.align(4)
+        self.buf += struct.pack("<i", v)
+
+    def string(self, s: str) -> None:
+        data = s.encode() + b"\x00"
+        self.u32(len(data))
+        self.buf += data
+
+    def f64s(self, values: Iterable[float]) -> None:
+        self.align(8)
+        for v in values:
+            self.buf += struct.pack("<d", v)
+
+
+def encode_tf(transforms: list[Transform], stamp_ns: int) -> bytes:
+    """A TFMessage of ``transforms``, each stamped ``stamp_ns`` (header.frame_id = parent link)."""
+    w = _Writer()
+    sec, nanosec = ns_to_stamp(stamp_ns)
+    w.u32(len(transforms))
+    for t in transforms:
+        w.i32(sec)
+        w.u32(nanosec)
+        w.string(t.parent)
+        w.string(t.child)
+        w.f64s(t.translation)
+        w.f64s(t.rotation)
+    return bytes(w.buf)
+
+
+def encode_string(text: str) -> bytes:
+    """A std_msgs/String."""
+    w = _Writer()
+    w.string(text)
+    return bytes(w.buf)
+
+
+def parse_string(data: bytes) -> str:
+    """The text of a std_msgs/String in CDR."""
+    end = "<" if data[1] & 1 else ">"
+    (size,) = struct.unpack_from(end + "I", data, 4)
+    return bytes(data[8:8 + size - 1]).decode()

@@ -1,0 +1,138 @@
+"""The arm the ROS way (/robot_description, /tf), sim-time bags, and the live view with a real
+Foxglove-protocol client on a real DDS graph."""
+
+import socket
+import subprocess
+import sys
+import time
+
+import numpy as np
+import pytest
+from mcap.records import Schema
+from mcap_ros2.decoder import DecoderFactory
+from sensor_msgs.msg import JointState
+
+from ftc_ros.cdr import parse_joint_state
+from ftc_ros.kinematics import LinkPoses
+from ftc_ros.resources import default_urdf
+from ftc_ros.scenario import Scenario
+from ftc_ros.simulator import simulate
+from ftc_ros.tfmsg import TF_TYPE, encode_tf, tf_schema_text
+
+pytest.importorskip("foxglove")
+pytest.importorskip("websockets")
+from ftc_ros.live_client import LiveClient  # noqa: E402
+
+
+def free_port() -> int:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def tf_decoder():
+    return DecoderFactory().decoder_for("cdr", Schema(id=1, name=TF_TYPE, encoding="ros2msg",
+                                                      data=tf_schema_text().encode()))
+
+
+def chain_pose(msg, poses: LinkPoses, link: str):
+    """base -> ``link`` composed from the TFMessage's transforms (as a tf2 listener would)."""
+    import pinocchio as pin
+    by_child = {t.child_frame_id: t for t in msg.transforms}
+    pose = pin.SE3.Identity()
+    while link in by_child:
+        t = by_child[link]
+        tr, r = t.transform.translation, t.transform.rotation
+        step = pin.SE3(pin.Quaternion(r.w, r.x, r.y, r.z).toRotationMatrix(), np.array([tr.x, tr.y, tr.z]))
+        pose, link = step * pose, t.header.frame_id
+    return pose
+
+
+def test_tf_chains_to_pinocchios_forward_kinematics():
+    poses = LinkPoses(default_urdf())
+    decode = tf_decoder()
+    rng = np.random.default_rng(3)
+    for _ in range(20):
+        q = rng.uniform(-2, 2, size=3)
+        msg = decode(encode_tf(poses.moving_transforms(q), 1_234_000_000))
+        assert [t.header.stamp.sec for t in msg.transforms] == [1, 1, 1]
+        for link in ("link1", "link2", "link3"):
+            assert chain_pose(msg, poses, link).isApprox(poses.world_pose(link, q), 1e-12)
+
+
+def test_the_live_view_serves_the_graph_and_a_leaving_client_changes_nothing(graph):
+    port = free_port()
+    states = graph.watch("/joint_states", JointState)
+    graph.start("foxglove_node", "-p", f"port:={port}")
+    client = LiveClient(f"ws://127.0.0.1:{port}", ["/joint_states", "/tf", "/robot_description", "/clock"])
+    deadline = time.monotonic() + 30
+    while not client.connected.wait(0.2):
+        assert time.monotonic() < deadline, graph.logs()
+    assert client.subprotocol == "foxglove.sdk.v1" and "parameters" in client.server_info["capabilities"]
+    ch = client.channels["/joint_states"]
+    assert ch["encoding"] == "cdr" and ch["schemaEncoding"] == "ros2msg"
+    assert ch["schemaName"] == "sensor_msgs/msg/JointState"
+    assert client.channels["/tf"]["schemaName"] == TF_TYPE and "MSG: geometry_msgs/TransformStamped" in \
+        client.channels["/tf"]["schema"]
+    graph.start("trajectory_node", "-p", "use_sim_time:=true")
+    graph.start("controller_node", "-p", "use_sim_time:=true", "-p", "control_law:=ftsmc")
+    plant = graph.start("plant_node", "-p", "duration:=1.5", "-p", "wait_for_subscribers:=3", "-p", "fault.onset:=0.5")
+    graph.wait_for(lambda: len(client.messages["/joint_states"]) > 300, 60, "states at the client")
+    client.close()   # a client that leaves in the middle of the run
+    assert plant.wait(timeout=120) == 0, graph.logs()
+    sim = simulate(Scenario.paper("ftsmc", duration=1.5, **{"fault.onset": 0.5}))
+    graph.wait_for(lambda: len({m.header.stamp.sec * 10**9 + m.header.stamp.nanosec for m in states}) >= 1501, 10)
+    by_stamp = {m.header.stamp.sec * 10**9 + m.header.stamp.nanosec: m for m in states}
+    assert np.array_equal(np.array([by_stamp[k].position for k in sorted(by_stamp)]), sim.q)   # unchanged
+    received = [parse_joint_state(data) for _, data in client.messages["/joint_states"]]
+    for msg in received:   # the CDR the plant sent, passed through: the same values
+        assert np.array_equal(msg.position, by_stamp[msg.stamp_ns].position)
+    log_times = [t for t, _ in client.messages["/joint_states"]]
+    assert log_times == sorted(log_times) and log_times[-1] == received[-1].stamp_ns   # sim time
+    urdf = client.messages["/robot_description"][0][1]
+    assert b"tx60l" in urdf.lower() or b"<robot" in urdf
+    poses, decode = LinkPoses(default_urdf()), tf_decoder()
+    for _, data in client.messages["/tf"][::50]:
+        msg = decode(data)
+        stamp = msg.transforms[0].header.stamp.sec * 10**9 + msg.transforms[0].header.stamp.nanosec
+        q = np.array(by_stamp[stamp].position)
+        assert chain_pose(msg, poses, "link3").isApprox(poses.world_pose("link3", q), 1e-12)
+    assert client.times and max(client.times) <= 1_500_000_000
+
+
+def test_parameters_from_foxglove_go_through_the_nodes_own_checks(graph):
+    port = free_port()
+    graph.start("controller_node", "-p", "use_sim_time:=true")
+    graph.start("plant_node", "-p", "duration:=0.0")
+    graph.start("foxglove_node", "-p", f"port:={port}")
+    client = LiveClient(f"ws://127.0.0.1:{port}", [])
+    assert client.connected.wait(30), graph.logs()
+
+    def values():
+        client.send({"op": "getParameters", "parameterNames": [], "id": f"g{time.monotonic()}"})
+        time.sleep(0.5)
+        got = [m for m in client.json if m["op"] == "parameterValues"]
+        return {p["name"]: p.get("value") for m in got for p in m["parameters"]}
+    graph.wait_for(lambda: values().get("/controller.control_law") == "nn_stsmc", 30, "the parameters listed")
+    assert "/plant.fault.onset" in values()
+    client.send({"op": "setParameters", "parameters": [{"name": "/controller.control_law", "value": "pid"}],
+                 "id": "s1"})
+    graph.wait_for(lambda: any(m["op"] == "status" and "valid laws" in m["message"] for m in client.json), 20,
+                   "the refusal's reason")
+    assert graph.get_param("/controller", "control_law") == "nn_stsmc"
+    client.send({"op": "setParameters", "parameters": [{"name": "/controller.control_law", "value": "aftc_stsmc"},
+                                                       {"name": "/plant.fault.onset", "value": 7}], "id": "s2"})
+    graph.wait_for(lambda: graph.get_param("/controller", "control_law") == "aftc_stsmc", 20, "the law switched")
+    graph.wait_for(lambda: graph.get_param("/plant", "fault.onset") == 7.0, 20, "the onset set")
+    client.close()
+
+
+def test_a_port_in_use_is_a_clear_error_and_a_non_zero_exit(graph):
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        s.listen()
+        port = s.getsockname()[1]
+        res = subprocess.run([sys.executable, "-m", "ftc_ros.nodes.foxglove_node", "--ros-args", "-p",
+                              f"port:={port}"], capture_output=True, text=True, timeout=60, env=graph.env)
+    assert res.returncode == 2 and f"cannot serve Foxglove on 127.0.0.1:{port}" in res.stderr
+    assert "Traceback" not in res.stderr
