@@ -57,7 +57,8 @@ def tf_type_hash() -> str:
              "default_value": ""}
     refs = sorted([stamped["type_description"], *stamped["referenced_type_descriptions"]],
                   key=lambda t: t["type_name"])
-    return _rihs01({"type_description": {"type_name": TF_TYPE, "fields": [field]}, "referenced_type_descriptions": refs})
+    root = {"type_name": TF_TYPE, "fields": [field]}
+    return _rihs01({"type_description": root, "referenced_type_descriptions": refs})
 
 
 def schema_for(type_name: str) -> str:
