@@ -136,3 +136,19 @@ def test_a_port_in_use_is_a_clear_error_and_a_non_zero_exit(graph):
                               f"port:={port}"], capture_output=True, text=True, timeout=60, env=graph.env)
     assert res.returncode == 2 and f"cannot serve Foxglove on 127.0.0.1:{port}" in res.stderr
     assert "Traceback" not in res.stderr
+
+
+def test_the_layout_is_shipped_and_names_only_topics_the_stack_publishes():
+    import json
+    import re
+    from pathlib import Path
+
+    from ftc_ros.topics import DERIVED_TOPICS, RUN_TOPICS
+    root = Path(__file__).resolve().parents[1]
+    layout = json.loads((root / "foxglove" / "ftc_ros.json").read_text())
+    text = json.dumps(layout["configById"])
+    topics = set(re.findall(r'"(/[a-z_/]+?)(?:\.|")', text)) - {"/"}
+    assert topics and topics <= set(RUN_TOPICS) | set(DERIVED_TOPICS), topics - set(RUN_TOPICS)
+    panels = set(re.findall(r'"([A-Za-z0-9]+![a-z]+)"', json.dumps(layout["layout"])))
+    assert panels == set(layout["configById"])   # every panel placed, none missing
+    assert 'glob("foxglove/*.json")' in (root / "setup.py").read_text()   # installed to share/ftc_ros/foxglove

@@ -43,6 +43,13 @@ def echo_rate(domain: int, count: int = 3000, extra_env: dict | None = None) -> 
         stop([server])
 
 
+def free_port() -> int:
+    import socket
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
 def cpu_seconds(pid: int) -> float:
     """User + system CPU time of a live process (0 when it is gone)."""
     try:
@@ -54,7 +61,7 @@ def cpu_seconds(pid: int) -> float:
 
 def run_loop(domain: int, out: Path, law: str = "nn_stsmc", duration: float = 4.0, plant_args: list[str] = (),
              record: bool = False, extra_env: dict | None = None, recorder_args: list[str] = (),
-             controller_args: list[str] = ()) -> dict:
+             controller_args: list[str] = (), live: bool = False) -> dict:
     """One run of the graph, its logs (and bag) in ``out``; returns the plant's run summary (its
     ``summary_file``: data, not log text), ``cpu`` (CPU s per node while the plant ran) and, with
     ``record``, ``recorded`` (the bag's metadata.yaml message count) and ``bag``."""
@@ -67,8 +74,16 @@ def run_loop(domain: int, out: Path, law: str = "nn_stsmc", duration: float = 4.
     if record:
         procs["recorder"] = start_node("recorder_node", ["-p", f"output:={bag}", *recorder_args], env,
                                        out / "recorder.log")
+    client = None
+    if live:   # the live view with a client subscribed to every channel, as the Foxglove app with our layout
+        from ..live_client import LiveClient
+        port = free_port()
+        procs["foxglove"] = start_node("foxglove_node", ["-p", f"port:={port}"], env, out / "foxglove.log")
+        client = LiveClient(f"ws://127.0.0.1:{port}")
+        if not client.connected.wait(60):
+            raise RuntimeError(f"no live view:\n{(out / 'foxglove.log').read_text()[-2000:]}")
     procs["plant"] = start_node("plant_node", ["-p", f"duration:={duration}", "-p",
-                                               f"wait_for_subscribers:={2 if record else 1}", "-p",
+                                               f"wait_for_subscribers:={1 + record + live}", "-p",
                                                f"summary_file:={summary_file}", *plant_args], env, out / "plant.log")
     try:
         deadline = time.monotonic() + 120 + 20 * duration
@@ -80,10 +95,15 @@ def run_loop(domain: int, out: Path, law: str = "nn_stsmc", duration: float = 4.
         stop([procs[k] for k in ("plant", "controller", "trajectory")])
         if record:
             stop([procs["recorder"]], timeout=30)
+        if live:
+            client.close()
+            stop([procs["foxglove"]])
     summary = read_summary(summary_file)
     if not summary or summary.get("state") != "done":
         raise RuntimeError(f"the plant did not finish its run:\n{(out / 'plant.log').read_text()[-2000:]}")
     summary["cpu"] = cpu
+    if live:
+        summary["live_messages"] = sum(len(v) for v in client.messages.values())
     if record:
         info = yaml.safe_load((bag / "metadata.yaml").read_text())["rosbag2_bagfile_information"]
         summary["recorded"] = info["message_count"]
@@ -197,6 +217,7 @@ def _ros_bench(tmp: Path, domain: int, duration: float, realtime_s: float, plot:
                     f"{1 - rec['steps_per_s'] / base['steps_per_s']:.1%} | {rec['recorded'] / rec['wall_s']:,.0f} |")
         if i == 0:
             cpu_rows.append(cpu_row("lockstep `nn_stsmc` with recorder", rec))
+    rows += live_rows(domain + 40, tmp, duration, cpu_rows)
     figures = {}
     if realtime_s > 0:
         r = run_loop(domain + 10, tmp / "rt", "nn_stsmc", realtime_s, ["-p", "mode:=realtime"], record=True)
@@ -232,6 +253,28 @@ def _ros_bench(tmp: Path, domain: int, duration: float, realtime_s: float, plot:
         plot_realtime(figures, avail, plot)
         rows += ["", f"![realtime]({plot.name})"]
     return "\n".join(rows)
+
+
+def live_rows(domain: int, tmp: Path, duration: float, cpu_rows: list[str], pairs: int = 3) -> list[str]:
+    """The live view's cost on the lockstep loop (foxglove_node with a client subscribed to every
+    channel), in alternating pairs like the recorder's."""
+    try:
+        import foxglove  # noqa: F401
+        import websockets  # noqa: F401
+    except ImportError as exc:
+        return ["", f"live view: not measured ({exc.name} not installed)"]
+    rows = ["", "| live view (`nn_stsmc` lockstep, foxglove_node + a client on every channel), alternating pairs | "
+            "without [steps/s] | with [steps/s] | slowdown | messages to the client / s |",
+            "| --- | --- | --- | --- | --- |"]
+    for i in range(pairs):
+        base = run_loop(domain + 2 * i, tmp / f"live{i}a", "nn_stsmc", duration)
+        live = run_loop(domain + 2 * i + 1, tmp / f"live{i}b", "nn_stsmc", duration, live=True)
+        rows.append(f"| pair {i + 1} | {base['steps_per_s']:,.0f} | {live['steps_per_s']:,.0f} | "
+                    f"{1 - live['steps_per_s'] / base['steps_per_s']:.1%} | "
+                    f"{live['live_messages'] / live['wall_s']:,.0f} |")
+        if i == 0:
+            cpu_rows.append(cpu_row("lockstep `nn_stsmc` with the live view", live))
+    return rows
 
 
 def realtime_mse_rows(domain: int, tmp: Path, figures: dict) -> list[str]:

@@ -40,7 +40,7 @@ def _tail(path: Path, lines: int = 15) -> str:
 
 
 def run_law(law: str, out: Path, duration: float, params_file: Path, env: dict, timeout: float,
-            overrides: list[str] = (), provenance: dict | None = None) -> Path:
+            overrides: list[str] = (), provenance: dict | None = None, live: bool = False) -> Path:
     """One recorded run of ``law``; returns the bag directory."""
     run_dir = out / law
     run_dir.mkdir(parents=True, exist_ok=True)
@@ -75,7 +75,7 @@ def run_law(law: str, out: Path, duration: float, params_file: Path, env: dict, 
                                                              f"control_law:={law}"], env, logs["controller"])
         _wait_for_file(ready, procs, logs, law, timeout=60.0)   # the recorder has seen controller and trajectory
         procs["plant"] = start_node("plant_node", [*common, "-p", f"duration:={duration}", "-p",
-                                                   "wait_for_subscribers:=2", "-p",
+                                                   f"wait_for_subscribers:={3 if live else 2}", "-p",
                                                    f"summary_file:={run_dir / 'plant_summary.json'}"],
                                     env, logs["plant"])
         _wait_for_plant(law, procs, logs, duration, timeout, run_dir / "plant_summary.json")
@@ -156,15 +156,51 @@ def cmd_experiment(args) -> int:
     out = Path(args.out)
     env = graph_env(args.domain_id)
     bags = []
+    try:
+        viewer = start_live_view(args, out, env) if args.live else None
+    except ChildFailed as exc:
+        print(f"ftc-ros experiment: {exc}", file=sys.stderr)
+        return 1
+    try:
+        code = _run_laws(args, laws, out, duration, params_file, env, record, bags, viewer)
+    finally:
+        if viewer is not None:
+            stop([viewer])
+    if code:
+        return code
+    return _report(args, bags, out, duration, params_file, overrides, record)
+
+
+def start_live_view(args, out: Path, env: dict):
+    """foxglove_node for the whole experiment (each law's run in turn, on the same graph)."""
+    out.mkdir(parents=True, exist_ok=True)
+    viewer = start_node("foxglove_node", ["-p", f"port:={args.port}", "-p", "use_sim_time:=true"], env,
+                        out / "foxglove.log")
+    deadline = time.monotonic() + 30
+    while "serving the graph" not in (out / "foxglove.log").read_text(errors="replace"):
+        if viewer.poll() is not None or time.monotonic() > deadline:
+            stop([viewer])
+            raise ChildFailed(f"foxglove_node did not start; its log ends:\n{_tail(out / 'foxglove.log')}")
+        time.sleep(0.1)
+    print(f"live view: open Foxglove, connect to ws://localhost:{args.port} (layout: share/ftc_ros/foxglove/"
+          "ftc_ros.json)", file=sys.stderr, flush=True)
+    return viewer
+
+
+def _run_laws(args, laws, out, duration, params_file, env, record, bags, viewer) -> int:
     for i, law in enumerate(laws):
         print(f"[{i + 1}/{len(laws)}] {law}: plant, trajectory, controller and recorder on ROS_DOMAIN_ID "
               f"{args.domain_id}", file=sys.stderr, flush=True)
         try:
             bags.append(run_law(law, out, duration, params_file, env, args.timeout, args.set or [],
-                                {**record, "ros_domain_id": str(args.domain_id)}))
+                                {**record, "ros_domain_id": str(args.domain_id)}, live=viewer is not None))
         except ChildFailed as exc:
             print(f"\nftc-ros experiment: {exc}", file=sys.stderr)
             return 1
+    return 0
+
+
+def _report(args, bags, out, duration, params_file, overrides, record) -> int:
     runs = {}
     for bag in bags:
         run = read_run(bag)
@@ -199,6 +235,9 @@ def register(sub) -> None:
     p.add_argument("--timeout", type=float, default=900.0, help="wall seconds a run may take")
     p.add_argument("--set", action="append", metavar="NAME=VALUE",
                    help="a parameter for every node (-p NAME:=VALUE), e.g. --set fault.onset=2.0")
+    p.add_argument("--live", action="store_true", help="also serve the running graph to Foxglove (foxglove_node) "
+                                                        "at ws://localhost:PORT while the laws run")
+    p.add_argument("--port", type=int, default=8765, help="--live: the WebSocket port (default 8765)")
     p.add_argument("--ensemble", type=int, default=8, metavar="N",
                    help="N in-process runs per law with q(0) perturbed by 1e-14 rad, to show the spread of an MSE "
                         "that is not defined to the printed precision (default 8; 0: none)")
