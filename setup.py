@@ -48,6 +48,8 @@ setup(
         "test": ["pytest", "ruff", "wheel", "rosbags", "hypothesis", "websockets"],
         # the live view (foxglove_node): Foxglove's WebSocket server
         "live": ["foxglove-sdk"],
+        # studies: Dask clusters, Optuna tuning, Parquet tables, another robot, progress bars
+        "studies": ["dask[distributed]", "optuna", "pyarrow", "example-robot-data", "tqdm"],
         # Eigen's headers for the compiled plant step (ftc_ros/native); pin brings Pinocchio's
         "native": ["cmeel-eigen"],
     },

@@ -131,13 +131,70 @@ def parse_values(text: str) -> list:
     return values
 
 
+def study_from_flags(args) -> dict:
+    """A study document from ``--grid NAME=V1,V2``, ``--random NAME=DIST:A,B``, ``--runs``, ``--seed``."""
+    doc: dict = {"laws": args.laws or ["all"], "runs": args.runs, "seed": args.seed, "grid": {}, "random": {}}
+    for item in args.grid or []:
+        name, sep, values = item.partition("=")
+        if not sep:
+            raise ValueError(f"--grid expects NAME=V1,V2,..., got {item!r}")
+        doc["grid"][name] = parse_values(values)
+    for item in args.random or []:
+        name, sep, spec = item.partition("=")
+        kind, sep2, values = spec.partition(":")
+        if not (sep and sep2):
+            raise ValueError(f"--random expects NAME=DIST:A,B (e.g. fault.onset=uniform:2,8), got {item!r}")
+        doc["random"][name] = {kind: parse_values(values)}
+    return doc
+
+
+def cmd_study(args) -> int:
+    """``sweep --study FILE`` or ``--grid``/``--random``: the tidy table, summary and plots in --out."""
+    import time
+
+    from ..study_runner import plot_study, run_study, summary_markdown, wall_summary
+    from ..studies import load_study, parse_study
+    study = load_study(args.study) if args.study else parse_study(study_from_flags(args))
+    flat = load_params_file(args.params_file or study.params_file)
+    flat.update(study.settings)
+    if args.duration is not None:
+        flat["duration"] = args.duration
+    flat = apply_overrides(flat, args.set)
+    Scenario.from_params({**flat, "control_law": study.laws[0]})   # a bad base configuration: refused now
+    out = Path(args.out)
+    table = out / args.table
+    started = time.monotonic()
+    rows = run_study(study, flat, table, args.jobs, args.scheduler)
+    plots = plot_study(rows, study, out)
+    if args.json:
+        print(jsonio.dumps({"table": str(table), "runs": rows}))
+        return 0
+    print(summary_markdown(rows))
+    print(f"\n{wall_summary(rows, started)}; table {table}; plots: {', '.join(str(p) for p in plots)}",
+          file=sys.stderr)
+    return 0
+
+
 def cmd_sweep(args) -> int:
+    if args.study or args.grid or args.random:
+        return cmd_study(args)
+    if not (args.law and args.param and args.values):
+        raise ValueError("sweep needs --law, --param and --values (one parameter), or --study FILE, or "
+                         "--grid/--random (a study)")
     name = args.param
     check_known([name])
     values = parse_values(args.values)
     base = scenario_params(args, args.law)
     sets = [dict(base, **{name: v}) for v in values]
-    results = run_many(sets, args.jobs, label=lambda f: f"{args.law} {name}={f[name]}")
+    if args.scheduler:
+        from ..study_runner import dask_client
+        client = dask_client(args.scheduler)
+        try:
+            results = client.gather(client.map(_run_one, sets, pure=False))
+        finally:
+            client.close()
+    else:
+        results = run_many(sets, args.jobs, label=lambda f: f"{args.law} {name}={f[name]}")
     rows = [{"value": v, **r.summary("simulate")} for v, r in zip(values, results)]
     if args.json:
         print(jsonio.dumps({"law": args.law, "param": name, "runs": rows}))
@@ -179,12 +236,27 @@ def register(sub) -> None:
     add_scenario_options(p)
     p.set_defaults(func=cmd_simulate)
 
-    p = sub.add_parser("sweep", help="MSE per joint for several values of one parameter",
-                       description="Simulate one law for each value of one parameter (in parallel processes) and "
-                                   "print the MSE and peak error per joint for each.")
-    p.add_argument("--law", required=True, choices=list(LAWS), help="the law to run")
-    p.add_argument("--param", required=True, help="parameter name, e.g. nn_stsmc.eta")
-    p.add_argument("--values", required=True, help="comma-separated values, e.g. 0.001,0.01,0.1")
+    p = sub.add_parser("sweep", help="one parameter's values, or a study: grids and Monte Carlo draws",
+                       description="Simulate one law for each value of one parameter (--law --param --values), or "
+                                   "run a study (--study FILE, or --grid/--random): grids over any parameter and "
+                                   "seeded random draws over faults, uncertainty and the initial error, one tidy "
+                                   "table row per run (resumed when rerun), summaries per law and plots. Local "
+                                   "processes by default; a Dask cluster with --scheduler.")
+    p.add_argument("--law", choices=list(LAWS), help="one-parameter sweep: the law to run")
+    p.add_argument("--param", help="one-parameter sweep: parameter name, e.g. nn_stsmc.eta")
+    p.add_argument("--values", help="one-parameter sweep: comma-separated values, e.g. 0.001,0.01,0.1")
+    p.add_argument("--study", metavar="FILE", help="a study file (YAML; see ftc_ros/studies.py and docs/studies.md)")
+    p.add_argument("--grid", action="append", metavar="NAME=V1,V2", help="study: a grid axis (repeat for 2-D)")
+    p.add_argument("--random", action="append", metavar="NAME=DIST:A,B",
+                   help="study: a random draw, e.g. fault.onset=uniform:2,8 (uniform, loguniform, normal, "
+                        "integer, choice)")
+    p.add_argument("--laws", nargs="+", help="study: the laws (default all)")
+    p.add_argument("--runs", type=int, default=1, help="study: draws per law and grid point (default 1)")
+    p.add_argument("--seed", type=int, default=0, help="study: the seed of the draws (default 0)")
+    p.add_argument("--out", default="studies", help="study: directory of the table and plots (default studies/)")
+    p.add_argument("--table", default="runs.csv", help="study: table file name in --out; .parquet for Parquet "
+                                                        "(default runs.csv)")
+    p.add_argument("--scheduler", metavar="tcp://HOST:PORT", help="run on this Dask distributed scheduler")
     p.add_argument("--json", action="store_true", help='one JSON object: {"law", "param", "runs": [{"value", '
                                                          '"mse", ...}]}')
     add_scenario_options(p)

@@ -73,6 +73,7 @@ class TfDeriver:
     def __init__(self):
         self.poses: LinkPoses | None = None
         self.names: list[str] = []
+        self.pending: list[tuple[bytes, int, int]] = []   # /joint_states received before /robot_description
 
     def start(self, urdf_xml: str) -> None:
         self.poses = LinkPoses(xml=urdf_xml)
@@ -191,11 +192,22 @@ class RecorderNode(Node):
                        "durability": 2 if name == "/tf" else 1, "liveliness": 1}
                 self.bag.add_topic(name, DERIVED_TOPICS[name], [qos], tf_type_hash(),
                                    schema_data=tf_schema_text().encode())
-            self.bag.write("/tf_static", encode_tf(self.tf.poses.static_transforms(), log_ns), log_ns, sent)
-        elif topic == "/joint_states" and self.tf.poses is not None:
-            tf = self.tf.encode(parse_joint_state(data))
-            if tf is not None:
-                self.bag.write("/tf", tf, log_ns, sent)
+            static_log = 0 if self.sim_time else log_ns   # at the start of the timeline
+            self.bag.write("/tf_static", encode_tf(self.tf.poses.static_transforms(), 0), static_log, sent)
+            for state, state_log, state_sent in self.tf.pending:   # states that came before the URDF
+                self.write_tf(state, state_log, state_sent)
+            self.tf.pending.clear()
+        elif topic == "/joint_states":
+            if self.tf.poses is None:
+                if len(self.tf.pending) < 100_000:
+                    self.tf.pending.append((data, log_ns, sent))
+            else:
+                self.write_tf(data, log_ns, sent)
+
+    def write_tf(self, state: bytes, log_ns: int, sent: int) -> None:
+        tf = self.tf.encode(parse_joint_state(state))
+        if tf is not None:
+            self.bag.write("/tf", tf, log_ns, sent)
 
     def flush(self) -> None:
         if self.failed is None:

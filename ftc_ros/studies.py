@@ -1,0 +1,284 @@
+"""Studies: grids and Monte Carlo draws over any parameter, one tidy row per run (no ROS).
+
+A study file (YAML)::
+
+    laws: [ftsmc, nn_stsmc]          # or "all"
+    runs: 200                        # Monte Carlo draws (per grid point), per law
+    seed: 1                          # the draws are reproducible: run k of law L always gets the same
+    duration: 10.0                   # optional; and any parameter under "set"
+    set: {uncertainty.enabled: true}
+    grid:                            # optional: the cartesian product of these values
+      nn_stsmc.eta: [0.001, 0.01, 0.1]
+    random:                          # optional: one draw of each per run
+      fault.joint: {choice: [joint1, joint2, joint3]}
+      fault.onset: {uniform: [2.0, 8.0]}
+      fault.rho.amplitude: {uniform: [0.0, 0.6]}
+      fault.bias.amplitude: {normal: [80.0, 20.0]}
+      uncertainty.scale: {loguniform: [0.5, 2.0]}   # multiplies Eq. 46's coefficients
+      initial_error: {normal: [0.0, 0.01]}          # rad added to q(0) = q_d(0), per joint
+
+Distributions: ``uniform: [lo, hi]``, ``loguniform: [lo, hi]``, ``normal: [mean, sd]``,
+``choice: [values]``, ``integer: [lo, hi]`` (inclusive). Every name is checked against the
+nodes' parameters before anything runs (with the closest valid names), and every range must be
+non-empty; the refusal names the file's line.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import itertools
+import json
+import math
+import os
+import socket
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import yaml
+
+from .node_params import known_parameters, unknown_message
+
+#: Study-only names: not node parameters, turned into them per run.
+SPECIAL = {"uncertainty.scale": "multiplies uncertainty.coulomb and uncertainty.viscous",
+           "initial_error": "rad added to every joint's q(0) (a per-joint draw)"}
+DISTRIBUTIONS = ("uniform", "loguniform", "normal", "choice", "integer")
+
+
+class StudyError(ValueError):
+    """A study file that cannot run, with the line that is wrong."""
+
+
+@dataclass
+class Study:
+    """A validated study: what to run, without having run anything."""
+
+    laws: list[str]
+    runs: int = 1
+    seed: int = 0
+    settings: dict[str, Any] = field(default_factory=dict)
+    grid: dict[str, list] = field(default_factory=dict)
+    random: dict[str, tuple[str, list]] = field(default_factory=dict)
+    params_file: str | None = None
+
+    def grid_points(self) -> list[dict[str, Any]]:
+        names = list(self.grid)
+        return [dict(zip(names, combo)) for combo in itertools.product(*(self.grid[n] for n in names))] or [{}]
+
+    def draw(self, law: str, point: int, k: int) -> dict[str, Any]:
+        """Run k's random values for ``law`` at grid point ``point``: seeded by (seed, law, point, k)."""
+        digest = int(hashlib.sha256(f"{law}/{point}/{k}".encode()).hexdigest()[:8], 16)
+        rng = np.random.default_rng([self.seed, digest])
+        return {name: _sample(rng, kind, args) for name, (kind, args) in self.random.items()}
+
+    def configurations(self) -> list[dict[str, Any]]:
+        """Every run: ``{"law", "point", "k", "values": {name: value}}`` in a fixed order."""
+        out = []
+        for law in self.laws:
+            for p, point in enumerate(self.grid_points()):
+                for k in range(self.runs):
+                    out.append({"law": law, "point": p, "k": k, "values": {**point, **self.draw(law, p, k)}})
+        return out
+
+
+def _sample(rng, kind: str, args: list):
+    if kind == "uniform":
+        return float(rng.uniform(args[0], args[1]))
+    if kind == "loguniform":
+        return float(math.exp(rng.uniform(math.log(args[0]), math.log(args[1]))))
+    if kind == "normal":
+        return float(rng.normal(args[0], args[1]))
+    if kind == "integer":
+        return int(rng.integers(args[0], args[1] + 1))
+    return args[int(rng.integers(len(args)))]
+
+
+def _lines(text: str) -> dict[str, int]:
+    """The 1-based line of every ``section.key`` (and top-level key) in a YAML mapping document."""
+    lines: dict[str, int] = {}
+    root = yaml.compose(text)
+    if root is None or not isinstance(root, yaml.MappingNode):
+        return lines
+    for key, value in root.value:
+        lines[key.value] = key.start_mark.line + 1
+        if isinstance(value, yaml.MappingNode):
+            for sub, _ in value.value:
+                lines[f"{key.value}.{sub.value}"] = sub.start_mark.line + 1
+    return lines
+
+
+def load_study(path: str | Path) -> Study:
+    """Parse and check a study file; :class:`StudyError` names the file, the line and what is wrong."""
+    path = Path(path)
+    if not path.is_file():
+        raise FileNotFoundError(f"study file not found: {path}")
+    text = path.read_text()
+    try:
+        doc = yaml.safe_load(text) or {}
+        lines = _lines(text)
+    except yaml.YAMLError as exc:
+        raise StudyError(f"{path}: not YAML: {str(exc).splitlines()[0]}") from None
+    if not isinstance(doc, dict):
+        raise StudyError(f"{path}: a study is a mapping (laws, runs, seed, set, grid, random)")
+
+    def fail(key: str, why: str):
+        line = lines.get(key) or lines.get(key.split(".", 1)[0])
+        raise StudyError(f"{path}:{line or '?'}: {why}")
+    return parse_study(doc, fail)
+
+
+def parse_study(doc: dict, fail=None) -> Study:
+    """A :class:`Study` from a parsed document (``fail(key, why)`` raises with the key's location)."""
+    from .laws import LAWS
+
+    def default_fail(key, why):
+        raise StudyError(f"{key}: {why}")
+    fail = fail or default_fail
+    allowed = {"laws", "runs", "seed", "set", "grid", "random", "duration", "params_file"}
+    for key in doc:
+        if key not in allowed:
+            fail(key, f"unknown key {key!r}; a study has {', '.join(sorted(allowed))}")
+    laws = doc.get("laws", "all")
+    laws = list(LAWS) if laws in ("all", ["all"]) else laws
+    if not isinstance(laws, list) or not laws or any(law not in LAWS for law in laws):
+        fail("laws", f"laws must be a list of {', '.join(LAWS)} (or all), got {doc.get('laws')!r}")
+    runs, seed = doc.get("runs", 1), doc.get("seed", 0)
+    for key, value in (("runs", runs), ("seed", seed)):
+        if isinstance(value, bool) or not isinstance(value, int) or value < (1 if key == "runs" else 0):
+            fail(key, f"{key} must be an integer >= {1 if key == 'runs' else 0}, got {value!r}")
+    known = known_parameters() | set(SPECIAL)
+    settings = dict(doc.get("set") or {})
+    if "duration" in doc:
+        settings["duration"] = doc["duration"]
+    if "duration" in settings and not (isinstance(settings["duration"], (int, float)) and settings["duration"] > 0):
+        fail("duration", f"duration must be > 0 s, got {settings['duration']!r}")
+    for section in ("set", "grid", "random"):
+        body = doc.get(section) or {}
+        if not isinstance(body, dict):
+            fail(section, f"{section} must be a mapping of parameter names")
+        for name in body:
+            if name not in known:
+                fail(f"{section}.{name}", unknown_message(name, known, "the nodes or a study"))
+    grid = {}
+    for name, values in (doc.get("grid") or {}).items():
+        if not isinstance(values, list) or not values:
+            fail(f"grid.{name}", f"grid {name}: a non-empty list of values, got {values!r}")
+        grid[name] = values
+    random = {}
+    for name, spec in (doc.get("random") or {}).items():
+        random[name] = _distribution(name, spec, lambda why, n=name: fail(f"random.{n}", why))
+    clash = set(grid) & set(random)
+    if clash:
+        fail("random", f"{sorted(clash)} both on the grid and drawn at random")
+    return Study(laws, runs, seed, settings, grid, random, doc.get("params_file"))
+
+
+def _distribution(name: str, spec: Any, fail) -> tuple[str, list]:
+    if not isinstance(spec, dict) or len(spec) != 1:
+        fail(f"random {name}: one distribution, e.g. {{uniform: [0, 1]}}; one of {', '.join(DISTRIBUTIONS)}")
+    (kind, args), = spec.items()
+    if kind not in DISTRIBUTIONS:
+        fail(f"random {name}: unknown distribution {kind!r}; one of {', '.join(DISTRIBUTIONS)}")
+    if not isinstance(args, list) or not args:
+        fail(f"random {name}: {kind} needs a non-empty list, got {args!r}")
+    if kind == "choice":
+        return kind, args
+    if len(args) != 2 or not all(isinstance(a, (int, float)) and not isinstance(a, bool) and math.isfinite(a)
+                                 for a in args):
+        fail(f"random {name}: {kind} needs two finite numbers, got {args!r}")
+    lo, hi = args
+    if kind in ("uniform", "loguniform", "integer") and not lo < hi:
+        fail(f"random {name}: {kind} [{lo}, {hi}] is an empty range (needs lo < hi)")
+    if kind == "loguniform" and lo <= 0:
+        fail(f"random {name}: loguniform needs 0 < lo, got {lo}")
+    if kind == "normal" and not hi > 0:
+        fail(f"random {name}: normal [mean, sd] needs sd > 0, got {hi}")
+    return kind, [int(a) for a in args] if kind == "integer" else [float(a) for a in args]
+
+
+def run_parameters(base: dict[str, Any], config: dict[str, Any], n: int) -> dict[str, Any]:
+    """The flat parameters of one run: ``base`` with the run's values (study-only names resolved)."""
+    flat = {**base, "control_law": config["law"]}
+    for name, value in config["values"].items():
+        if name == "uncertainty.scale":
+            for key in ("uncertainty.coulomb", "uncertainty.viscous"):
+                flat[key] = (np.broadcast_to(np.asarray(flat.get(key, [0.0]), float), (n,)) * value).tolist()
+        elif name == "initial_error":
+            q0 = np.asarray(flat.get("initial_positions", [0.0] * n), float)
+            flat["initial_positions"] = (q0 + value).tolist()
+        else:
+            flat[name] = value
+    return flat
+
+
+def run_id(config: dict[str, Any]) -> str:
+    """A stable id of a run's configuration (resume skips ids already in the table)."""
+    text = json.dumps({"law": config["law"], "values": config["values"]}, sort_keys=True, default=str)
+    return hashlib.sha256(text.encode()).hexdigest()[:16]
+
+
+def effort_limits(model) -> np.ndarray:
+    return np.asarray(model.model.effortLimit, float)
+
+
+def run_one(base: dict[str, Any], config: dict[str, Any]) -> dict[str, Any]:
+    """Simulate one configuration; its row (a run that diverges is a row with diverged = true)."""
+    from .scenario import Scenario
+    from .simulator import simulate
+    started = time.perf_counter()
+    row: dict[str, Any] = {"id": run_id(config), "law": config["law"], "point": config["point"], "k": config["k"]}
+    row.update({f"p.{k}": (json.dumps(v) if isinstance(v, list) else v) for k, v in config["values"].items()})
+    worker = f"{socket.gethostname()}:{os.getpid()}"
+    try:
+        scenario = Scenario.from_params(run_parameters(base, config, _joints(base)))
+    except ValueError as exc:   # a drawn combination the core refuses (e.g. rho reaching 1): said, not run
+        return {**row, "diverged": False, "error": str(exc)[:300], "wall_time_s": 0.0, "worker": worker}
+    try:
+        result = simulate(scenario)
+    except (ValueError, FloatingPointError, np.linalg.LinAlgError) as exc:   # numerics gave out
+        return {**row, "diverged": True, "error": str(exc)[:300], "wall_time_s": time.perf_counter() - started,
+                "worker": worker}
+    m = result.metrics()
+    limits = effort_limits(scenario.model)
+    tau = np.abs(result.tau_cmd)
+    for i, j in enumerate(result.joint_names):
+        row[f"mse.{j}"] = m["mse"][j]
+        row[f"peak.{j}"] = float(np.max(np.abs(result.e[:, i])))
+        row[f"max_torque.{j}"] = float(tau[:, i].max())
+    row["mse_sum"] = float(sum(m["mse"].values()))
+    row["max_torque"] = float(tau.max())
+    row["over_effort_limit"] = bool(np.any(tau > limits))
+    row["diverged"] = bool(result.run.get("brake_steps", 0) > 0 or not np.isfinite(row["mse_sum"]))
+    row["error"] = ""
+    row["wall_time_s"] = time.perf_counter() - started
+    row["worker"] = worker
+    return row
+
+
+_JOINTS_CACHE: dict[str, int] = {}
+
+
+def _joints(base: dict[str, Any]) -> int:
+    from .model import RobotModel
+    from .resources import default_urdf
+    urdf = str(base.get("robot_description_file") or default_urdf())
+    if urdf not in _JOINTS_CACHE:
+        _JOINTS_CACHE[urdf] = RobotModel(urdf).n
+    return _JOINTS_CACHE[urdf]
+
+
+def summary_by_law(rows: list[dict[str, Any]]) -> list[dict[str, Any]]:
+    """Per law: runs, diverged, and mean, median, 95th percentile and worst of each MSE column."""
+    out = []
+    for law in dict.fromkeys(r["law"] for r in rows):
+        mine = [r for r in rows if r["law"] == law]
+        entry: dict[str, Any] = {"law": law, "runs": len(mine), "diverged": sum(bool(r.get("diverged")) for r in mine)}
+        for col in [c for c in mine[0] if c.startswith("mse")]:
+            v = np.array([r[col] for r in mine if r.get(col) is not None and np.isfinite(r[col])])
+            if v.size:
+                entry[col] = {"mean": float(v.mean()), "median": float(np.median(v)),
+                              "p95": float(np.percentile(v, 95)), "worst": float(v.max())}
+        out.append(entry)
+    return out

@@ -1,0 +1,212 @@
+"""Running a study: a local process pool or a Dask cluster, a tidy table with resume, summaries, plots.
+
+The table (CSV, or Parquet with pyarrow for a ``.parquet`` name) holds one row per run; a run whose
+id is already in it is not run again, so an interrupted study resumes where it stopped. Rows are
+appended as they finish (CSV) so nothing finished is lost to an interruption.
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+import math
+import multiprocessing
+import sys
+import time
+from concurrent.futures import ProcessPoolExecutor, as_completed
+from pathlib import Path
+from typing import Any
+
+from .studies import Study, run_id, run_one, summary_by_law
+
+SCHEDULER_TIMEOUT_S = 5.0
+
+
+def read_table(path: Path) -> list[dict[str, Any]]:
+    """The rows already in the table (none when there is no file)."""
+    if not path.exists():
+        return []
+    if path.suffix == ".parquet":
+        import pyarrow.parquet as pq
+        return pq.read_table(path).to_pylist()
+    with path.open(newline="") as f:
+        return [_typed(r) for r in csv.DictReader(f)]
+
+
+def _typed(row: dict[str, str]) -> dict[str, Any]:
+    out: dict[str, Any] = {}
+    for k, v in row.items():
+        if v in ("True", "False"):
+            out[k] = v == "True"
+        else:
+            try:
+                out[k] = int(v) if v.lstrip("-").isdigit() else float(v)
+            except (TypeError, ValueError):
+                out[k] = v
+    return out
+
+
+def write_table(path: Path, rows: list[dict[str, Any]]) -> None:
+    """All rows, columns in first-seen order (missing values empty / null)."""
+    columns = list(dict.fromkeys(c for r in rows for c in r))
+    path.parent.mkdir(parents=True, exist_ok=True)
+    if path.suffix == ".parquet":
+        import pyarrow as pa
+        import pyarrow.parquet as pq
+        pq.write_table(pa.Table.from_pylist([{c: r.get(c) for c in columns} for r in rows]), path)
+        return
+    tmp = path.with_suffix(path.suffix + ".tmp")
+    with tmp.open("w", newline="") as f:
+        writer = csv.DictWriter(f, columns)
+        writer.writeheader()
+        writer.writerows(rows)
+    tmp.replace(path)
+
+
+class Progress:
+    """tqdm when installed, else a line on stderr every few per cent."""
+
+    def __init__(self, total: int, label: str):
+        self.total, self.done, self.label = total, 0, label
+        try:
+            from tqdm import tqdm
+            self.bar = tqdm(total=total, desc=label, unit="run", file=sys.stderr)
+        except ImportError:
+            self.bar = None
+
+    def step(self) -> None:
+        self.done += 1
+        if self.bar is not None:
+            self.bar.update(1)
+        elif self.done == self.total or self.done % max(1, self.total // 20) == 0:
+            print(f"{self.label}: {self.done}/{self.total} runs", file=sys.stderr, flush=True)
+
+    def close(self) -> None:
+        if self.bar is not None:
+            self.bar.close()
+
+
+def dask_client(address: str):
+    """A client of the Dask scheduler at ``address``; a clear error within seconds when unreachable."""
+    try:
+        from distributed import Client
+    except ImportError:
+        raise ValueError("--scheduler needs the dask[distributed] package (./scripts/setup-venv installs it)") from None
+    try:
+        return Client(address, timeout=SCHEDULER_TIMEOUT_S)
+    except (OSError, TimeoutError) as exc:
+        raise ValueError(f"cannot reach the Dask scheduler at {address} within {SCHEDULER_TIMEOUT_S:g} s: "
+                         f"{type(exc).__name__}: {exc}") from None
+
+
+def run_study(study: Study, base: dict[str, Any], table: Path, jobs: int = 0,
+              scheduler: str | None = None) -> list[dict[str, Any]]:
+    """Every configuration of ``study`` not yet in ``table`` (process pool, or Dask at ``scheduler``)."""
+    rows = read_table(table)
+    have = {r["id"] for r in rows}
+    todo = [c for c in study.configurations() if run_id(c) not in have]
+    if len(todo) < len(study.configurations()):
+        print(f"resuming: {len(study.configurations()) - len(todo)} runs already in {table}", file=sys.stderr)
+    if not todo:
+        return rows
+    client = dask_client(scheduler) if scheduler else None   # unreachable: said before anything runs
+    progress = Progress(len(todo), f"study ({len(study.laws)} laws)")
+    try:
+        for row in _execute(todo, base, jobs, client):
+            rows.append(row)
+            progress.step()
+            if table.suffix != ".parquet" and len(rows) % 20 == 0:
+                write_table(table, rows)   # keep what finished
+    finally:
+        progress.close()
+        write_table(table, rows)
+    return rows
+
+
+def _execute(todo, base, jobs, client):
+    if client is not None:
+        try:
+            futures = client.map(run_one, [base] * len(todo), todo, pure=False)
+            from distributed import as_completed as dask_completed
+            for fut in dask_completed(futures):
+                yield fut.result()
+        finally:
+            client.close()
+        return
+    jobs = jobs or multiprocessing.cpu_count()
+    if jobs <= 1:
+        for config in todo:
+            yield run_one(base, config)
+        return
+    with ProcessPoolExecutor(max_workers=jobs, mp_context=multiprocessing.get_context("fork")) as pool:
+        for fut in as_completed([pool.submit(run_one, base, c) for c in todo]):
+            yield fut.result()
+
+
+def summary_markdown(rows: list[dict[str, Any]]) -> str:
+    """Per law: runs, diverged, and the sum over joints of the MSE: mean, median, p95, worst."""
+    lines = ["| law | runs | diverged | MSE sum: mean | median | 95th percentile | worst |",
+             "| --- | --- | --- | --- | --- | --- | --- |"]
+    for s in summary_by_law(rows):
+        m = s.get("mse_sum", {})
+        fmt = lambda v: "n/a" if v is None or not math.isfinite(v) else f"{v:.3e}"  # noqa: E731
+        lines.append(f"| {s['law']} | {s['runs']} | {s['diverged']} | {fmt(m.get('mean'))} | {fmt(m.get('median'))} | "
+                     f"{fmt(m.get('p95'))} | {fmt(m.get('worst'))} |")
+    return "\n".join(lines)
+
+
+def plot_study(rows: list[dict[str, Any]], study: Study, out_dir: Path) -> list[Path]:
+    """Box plots of each joint's MSE per law (log scale) and, for a 2-D grid, a heatmap per law."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    import numpy as np
+    out_dir.mkdir(parents=True, exist_ok=True)
+    ok = [r for r in rows if not r.get("error")]
+    joints = [c[4:] for c in (ok[0] if ok else {}) if c.startswith("mse.")]
+    paths = []
+    if joints:
+        laws = list(dict.fromkeys(r["law"] for r in ok))
+        fig, axes = plt.subplots(1, len(joints), figsize=(4 * len(joints), 3.6), squeeze=False, sharey=True)
+        for ax, j in zip(axes[0], joints):
+            data = [[r[f"mse.{j}"] for r in ok if r["law"] == law and r[f"mse.{j}"] > 0] for law in laws]
+            ax.boxplot(data, tick_labels=laws, whis=(5, 95), showfliers=True)
+            ax.set_yscale("log")
+            ax.set_title(f"MSE {j} [rad^2]")
+            ax.tick_params(axis="x", rotation=30)
+            ax.grid(alpha=0.3, which="both", lw=0.4)
+        fig.suptitle(f"{len(ok)} runs; whiskers 5-95 %", fontsize=9)
+        fig.tight_layout()
+        paths.append(out_dir / "study_mse_box.png")
+        fig.savefig(paths[-1], dpi=200)
+        plt.close(fig)
+    if len(study.grid) == 2 and ok:
+        (xn, xs), (yn, ys) = study.grid.items()
+        for law in dict.fromkeys(r["law"] for r in ok):
+            z = np.full((len(ys), len(xs)), np.nan)
+            for r in ok:
+                if r["law"] == law:
+                    i, j = ys.index(_value(r[f"p.{yn}"])), xs.index(_value(r[f"p.{xn}"]))
+                    z[i, j] = np.nanmean([z[i, j], r["mse_sum"]]) if np.isfinite(z[i, j]) else r["mse_sum"]
+            fig, ax = plt.subplots(figsize=(5, 4))
+            im = ax.imshow(np.log10(z), origin="lower", aspect="auto", cmap="viridis")
+            ax.set_xticks(range(len(xs)), [str(v) for v in xs])
+            ax.set_yticks(range(len(ys)), [str(v) for v in ys])
+            ax.set_xlabel(xn)
+            ax.set_ylabel(yn)
+            fig.colorbar(im, ax=ax).set_label("log10 MSE sum [rad^2]")
+            ax.set_title(law)
+            fig.tight_layout()
+            paths.append(out_dir / f"study_heatmap_{law}.png")
+            fig.savefig(paths[-1], dpi=200)
+            plt.close(fig)
+    return paths
+
+
+def _value(v):
+    return json.loads(v) if isinstance(v, str) and v.startswith("[") else v
+
+
+def wall_summary(rows: list[dict[str, Any]], started: float) -> str:
+    busy = sum(float(r.get("wall_time_s") or 0) for r in rows)
+    return f"{len(rows)} runs, {busy:.0f} s of simulation, {time.monotonic() - started:.0f} s wall"

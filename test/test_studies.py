@@ -1,0 +1,135 @@
+"""Studies: study files refused before anything runs, seeded draws, tidy table with resume, a
+diverging run as a row, and the same study on a real Dask scheduler and worker."""
+
+import json
+import os
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+from ftc_ros.study_runner import read_table
+from ftc_ros.studies import StudyError, load_study, parse_study, run_parameters
+
+STUDY = """\
+laws: [ftsmc, pftc_stsmc]
+runs: 2
+seed: 7
+duration: 0.4
+random:
+  fault.onset: {uniform: [0.1, 0.3]}
+  fault.joint: {choice: [joint1, joint3]}
+  uncertainty.scale: {loguniform: [0.5, 2.0]}
+  initial_error: {normal: [0.0, 0.01]}
+"""
+
+
+def write(tmp_path, text: str, name="study.yaml") -> Path:
+    path = tmp_path / name
+    path.write_text(text)
+    return path
+
+
+@pytest.mark.parametrize("body, line, words", [
+    ("laws: [ftsmc]\nrandom:\n  fault.onsett: {uniform: [1, 2]}\n", 3, "did you mean fault.onset"),
+    ("laws: [ftsmc]\nrandom:\n  fault.onset: {uniform: [2, 2]}\n", 3, "empty range"),
+    ("laws: [ftsmc]\nrandom:\n  fault.onset: {gamma: [2, 3]}\n", 3, "unknown distribution 'gamma'"),
+    ("laws: [ftsmc]\ngrid:\n  nn_stsmc.eta: []\n", 3, "non-empty list"),
+    ("laws: [ftsmc, pid]\n", 1, "laws must be a list"),
+    ("laws: [ftsmc]\nruns: 0\n", 2, "runs must be an integer >= 1"),
+    ("laws: [ftsmc]\nrandom:\n  fault.bias.offset: {normal: [0, -1]}\n", 3, "sd > 0"),
+    ("laws: [ftsmc]\nduration: 0\n", 2, "duration must be > 0"),
+])
+def test_a_bad_study_is_refused_with_its_line_before_anything_runs(tmp_path, body, line, words):
+    path = write(tmp_path, body)
+    with pytest.raises(StudyError) as err:
+        load_study(path)
+    assert f"{path}:{line}:" in str(err.value) and words in str(err.value)
+    res = subprocess.run([sys.executable, "-m", "ftc_ros.cli", "sweep", "--study", str(path), "--out",
+                          str(tmp_path / "out")], capture_output=True, text=True, timeout=60)
+    assert res.returncode == 2 and words in res.stderr and not (tmp_path / "out" / "runs.csv").exists()
+
+
+def test_draws_are_seeded_and_study_names_resolve(tmp_path):
+    a, b = load_study(write(tmp_path, STUDY)), load_study(write(tmp_path, STUDY, "b.yaml"))
+    assert a.configurations() == b.configurations() and len(a.configurations()) == 4
+    other = parse_study({**__import__("yaml").safe_load(STUDY), "seed": 8})
+    assert other.configurations() != a.configurations()
+    config = {"law": "ftsmc", "values": {"uncertainty.scale": 2.0, "initial_error": 0.01}}
+    flat = run_parameters({"uncertainty.coulomb": [0.2, 0.3, 0.32], "uncertainty.viscous": [0.3],
+                           "initial_positions": [0.0, 0.0, 0.0]}, config, 3)
+    assert flat["uncertainty.coulomb"] == [0.4, 0.6, 0.64] and flat["uncertainty.viscous"] == [0.6, 0.6, 0.6]
+    assert flat["initial_positions"] == [0.01, 0.01, 0.01] and flat["control_law"] == "ftsmc"
+
+
+def sweep(*args, env=None):
+    return subprocess.run([sys.executable, "-m", "ftc_ros.cli", "sweep", *args], capture_output=True, text=True,
+                          timeout=300, env=env)
+
+
+def test_a_study_writes_a_tidy_table_resumes_and_keeps_a_diverging_run_as_a_row(tmp_path):
+    study = write(tmp_path, STUDY + "grid:\n  ftsmc.k1: [[80.0, 80.0, 110.0], [1.0e+12]]\n")
+    out = tmp_path / "out"
+    res = sweep("--study", str(study), "--out", str(out), "--jobs", "2")
+    assert res.returncode == 0, res.stderr
+    rows = read_table(out / "runs.csv")
+    assert len(rows) == 2 * 2 * 2 and len({r["id"] for r in rows}) == 8
+    assert {"mse.joint1", "peak.joint3", "max_torque", "diverged", "wall_time_s", "p.fault.onset"} <= set(rows[0])
+    wild = [r for r in rows if r["law"] == "ftsmc" and "1000000000000" in str(r["p.ftsmc.k1"])]
+    assert wild and all(r["diverged"] is True for r in wild)   # a row, not a crash of the study
+    tame = [r for r in rows if r["law"] == "pftc_stsmc"]
+    assert all(r["diverged"] is False for r in tame)
+    assert (out / "study_mse_box.png").stat().st_size > 5000 and "| ftsmc | 4 |" in res.stdout
+    again = sweep("--study", str(study), "--out", str(out), "--json")
+    assert "resuming: 8 runs already" in again.stderr
+    assert [r["id"] for r in json.loads(again.stdout)["runs"]] == [r["id"] for r in rows]   # nothing re-run
+
+
+def test_the_same_study_runs_on_a_dask_cluster_with_identical_results(tmp_path):
+    pytest.importorskip("distributed")
+    dask = Path(sys.executable).parent / "dask"
+    sched_file = tmp_path / "scheduler.json"
+    env = dict(os.environ)
+    procs = [subprocess.Popen([str(dask), "scheduler", "--host", "127.0.0.1", "--port", "0", "--dashboard-address",
+                               ":0", "--scheduler-file", str(sched_file)], stdout=subprocess.DEVNULL,
+                              stderr=subprocess.DEVNULL, env=env)]
+    try:
+        deadline = time.monotonic() + 60
+        while not sched_file.exists():
+            assert time.monotonic() < deadline, "no dask scheduler"
+            time.sleep(0.2)
+        time.sleep(0.5)
+        address = json.loads(sched_file.read_text())["address"]
+        procs.append(subprocess.Popen([str(dask), "worker", "--scheduler-file", str(sched_file), "--nworkers", "1",
+                                       "--nthreads", "1", "--no-dashboard"], stdout=subprocess.DEVNULL,
+                                      stderr=subprocess.DEVNULL, env=env))
+        from distributed import Client
+        with Client(address, timeout=30) as client:
+            client.wait_for_workers(1, timeout=60)
+            worker_pids = set(client.run(os.getpid).values())
+        study = write(tmp_path, STUDY)
+        remote = sweep("--study", str(study), "--out", str(tmp_path / "remote"), "--scheduler", address)
+        assert remote.returncode == 0, remote.stderr
+        local = sweep("--study", str(study), "--out", str(tmp_path / "local"))
+        assert local.returncode == 0, local.stderr
+        by_id = {r["id"]: r for r in read_table(tmp_path / "local" / "runs.csv")}
+        rows = read_table(tmp_path / "remote" / "runs.csv")
+        assert len(rows) == len(by_id) == 4
+        for r in rows:
+            assert int(r["worker"].rsplit(":", 1)[1]) in worker_pids   # computed on the cluster's worker
+            for col in [c for c in r if c.startswith("mse")]:
+                assert r[col] == by_id[r["id"]][col]                      # bit for bit as here
+    finally:
+        for p in reversed(procs):
+            p.terminate()
+            p.wait(timeout=30)
+
+
+def test_an_unreachable_scheduler_is_a_clear_error_within_seconds(tmp_path):
+    started = time.monotonic()
+    res = sweep("--study", str(write(tmp_path, STUDY)), "--out", str(tmp_path / "o"), "--scheduler",
+                "tcp://127.0.0.1:9")
+    assert res.returncode == 2 and "cannot reach the Dask scheduler at tcp://127.0.0.1:9" in res.stderr
+    assert time.monotonic() - started < 30
