@@ -10,8 +10,8 @@ from pathlib import Path
 
 import pytest
 
-from ftc_ros.study_runner import read_table
 from ftc_ros.studies import StudyError, load_study, parse_study, run_parameters
+from ftc_ros.study_runner import read_table
 
 STUDY = """\
 laws: [ftsmc, pftc_stsmc]

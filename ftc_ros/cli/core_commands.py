@@ -152,8 +152,8 @@ def cmd_study(args) -> int:
     """``sweep --study FILE`` or ``--grid``/``--random``: the tidy table, summary and plots in --out."""
     import time
 
-    from ..study_runner import plot_study, run_study, summary_markdown, wall_summary
     from ..studies import load_study, parse_study
+    from ..study_runner import plot_study, run_study, summary_markdown, wall_summary
     study = load_study(args.study) if args.study else parse_study(study_from_flags(args))
     flat = load_params_file(args.params_file or study.params_file)
     flat.update(study.settings)
