@@ -63,8 +63,10 @@ def text(doc: str = "") -> Rule:
 
 
 def existing_file_or_empty(doc: str = "") -> Rule:
-    return Rule("the path of an existing file (or empty: the packaged one)",
-                lambda x: isinstance(x, str) and (x == "" or Path(x).is_file()), doc)
+    from .resources import EXAMPLE_ROBOTS
+    return Rule(f"the path of an existing URDF, a robot name ({', '.join(EXAMPLE_ROBOTS)}: example-robot-data), "
+                "or empty: the packaged arm",
+                lambda x: isinstance(x, str) and (x == "" or x in EXAMPLE_ROBOTS or Path(x).is_file()), doc)
 
 
 def finite_vector(doc: str = "", unit: str = "") -> Rule:

@@ -32,3 +32,44 @@ def default_urdf() -> Path:
 def default_params_file() -> Path:
     """The paper's Section 4 scenario and Section 4.1 gains, ROS parameter-file format."""
     return share_dir() / "config" / "paper.yaml"
+
+
+#: Robots of the ``example-robot-data`` package (PyPI) by name: their URDF under its robots/ tree.
+EXAMPLE_ROBOTS = {
+    "ur3": "ur_description/urdf/ur3_robot.urdf",
+    "ur5": "ur_description/urdf/ur5_robot.urdf",
+    "ur10": "ur_description/urdf/ur10_robot.urdf",
+}
+
+
+def example_robots_dir() -> Path | None:
+    """``share/example-robot-data/robots`` of the installed example-robot-data wheel (cmeel prefix)."""
+    for entry in sys.path:
+        cand = Path(entry) / "cmeel.prefix" / "share" / "example-robot-data" / "robots"
+        if cand.is_dir():
+            return cand
+    return None
+
+
+def robot_urdf(value: str | Path | None) -> Path:
+    """A robot given as a URDF path, an ``example-robot-data`` name (``ur5``), or nothing (the packaged arm)."""
+    if not value:
+        return default_urdf()
+    if str(value) in EXAMPLE_ROBOTS:
+        base = example_robots_dir()
+        if base is None:
+            raise FileNotFoundError(f"robot {value!r} comes from the example-robot-data package, which is not "
+                                    "installed (pip install example-robot-data; ./scripts/setup-venv does)")
+        return base / EXAMPLE_ROBOTS[str(value)]
+    path = Path(value)
+    if not path.is_file():
+        raise FileNotFoundError(f"robot {str(value)!r}: no such URDF file, and not one of the named robots "
+                                f"({', '.join(EXAMPLE_ROBOTS)})")
+    return path
+
+
+def robot_params_file(value: str | Path | None) -> Path:
+    """The parameter file of a robot: ``config/<name>.yaml`` for a named robot that has one, else the paper's."""
+    if value and str(value) in EXAMPLE_ROBOTS and (share_dir() / "config" / f"{value}.yaml").is_file():
+        return share_dir() / "config" / f"{value}.yaml"
+    return default_params_file()

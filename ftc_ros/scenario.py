@@ -20,7 +20,7 @@ from .faults import ActuatorFault, FaultError, FaultSet, Signal
 from .model import RobotModel
 from .plant import Plant
 from .plant_run import SafeRange
-from .resources import default_params_file, default_urdf
+from .resources import default_params_file, robot_urdf
 from .trajectory import CosineTrajectory
 from .uncertainty import Uncertainty
 
@@ -157,7 +157,7 @@ class Scenario:
 
     @classmethod
     def from_params(cls, flat: dict[str, Any], model: RobotModel | None = None) -> Scenario:
-        model = model or RobotModel(flat.get("robot_description_file") or default_urdf())
+        model = model or RobotModel(robot_urdf(flat.get("robot_description_file")))
         n = model.n
         q0 = np.asarray(flat.get("initial_positions", [0.0] * n), float)
         if q0.shape != (n,):
@@ -170,7 +170,8 @@ class Scenario:
             integration_step=float(flat.get("integration_step", 1e-4)),
             faults=fault_from_params(flat, model.joint_names),
             uncertainty=uncertainty_from_params(flat, n),
-            trajectory=trajectory_from_params(flat, n),
+            # the plant needs none (it declares no trajectory.*): the paper's reference fits only 3 joints
+            trajectory=(trajectory_from_params(flat, n) if n == 3 or "trajectory.amplitude" in flat else None),
             q0=q0,
         )
 

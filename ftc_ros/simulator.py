@@ -62,6 +62,9 @@ def simulate(scenario: Scenario, law: ControlLaw | None = None,
     """
     if not scenario.duration > 0:
         raise ValueError(f"duration must be > 0 s to simulate, got {scenario.duration:g}")
+    if scenario.trajectory is None:
+        raise ValueError(f"the scenario has no reference for its {scenario.model.n} joints: give "
+                         "trajectory.amplitude (and offset) one value per joint")
     law = law or make_law(scenario.law_name, scenario.model, scenario.params, scenario.control_period)
     first_law = law.name
     switcher = LawSwitcher(law, blend_time)

@@ -262,8 +262,8 @@ _JOINTS_CACHE: dict[str, int] = {}
 
 def _joints(base: dict[str, Any]) -> int:
     from .model import RobotModel
-    from .resources import default_urdf
-    urdf = str(base.get("robot_description_file") or default_urdf())
+    from .resources import robot_urdf
+    urdf = str(robot_urdf(base.get("robot_description_file")))
     if urdf not in _JOINTS_CACHE:
         _JOINTS_CACHE[urdf] = RobotModel(urdf).n
     return _JOINTS_CACHE[urdf]

@@ -133,3 +133,59 @@ def test_an_unreachable_scheduler_is_a_clear_error_within_seconds(tmp_path):
                 "tcp://127.0.0.1:9")
     assert res.returncode == 2 and "cannot reach the Dask scheduler at tcp://127.0.0.1:9" in res.stderr
     assert time.monotonic() - started < 30
+
+
+def test_a_six_joint_ur5_runs_over_ros_in_lockstep_bit_identical_to_simulate(graph):
+    """Another robot through the same code: the UR5 of example-robot-data, by name, with its own
+    parameter file, on the real graph."""
+    pytest.importorskip("pinocchio")
+    from sensor_msgs.msg import JointState
+
+    from ftc_ros.resources import example_robots_dir, share_dir
+    from ftc_ros.scenario import Scenario, load_params_file
+    from ftc_ros.simulator import simulate
+    if example_robots_dir() is None:
+        pytest.skip("example-robot-data is not installed")
+    params = share_dir() / "config" / "ur5.yaml"
+    common = ("--params-file", str(params), "-p", "use_sim_time:=true")
+    states = graph.watch("/joint_states", JointState)
+    graph.start("trajectory_node", *common)
+    graph.start("controller_node", *common, "-p", "control_law:=pftc_stsmc")
+    plant = graph.start("plant_node", "--params-file", str(params), "-p", "duration:=1.0", "-p",
+                        "wait_for_subscribers:=1", "-p", "fault.onset:=0.3")
+    assert plant.wait(timeout=120) == 0, graph.logs()
+    graph.wait_for(lambda: len({(m.header.stamp.sec, m.header.stamp.nanosec) for m in states}) >= 1001, 10)
+    by_stamp = {m.header.stamp.sec * 10**9 + m.header.stamp.nanosec: m for m in states}
+    assert list(by_stamp[0].name) == ["shoulder_pan_joint", "shoulder_lift_joint", "elbow_joint", "wrist_1_joint",
+                                      "wrist_2_joint", "wrist_3_joint"]
+    flat = {**load_params_file(params), "control_law": "pftc_stsmc", "duration": 1.0, "fault.onset": 0.3}
+    sim = simulate(Scenario.from_params(flat))
+    import numpy as np
+    assert np.array_equal(np.array([by_stamp[k].position for k in sorted(by_stamp)]), sim.q)
+    summary = sim.summary("simulate")
+    assert len(summary["mse"]) == 6 and not summary["comparable_to_paper"]
+    from ftc_ros.tables import table2_markdown
+    assert table2_markdown([summary]).count("| wrist_") == 3
+
+
+def test_tune_writes_a_parameter_file_that_simulate_takes_unchanged_and_resumes(tmp_path):
+    pytest.importorskip("optuna")
+    out = tmp_path / "tuned.yaml"
+    args = ["--law", "ftsmc", "--trials", "3", "--duration", "0.3", "--out", str(out)]
+    res = subprocess.run([sys.executable, "-m", "ftc_ros.cli", "tune", *args], capture_output=True, text=True,
+                         timeout=300)
+    assert res.returncode == 0, res.stderr
+    assert "(0 trials already)" in res.stderr and out.with_suffix(".db").is_file()
+    from ftc_ros.scenario import load_params_file
+    tuned = load_params_file(out)
+    assert tuned["control_law"] == "ftsmc" and tuned["fault.enabled"] is True   # a complete parameter file
+    sim = subprocess.run([sys.executable, "-m", "ftc_ros.cli", "simulate", "--params-file", str(out), "--law",
+                          "ftsmc", "--duration", "0.3", "--json"], capture_output=True, text=True, timeout=120)
+    assert sim.returncode == 0, sim.stderr
+    again = subprocess.run([sys.executable, "-m", "ftc_ros.cli", "tune", *args], capture_output=True, text=True,
+                           timeout=300)
+    assert again.returncode == 0 and "(3 trials already)" in again.stderr
+    bad = subprocess.run([sys.executable, "-m", "ftc_ros.cli", "tune", "--law", "ftsmc", "--trials", "1", "--storage",
+                          f"sqlite:///{tmp_path}/no/such/dir/x.db", "--duration", "0.1", "--out", str(out)],
+                         capture_output=True, text=True, timeout=60)
+    assert bad.returncode == 2 and "cannot open the Optuna storage" in bad.stderr

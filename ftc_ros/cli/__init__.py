@@ -8,7 +8,7 @@ from __future__ import annotations
 import argparse
 import sys
 
-from . import core_commands
+from . import core_commands, tune
 
 ROS_COMMANDS = {
     "experiment": "ftc_ros.cli.experiment",
@@ -23,6 +23,7 @@ def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="ftc-ros", description=__doc__.splitlines()[0])
     sub = parser.add_subparsers(dest="command", required=True)
     core_commands.register(sub)
+    tune.register(sub)
     for name, module in ROS_COMMANDS.items():
         try:
             mod = __import__(module, fromlist=["register"])

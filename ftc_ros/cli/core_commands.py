@@ -22,7 +22,9 @@ from .overrides import apply_overrides, parse_overrides
 def add_scenario_options(p) -> None:
     p.add_argument("--duration", type=float, help="seconds of sim time (default: the params file's, 20)")
     p.add_argument("--control-period", type=float, help="control period in s (default 0.001)")
-    p.add_argument("--params-file", help="ROS 2 parameter file (default: the packaged config/paper.yaml)")
+    p.add_argument("--params-file", help="ROS 2 parameter file (default: the packaged config/paper.yaml, or the "
+                                         "robot's config/<robot>.yaml with --robot)")
+    add_robot_option(p)
     p.add_argument("--set", action="append", metavar="NAME=VALUE",
                    help="override one parameter, e.g. --set nn_stsmc.eta=0.02 --set fault.enabled=false")
     p.add_argument("--ensemble", type=int, default=0, metavar="N",
@@ -33,8 +35,25 @@ def add_scenario_options(p) -> None:
                         "evens out runs of unequal length)")
 
 
+def add_robot_option(p) -> None:
+    p.add_argument("--robot", metavar="NAME|PATH", help="another robot: a name from example-robot-data (ur3, ur5, "
+                                                        "ur10) or a URDF path; its parameter file is config/<NAME>"
+                                                        ".yaml, or give --params-file")
+
+
+def robot_base(args) -> dict:
+    """The run's parameter file (the robot's own with --robot) with the robot set."""
+    from ..resources import robot_params_file, robot_urdf
+    robot = getattr(args, "robot", None)
+    flat = load_params_file(args.params_file or (robot_params_file(robot) if robot else None))
+    if robot:
+        robot_urdf(robot)   # an unknown name or a missing file: said now
+        flat["robot_description_file"] = str(robot)
+    return flat
+
+
 def scenario_params(args, law: str) -> dict:
-    flat = load_params_file(args.params_file)
+    flat = robot_base(args)
     flat["control_law"] = law
     for option in ("duration", "control_period"):
         value = getattr(args, option)
@@ -105,8 +124,10 @@ def cmd_simulate(args) -> int:
         from ..figures import write_figures
         write_figures({r.law: r for r in results}, Path(args.plots))
     if args.json:
+        from ..resources import robot_urdf
         print(jsonio.dumps({"runs": summaries, "provenance": provenance.collect(
-            sys.argv, parse_overrides(args.set), args.params_file, program="ftc-ros")}))
+            sys.argv, parse_overrides(args.set), args.params_file, program="ftc-ros",
+            urdf=robot_urdf(param_sets[0].get("robot_description_file")))}))
         return 0
     print(f"Table 2 (MSE, rad^2): ours from `ftc-ros simulate`, {summaries[0]['samples']} samples, "
           f"{summaries[0]['duration_s']:g} s")
@@ -155,7 +176,9 @@ def cmd_study(args) -> int:
     from ..studies import load_study, parse_study
     from ..study_runner import plot_study, run_study, summary_markdown, wall_summary
     study = load_study(args.study) if args.study else parse_study(study_from_flags(args))
-    flat = load_params_file(args.params_file or study.params_file)
+    if study.params_file and not args.params_file:
+        args.params_file = study.params_file
+    flat = robot_base(args)
     flat.update(study.settings)
     if args.duration is not None:
         flat["duration"] = args.duration

@@ -21,10 +21,10 @@ from .. import jsonio, provenance
 from ..bag.reader import read_run
 from ..laws import LAWS
 from ..report import write_report
-from ..resources import default_params_file, default_urdf
+from ..resources import default_params_file, default_urdf, robot_params_file, robot_urdf
 from ..scenario import load_params_file
 from ..tables import table2_markdown
-from .core_commands import add_ensembles
+from .core_commands import add_ensembles, add_robot_option
 from .overrides import parse_overrides
 from .procs import graph_env, start_node, stop
 
@@ -149,9 +149,14 @@ def cmd_experiment(args) -> int:
         raise ValueError(f"--out {args.out} is a file, not a directory")
     if not args.timeout > 0:
         raise ValueError(f"--timeout must be > 0 s, got {args.timeout:g}")
+    if args.robot:   # every node on the robot, with its parameter file unless one is given
+        robot_urdf(args.robot)
+        args.set = [*(args.set or []), f"robot_description_file={args.robot}"]
+        args.params_file = args.params_file or str(robot_params_file(args.robot))
     overrides = parse_overrides(args.set)   # refused here, before any node starts
     params_file = Path(args.params_file) if args.params_file else default_params_file()
-    record = provenance.collect(sys.argv, overrides, params_file, program="ftc-ros")
+    record = provenance.collect(sys.argv, overrides, params_file, program="ftc-ros",
+                                urdf=robot_urdf(overrides.get("robot_description_file")))
     duration = args.duration if args.duration is not None else float(load_params_file(params_file)["duration"])
     out = Path(args.out)
     env = graph_env(args.domain_id)
@@ -235,6 +240,7 @@ def register(sub) -> None:
     p.add_argument("--timeout", type=float, default=900.0, help="wall seconds a run may take")
     p.add_argument("--set", action="append", metavar="NAME=VALUE",
                    help="a parameter for every node (-p NAME:=VALUE), e.g. --set fault.onset=2.0")
+    add_robot_option(p)
     p.add_argument("--live", action="store_true", help="also serve the running graph to Foxglove (foxglove_node) "
                                                         "at ws://localhost:PORT while the laws run")
     p.add_argument("--port", type=int, default=8765, help="--live: the WebSocket port (default 8765)")

@@ -24,7 +24,7 @@ from ..messages import ReferenceBook, order_by_name
 from ..model import RobotModel
 from ..node_params import CONTROLLER_READ_ONLY, controller_defaults, node_params
 from ..params import CONTROLLER_RULES, check, check_controller
-from ..resources import default_urdf
+from ..resources import robot_urdf
 from ..timebase import ns_to_seconds
 from ..topics import SIGNAL_TOPICS
 from .common import (
@@ -57,7 +57,7 @@ class ControllerNode(Node):
                     controller_docs())
         flat = merged_with(self, self.defaults, [])
         check(CONTROLLER_RULES, flat)
-        self.model = RobotModel(flat["robot_description_file"] or default_urdf())
+        self.model = RobotModel(robot_urdf(flat["robot_description_file"]))
         check_controller(flat, self.model.n)
         self.names = self.model.joint_names
         self.max_effort = flat["max_effort"]

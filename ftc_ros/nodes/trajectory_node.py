@@ -19,7 +19,7 @@ from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 from ..model import RobotModel
 from ..node_params import node_params, trajectory_defaults
 from ..params import TRAJECTORY_RULES, check, check_trajectory
-from ..resources import default_urdf
+from ..resources import robot_urdf
 from ..scenario import trajectory_from_params
 from ..timebase import ns_to_seconds, ns_to_stamp, seconds_to_ns
 from .common import (
@@ -46,7 +46,7 @@ class TrajectoryNode(Node):
         declare_all(self, self.defaults, tuple(self.defaults), trajectory_docs())
         flat = merged_with(self, self.defaults, [])
         check(TRAJECTORY_RULES, flat)
-        self.names = RobotModel(flat["robot_description_file"] or default_urdf()).joint_names
+        self.names = RobotModel(robot_urdf(flat["robot_description_file"])).joint_names
         check_trajectory(flat, len(self.names))
         self.trajectory = trajectory_from_params(flat, len(self.names))
         self.period_ns = seconds_to_ns(flat["control_period"])

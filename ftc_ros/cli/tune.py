@@ -1,0 +1,82 @@
+"""``ftc-ros tune --law LAW --trials N [--storage URL] [--study NAME] [--out FILE]``: Optuna over a law's gains."""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+from .. import provenance
+from ..laws import LAWS
+from ..resources import default_params_file
+from ..scenario import Scenario
+from .core_commands import add_scenario_options, scenario_params
+
+
+def cmd_tune(args) -> int:
+    from ..tuning import (
+        gains_of,
+        objective_factory,
+        open_study,
+        parameter_file,
+        scenarios,
+        search_space,
+    )
+    try:
+        import optuna
+    except ImportError:
+        raise ValueError("ftc-ros tune needs optuna (./scripts/setup-venv installs it: extra 'studies')") from None
+    if args.trials < 1:
+        raise ValueError(f"--trials must be >= 1, got {args.trials}")
+    base = scenario_params(args, args.law)
+    n = Scenario.from_params(base).model.n
+    space = search_space(args.law, base, n)
+    scenario_set = scenarios(base, args.law, args.scenarios, args.seed, n)
+    Path(args.out).parent.mkdir(parents=True, exist_ok=True)
+    storage = args.storage or f"sqlite:///{Path(args.out).with_suffix('.db')}"
+    name = args.study or f"{args.law}-{'paper' if args.scenarios <= 0 else f'mc{args.scenarios}-seed{args.seed}'}"
+    study = open_study(name, storage)
+    optuna.logging.set_verbosity(optuna.logging.WARNING)
+    done = len([t for t in study.trials if t.state.is_finished()])
+    print(f"tuning {len(space)} gains of {args.law} over {len(scenario_set)} scenario(s); study {name!r} in "
+          f"{storage} ({done} trials already)", file=sys.stderr, flush=True)
+
+    def progress(study, trial):
+        best = study.best_value if any(t.state == optuna.trial.TrialState.COMPLETE for t in study.trials) else None
+        print(f"  trial {trial.number}: {trial.state.name.lower()}"
+              f"{f', {trial.value:.3e}' if trial.value is not None else ''}; best {best:.3e}" if best is not None
+              else f"  trial {trial.number}: {trial.state.name.lower()}", file=sys.stderr, flush=True)
+    study.optimize(objective_factory(args.law, base, space, scenario_set), n_trials=args.trials, callbacks=[progress])
+    best = study.best_trial
+    gains = gains_of(best.params, space)
+    header = (f"Tuned by: {provenance.command_line(program='ftc-ros')}\nOptuna study {name!r} in {storage}: "
+              f"best of {len(study.trials)} trials, trial {best.number}, objective {best.value:.6e} (mean MSE sum "
+              f"over {len(scenario_set)} scenario(s), rad^2)")
+    out = Path(args.out)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    out.write_text(parameter_file(Path(args.params_file) if args.params_file else default_params_file(), args.law,
+                                  gains, header))
+    print(f"best objective {best.value:.4e} (trial {best.number}); gains written to {out}", file=sys.stderr)
+    for key, value in gains.items():
+        print(f"  {key}: {value}")
+    return 0
+
+
+def register(sub) -> None:
+    p = sub.add_parser("tune", help="search a law's gains with Optuna (MSE over one or many scenarios)",
+                       description="Search a law's gains with Optuna: objective = the mean over the scenarios of "
+                                   "the sum of Table 2's MSE, penalised beyond the URDF effort limits, a divergence "
+                                   "costing 1e3; hopeless trials pruned on the partial mean. The study lives in an "
+                                   "Optuna storage and resumes when rerun; the best gains come out as a complete "
+                                   "ROS 2 parameter file for simulate, experiment and the nodes.")
+    p.add_argument("--law", required=True, choices=list(LAWS), help="the law whose gains are tuned")
+    p.add_argument("--trials", type=int, default=50, help="trials to run now (default 50)")
+    p.add_argument("--storage", help="Optuna storage URL (default sqlite:///<--out without suffix>.db; e.g. "
+                                     "postgresql://user@host/db to share one study between machines)")
+    p.add_argument("--study", help="study name (default <law>-paper or <law>-mc<K>-seed<S>)")
+    p.add_argument("--out", default="tuned.yaml", help="the parameter file with the best gains (default tuned.yaml)")
+    p.add_argument("--scenarios", type=int, default=0, metavar="K",
+                   help="robust tuning: K seeded Monte Carlo fault draws (joint, onset, rho, bias) instead of the "
+                        "paper's scenario (default 0: the paper's)")
+    p.add_argument("--seed", type=int, default=0, help="seed of the scenario draws (default 0)")
+    add_scenario_options(p)
+    p.set_defaults(func=cmd_tune)

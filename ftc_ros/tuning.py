@@ -1,0 +1,150 @@
+"""Gain tuning with Optuna: a law's gains against the MSE over one scenario or a Monte Carlo set.
+
+Search space, from the law's gains dataclass (so a plugin law is tunable too): a per-joint gain
+keeps its default's proportions between joints and is scaled by a log-uniform factor in
+[1/10, 10]; a positive scalar is log-uniform in [default/10, 10 default]; a fractional power
+(rule ``unit_open``) is uniform in [0.05, 0.95]; choices, orders and gains whose default is 0
+(options outside the paper) stay as they are.
+
+Objective: the mean over the scenarios of the sum over joints of Table 2's MSE, times a penalty
+1 + 10 x (how far the commanded torque exceeds the URDF effort limit, relative); a scenario that
+diverges (the safety brake) costs ``DIVERGED``. After each scenario the running mean is reported,
+so Optuna's median pruner stops a hopeless trial early. The study lives in an Optuna storage
+(SQLite file by default, any URL, e.g. PostgreSQL, shared by several processes and machines);
+rerunning resumes it.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import yaml
+
+from .studies import parse_study, run_parameters
+
+DIVERGED = 1.0e3          # rad^2: worse than any run that stays in the sane range
+EFFORT_PENALTY = 10.0
+#: The default Monte Carlo of faults for robust tuning (``--scenarios K``).
+FAULT_DRAWS = {"fault.joint": {"choice": ["joint1", "joint2", "joint3"]}, "fault.onset": {"uniform": [2.0, 8.0]},
+               "fault.rho.amplitude": {"uniform": [0.0, 0.6]}, "fault.bias.amplitude": {"uniform": [20.0, 100.0]}}
+
+
+def search_space(law: str, base: dict[str, Any], n: int) -> dict[str, tuple[str, float, float, Any]]:
+    """name -> (kind, lo, hi, default) of every tuned gain."""
+    from .laws import law_class
+    from .scenario import per_joint
+    space = {}
+    for f in dataclasses.fields(law_class(law).Gains):
+        meta, key = f.metadata, f"{law}.{f.name}"
+        rule = meta.get("rule")
+        if rule in ("choice", "order"):
+            continue
+        if meta.get("vector"):
+            default = per_joint({key: base.get(key, list(f.default))}, key, n).tolist()
+            if rule == "unit_open":
+                space[key] = ("uniform", 0.05, 0.95, default)
+            elif any(v > 0 for v in default):
+                space[key] = ("scale", 0.1, 10.0, default)
+            continue
+        default = float(base.get(key, f.default))
+        if rule == "unit_open":
+            space[key] = ("uniform", 0.05, 0.95, default)
+        elif default > 0:
+            space[key] = ("log", default / 10, default * 10, default)
+    return space
+
+
+def suggest(trial, space) -> dict[str, Any]:
+    """The trial's gains, as flat parameters."""
+    out = {}
+    for key, (kind, lo, hi, default) in space.items():
+        if kind == "scale":
+            s = trial.suggest_float(f"{key}:scale", lo, hi, log=True)
+            out[key] = [v * s for v in default]
+        elif kind == "uniform":
+            v = trial.suggest_float(key, lo, hi)
+            out[key] = [v] * len(default) if isinstance(default, list) else v
+        else:
+            out[key] = trial.suggest_float(key, lo, hi, log=True)
+    return out
+
+
+def gains_of(params: dict[str, Any], space) -> dict[str, Any]:
+    """Flat gains from a trial's ``params`` (Optuna's names) without a trial."""
+    out = {}
+    for key, (kind, _, _, default) in space.items():
+        if kind == "scale":
+            out[key] = [v * params[f"{key}:scale"] for v in default]
+        elif kind == "uniform" and isinstance(default, list):
+            out[key] = [params[key]] * len(default)
+        else:
+            out[key] = params[key]
+    return out
+
+
+def scenarios(base: dict[str, Any], law: str, count: int, seed: int, n: int) -> list[dict[str, Any]]:
+    """The paper's scenario (count = 0) or ``count`` seeded fault draws (:data:`FAULT_DRAWS`)."""
+    if count <= 0:
+        return [{**base, "control_law": law}]
+    study = parse_study({"laws": [law], "runs": count, "seed": seed, "random": FAULT_DRAWS})
+    return [run_parameters(base, c, n) for c in study.configurations()]
+
+
+def cost(flat: dict[str, Any]) -> tuple[float, dict]:
+    """The objective of one scenario and what it measured."""
+    from .scenario import Scenario
+    from .simulator import simulate
+    sc = Scenario.from_params(flat)
+    result = simulate(sc)
+    mse = float(sum(result.metrics()["mse"].values()))
+    if result.run.get("brake_steps", 0) or not np.isfinite(mse):
+        return DIVERGED, {"diverged": True}
+    limits = np.asarray(sc.model.model.effortLimit, float)
+    excess = float(np.max(np.abs(result.tau_cmd) / np.where(limits > 0, limits, np.inf)) - 1.0)
+    penalty = 1.0 + EFFORT_PENALTY * max(0.0, excess)
+    return mse * penalty, {"mse": mse, "effort_excess": excess, "diverged": False}
+
+
+def objective_factory(law: str, base: dict[str, Any], space, scenario_set: list[dict[str, Any]]):
+    import optuna
+
+    def objective(trial) -> float:
+        gains = suggest(trial, space)
+        total = 0.0
+        for i, flat in enumerate(scenario_set):
+            value, info = cost({**flat, **gains})
+            total += value
+            trial.set_user_attr(f"scenario{i}", info)
+            trial.report(total / (i + 1), step=i)
+            if trial.should_prune():
+                raise optuna.TrialPruned()
+        return total / len(scenario_set)
+    return objective
+
+
+def open_study(name: str, storage: str):
+    """The Optuna study ``name`` in ``storage`` (created, or resumed); a clear error when unreachable."""
+    import optuna
+    try:
+        return optuna.create_study(study_name=name, storage=storage, direction="minimize", load_if_exists=True,
+                                   pruner=optuna.pruners.MedianPruner(n_startup_trials=5, n_warmup_steps=0),
+                                   sampler=optuna.samplers.TPESampler(seed=None))
+    except Exception as exc:  # noqa: BLE001 - sqlalchemy and the drivers raise their own types
+        raise ValueError(f"cannot open the Optuna storage {storage!r}: {type(exc).__name__}: "
+                         f"{str(exc).splitlines()[0][:300]}") from None
+
+
+def parameter_file(base_file: Path, law: str, gains: dict[str, Any], header: str) -> str:
+    """A complete ROS 2 parameter file: ``base_file`` with the tuned gains in place (so that
+    ``--params-file`` of simulate, experiment and the nodes takes it unchanged)."""
+    doc = yaml.safe_load(base_file.read_text()) or {}
+    params = doc.setdefault("/**", {}).setdefault("ros__parameters", {})
+    section = params.setdefault(law, {})
+    for key, value in gains.items():
+        section[key.split(".", 1)[1]] = [float(v) for v in value] if isinstance(value, list) else float(value)
+    params["control_law"] = law
+    lines = "".join(f"# {line}\n" for line in header.splitlines())
+    return lines + yaml.safe_dump(doc, sort_keys=False)
