@@ -32,6 +32,8 @@ PLANT_EXTRA = {
     "safety.position_margin": SafeRange.POSITION_MARGIN,
     "safety.velocity_factor": SafeRange.VELOCITY_FACTOR,
     "fault.onset_mode": "absolute",
+    "actuator.saturate": False,
+    "actuator.effort_limits": [0.0],
 }
 PLANT_READ_ONLY = ("mode", "control_period", "integration_step", "initial_positions", "robot_description_file",
                    "summary_file", "thread_priority", "realtime_policy")

@@ -11,6 +11,8 @@ TABLE2 = {
 #: The scenario parameters Table 2 depends on, besides the law's own gains.
 SCENARIO_PREFIXES = ("fault.", "uncertainty.", "trajectory.")
 SCENARIO_NAMES = ("control_period", "integration_step", "initial_positions", "duration")
+#: Options beyond the paper's world, with the value that leaves the paper's scenario as it is.
+PAPER_OFF = {"actuator.saturate": False, "robot_description_file": ""}
 
 
 def _same(ours, paper) -> bool:
@@ -45,6 +47,9 @@ def paper_differences(law: str, params: dict, duration_s: float | None = None, e
             continue
         if name in params and not _same(params[name], ref[name]):
             reasons.append(f"{name} = {params[name]!r} (paper: {ref[name]!r})")
+    for name, off in PAPER_OFF.items():
+        if params.get(name, off) not in (off, None):
+            reasons.append(f"{name} = {params[name]!r} (the paper: {off!r})")
     if duration_s is not None and abs(duration_s - float(ref["duration"])) > 1e-6:
         reasons.append(f"{duration_s:g} s sampled (paper: {float(ref['duration']):g} s)")
     for e in events:

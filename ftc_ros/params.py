@@ -107,6 +107,10 @@ PLANT_RULES: dict[str, Rule] = {
     "safety.velocity_factor": at_least(1.0, "brake when a joint's speed exceeds this times its URDF limit"),
     "fault.onset_mode": choice(("absolute", "relative"), "absolute: onset = fault.onset; relative: onset = now + "
                                                          "fault.onset, when set"),
+    "actuator.saturate": boolean("saturate the delivered torque at actuator.effort_limits"),
+    "actuator.effort_limits": Rule("a list of finite numbers >= 0 (one per joint, or one for all; 0: the URDF's "
+                                   "limit)", lambda x: isinstance(x, (list, tuple)) and len(x) > 0 and all(
+                                       _number(v) and v >= 0 for v in x), "effort limit per joint", "Nm"),
 }
 
 CONTROLLER_RULES: dict[str, Rule] = {

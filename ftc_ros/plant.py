@@ -41,7 +41,22 @@ class Plant:
         self._native = NativeIntegrator.create(model.model)
         self.q0 = np.zeros(self.n) if q0 is None else np.asarray(q0, float).copy()
         self.qd0 = np.zeros(self.n) if qd0 is None else np.asarray(qd0, float).copy()
+        self.saturation: np.ndarray | None = None   # effort limits (n,), or None: no saturation
         self.reset()
+
+    def set_saturation(self, limits: np.ndarray | None) -> None:
+        """Saturate the delivered torque at +-``limits`` (Nm, shape (n,)), or not (None)."""
+        self.saturation = None if limits is None else np.asarray(limits, float).copy()
+
+    def _saturate(self, loads: np.ndarray) -> np.ndarray:
+        """The actuators' limit on the delivered torque (after the fault); counts the saturated periods
+        and the peak demand per joint. Rows of ``loads``: stage times; columns: joints."""
+        demand = np.abs(loads).max(axis=0)
+        np.maximum(self.peak_demand, demand, out=self.peak_demand)
+        if np.any(demand > self.saturation):
+            self.saturated_periods += 1
+            return np.clip(loads, -self.saturation, self.saturation)
+        return loads
 
     def set_uncertainty(self, uncertainty: Uncertainty | None) -> None:
         """Switch the Eq. 46 term on (an :class:`Uncertainty`) or off (None)."""
@@ -52,6 +67,7 @@ class Plant:
     def reset(self) -> None:
         self.k = 0
         self.q, self.qd = self.q0.copy(), self.qd0.copy()
+        self.saturated_periods, self.peak_demand = 0, np.zeros(self.n)
 
     @property
     def time_ns(self) -> int:
@@ -62,8 +78,9 @@ class Plant:
         return ns_to_seconds(self.time_ns)
 
     def delivered(self, t: float, tau: np.ndarray) -> np.ndarray:
-        """Torque the actuators deliver at time t for command tau (Eq. 2)."""
-        return self.faults.delivered(t, tau)
+        """Torque the actuators deliver at time t for command tau (Eq. 2, then the saturation if on)."""
+        out = self.faults.delivered(t, tau)
+        return out if self.saturation is None else np.clip(out, -self.saturation, self.saturation)
 
     def derivative(self, x: np.ndarray, load: np.ndarray) -> np.ndarray:
         """d/dt [q, q_dot] of Eq. 3 for state x = [q, q_dot] (2n,) and delivered torque ``load``."""
@@ -81,6 +98,8 @@ class Plant:
         h, m = self.h, self.substeps
         stages = self.time + self._stage_offsets
         loads = self.faults.delivered_table(stages, np.asarray(tau, float))
+        if self.saturation is not None:
+            loads = self._saturate(loads)
         if self._native is not None:
             self.q, self.qd = self._native.advance(self.q, self.qd, loads, self._coulomb, self._viscous, h, m)
             self.k += 1

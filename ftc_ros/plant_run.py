@@ -308,6 +308,9 @@ class PlantRun:
                "time": self.plant.time, "steps": steps, **self.counts,
                "followed_source": self.source, "foreign_sources": sorted(self.foreign_sources),
                "wall_s": wall, "steps_per_s": steps / wall if wall > 0 else None}
+        if self.plant.saturation is not None:
+            out.update(saturated_time_s=self.plant.saturated_periods * ns_to_seconds(self.plant.period_ns),
+                       peak_demand_nm=self.plant.peak_demand.tolist(), effort_limits_nm=self.plant.saturation.tolist())
         if self.mode == "realtime":
             wall_periods = steps + self.slipped_periods
             out.update(policy=self.policy, slipped_periods=self.slipped_periods,

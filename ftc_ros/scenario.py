@@ -113,6 +113,26 @@ def uncertainty_from_params(flat: dict[str, Any], n: int) -> Uncertainty | None:
     return Uncertainty(*coefficients)
 
 
+def saturation_from_params(flat: dict[str, Any], model: RobotModel) -> np.ndarray | None:
+    """The effort limits the delivered torque saturates at (``actuator.saturate``), or None.
+
+    ``actuator.effort_limits``: one value per joint or one for all; 0 (the default) is the URDF's limit.
+    """
+    if not flat.get("actuator.saturate", False):
+        return None
+    raw = flat.get("actuator.effort_limits") or [0.0]
+    given = per_joint({"actuator.effort_limits": raw}, "actuator.effort_limits", model.n)
+    if np.any(given < 0):
+        raise ValueError(f"parameter actuator.effort_limits = {list(raw)!r} is not allowed: limits must be >= 0 Nm "
+                         "(0: the URDF's)")
+    urdf = np.asarray(model.model.effortLimit, float)
+    limits = np.where(given > 0, given, urdf)
+    if not np.all(limits > 0):
+        raise ValueError(f"actuator.saturate: the URDF gives no effort limit for joint(s) "
+                         f"{[model.joint_names[i] for i in np.flatnonzero(limits <= 0)]}; set actuator.effort_limits")
+    return limits
+
+
 def per_joint(flat: dict[str, Any], name: str, n: int, default: float | None = None) -> np.ndarray:
     """A finite per-joint vector parameter, shape (n,); one value is broadcast to every joint."""
     raw = flat.get(name, [default] * n if default is not None else None)
@@ -191,4 +211,7 @@ class Scenario:
                                      float(self.params.get("safety.velocity_factor", SafeRange.VELOCITY_FACTOR)))
 
     def make_plant(self) -> Plant:
-        return Plant(self.model, self.faults, self.uncertainty, self.control_period, self.integration_step, q0=self.q0)
+        plant = Plant(self.model, self.faults, self.uncertainty, self.control_period, self.integration_step,
+                      q0=self.q0)
+        plant.set_saturation(saturation_from_params(self.params, self.model))
+        return plant

@@ -132,6 +132,8 @@ def plant_allows(name, value, current) -> bool:
         "fault.enabled": lambda: True, "uncertainty.enabled": lambda: True, "fault.joint": lambda: v in JOINTS,
         "fault.onset": lambda: fin(v),
         "uncertainty.coulomb": lambda: len(v) in (1, 3) and all(fin(x) for x in v),
+        "actuator.saturate": lambda: True,
+        "actuator.effort_limits": lambda: len(v) in (1, 3) and all(fin(x) and 0 <= x <= 1e9 for x in v),
         "uncertainty.viscous": lambda: len(v) in (1, 3) and all(fin(x) for x in v),
     }
     if name in simple:

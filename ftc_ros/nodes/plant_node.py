@@ -27,7 +27,7 @@ from ..messages import CommandError, command_from
 from ..node_params import PLANT_READ_ONLY, node_params, plant_defaults
 from ..params import PLANT_RULES, check, check_plant
 from ..plant_run import Phase, PlantRun
-from ..scenario import Scenario
+from ..scenario import Scenario, saturation_from_params
 from ..timebase import seconds_to_ns
 from .common import (
     COMMAND_QOS,
@@ -214,6 +214,10 @@ class PlantNode(Node):
                   "duplicate_commands": s["duplicate"], "foreign_commands": s["foreign"],
                   "brake_steps": s["brake_steps"], "command_publishers": len(self.command_publishers),
                   "followed_source": s["followed_source"] or ""}
+        if "saturated_time_s" in s:
+            values.update(saturated_time_s=f"{s['saturated_time_s']:.6g}",
+                          peak_demand_nm=" ".join(f"{v:.4g}" for v in s["peak_demand_nm"]),
+                          effort_limits_nm=" ".join(f"{v:.4g}" for v in s["effort_limits_nm"]))
         if self.mode == "realtime":
             values["deadline_misses"] = s["deadline_misses"]
             values["answered_in_period"] = s["answered_in_period"]
@@ -323,8 +327,13 @@ class PlantNode(Node):
         flat = merged_with(self, self.defaults, params)
         try:
             faults, uncertainty = check_plant(flat, self.names, names, now=self.plant.time)
+            saturation = saturation_from_params(flat, self.scenario.model)
         except ValueError as exc:
             return refuse(str(exc))
+        if any(n.startswith("actuator.") for n in names):
+            self.plant.set_saturation(saturation)
+            self.get_logger().info(f"actuator saturation at t={self.plant.time:g} s: "
+                                   f"{'off' if saturation is None else saturation.tolist()} Nm")
         if any(n.startswith(("fault.", "uncertainty.")) for n in names):
             self.plant.faults = faults
             self.plant.set_uncertainty(uncertainty)
