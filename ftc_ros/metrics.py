@@ -72,6 +72,7 @@ class RunSeries:
         differences = paper_differences(self.law, getattr(self, "params", {}) or {}, duration, events)
         return {"control_law": self.law, "title": self.title, "source": source, "duration_s": duration,
                 "samples": self.samples, **self.metrics(), "events": events,
+                "detections": [{k: d[k] for k in ("joint", "t", "source")} for d in getattr(self, "detections", ())],
                 "comparable_to_paper": not differences, "paper_differences": differences}
 
 

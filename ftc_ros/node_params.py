@@ -15,9 +15,11 @@ from collections.abc import Callable, Iterable
 from dataclasses import dataclass
 from typing import Any
 
+from .detection import DEFAULTS as DETECTION_DEFAULTS
 from .params import CONTROLLER_RULES, PLANT_RULES, TRAJECTORY_RULES, Rule
 from .plant_run import SafeRange
 from .scenario import load_params_file
+from .sensors import DEFAULTS as SENSOR_DEFAULTS
 
 PLANT_EXTRA = {
     "mode": "lockstep",
@@ -34,11 +36,12 @@ PLANT_EXTRA = {
     "fault.onset_mode": "absolute",
     "actuator.saturate": False,
     "actuator.effort_limits": [0.0],
+    **SENSOR_DEFAULTS,
 }
 PLANT_READ_ONLY = ("mode", "control_period", "integration_step", "initial_positions", "robot_description_file",
                    "summary_file", "thread_priority", "realtime_policy")
 CONTROLLER_EXTRA = {"robot_description_file": "", "switch_blend_time": 0.1, "publish_signals": True,
-                    "signal_decimation": 10, "max_effort": 1.0e6, "thread_priority": 50}
+                    "signal_decimation": 10, "max_effort": 1.0e6, "thread_priority": 50, **DETECTION_DEFAULTS}
 CONTROLLER_READ_ONLY = ("control_period", "robot_description_file", "thread_priority")
 TRAJECTORY_EXTRA = {"horizon": 0.2, "robot_description_file": ""}
 #: Parameters every rclpy node has; a ``--set`` of them is passed on, not refused.
@@ -109,6 +112,19 @@ DESCRIBED: dict[str, Rule] = {
     "trajectory.omega": Rule("a finite number", _ANY, "omega of Eq. 45", "rad/s"),
     "trajectory.offset": Rule("a list of finite numbers, one per joint", _ANY, "c of Eq. 45 per joint", "rad"),
 }
+DESCRIBED.update({
+    "sensor.enabled": Rule("true or false", _ANY, "encoder faults and noise on /joint_states as the controller sees "
+                                                  "it (the truth on /plant/true_joint_states)"),
+    "sensor.joint": Rule("a joint name, its 1-based number, or all", _ANY, "the joints the encoder model acts on"),
+    "sensor.onset": Rule("a finite number", _ANY, "time from which bias, drift and stuck-at act (noise: always)", "s"),
+    "sensor.noise_sd": Rule("a finite number >= 0", _ANY, "Gaussian noise on q", "rad"),
+    "sensor.velocity_noise_sd": Rule("a finite number >= 0", _ANY, "Gaussian noise on q_dot", "rad/s"),
+    "sensor.bias": Rule("a finite number", _ANY, "constant offset of q", "rad"),
+    "sensor.drift": Rule("a finite number", _ANY, "offset of q growing from the onset", "rad/s"),
+    "sensor.stuck": Rule("true or false", _ANY, "from the onset, q frozen at its value then (q_dot 0)"),
+    "sensor.dropout": Rule("a probability in [0, 1]", _ANY, "a sample lost: the controller keeps the last one"),
+    "sensor.seed": Rule("an integer >= 0", _ANY, "seed of the draws (sample k: generator (seed, k))"),
+})
 for _part, _what in (("rho", "loss of effectiveness rho(t) of Eq. 2, < 1"), ("bias", "bias f(t) of Eq. 2 [Nm]")):
     for _key, (_allowed, _doc, _unit) in _SIGNAL_DOCS.items():
         DESCRIBED[f"fault.{_part}.{_key}"] = Rule(_allowed, _ANY, f"{_what}: {_doc}", _unit)

@@ -125,6 +125,10 @@ CONTROLLER_RULES: dict[str, Rule] = {
                                               "scheduling"),
     "max_effort": at_least(0.0, "refuse the law's own output beyond this |torque| (and any non-finite one): "
                                 "publish nothing, say so", "Nm", strict=True),
+    "detection.enabled": boolean("fault detection from the law's estimate, on /controller/diagnostics"),
+    "detection.observer_threshold": at_least(0.0, "AFTC: |M phi_hat| above this is a fault", "Nm", strict=True),
+    "detection.nn_threshold": at_least(0.0, "NN-S-TSMC: |zeta_hat| above this is a fault", "Nm", strict=True),
+    "detection.hold_time": at_least(0.0, "for at least this long", "s", hi=3600.0),
 }
 
 TRAJECTORY_RULES: dict[str, Rule] = {
@@ -138,7 +142,9 @@ def check_plant(flat: dict[str, Any], joint_names: list[str], names: Iterable[st
                 now: float = 0.0) -> tuple:
     """Every /plant value (or those in ``names``); returns the (faults, uncertainty) they describe."""
     from .scenario import fault_from_params, uncertainty_from_params
+    from .sensors import sensor_from_params
     check(PLANT_RULES, flat, names)
+    sensor_from_params(flat, joint_names)   # refused even while switched off
     if flat.get("integration_step", 0) > flat.get("control_period", math.inf):
         raise ParamError("integration_step", flat["integration_step"], "<= control_period")
     if "initial_positions" in flat and len(flat["initial_positions"]) != len(joint_names):

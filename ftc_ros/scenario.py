@@ -21,6 +21,7 @@ from .model import RobotModel
 from .plant import Plant
 from .plant_run import SafeRange
 from .resources import default_params_file, robot_urdf
+from .sensors import SensorModel, sensor_from_params
 from .trajectory import CosineTrajectory
 from .uncertainty import Uncertainty
 
@@ -174,6 +175,7 @@ class Scenario:
     uncertainty: Uncertainty | None = None
     trajectory: CosineTrajectory | None = None
     q0: np.ndarray | None = None
+    sensor: SensorModel | None = None
 
     @classmethod
     def from_params(cls, flat: dict[str, Any], model: RobotModel | None = None) -> Scenario:
@@ -193,6 +195,7 @@ class Scenario:
             # the plant needs none (it declares no trajectory.*): the paper's reference fits only 3 joints
             trajectory=(trajectory_from_params(flat, n) if n == 3 or "trajectory.amplitude" in flat else None),
             q0=q0,
+            sensor=sensor_from_params(flat, model.joint_names),
         )
 
     @classmethod

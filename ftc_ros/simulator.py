@@ -13,6 +13,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from .detection import detector_for
 from .laws import ControlLaw, make_law
 from .laws.switching import LawSwitcher
 from .messages import Command
@@ -35,10 +36,12 @@ class SimResult(RunSeries):
     q_ref: np.ndarray
     tau_cmd: np.ndarray
     tau_delivered: np.ndarray
+    q_measured: np.ndarray | None = None   # what the encoders reported (sensor.* on), else None
     signals: dict[str, np.ndarray] = field(default_factory=dict)
     fault_onset: float | None = None
     params: dict = field(default_factory=dict)
     events: list = field(default_factory=list)
+    detections: list = field(default_factory=list)
     wall_time_s: float = 0.0
     run: dict = field(default_factory=dict)
 
@@ -74,6 +77,10 @@ def simulate(scenario: Scenario, law: ControlLaw | None = None,
     traj = scenario.trajectory
     n, total = plant.n, sample_count(scenario.duration, scenario.control_period)
     arrays = {k: np.empty((total, n)) for k in ("q", "qd", "q_ref", "tau_cmd", "tau_delivered")}
+    measured = {"q_measured": np.empty((total, n))} if scenario.sensor is not None else {}
+    if scenario.sensor is not None:
+        scenario.sensor.reset()
+    arrays.update(measured)
     t_arr = np.empty(total)
     signals: dict[str, np.ndarray] = {}
     events: list[dict] = []
@@ -88,7 +95,12 @@ def simulate(scenario: Scenario, law: ControlLaw | None = None,
             name = pending.pop(0)[1]
             events.append({"t": t, "node": "/controller", "name": "control_law", "value": name})
             switcher.switch_to(make_law(name, scenario.model, scenario.params, scenario.control_period))
-        tau = switcher.step(t, q, qd, ref)
+        if scenario.sensor is not None:   # the law sees the encoders; the arrays keep the truth
+            q_seen, qd_seen = scenario.sensor.measure(k, t, q, qd)
+            arrays["q_measured"][k] = q_seen
+            tau = switcher.step(t, q_seen, qd_seen, ref)
+        else:
+            tau = switcher.step(t, q, qd, ref)
         t_arr[k] = t
         arrays["q"][k], arrays["qd"][k], arrays["q_ref"][k] = q, qd, ref.q
         arrays["tau_cmd"][k] = tau
@@ -102,7 +114,9 @@ def simulate(scenario: Scenario, law: ControlLaw | None = None,
         if progress and k % every == 0:
             progress(k / (total - 1))
     onset = min((f.onset for f in scenario.faults.faults), default=None)
+    found = detector_for(signals, scenario.model.joint_names, scenario.params)
+    detections = found[1].run(t_arr, signals[found[0]]) if found else []
     return SimResult(first_law, scenario.model.joint_names, t_arr, signals=signals, fault_onset=onset,
-                     params=dict(scenario.params), events=events,
+                     params=dict(scenario.params), events=events, detections=detections,
                      wall_time_s=time.perf_counter() - started, run=run.summary(), **arrays)
 

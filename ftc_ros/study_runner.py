@@ -33,10 +33,15 @@ def read_table(path: Path) -> list[dict[str, Any]]:
         return [_typed(r) for r in csv.DictReader(f)]
 
 
+TEXT_COLUMNS = ("id", "law", "worker", "error")
+
+
 def _typed(row: dict[str, str]) -> dict[str, Any]:
     out: dict[str, Any] = {}
     for k, v in row.items():
-        if v in ("True", "False"):
+        if k in TEXT_COLUMNS:   # an id of hex digits only is still an id, not a number
+            out[k] = v
+        elif v in ("True", "False"):
             out[k] = v == "True"
         else:
             try:

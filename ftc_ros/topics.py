@@ -7,6 +7,7 @@ SIGNAL_TOPICS = {
     "S": "sliding_surface",          # S (Eq. 15 / 48 / 50)
     "E": "coupled_error",            # E (Eq. 49)
     "phi_hat": "observer_estimate",  # phi_hat (Eq. 52)
+    "d_hat": "disturbance_estimate",  # M(q) phi_hat: the observer's disturbance in torque (fault detection)
     "zeta_hat": "nn_estimate",       # zeta_hat = W^T Psi (Eq. 37)
     "tau2": "robust_term",           # tau2 (Eq. 19)
     "weights": "nn_weights",         # name = <joint>.w<k>, position = W row-major (joint, weight) (Eq. 33)
@@ -15,11 +16,13 @@ SIGNAL_TOPICS = {
 RUN_TOPICS = {
     "/clock": "rosgraph_msgs/msg/Clock",
     "/joint_states": "sensor_msgs/msg/JointState",
+    "/plant/true_joint_states": "sensor_msgs/msg/JointState",   # the truth, when the encoders lie (sensor.*)
     "/joint_commands": "sensor_msgs/msg/JointState",
     "/reference": "trajectory_msgs/msg/JointTrajectory",
     "/fault_status": "diagnostic_msgs/msg/DiagnosticArray",
     "/parameter_events": "rcl_interfaces/msg/ParameterEvent",
     "/robot_description": "std_msgs/msg/String",
+    "/controller/diagnostics": "diagnostic_msgs/msg/DiagnosticArray",   # fault detections by the controller
     **{f"/controller/{topic}": "sensor_msgs/msg/JointState" for topic in SIGNAL_TOPICS.values()},
 }
 

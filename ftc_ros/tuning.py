@@ -44,14 +44,16 @@ def search_space(law: str, base: dict[str, Any], n: int) -> dict[str, tuple[str,
             continue
         if meta.get("vector"):
             default = per_joint({key: base.get(key, list(f.default))}, key, n).tolist()
-            if rule == "unit_open":
-                space[key] = ("uniform", 0.05, 0.95, default)
+            if rule in ("unit_open", "unit_halfopen"):
+                space[key] = ("uniform", 0.05 if rule == "unit_open" else 0.0, 0.95, default)
             elif any(v > 0 for v in default):
                 space[key] = ("scale", 0.1, 10.0, default)
             continue
         default = float(base.get(key, f.default))
         if rule == "unit_open":
             space[key] = ("uniform", 0.05, 0.95, default)
+        elif rule == "unit_halfopen":
+            space[key] = ("uniform", 0.0, 0.95, default)
         elif default > 0:
             space[key] = ("log", default / 10, default * 10, default)
     return space
@@ -115,7 +117,11 @@ def objective_factory(law: str, base: dict[str, Any], space, scenario_set: list[
         gains = suggest(trial, space)
         total = 0.0
         for i, flat in enumerate(scenario_set):
-            value, info = cost({**flat, **gains})
+            try:
+                value, info = cost({**flat, **gains})
+            except ValueError as exc:   # gains the law refuses (a rule the space did not know): infeasible
+                trial.set_user_attr("refused", str(exc))
+                raise optuna.TrialPruned(f"refused: {exc}") from None
             total += value
             trial.set_user_attr(f"scenario{i}", info)
             trial.report(total / (i + 1), step=i)

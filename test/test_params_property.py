@@ -134,6 +134,10 @@ def plant_allows(name, value, current) -> bool:
         "uncertainty.coulomb": lambda: len(v) in (1, 3) and all(fin(x) for x in v),
         "actuator.saturate": lambda: True,
         "actuator.effort_limits": lambda: len(v) in (1, 3) and all(fin(x) and 0 <= x <= 1e9 for x in v),
+        "sensor.enabled": lambda: True, "sensor.stuck": lambda: True, "sensor.joint": lambda: v in JOINTS + ["all"],
+        "sensor.onset": lambda: fin(v), "sensor.bias": lambda: fin(v), "sensor.drift": lambda: fin(v),
+        "sensor.noise_sd": lambda: fin(v) and v >= 0, "sensor.velocity_noise_sd": lambda: fin(v) and v >= 0,
+        "sensor.dropout": lambda: fin(v) and 0 <= v <= 1, "sensor.seed": lambda: v >= 0,
         "uncertainty.viscous": lambda: len(v) in (1, 3) and all(fin(x) for x in v),
     }
     if name in simple:
@@ -168,7 +172,9 @@ def controller_allows(name, value) -> bool:
     v = value
     simple = {"control_law": lambda: v in LAWS, "switch_blend_time": lambda: 0 <= v <= 3600,
               "publish_signals": lambda: True, "signal_decimation": lambda: v >= 1,
-              "max_effort": lambda: 0 < v <= 1e9}
+              "max_effort": lambda: 0 < v <= 1e9, "detection.enabled": lambda: True,
+              "detection.observer_threshold": lambda: 0 < v <= 1e9, "detection.nn_threshold": lambda: 0 < v <= 1e9,
+              "detection.hold_time": lambda: 0 <= v <= 3600}
     if name in simple:
         return simple[name]()
     law, gain = name.split(".", 1)

@@ -189,3 +189,11 @@ def test_tune_writes_a_parameter_file_that_simulate_takes_unchanged_and_resumes(
                           f"sqlite:///{tmp_path}/no/such/dir/x.db", "--duration", "0.1", "--out", str(out)],
                          capture_output=True, text=True, timeout=60)
     assert bad.returncode == 2 and "cannot open the Optuna storage" in bad.stderr
+
+
+def test_ids_that_look_like_numbers_stay_ids(tmp_path):
+    from ftc_ros.study_runner import write_table
+    rows = [{"id": "0012345678901234", "law": "ftsmc", "mse_sum": 1.5}, {"id": "8e93000000000000", "law": "x",
+                                                                         "mse_sum": 2.0}]
+    write_table(tmp_path / "t.csv", rows)
+    assert read_table(tmp_path / "t.csv") == rows

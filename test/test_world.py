@@ -2,7 +2,7 @@
 
 import numpy as np
 import pytest
-from diagnostic_msgs.msg import DiagnosticArray
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from sensor_msgs.msg import JointState
 
 from ftc_ros.scenario import Scenario, load_params_file, saturation_from_params
@@ -62,3 +62,105 @@ def test_saturation_switched_on_at_run_time_shows_on_fault_status(graph):
     assert saturated()["effort_limits_nm"] == "126 20 32"
     late = [m for m in list(states)[n + 100:]]
     assert late and max(abs(m.effort[1]) for m in late) <= 20.0 + 1e-9
+
+
+# ----- sensor faults and noise -------------------------------------------------------------------
+def test_the_encoder_model_is_seeded_per_sample_and_does_what_it_says():
+    from ftc_ros.sensors import sensor_from_params
+    names = ["joint1", "joint2", "joint3"]
+    q, qd = np.array([0.1, 0.2, 0.3]), np.array([1.0, 2.0, 3.0])
+    noisy = sensor_from_params({"sensor.enabled": True, "sensor.noise_sd": 1e-3, "sensor.seed": 5}, names)
+    again = sensor_from_params({"sensor.enabled": True, "sensor.noise_sd": 1e-3, "sensor.seed": 5}, names)
+    a, b = noisy.measure(7, 0.007, q, qd), again.measure(7, 0.007, q, qd)
+    assert np.array_equal(a[0], b[0]) and not np.array_equal(a[0], q) and np.array_equal(a[1], qd)
+    assert np.all(np.abs(a[0] - q) < 6e-3)
+    stuck = sensor_from_params({"sensor.enabled": True, "sensor.joint": "joint2", "sensor.onset": 0.5,
+                                "sensor.stuck": True, "sensor.bias": 0.01}, names)
+    before = stuck.measure(0, 0.0, q, qd)
+    assert np.array_equal(before[0], q)
+    frozen = stuck.measure(1, 0.6, q, qd)
+    later = stuck.measure(2, 0.7, q + 1.0, qd)
+    assert later[0][1] == frozen[0][1] == q[1] + 0.01 and later[1][1] == 0.0 and later[0][0] == q[0] + 1.0
+    lossy = sensor_from_params({"sensor.enabled": True, "sensor.dropout": 1.0}, names)
+    first = lossy.measure(0, 0.0, q, qd)
+    assert np.array_equal(lossy.measure(1, 0.001, q + 1.0, qd)[0], first[0])   # nothing new arrives
+
+
+@pytest.mark.parametrize("name, value, words", [("sensor.dropout", 1.5, "probability"),
+                                                ("sensor.noise_sd", -1.0, ">= 0"),
+                                                ("sensor.joint", "elbow", "a joint of"),
+                                                ("sensor.seed", -3, "integer >= 0")])
+def test_a_bad_sensor_value_is_refused_even_while_switched_off(name, value, words):
+    from ftc_ros.sensors import sensor_from_params
+    with pytest.raises(ValueError, match=words):
+        sensor_from_params({"sensor.enabled": False, name: value}, ["joint1", "joint2", "joint3"])
+
+
+def test_the_controller_sees_the_encoders_and_the_metrics_the_truth():
+    flat = {**load_params_file(), "control_law": "nn_stsmc", "duration": 1.0, "sensor.enabled": True,
+            "sensor.noise_sd": 1e-3, "sensor.seed": 1}
+    noisy = simulate(Scenario.from_params(flat))
+    clean = simulate(Scenario.from_params({**flat, "sensor.enabled": False}))
+    assert noisy.q_measured is not None and not np.array_equal(noisy.q_measured, noisy.q)
+    assert np.allclose(noisy.q_measured, noisy.q, atol=6e-3)
+    assert not np.array_equal(noisy.q, clean.q)                          # the noise reached the loop
+    assert noisy.metrics()["mse"]["joint1"] == pytest.approx(float(np.mean((noisy.q_ref - noisy.q)[:, 0] ** 2)))
+
+
+def test_in_lockstep_the_noisy_graph_equals_simulate_and_the_truth_is_published(graph):
+    states = graph.watch("/joint_states", JointState)
+    truth = graph.watch("/plant/true_joint_states", JointState)
+    args = ("-p", "sensor.enabled:=true", "-p", "sensor.noise_sd:=0.001", "-p", "sensor.seed:=3")
+    graph.start("trajectory_node", "-p", "use_sim_time:=true")
+    graph.start("controller_node", "-p", "use_sim_time:=true", "-p", "control_law:=pftc_stsmc")
+    plant = graph.start("plant_node", "-p", "duration:=0.5", "-p", "wait_for_subscribers:=2", *args)   # + observer
+    assert plant.wait(timeout=120) == 0, graph.logs()
+    stamp = lambda m: m.header.stamp.sec * 10**9 + m.header.stamp.nanosec  # noqa: E731
+    graph.wait_for(lambda: len({stamp(m) for m in truth}) >= 501, 10, "all true states")
+    flat = {**load_params_file(), "control_law": "pftc_stsmc", "duration": 0.5, "sensor.enabled": True,
+            "sensor.noise_sd": 0.001, "sensor.seed": 3}
+    sim = simulate(Scenario.from_params(flat))
+    true_q = {stamp(m): m.position for m in truth}
+    seen_q = {stamp(m): m.position for m in states}
+    assert np.array_equal(np.array([true_q[k] for k in sorted(true_q)]), sim.q)            # bit-identical
+    assert np.array_equal(np.array([seen_q[k] for k in sorted(seen_q)]), sim.q_measured)   # what it saw
+
+
+# ----- fault detection ---------------------------------------------------------------------------
+def test_the_detector_online_and_over_arrays_agree():
+    from ftc_ros.detection import FaultDetector
+    t = np.arange(0, 1, 0.001)
+    r = np.zeros((t.size, 3))
+    r[(t > 0.3) & (t < 0.305), 0] = 9.0        # a spike shorter than the hold time: no detection
+    r[t >= 0.5, 1] = 6.0
+    online = FaultDetector(["a", "b", "c"], "observer", 5.0, 0.01)
+    for ti, ri in zip(t, r):
+        online.update(ti, ri)
+    offline = FaultDetector(["a", "b", "c"], "observer", 5.0, 0.01).run(t, r)
+    assert [d["joint"] for d in online.detections] == [d["joint"] for d in offline] == ["b"]
+    assert online.detections[0]["t"] == pytest.approx(offline[0]["t"]) == pytest.approx(0.51)
+
+
+def test_simulate_reports_when_and_where_each_estimate_sees_the_fault():
+    runs = {law: simulate(Scenario.paper(law, duration=6.0)).summary("simulate")
+            for law in ("aftc_stsmc", "nn_stsmc", "ftsmc")}
+    aftc = runs["aftc_stsmc"]["detections"]
+    assert aftc and aftc[0]["joint"] == "joint2" and aftc[0]["source"] == "observer" and 5.0 < aftc[0]["t"] < 5.2
+    assert all(d["t"] >= 5.0 for d in runs["nn_stsmc"]["detections"]) and runs["nn_stsmc"]["detections"]
+    assert runs["ftsmc"]["detections"] == []   # no estimate, no diagnosis
+    quiet = simulate(Scenario.paper("aftc_stsmc", duration=6.0, **{"fault.enabled": False})).summary("simulate")
+    assert quiet["detections"] == []           # no false alarm without a fault
+
+
+def test_the_controller_publishes_its_diagnosis(graph):
+    diag = graph.watch("/controller/diagnostics", DiagnosticArray)
+    graph.start("trajectory_node", "-p", "use_sim_time:=true")
+    graph.start("controller_node", "-p", "use_sim_time:=true", "-p", "control_law:=aftc_stsmc")
+    plant = graph.start("plant_node", "-p", "duration:=1.0", "-p", "wait_for_subscribers:=1", "-p", "fault.onset:=0.5")
+    assert plant.wait(timeout=120) == 0, graph.logs()
+    graph.wait_for(lambda: diag, 20, "a diagnosis")
+    values = {kv.key: kv.value for kv in diag[-1].status[0].values}
+    assert values["detection0.joint"] == "joint2" and values["detection0.source"] == "observer"
+    assert 0.5 < float(values["detection0.t"]) < 0.7 and diag[-1].status[0].level == DiagnosticStatus.WARN
+    sim = simulate(Scenario.paper("aftc_stsmc", duration=1.0, **{"fault.onset": 0.5})).summary("simulate")
+    assert float(values["detection0.t"]) == pytest.approx(sim["detections"][0]["t"], abs=1e-9)   # same rule

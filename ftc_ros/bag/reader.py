@@ -116,10 +116,12 @@ def read_run(bag: str | Path) -> BagRun:
     counts: dict[str, int] = defaultdict(int)
     names: list[str] | None = None
     events: list[dict] = []
+    truth: dict[int, tuple] = {}   # /plant/true_joint_states (recorded when sensor.* is on)
     declared: dict[str, dict] = {}   # node -> values declared at its start (its initial parameters)
     with open(path, "rb") as f:
         for schema, channel, message in make_reader(f).iter_messages(
-                topics=["/joint_states", "/reference", "/parameter_events", *TOPIC_TO_SIGNAL], log_time_order=True):
+                topics=["/joint_states", "/plant/true_joint_states", "/reference", "/parameter_events",
+                        *TOPIC_TO_SIGNAL], log_time_order=True):
             counts[channel.topic] += 1
             try:
                 if channel.topic == "/parameter_events":
@@ -134,14 +136,15 @@ def read_run(bag: str | Path) -> BagRun:
                 msg = parse_joint_state(message.data)
             except CdrError as exc:
                 raise BagError(f"{path}: a {channel.topic} message cannot be decoded: {exc}") from None
-            if channel.topic == "/joint_states":
+            if channel.topic in ("/joint_states", "/plant/true_joint_states"):
                 names = names or list(msg.name)
-                states[msg.stamp_ns] = tuple(order_by_name(msg.name, v, names)
-                                             for v in (msg.position, msg.velocity, msg.effort))
+                values = tuple(order_by_name(msg.name, v, names) for v in (msg.position, msg.velocity, msg.effort))
+                (truth if channel.topic != "/joint_states" else states)[msg.stamp_ns] = values
             else:
                 sig[TOPIC_TO_SIGNAL[channel.topic]][msg.stamp_ns] = msg.position
     if not states:
         raise BagError(f"{path}: no /joint_states messages")
+    states.update(truth)   # the encoders may have lied to the controller: the metrics use the truth
     book = ReferenceBook(names, keep_ns=1 << 62)
     for window in windows:
         book.add(window)

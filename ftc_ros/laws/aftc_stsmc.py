@@ -46,7 +46,7 @@ class AftcStsmcGains(RemarkGains):
 
 
 class AftcStsmc(ControlLaw):
-    """AFTC S-TSMC. Signals: ``e``, ``eps``, ``E``, ``S``, ``phi_hat`` (shape (n,))."""
+    """AFTC S-TSMC. Signals: ``e``, ``eps``, ``E``, ``S``, ``phi_hat``, ``d_hat`` = M phi_hat (shape (n,))."""
 
     name = "aftc_stsmc"
     equations = "Eq. 49-52"
@@ -79,7 +79,8 @@ class AftcStsmc(ControlLaw):
                  + g.gamma / g.alpha * power_rate(big_e, big_e_dot, g.lam, g.u_s, g.e_floor)
                  + g.k1 * switching(s, g.delta, g.sat_mode) - phi_hat)
         tau = m @ accel + h
-        self._signals = {"e": e, "eps": eps, "E": big_e, "S": s, "phi_hat": phi_hat}
+        self._signals = {"e": e, "eps": eps, "E": big_e, "S": s, "phi_hat": phi_hat,
+                         "d_hat": m @ phi_hat}   # the disturbance in torque: the residual of fault detection
         f_hat = solve(m, tau - self.model.bias(q, self.observer.x2_hat))
         self.observer.update(q, f_hat)
         self.integral = self.integral + self.ts * eps_pow

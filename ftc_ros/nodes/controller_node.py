@@ -13,11 +13,15 @@ import sys
 import time
 
 import numpy as np
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from sensor_msgs.msg import JointState
+from std_msgs.msg import Header
 from trajectory_msgs.msg import JointTrajectory
 
 from ..cdr import CdrError, JointStateView, parse_joint_state, parse_joint_trajectory
+from ..detection import detector_for
 from ..laws import gains_for, law_class
 from ..laws.switching import LawSwitcher
 from ..messages import ReferenceBook, order_by_name
@@ -72,6 +76,12 @@ class ControllerNode(Node):
         self.steps = 0
         self.last_warn = 0.0
         self.pub_cmd = self.create_publisher(JointState, "/joint_commands", STATE_QOS)
+        self.pub_diag = self.create_publisher(DiagnosticArray, "/controller/diagnostics", STATE_QOS)
+        self.flat, self.detector, self.last_stamp = flat, None, 0
+        # diagnostics as diagnostic_updater publishes them: on a change, and at 1 Hz of wall time
+        self.create_timer(1.0, lambda: self.detector and self.detector[2] is not None and
+                          self.publish_detections(self.last_stamp, self.detector[2]),
+                          clock=Clock(clock_type=ClockType.STEADY_TIME))
         # header.frame_id names this sender: the plant follows one controller when several publish
         self.cmd_msg = JointState(name=self.names)
         self.cmd_msg.header.frame_id = f"{self.get_fully_qualified_name()}#{os.getpid()}"
@@ -135,10 +145,37 @@ class ControllerNode(Node):
             self.refuse_output(stamp, tau)
             return
         self.send_command(stamp, tau)
+        self.detect(stamp)
         self.answered = (stamp, tau)
         self.steps += 1
         if self.publish_signals and self.steps % self.decimation == 0:
             self.publish_law_signals(to_stamp(stamp))
+
+    def detect(self, stamp: int) -> None:
+        """Fault detection on the active law's estimate (:mod:`ftc_ros.detection`); a detection goes
+        out on /controller/diagnostics at once."""
+        law = self.switcher.active
+        if self.detector is None or self.detector[0] != law.name:
+            found = detector_for(law.signals(), self.names, self.flat)
+            self.detector = (law.name, *found) if found else (law.name, None, None)
+        _, signal, detector = self.detector
+        self.last_stamp = stamp
+        if detector is None:
+            return
+        for d in detector.update(ns_to_seconds(stamp), law.signals()[signal]):
+            self.get_logger().warning(f"fault detected on {d['joint']} at t={d['t']:.3f} s ({d['source']} residual "
+                                      f"{d['residual']:.3g} Nm > {detector.threshold:g} Nm for {detector.hold:g} s)")
+            self.publish_detections(stamp, detector)
+
+    def publish_detections(self, stamp: int, detector) -> None:
+        status = DiagnosticStatus(name="controller: fault detection", hardware_id=self.switcher.active.name,
+                                  level=DiagnosticStatus.WARN if detector.detections else DiagnosticStatus.OK)
+        status.message = "; ".join(f"fault on {d['joint']} at t={d['t']:.3f} s ({d['source']})"
+                                   for d in detector.detections) or "no fault detected"
+        for i, d in enumerate(detector.detections):
+            status.values += [KeyValue(key=f"detection{i}.{k}", value=f"{d[k]:.9g}" if isinstance(d[k], float)
+                                       else str(d[k])) for k in ("joint", "t", "source", "residual")]
+        self.pub_diag.publish(DiagnosticArray(header=Header(stamp=to_stamp(stamp)), status=[status]))
 
     def refuse_output(self, stamp: int, tau: np.ndarray) -> None:
         """The law's own torque is non-finite or beyond ``max_effort``: publish nothing (the plant's
@@ -184,6 +221,9 @@ class ControllerNode(Node):
             new_law = self.build_law(target, flat)
         self.max_effort = flat["max_effort"]
         self.switcher.blend_time = flat["switch_blend_time"]
+        self.flat = flat
+        if target != active or any(n.startswith("detection.") for n in names):
+            self.detector = None   # a new law, or new thresholds: the diagnosis starts over
         self.publish_signals, self.decimation = flat["publish_signals"], int(flat["signal_decimation"])
         if new_law is not None:
             if new_law.name == self.switcher.active.name:

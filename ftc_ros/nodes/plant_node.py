@@ -28,6 +28,7 @@ from ..node_params import PLANT_READ_ONLY, node_params, plant_defaults
 from ..params import PLANT_RULES, check, check_plant
 from ..plant_run import Phase, PlantRun
 from ..scenario import Scenario, saturation_from_params
+from ..sensors import sensor_from_params
 from ..timebase import seconds_to_ns
 from .common import (
     COMMAND_QOS,
@@ -87,6 +88,8 @@ class PlantNode(Node):
         self.clock_msg, self.state_msg = ClockMsg(), JointState(name=self.names)
         self.pub_clock = self.create_publisher(ClockMsg, "/clock", STATE_QOS)
         self.pub_state = self.create_publisher(JointState, "/joint_states", STATE_QOS)
+        self.pub_true = self.create_publisher(JointState, "/plant/true_joint_states", STATE_QOS)
+        self.sensor, self.measured = self.scenario.sensor, (-1, None, None)
         self.pub_status = self.create_publisher(DiagnosticArray, "/fault_status", STATE_QOS)
         self.create_subscription(JointState, "/joint_commands", self.on_command, COMMAND_QOS, raw=True)
         self.add_on_set_parameters_callback(self.on_set_parameters)
@@ -143,10 +146,18 @@ class PlantNode(Node):
         stamp = to_stamp(ns)
         msg = self.state_msg
         msg.header.stamp = stamp
-        msg.position = self.plant.q.tolist()
-        msg.velocity = self.plant.qd.tolist()
         msg.effort = self.run.delivered().tolist()
-        self.pub_state.publish(msg)          # the state first: it is on the controller's critical path
+        if self.sensor is None:
+            msg.position, msg.velocity = self.plant.q.tolist(), self.plant.qd.tolist()
+            self.pub_state.publish(msg)          # the state first: it is on the controller's critical path
+        else:   # the encoders' view to the controller, the truth beside it (a re-send measures nothing new)
+            if self.measured[0] != self.plant.k:
+                self.measured = (self.plant.k, *self.sensor.measure(self.plant.k, self.plant.time, self.plant.q,
+                                                                     self.plant.qd))
+            msg.position, msg.velocity = self.measured[1].tolist(), self.measured[2].tolist()
+            self.pub_state.publish(msg)
+            msg.position, msg.velocity = self.plant.q.tolist(), self.plant.qd.tolist()
+            self.pub_true.publish(msg)
         self.run.note_sent(ns)
         self.published += 1
         if with_clock or self.plant.k % self.clock_every == 0 or self.run.done:
@@ -330,6 +341,10 @@ class PlantNode(Node):
             saturation = saturation_from_params(flat, self.scenario.model)
         except ValueError as exc:
             return refuse(str(exc))
+        if any(n.startswith("sensor.") for n in names):
+            self.sensor, self.measured = sensor_from_params(flat, self.names), (-1, None, None)
+            self.get_logger().info(f"encoder model at t={self.plant.time:g} s: "
+                                   f"{'off' if self.sensor is None else 'on'}")
         if any(n.startswith("actuator.") for n in names):
             self.plant.set_saturation(saturation)
             self.get_logger().info(f"actuator saturation at t={self.plant.time:g} s: "
