@@ -213,9 +213,11 @@ def run_parameters(base: dict[str, Any], config: dict[str, Any], n: int) -> dict
     return flat
 
 
-def run_id(config: dict[str, Any]) -> str:
-    """A stable id of a run's configuration (resume skips ids already in the table)."""
-    text = json.dumps({"law": config["law"], "values": config["values"]}, sort_keys=True, default=str)
+def run_id(config: dict[str, Any], base: dict[str, Any] | None = None) -> str:
+    """A stable id of a run's configuration and its base parameters (resume skips ids already in the
+    table; a table from another parameter file or other gains is not taken for this one)."""
+    text = json.dumps({"law": config["law"], "values": config["values"], "base": base or {}}, sort_keys=True,
+                      default=str)
     return hashlib.sha256(text.encode()).hexdigest()[:16]
 
 
@@ -228,7 +230,8 @@ def run_one(base: dict[str, Any], config: dict[str, Any]) -> dict[str, Any]:
     from .scenario import Scenario
     from .simulator import simulate
     started = time.perf_counter()
-    row: dict[str, Any] = {"id": run_id(config), "law": config["law"], "point": config["point"], "k": config["k"]}
+    row: dict[str, Any] = {"id": run_id(config, base), "law": config["law"], "point": config["point"],
+                           "k": config["k"]}
     row.update({f"p.{k}": (json.dumps(v) if isinstance(v, list) else v) for k, v in config["values"].items()})
     worker = f"{socket.gethostname()}:{os.getpid()}"
     try:

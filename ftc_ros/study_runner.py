@@ -109,7 +109,7 @@ def run_study(study: Study, base: dict[str, Any], table: Path, jobs: int = 0,
     """Every configuration of ``study`` not yet in ``table`` (process pool, or Dask at ``scheduler``)."""
     rows = read_table(table)
     have = {r["id"] for r in rows}
-    todo = [c for c in study.configurations() if run_id(c) not in have]
+    todo = [c for c in study.configurations() if run_id(c, base) not in have]
     if len(todo) < len(study.configurations()):
         print(f"resuming: {len(study.configurations()) - len(todo)} runs already in {table}", file=sys.stderr)
     if not todo:

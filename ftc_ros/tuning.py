@@ -74,6 +74,18 @@ def suggest(trial, space) -> dict[str, Any]:
     return out
 
 
+def default_params(space) -> dict[str, float]:
+    """The trial parameters (Optuna's names) that reproduce the current gains."""
+    out = {}
+    for key, (kind, lo, hi, default) in space.items():
+        if kind == "scale":
+            out[f"{key}:scale"] = 1.0
+        else:
+            value = default[0] if isinstance(default, list) else default
+            out[key] = min(max(float(value), lo), hi)
+    return out
+
+
 def gains_of(params: dict[str, Any], space) -> dict[str, Any]:
     """Flat gains from a trial's ``params`` (Optuna's names) without a trial."""
     out = {}

@@ -176,6 +176,11 @@ def cmd_study(args) -> int:
     from ..studies import load_study, parse_study
     from ..study_runner import plot_study, run_study, summary_markdown, wall_summary
     study = load_study(args.study) if args.study else parse_study(study_from_flags(args))
+    if args.study and args.laws:   # a study file's laws, narrowed from the command line
+        bad = [law for law in args.laws if law not in LAWS]
+        if bad:
+            raise ValueError(f"unknown control law(s) {bad}; valid laws: {', '.join(LAWS)}")
+        study.laws = list(args.laws)
     if study.params_file and not args.params_file:
         args.params_file = study.params_file
     flat = robot_base(args)

@@ -14,6 +14,7 @@ from .core_commands import add_scenario_options, scenario_params
 
 def cmd_tune(args) -> int:
     from ..tuning import (
+        default_params,
         gains_of,
         objective_factory,
         open_study,
@@ -36,6 +37,8 @@ def cmd_tune(args) -> int:
     name = args.study or f"{args.law}-{'paper' if args.scenarios <= 0 else f'mc{args.scenarios}-seed{args.seed}'}"
     study = open_study(name, storage)
     optuna.logging.set_verbosity(optuna.logging.WARNING)
+    if not study.trials:   # the law's current gains are trial 0: the tuned ones are never worse
+        study.enqueue_trial(default_params(space))
     done = len([t for t in study.trials if t.state.is_finished()])
     print(f"tuning {len(space)} gains of {args.law} over {len(scenario_set)} scenario(s); study {name!r} in "
           f"{storage} ({done} trials already)", file=sys.stderr, flush=True)
