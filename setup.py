@@ -24,7 +24,7 @@ class BuildPyWithNativeStep(build_py):
             print(f"ftc_ros: compiled plant step not built ({exc}); the plant integrates in numpy")
 
 PACKAGE = "ftc_ros"
-NODES = ["plant_node", "controller_node", "trajectory_node", "recorder_node", "foxglove_node"]
+NODES = ["plant_node", "controller_node", "trajectory_node", "recorder_node", "foxglove_node", "link_node"]
 
 setup(
     name=PACKAGE,

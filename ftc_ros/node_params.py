@@ -16,6 +16,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from .detection import DEFAULTS as DETECTION_DEFAULTS
+from .link import DEFAULTS as LINK_DEFAULTS
 from .params import CONTROLLER_RULES, PLANT_RULES, TRAJECTORY_RULES, Rule
 from .plant_run import SafeRange
 from .scenario import load_params_file
@@ -200,9 +201,29 @@ def _controller_rules() -> dict[str, Rule]:
     return {**CONTROLLER_RULES, "control_law": law}
 
 
+def link_defaults() -> dict[str, Any]:
+    return {**packaged_defaults(names=("control_period",)), **LINK_DEFAULTS}
+
+
+DESCRIBED.update({
+    "link.mode": Rule("lockstep or realtime", _ANY, "lockstep: delays in control periods (deterministic); realtime: "
+                                                    "in seconds, with jitter, duplication and reordering"),
+    "link.state_delay_periods": Rule("an integer in 0..10000", _ANY, "lockstep: the controller sees state k - this"),
+    "link.command_delay_periods": Rule("an integer in 0..10000", _ANY, "lockstep: the plant applies command k - this"),
+    "link.state_drop": Rule("a probability in [0, 1]", _ANY, "a state lost (the controller keeps the last)"),
+    "link.command_drop": Rule("a probability in [0, 1]", _ANY, "a command lost (the plant keeps the last)"),
+    "link.seed": Rule("an integer in 0..10000", _ANY, "seed of the link's draws"),
+    "link.state_delay": Rule("a delay in [0, 10]", _ANY, "realtime: delay of /joint_states", "s"),
+    "link.command_delay": Rule("a delay in [0, 10]", _ANY, "realtime: delay of /joint_commands", "s"),
+    "link.jitter": Rule("a delay in [0, 10]", _ANY, "realtime: extra uniform delay in [0, jitter]", "s"),
+    "link.duplicate": Rule("a probability in [0, 1]", _ANY, "realtime: a message sent twice"),
+    "link.reorder": Rule("a probability in [0, 1]", _ANY, "realtime: a message swapped with the next"),
+})
+
 NODES: dict[str, NodeParams] = {
     "plant": NodeParams("plant", plant_defaults, PLANT_READ_ONLY, PLANT_RULES),
     "trajectory": NodeParams("trajectory", trajectory_defaults, ("*",), TRAJECTORY_RULES),
+    "link": NodeParams("link", link_defaults, ("control_period", "link.mode"), {}),
 }
 
 
@@ -212,14 +233,14 @@ def node_params(node: str) -> NodeParams:
     if name == "controller":
         return NodeParams("controller", controller_defaults, CONTROLLER_READ_ONLY, _controller_rules())
     if name not in NODES:
-        raise ValueError(f"no parameters known for node {node!r}; nodes: /plant, /controller, /trajectory")
+        raise ValueError(f"no parameters known for node {node!r}; nodes: /plant, /controller, /trajectory, /link")
     return NODES[name]
 
 
 def known_parameters() -> set[str]:
     """Every name a ``--set`` may give: the parameters of /plant, /controller and /trajectory."""
     names = set(ROS_BUILTIN)
-    for node in ("plant", "controller", "trajectory"):
+    for node in ("plant", "controller", "trajectory", "link"):
         names.update(node_params(node).defaults())
     return names
 

@@ -17,6 +17,7 @@ import numpy as np
 import yaml
 
 from .faults import ActuatorFault, FaultError, FaultSet, Signal
+from .link import LockstepLink, link_from_params
 from .model import RobotModel
 from .plant import Plant
 from .plant_run import SafeRange
@@ -176,6 +177,7 @@ class Scenario:
     trajectory: CosineTrajectory | None = None
     q0: np.ndarray | None = None
     sensor: SensorModel | None = None
+    link: LockstepLink | None = None
 
     @classmethod
     def from_params(cls, flat: dict[str, Any], model: RobotModel | None = None) -> Scenario:
@@ -196,6 +198,7 @@ class Scenario:
             trajectory=(trajectory_from_params(flat, n) if n == 3 or "trajectory.amplitude" in flat else None),
             q0=q0,
             sensor=sensor_from_params(flat, model.joint_names),
+            link=link_from_params(flat),
         )
 
     @classmethod

@@ -47,7 +47,8 @@ class SimResult(RunSeries):
 
     def summary(self, source: str = "simulate") -> dict:
         return {**super().summary(source), "wall_time_s": self.wall_time_s, "integrator": self.run.get("integrator"),
-                "brake_steps": self.run.get("brake_steps", 0), "diverged": self.run.get("brake_steps", 0) > 0}
+                "brake_steps": self.run.get("brake_steps", 0), "diverged": self.run.get("brake_steps", 0) > 0,
+                **{k: self.run[k] for k in ("saturated_time_s", "peak_demand_nm") if k in self.run}}
 
 
 def sample_count(duration: float, control_period: float) -> int:
@@ -80,6 +81,9 @@ def simulate(scenario: Scenario, law: ControlLaw | None = None,
     measured = {"q_measured": np.empty((total, n))} if scenario.sensor is not None else {}
     if scenario.sensor is not None:
         scenario.sensor.reset()
+    link = scenario.link
+    if link is not None:
+        link.reset()
     arrays.update(measured)
     t_arr = np.empty(total)
     signals: dict[str, np.ndarray] = {}
@@ -95,15 +99,18 @@ def simulate(scenario: Scenario, law: ControlLaw | None = None,
             name = pending.pop(0)[1]
             events.append({"t": t, "node": "/controller", "name": "control_law", "value": name})
             switcher.switch_to(make_law(name, scenario.model, scenario.params, scenario.control_period))
+        q_seen, qd_seen = q, qd
         if scenario.sensor is not None:   # the law sees the encoders; the arrays keep the truth
             q_seen, qd_seen = scenario.sensor.measure(k, t, q, qd)
             arrays["q_measured"][k] = q_seen
-            tau = switcher.step(t, q_seen, qd_seen, ref)
-        else:
-            tau = switcher.step(t, q, qd, ref)
+        if link is not None:              # ... and the encoders' values as the link delivers them
+            q_seen, qd_seen = link.state(k, q_seen, qd_seen)
+        tau = switcher.step(t, q_seen, qd_seen, ref)
         t_arr[k] = t
         arrays["q"][k], arrays["qd"][k], arrays["q_ref"][k] = q, qd, ref.q
         arrays["tau_cmd"][k] = tau
+        if link is not None:              # the torque the plant gets, as the link delivers it
+            tau = link.command(k, tau)
         arrays["tau_delivered"][k] = plant.delivered(t, tau)   # what the actuators give over [t, t + Ts)
         for name, value in switcher.active.signals().items():
             if name not in signals:

@@ -68,8 +68,9 @@ class Study:
         return [dict(zip(names, combo)) for combo in itertools.product(*(self.grid[n] for n in names))] or [{}]
 
     def draw(self, law: str, point: int, k: int) -> dict[str, Any]:
-        """Run k's random values for ``law`` at grid point ``point``: seeded by (seed, law, point, k)."""
-        digest = int(hashlib.sha256(f"{law}/{point}/{k}".encode()).hexdigest()[:8], 16)
+        """Run k's random values at grid point ``point``: seeded by (seed, point, k) and the same for
+        every law (common random numbers: the laws are compared on the same faults, draw by draw)."""
+        digest = int(hashlib.sha256(f"{point}/{k}".encode()).hexdigest()[:8], 16)
         rng = np.random.default_rng([self.seed, digest])
         return {name: _sample(rng, kind, args) for name, (kind, args) in self.random.items()}
 
@@ -251,6 +252,12 @@ def run_one(base: dict[str, Any], config: dict[str, Any]) -> dict[str, Any]:
         row[f"peak.{j}"] = float(np.max(np.abs(result.e[:, i])))
         row[f"max_torque.{j}"] = float(tau[:, i].max())
     row["mse_sum"] = float(sum(m["mse"].values()))
+    onset = result.fault_onset
+    first = result.detections[0] if result.detections else None
+    row["detect.t"] = first["t"] if first else None                 # the first diagnosis, if any
+    row["detect.joint"] = first["joint"] if first else ""
+    row["detect.delay"] = first["t"] - onset if first and onset is not None else None
+    row["false_alarm"] = bool(first is not None and (onset is None or first["t"] < onset))
     row["max_torque"] = float(tau.max())
     row["over_effort_limit"] = bool(np.any(tau > limits))
     row["diverged"] = bool(result.run.get("brake_steps", 0) > 0 or not np.isfinite(row["mse_sum"]))

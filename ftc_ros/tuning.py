@@ -44,16 +44,15 @@ def search_space(law: str, base: dict[str, Any], n: int) -> dict[str, tuple[str,
             continue
         if meta.get("vector"):
             default = per_joint({key: base.get(key, list(f.default))}, key, n).tolist()
-            if rule in ("unit_open", "unit_halfopen"):
-                space[key] = ("uniform", 0.05 if rule == "unit_open" else 0.0, 0.95, default)
+            if rule in ("unit_open", "unit_halfopen"):   # the default inside the range: trial 0 is exact
+                lo = min(0.05 if rule == "unit_open" else 0.0, min(default))
+                space[key] = ("uniform", lo, max(0.95, max(default)), default)
             elif any(v > 0 for v in default):
                 space[key] = ("scale", 0.1, 10.0, default)
             continue
         default = float(base.get(key, f.default))
-        if rule == "unit_open":
-            space[key] = ("uniform", 0.05, 0.95, default)
-        elif rule == "unit_halfopen":
-            space[key] = ("uniform", 0.0, 0.95, default)
+        if rule in ("unit_open", "unit_halfopen"):
+            space[key] = ("uniform", min(0.05 if rule == "unit_open" else 0.0, default), max(0.95, default), default)
         elif default > 0:
             space[key] = ("log", default / 10, default * 10, default)
     return space

@@ -197,3 +197,11 @@ def test_ids_that_look_like_numbers_stay_ids(tmp_path):
                                                                          "mse_sum": 2.0}]
     write_table(tmp_path / "t.csv", rows)
     assert read_table(tmp_path / "t.csv") == rows
+
+
+def test_every_law_meets_the_same_draws(tmp_path):
+    study = load_study(write(tmp_path, STUDY))
+    by_law = {}
+    for c in study.configurations():
+        by_law.setdefault(c["law"], []).append(c["values"])
+    assert by_law["ftsmc"] == by_law["pftc_stsmc"]   # common random numbers: paired comparisons

@@ -164,3 +164,47 @@ def test_the_controller_publishes_its_diagnosis(graph):
     assert 0.5 < float(values["detection0.t"]) < 0.7 and diag[-1].status[0].level == DiagnosticStatus.WARN
     sim = simulate(Scenario.paper("aftc_stsmc", duration=1.0, **{"fault.onset": 0.5})).summary("simulate")
     assert float(values["detection0.t"]) == pytest.approx(sim["detections"][0]["t"], abs=1e-9)   # same rule
+
+
+# ----- a lossy link ------------------------------------------------------------------------------
+def test_the_lockstep_link_delays_and_holds_deterministically():
+    from ftc_ros.link import LockstepLink
+    link = LockstepLink(state_delay=2, command_delay=1)
+    seen = [link.state(k, np.array([float(k)]), np.array([0.0]))[0][0] for k in range(5)]
+    assert seen == [0.0, 0.0, 0.0, 1.0, 2.0]
+    assert link.state(4, np.array([99.0]), np.array([0.0]))[0][0] == 2.0       # a re-sent state: the same
+    applied = [link.command(k, np.array([10.0 + k]))[0] for k in range(4)]
+    assert applied == [0.0, 10.0, 11.0, 12.0]
+    lossy = LockstepLink(state_drop=1.0)
+    lossy.state(0, np.array([1.0]), np.array([0.0]))
+    assert lossy.state(1, np.array([2.0]), np.array([0.0]))[0][0] == 1.0      # lost: the last one stays
+
+
+@pytest.mark.parametrize("name, value", [("link.state_drop", 1.5), ("link.command_delay", -0.001),
+                                         ("link.state_delay_periods", -1), ("link.mode", "udp")])
+def test_a_bad_link_value_is_refused(name, value):
+    from ftc_ros.link import check_link
+    with pytest.raises(ValueError, match=name):
+        check_link({name: value})
+
+
+def test_plant_link_controller_in_lockstep_equals_simulate(graph):
+    states = graph.watch("/joint_states", JointState)
+    relay = ("-r", "/joint_states:=/link/joint_states", "-r", "/joint_commands:=/link/joint_commands")
+    link_args = ("-p", "link.state_delay_periods:=2", "-p", "link.command_delay_periods:=1", "-p",
+                 "link.command_drop:=0.05", "-p", "link.seed:=4")
+    graph.start("link_node", *link_args)
+    graph.start("trajectory_node", "-p", "use_sim_time:=true")
+    graph.start("controller_node", "-p", "use_sim_time:=true", "-p", "control_law:=pftc_stsmc", *relay)
+    plant = graph.start("plant_node", "-p", "duration:=0.5", "-p", "wait_for_subscribers:=2")   # link + observer
+    assert plant.wait(timeout=120) == 0, graph.logs()
+    stamp = lambda m: m.header.stamp.sec * 10**9 + m.header.stamp.nanosec  # noqa: E731
+    graph.wait_for(lambda: len({stamp(m) for m in states}) >= 501, 10, "all states")
+    flat = {**load_params_file(), "control_law": "pftc_stsmc", "duration": 0.5, "link.state_delay_periods": 2,
+            "link.command_delay_periods": 1, "link.command_drop": 0.05, "link.seed": 4}
+    sim = simulate(Scenario.from_params(flat))
+    plain = simulate(Scenario.from_params({**flat, "link.state_delay_periods": 0, "link.command_delay_periods": 0,
+                                           "link.command_drop": 0.0}))
+    q = {stamp(m): m.position for m in states}
+    got = np.array([q[k] for k in sorted(q)])
+    assert np.array_equal(got, sim.q) and not np.array_equal(got, plain.q)   # the link acted, as simulate's

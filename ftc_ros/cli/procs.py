@@ -15,6 +15,7 @@ NODE_MODULES = {
     "trajectory_node": "ftc_ros.nodes.trajectory_node",
     "recorder_node": "ftc_ros.nodes.recorder_node",
     "foxglove_node": "ftc_ros.nodes.foxglove_node",
+    "link_node": "ftc_ros.nodes.link_node",
 }
 
 

@@ -1,0 +1,120 @@
+"""A lossy link between plant and controller (no ROS): delay, loss, and in real time jitter,
+duplication and reordering, per direction, seeded.
+
+In lockstep the link counts in control periods so that a run stays deterministic and equal to
+``ftc-ros simulate``: the controller answering the state of sample k sees the measurement of
+sample k - ``state_delay_periods`` (the stamp stays k's, so the plant's lockstep gate still pairs
+the answer with its state), and the plant at sample k applies the torque computed
+``command_delay_periods`` samples earlier (zero torque before the first arrives). A lost state
+leaves the controller with the last measurement it had; a lost command leaves the plant with the
+last torque it had (a zero-order hold, as a fieldbus master would). Draws of sample k come from a
+generator seeded with (``link.seed``, direction, k).
+
+In real time (``link_node`` with ``link.mode: realtime``) each message is released after
+``*_delay`` s plus a uniform jitter in [0, ``jitter``] (which reorders messages whose jitter
+exceeds their spacing), lost with probability ``*_drop``, sent twice with probability
+``duplicate``, and swapped with the next one with probability ``reorder``.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+DEFAULTS = {"link.mode": "lockstep", "link.state_delay_periods": 0, "link.command_delay_periods": 0,
+            "link.state_drop": 0.0, "link.command_drop": 0.0, "link.seed": 0,
+            "link.state_delay": 0.0, "link.command_delay": 0.0, "link.jitter": 0.0, "link.duplicate": 0.0,
+            "link.reorder": 0.0}
+PROBABILITIES = ("link.state_drop", "link.command_drop", "link.duplicate", "link.reorder")
+SECONDS = ("link.state_delay", "link.command_delay", "link.jitter")
+PERIODS = ("link.state_delay_periods", "link.command_delay_periods")
+
+
+def check_link(flat: dict[str, Any]) -> dict[str, Any]:
+    """The ``link.*`` values, or ValueError naming the one that is not allowed and why."""
+    p = {k: flat.get(k, v) for k, v in DEFAULTS.items()}
+    if p["link.mode"] not in ("lockstep", "realtime"):
+        raise ValueError(f"parameter link.mode = {p['link.mode']!r} is not allowed: lockstep or realtime")
+    for name in PERIODS + ("link.seed",):
+        v = p[name]
+        if isinstance(v, bool) or not isinstance(v, int) or not 0 <= v <= 10_000:
+            raise ValueError(f"parameter {name} = {v!r} is not allowed: an integer in 0..10000")
+    for name in PROBABILITIES:
+        v = p[name]
+        if isinstance(v, bool) or not isinstance(v, (int, float)) or not (math.isfinite(v) and 0.0 <= v <= 1.0):
+            raise ValueError(f"parameter {name} = {v!r} is not allowed: a probability in [0, 1]")
+    for name in SECONDS:
+        v = p[name]
+        if isinstance(v, bool) or not isinstance(v, (int, float)) or not (math.isfinite(v) and 0.0 <= v <= 10.0):
+            raise ValueError(f"parameter {name} = {v!r} is not allowed: a delay in [0, 10] s (not negative)")
+    return p
+
+
+@dataclass
+class LockstepLink:
+    """The link in control periods: what the controller sees of state k, what the plant gets at k."""
+
+    state_delay: int = 0
+    command_delay: int = 0
+    state_drop: float = 0.0
+    command_drop: float = 0.0
+    seed: int = 0
+
+    def __post_init__(self):
+        self.reset()
+
+    def reset(self) -> None:
+        self.states: dict[int, tuple[np.ndarray, np.ndarray]] = {}   # sample -> (q, q_dot) as sent
+        self.seen: dict[int, tuple[np.ndarray, np.ndarray]] = {}     # sample -> what the controller got
+        self.commands: dict[int, np.ndarray] = {}
+        self.applied: dict[int, np.ndarray] = {}
+
+    @property
+    def active(self) -> bool:
+        return bool(self.state_delay or self.command_delay or self.state_drop or self.command_drop)
+
+    def _lost(self, direction: int, k: int, p: float) -> bool:
+        return p > 0 and np.random.default_rng([self.seed, direction, k]).random() < p
+
+    def state(self, k: int, q: np.ndarray, qd: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """The measurement the controller gets with the state of sample k (idempotent per k)."""
+        if k in self.seen:
+            return self.seen[k]
+        self.states[k] = (np.asarray(q, float).copy(), np.asarray(qd, float).copy())
+        source = max(min(self.states), k - self.state_delay)   # the oldest it has (a link started late)
+        out = self.states[source]
+        if k - 1 in self.seen and self._lost(0, k, self.state_drop):
+            out = self.seen[k - 1]
+        self.seen[k] = out
+        self._forget(k)
+        return out
+
+    def command(self, k: int, tau: np.ndarray) -> np.ndarray:
+        """The torque the plant applies at sample k, for the controller's answer ``tau`` to k."""
+        if k in self.applied:
+            return self.applied[k]
+        self.commands[k] = np.asarray(tau, float).copy()
+        source = k - self.command_delay
+        out = self.commands[source] if source in self.commands else np.zeros_like(self.commands[k])
+        if k - 1 in self.applied and self._lost(1, k, self.command_drop):
+            out = self.applied[k - 1]
+        self.applied[k] = out
+        self._forget(k)
+        return out
+
+    def _forget(self, k: int) -> None:
+        keep = max(self.state_delay, self.command_delay) + 2
+        for box in (self.states, self.seen, self.commands, self.applied):
+            for old in [i for i in box if i < k - keep]:
+                del box[old]
+
+
+def link_from_params(flat: dict[str, Any]) -> LockstepLink | None:
+    """The lockstep link of ``link.*`` (None when it changes nothing)."""
+    p = check_link(flat)
+    link = LockstepLink(p["link.state_delay_periods"], p["link.command_delay_periods"], float(p["link.state_drop"]),
+                        float(p["link.command_drop"]), p["link.seed"])
+    return link if link.active else None

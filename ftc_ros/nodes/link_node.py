@@ -1,0 +1,145 @@
+"""link_node: a lossy link between plant and controller (:mod:`ftc_ros.link`).
+
+Relays ``/joint_states`` -> ``/link/joint_states`` and ``/link/joint_commands`` -> ``/joint_commands``;
+start the controller with ``-r /joint_states:=/link/joint_states -r /joint_commands:=/link/joint_commands``
+and neither side changes. In lockstep the delays count in control periods and the result equals
+``ftc-ros simulate`` with the same ``link.*``; in real time they are seconds, with jitter,
+duplication and reordering. The recorder keeps the plant's own /joint_states: the truth.
+"""
+
+from __future__ import annotations
+
+import heapq
+import itertools
+import sys
+import time
+
+import numpy as np
+from rclpy.clock import Clock, ClockType
+from rclpy.node import Node
+from sensor_msgs.msg import JointState
+
+from ..cdr import CdrError, parse_joint_state
+from ..link import LockstepLink, check_link
+from ..node_params import link_defaults, node_params
+from .common import COMMAND_QOS, STATE_QOS, accept, declare_all, merged_with, node_main, refuse, to_stamp
+
+
+class LinkNode(Node):
+    """The /link node."""
+
+    def __init__(self):
+        super().__init__("link")
+        self.defaults = link_defaults()
+        declare_all(self, self.defaults, ("control_period", "link.mode"), node_params("link").docs())
+        flat = merged_with(self, self.defaults, [])
+        self.p = check_link(flat)
+        self.period_ns = int(round(float(flat["control_period"]) * 1e9))
+        self.lockstep = self.p["link.mode"] == "lockstep"
+        self.link = self._lockstep_link(self.p)
+        self.names: list[str] | None = None
+        self.pub_state = self.create_publisher(JointState, "/link/joint_states", STATE_QOS)
+        self.pub_cmd = self.create_publisher(JointState, "/joint_commands", STATE_QOS)
+        self.create_subscription(JointState, "/joint_states", self.on_state, COMMAND_QOS, raw=True)
+        self.create_subscription(JointState, "/link/joint_commands", self.on_command, COMMAND_QOS, raw=True)
+        self.queue: list = []                      # realtime: (release time, seq, publisher, message)
+        self.seq = itertools.count()
+        self.rng = np.random.default_rng(self.p["link.seed"])
+        self.held: dict[str, tuple] = {}           # realtime reorder: a message waiting for the next one
+        if not self.lockstep:
+            self.create_timer(0.0005, self.release, clock=Clock(clock_type=ClockType.STEADY_TIME))
+        self.add_on_set_parameters_callback(self.on_set_parameters)
+        self.get_logger().info(f"link ({self.p['link.mode']}): {self.describe()}")
+
+    @staticmethod
+    def _lockstep_link(p) -> LockstepLink:
+        return LockstepLink(p["link.state_delay_periods"], p["link.command_delay_periods"], float(p["link.state_drop"]),
+                            float(p["link.command_drop"]), p["link.seed"])
+
+    def describe(self) -> str:
+        if self.lockstep:
+            p = self.p
+            return (f"states {p['link.state_delay_periods']} periods late, {p['link.state_drop']:g} lost; "
+                    f"commands {p['link.command_delay_periods']} periods late, {p['link.command_drop']:g} lost")
+        return (f"states {self.p['link.state_delay'] * 1e3:g} ms, commands {self.p['link.command_delay'] * 1e3:g} ms, "
+                f"jitter {self.p['link.jitter'] * 1e3:g} ms, drop {self.p['link.state_drop']:g}/"
+                f"{self.p['link.command_drop']:g}, duplicate {self.p['link.duplicate']:g}, "
+                f"reorder {self.p['link.reorder']:g}")
+
+    def _message(self, view, position=None, velocity=None, effort=None) -> JointState:
+        msg = JointState(name=list(view.name))
+        msg.header.stamp, msg.header.frame_id = to_stamp(view.stamp_ns), view.frame_id
+        msg.position = (view.position if position is None else position).tolist()
+        msg.velocity = (view.velocity if velocity is None else velocity).tolist()
+        msg.effort = (view.effort if effort is None else effort).tolist()
+        return msg
+
+    def on_state(self, data: bytes) -> None:
+        try:
+            view = parse_joint_state(data)
+        except CdrError as exc:
+            self.get_logger().warning(f"ignored /joint_states: {exc}", throttle_duration_sec=2.0)
+            return
+        if self.lockstep:
+            k = int(round(view.stamp_ns / self.period_ns))
+            q, qd = self.link.state(k, view.position, view.velocity)
+            self.pub_state.publish(self._message(view, q, qd))
+        else:
+            self.schedule("state", self.pub_state, self._message(view), self.p["link.state_delay"],
+                          self.p["link.state_drop"])
+
+    def on_command(self, data: bytes) -> None:
+        try:
+            view = parse_joint_state(data)
+        except CdrError as exc:
+            self.get_logger().warning(f"ignored /link/joint_commands: {exc}", throttle_duration_sec=2.0)
+            return
+        if self.lockstep:
+            k = int(round(view.stamp_ns / self.period_ns))
+            self.pub_cmd.publish(self._message(view, effort=self.link.command(k, view.effort)))
+        else:
+            self.schedule("command", self.pub_cmd, self._message(view), self.p["link.command_delay"],
+                          self.p["link.command_drop"])
+
+    # ----- real time ----------------------------------------------------------------------------
+    def schedule(self, kind: str, pub, msg, delay: float, drop: float) -> None:
+        if self.rng.random() < drop:
+            return
+        if self.rng.random() < self.p["link.reorder"] and kind not in self.held:
+            self.held[kind] = (pub, msg, delay)      # goes out after the next one of its kind
+            return
+        copies = 2 if self.rng.random() < self.p["link.duplicate"] else 1
+        items = [(pub, msg, delay)] * copies
+        if kind in self.held:
+            items.append(self.held.pop(kind))
+        now = time.monotonic()
+        for pub_, msg_, delay_ in items:
+            release = now + delay_ + self.rng.uniform(0.0, self.p["link.jitter"])
+            heapq.heappush(self.queue, (release, next(self.seq), pub_, msg_))
+
+    def release(self) -> None:
+        now = time.monotonic()
+        while self.queue and self.queue[0][0] <= now:
+            _, _, pub, msg = heapq.heappop(self.queue)
+            pub.publish(msg)
+
+    def on_set_parameters(self, params):
+        flat = merged_with(self, self.defaults, params)
+        try:
+            p = check_link(flat)
+        except ValueError as exc:
+            return refuse(str(exc))
+        self.p = p
+        if any(q.name in ("link.state_delay_periods", "link.command_delay_periods", "link.state_drop",
+                          "link.command_drop", "link.seed") for q in params):
+            self.link = self._lockstep_link(p)
+        self.get_logger().info(f"link: {self.describe()}")
+        return accept()
+
+
+def main(argv: list[str] | None = None) -> int:
+    return node_main("link_node", __doc__, link_defaults, LinkNode, argv, docs=node_params("link").docs())
+
+
+if __name__ == "__main__":
+    sys.exit(main())
