@@ -74,11 +74,16 @@ class LinkNode(Node):
         msg.effort = (view.effort if effort is None else effort).tolist()
         return msg
 
-    def on_state(self, data: bytes) -> None:
+    def _parse(self, data: bytes, topic: str):
+        """The message, or None (said, at most every 2 s) when it is not a JointState."""
         try:
-            view = parse_joint_state(data)
+            return parse_joint_state(data)
         except CdrError as exc:
-            self.get_logger().warning(f"ignored /joint_states: {exc}", throttle_duration_sec=2.0)
+            self.get_logger().warning(f"ignored {topic}: {exc}", throttle_duration_sec=2.0)
+            return None
+
+    def on_state(self, data: bytes) -> None:
+        if (view := self._parse(data, "/joint_states")) is None:
             return
         if self.lockstep:
             k = int(round(view.stamp_ns / self.period_ns))
@@ -89,10 +94,7 @@ class LinkNode(Node):
                           self.p["link.state_drop"])
 
     def on_command(self, data: bytes) -> None:
-        try:
-            view = parse_joint_state(data)
-        except CdrError as exc:
-            self.get_logger().warning(f"ignored /link/joint_commands: {exc}", throttle_duration_sec=2.0)
+        if (view := self._parse(data, "/link/joint_commands")) is None:
             return
         if self.lockstep:
             k = int(round(view.stamp_ns / self.period_ns))
