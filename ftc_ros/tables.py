@@ -24,8 +24,9 @@ def _cell(run: dict, joint: str) -> str:
     ours = run["mse"][joint]
     spread = run.get("ensemble", {})
     text = number(ours)
-    if spread.get("shown"):
-        text = f"{number(spread['mean'][joint])} ± {number(spread['std'][joint], '.1e')}"
+    if spread.get("shown"):   # the number is the ensemble's mean, and so is the ratio below
+        ours = spread["mean"][joint]
+        text = f"{number(ours)} ± {number(spread['std'][joint], '.1e')}"
     if not run.get("comparable_to_paper", True):
         return f"{text} / not compared"
     paper = TABLE2.get(run["control_law"], {}).get(joint)
