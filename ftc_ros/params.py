@@ -108,9 +108,9 @@ PLANT_RULES: dict[str, Rule] = {
     "fault.onset_mode": choice(("absolute", "relative"), "absolute: onset = fault.onset; relative: onset = now + "
                                                          "fault.onset, when set"),
     "actuator.saturate": boolean("saturate the delivered torque at actuator.effort_limits"),
-    "actuator.effort_limits": Rule("a list of finite numbers >= 0 (one per joint, or one for all; 0: the URDF's "
+    "actuator.effort_limits": Rule("a list of numbers in [0, 1e9] (one per joint, or one for all; 0: the URDF's "
                                    "limit)", lambda x: isinstance(x, (list, tuple)) and len(x) > 0 and all(
-                                       _number(v) and v >= 0 for v in x), "effort limit per joint", "Nm"),
+                                       _number(v) and 0 <= v <= 1e9 for v in x), "effort limit per joint", "Nm"),
 }
 
 CONTROLLER_RULES: dict[str, Rule] = {

@@ -120,13 +120,13 @@ def saturation_from_params(flat: dict[str, Any], model: RobotModel) -> np.ndarra
 
     ``actuator.effort_limits``: one value per joint or one for all; 0 (the default) is the URDF's limit.
     """
-    if not flat.get("actuator.saturate", False):
-        return None
-    raw = flat.get("actuator.effort_limits") or [0.0]
+    raw = flat.get("actuator.effort_limits") or [0.0]   # checked switched on or not
     given = per_joint({"actuator.effort_limits": raw}, "actuator.effort_limits", model.n)
     if np.any(given < 0):
         raise ValueError(f"parameter actuator.effort_limits = {list(raw)!r} is not allowed: limits must be >= 0 Nm "
                          "(0: the URDF's)")
+    if not flat.get("actuator.saturate", False):
+        return None
     urdf = np.asarray(model.model.effortLimit, float)
     limits = np.where(given > 0, given, urdf)
     if not np.all(limits > 0):
