@@ -152,7 +152,7 @@ def test_a_six_joint_ur5_runs_over_ros_in_lockstep_bit_identical_to_simulate(gra
     graph.start("trajectory_node", *common)
     graph.start("controller_node", *common, "-p", "control_law:=pftc_stsmc")
     plant = graph.start("plant_node", "--params-file", str(params), "-p", "duration:=1.0", "-p",
-                        "wait_for_subscribers:=1", "-p", "fault.onset:=0.3")
+                        "wait_for_subscribers:=2", "-p", "fault.onset:=0.3")   # the controller and this observer
     assert plant.wait(timeout=120) == 0, graph.logs()
     graph.wait_for(lambda: len({(m.header.stamp.sec, m.header.stamp.nanosec) for m in states}) >= 1001, 10)
     by_stamp = {m.header.stamp.sec * 10**9 + m.header.stamp.nanosec: m for m in states}
