@@ -51,6 +51,13 @@ def main(paper_csv: str, tuned_csv: str, out_dir: str) -> None:
     print("\n| law | best on the same draw, paper gains | tuned gains |\n| --- | --- | --- |")
     for law in LAWS:
         print(f"| {law} | {wp[law]:.0%} | {wt[law]:.0%} |")
+    both = {**{f"{law} paper": paper[law] for law in LAWS}, **{f"{law} tuned": tuned[law] for law in LAWS}}
+    print("\nBest of all eight law-and-gains pairs on the same draw:",
+          ", ".join(f"{k} {v:.0%}" for k, v in sorted(wins(both).items(), key=lambda kv: -kv[1]) if v))
+    value = lambda r: np.inf if r["diverged"] else r["mse_sum"]  # noqa: E731
+    p_aftc = {r["k"]: value(r) for r in paper["aftc_stsmc"]}
+    t_nn = [value(r) < p_aftc[r["k"]] for r in tuned["nn_stsmc"] if r["k"] in p_aftc]
+    print(f"Tuned nn_stsmc beats aftc_stsmc at the paper's gains on {np.mean(t_nn):.0%} of the draws.")
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
