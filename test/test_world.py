@@ -208,3 +208,24 @@ def test_plant_link_controller_in_lockstep_equals_simulate(graph):
     q = {stamp(m): m.position for m in states}
     got = np.array([q[k] for k in sorted(q)])
     assert np.array_equal(got, sim.q) and not np.array_equal(got, plain.q)   # the link acted, as simulate's
+
+
+def test_in_realtime_the_link_delays_duplicates_and_the_plant_sees_it(graph, tmp_path):
+    """A real network in real time: 2 ms each way, 1 ms of jitter, 20 % duplicated commands. The
+    plant's own figures show the round trip (latency) and the duplicates it counted and ignored."""
+    import json
+    relay = ("-r", "/joint_states:=/link/joint_states", "-r", "/joint_commands:=/link/joint_commands")
+    graph.start("link_node", "-p", "link.mode:=realtime", "-p", "link.state_delay:=0.002", "-p",
+                "link.command_delay:=0.002", "-p", "link.jitter:=0.001", "-p", "link.duplicate:=0.2", "-p",
+                "link.seed:=1")
+    graph.start("trajectory_node", "-p", "use_sim_time:=true")
+    graph.start("controller_node", "-p", "use_sim_time:=true", "-p", "control_law:=pftc_stsmc", *relay)
+    summary = tmp_path / "summary.json"
+    plant = graph.start("plant_node", "-p", "mode:=realtime", "-p", "duration:=3.0", "-p",
+                        "wait_for_subscribers:=1", "-p", "command_timeout:=0.2", "-p", f"summary_file:={summary}")
+    assert plant.wait(timeout=120) == 0, graph.logs()
+    s = json.loads(summary.read_text())
+    assert s["latency_p50_ms"] > 4.0             # 2 ms each way, plus the jitter, plus the loop
+    assert s["duplicate"] > 100                   # the link's copies, counted and never applied
+    assert s["state"] == "done" and s["refused"] == 0
+    assert s["brake_steps"] < 0.1 * s["steps"]   # held only until the first command came through the link
