@@ -130,9 +130,12 @@ def test_integers_for_doubles_and_run_time_changes_are_recorded(graph, tmp_path)
     switches and fault changes go into the bag's /parameter_events and the report marks them."""
     states = graph.watch("/joint_states", JointState)
     bag = tmp_path / "bag"
-    rec = graph.start("recorder_node", "-p", f"output:={bag}")
+    ready = tmp_path / "recorder.ready"   # as the experiment does: the plant starts once the recorder sees them
+    rec = graph.start("recorder_node", "-p", f"output:={bag}", "-p", f"ready_file:={ready}", "-p",
+                      "ready_topics:=[/joint_commands, /reference]")
     graph.start("trajectory_node", "-p", "use_sim_time:=true")
     graph.start("controller_node", "-p", "use_sim_time:=true", "-p", "control_law:=nn_stsmc")
+    graph.wait_for(ready.exists, 60, "the recorder to see the controller and the trajectory")
     graph.start("plant_node", "-p", "duration:=0.0", "-p", "wait_for_subscribers:=3", "-p", "fault.onset:=6")
     graph.wait_for(lambda: len(states) > 200, 60, "the loop to run")
     stored = lambda: "stored the parameters of /controller" in rec.log_path.read_text()  # noqa: E731
