@@ -121,3 +121,10 @@ def parse_joint_trajectory(data: bytes) -> TrajectoryView:
     arrays = [np.array([row[k] for row in rows]).reshape(m, n) for k in range(3)]
     return TrajectoryView(stamp, names, times, *arrays)
 
+
+def header_stamp_ns(data: bytes) -> int:
+    """The stamp that opens a Clock or a Header-first message (int32 sec, uint32 nanosec after the
+    4-byte CDR encapsulation header)."""
+    end = "<" if data[1] & 1 else ">"
+    sec, nanosec = struct.unpack_from(end + "iI", data, 4)
+    return sec * 1_000_000_000 + nanosec

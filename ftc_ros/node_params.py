@@ -140,9 +140,10 @@ class NodeParams:
     read_only: tuple[str, ...]
     rules: dict[str, Rule]
 
-    def describe(self, name: str) -> dict[str, Any]:
-        """Like ``ros2 param describe``: type, default, read-only, meaning, unit and what is allowed."""
-        defaults = self.defaults()
+    def describe(self, name: str, defaults: dict[str, Any] | None = None) -> dict[str, Any]:
+        """Like ``ros2 param describe``: type, default, read-only, meaning, unit and what is allowed
+        (``defaults``: this node's, when the caller has them already)."""
+        defaults = self.defaults() if defaults is None else defaults
         if name not in defaults:
             raise ValueError(unknown_message(name, defaults, f"/{self.node}"))
         rule = self.rules.get(name) or DESCRIBED.get(name) or _gain_rule(name)
@@ -154,9 +155,9 @@ class NodeParams:
 
     def docs(self) -> dict[str, str]:
         """One help line per parameter: meaning [unit]; allowed; read-only."""
-        out = {}
-        for name in self.defaults():
-            d = self.describe(name)
+        out, defaults = {}, self.defaults()   # one read of the parameter file, not one per parameter
+        for name in defaults:
+            d = self.describe(name, defaults)
             unit = f" [{d['unit']}]" if d["unit"] else ""
             ro = "; read-only" if d["read_only"] else ""
             out[name] = f"{d['doc']}{unit}; {d['allowed']}{ro}".strip("; ")

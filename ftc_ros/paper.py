@@ -11,8 +11,11 @@ TABLE2 = {
 #: The scenario parameters Table 2 depends on, besides the law's own gains.
 SCENARIO_PREFIXES = ("fault.", "uncertainty.", "trajectory.")
 SCENARIO_NAMES = ("control_period", "integration_step", "initial_positions", "duration")
-#: Options beyond the paper's world, with the value that leaves the paper's scenario as it is.
-PAPER_OFF = {"actuator.saturate": False, "robot_description_file": ""}
+#: Options beyond the paper's world, with the value that leaves the paper's scenario as it is
+#: (torque limits, encoder faults, the lossy link, another robot).
+PAPER_OFF = {"actuator.saturate": False, "sensor.enabled": False, "robot_description_file": "",
+             "link.state_delay_periods": 0, "link.command_delay_periods": 0, "link.state_drop": 0.0,
+             "link.command_drop": 0.0}
 
 
 def _same(ours, paper) -> bool:

@@ -15,7 +15,8 @@ import struct
 from collections.abc import Iterable
 
 from .bag.schema import SEPARATOR, _share_dirs, msg_text, schema_text
-from .kinematics import Transform
+from .kinematics import LinkPoses, Transform
+from .messages import order_by_name
 from .timebase import ns_to_stamp
 
 TF_TYPE = "tf2_msgs/msg/TFMessage"
@@ -121,3 +122,22 @@ def parse_string(data: bytes) -> str:
     end = "<" if data[1] & 1 else ">"
     (size,) = struct.unpack_from(end + "I", data, 4)
     return bytes(data[8:8 + size - 1]).decode()
+
+
+class TfDeriver:
+    """The link poses of the URDF a /robot_description carries, at each /joint_states (a JointStateView):
+    what the recorder and the live view derive /tf from."""
+
+    def __init__(self):
+        self.poses: LinkPoses | None = None
+        self.names: list[str] = []
+        self.pending: list[tuple[bytes, int, int]] = []   # /joint_states received before /robot_description
+
+    def start(self, urdf_xml: str) -> None:
+        self.poses = LinkPoses(xml=urdf_xml)
+        self.names = [str(n) for n in self.poses.model.names[1:]]
+
+    def encode(self, msg) -> bytes | None:
+        """/tf of one state; None when its joints are not the URDF's."""
+        q = order_by_name(msg.name, msg.position, self.names)
+        return None if q is None else encode_tf(self.poses.moving_transforms(q), msg.stamp_ns)

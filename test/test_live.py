@@ -89,8 +89,8 @@ def test_the_live_view_serves_the_graph_and_a_leaving_client_changes_nothing(gra
         assert np.array_equal(msg.position, by_stamp[msg.stamp_ns].position)
     log_times = [t for t, _ in client.messages["/joint_states"]]
     assert log_times == sorted(log_times) and log_times[-1] == received[-1].stamp_ns   # sim time
-    urdf = client.messages["/robot_description"][0][1]
-    assert b"tx60l" in urdf.lower() or b"<robot" in urdf
+    from ftc_ros.tfmsg import parse_string
+    assert parse_string(client.messages["/robot_description"][0][1]) == default_urdf().read_text()
     poses, decode = LinkPoses(default_urdf()), tf_decoder()
     for _, data in client.messages["/tf"][::50]:
         msg = decode(data)

@@ -175,3 +175,11 @@ def test_every_command_and_flag_has_help():
         assert parser.description, name
         for action in parser._actions:
             assert action.help or action.dest == "help", (name, action.dest)
+
+
+@pytest.mark.parametrize("name, value", [("actuator.saturate", True), ("sensor.enabled", True),
+                                         ("link.state_delay_periods", 2), ("link.command_drop", 0.01),
+                                         ("robot_description_file", "ur5")])
+def test_a_run_beyond_the_papers_world_is_not_compared(name, value):
+    why = paper_differences("nn_stsmc", {**load_params_file(), name: value}, 20.0)
+    assert len(why) == 1 and name in why[0]

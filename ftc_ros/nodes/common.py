@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import gc
+import importlib
 import os
 import signal
 import sys
@@ -188,3 +189,9 @@ def run_node(factory: Callable[[], Node], argv: list[str] | None = None, executo
         if rclpy.ok():
             rclpy.shutdown()
     return code
+
+
+def get_message(type_name: str):
+    """``pkg/msg/Type`` -> the generated Python class."""
+    pkg, kind, name = type_name.split("/")
+    return getattr(importlib.import_module(f"{pkg}.{kind}"), name)

@@ -25,11 +25,10 @@ from rclpy.parameter_client import AsyncParameterClient
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 from rclpy.serialization import deserialize_message
 
-from ..cdr import parse_joint_state
-from ..tfmsg import encode_tf, parse_string, schema_for
+from ..cdr import header_stamp_ns, parse_joint_state
+from ..tfmsg import TfDeriver, encode_tf, parse_string, schema_for
 from ..topics import DERIVED_TOPICS, LATCHED_TOPICS, RUN_TOPICS
-from .common import declare_all, node_main
-from .recorder_node import TfDeriver, get_message, header_stamp_ns
+from .common import declare_all, get_message, node_main
 
 DEFAULTS = {"port": 8765, "host": "127.0.0.1", "topics": list(RUN_TOPICS), "parameter_nodes": ["/plant", "/controller"],
             "drain_period": 0.02, "queue_depth": 2000, "backlog": 1024}
@@ -230,7 +229,7 @@ class ParameterBridge(_listener_base()):
 
     def on_set_parameters(self, client, parameters, request_id=None):
         for p in parameters:
-            reason = self.node.set_value(p.name, p.get_value() if hasattr(p, "get_value") else p.value)
+            reason = self.node.set_value(p.name, p.get_value())
             if reason:
                 self.node.get_logger().warning(f"Foxglove set refused: {reason}")
                 self.node.server.publish_status(reason, self.node.fg.StatusLevel.Error)

@@ -13,8 +13,6 @@ reported on /rosout; the recorder keeps what it wrote and exits with code 1.
 
 from __future__ import annotations
 
-import importlib
-import struct
 import sys
 import time
 from pathlib import Path
@@ -28,13 +26,11 @@ from rclpy.parameter_client import AsyncParameterClient
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
 from ..bag.writer import BagWriter
-from ..cdr import parse_joint_state
-from ..kinematics import LinkPoses
-from ..messages import order_by_name
+from ..cdr import header_stamp_ns, parse_joint_state
 from ..provenance import collect, sha256
-from ..tfmsg import encode_tf, parse_string, tf_schema_text, tf_type_hash
+from ..tfmsg import TfDeriver, encode_tf, parse_string, tf_schema_text, tf_type_hash
 from ..topics import DERIVED_TOPICS, LATCHED_TOPICS, RUN_TOPICS
-from .common import declare_all, node_main
+from .common import declare_all, get_message, node_main
 
 DEFAULTS = {"output": "", "topics": list(RUN_TOPICS), "metadata_file": "",
             "parameter_nodes": ["/plant", "/controller", "/trajectory"], "ready_file": "", "ready_topics": [""],
@@ -57,38 +53,6 @@ def tf2_missing() -> bool:
     except ImportError:
         return True
     return False
-
-
-def header_stamp_ns(data: bytes) -> int:
-    """The stamp that opens a Clock or a Header-first message (int32 sec, uint32 nanosec after the
-    4-byte CDR encapsulation header)."""
-    end = "<" if data[1] & 1 else ">"
-    sec, nanosec = struct.unpack_from(end + "iI", data, 4)
-    return sec * 1_000_000_000 + nanosec
-
-
-class TfDeriver:
-    """The link poses of the URDF a /robot_description carries, at each recorded /joint_states."""
-
-    def __init__(self):
-        self.poses: LinkPoses | None = None
-        self.names: list[str] = []
-        self.pending: list[tuple[bytes, int, int]] = []   # /joint_states received before /robot_description
-
-    def start(self, urdf_xml: str) -> None:
-        self.poses = LinkPoses(xml=urdf_xml)
-        self.names = [str(n) for n in self.poses.model.names[1:]]
-
-    def encode(self, msg) -> bytes | None:
-        """/tf of one state; None when its joints are not the URDF's."""
-        q = order_by_name(msg.name, msg.position, self.names)
-        return None if q is None else encode_tf(self.poses.moving_transforms(q), msg.stamp_ns)
-
-
-def get_message(type_name: str):
-    """``pkg/msg/Type`` -> the generated Python class."""
-    pkg, kind, name = type_name.split("/")
-    return getattr(importlib.import_module(f"{pkg}.{kind}"), name)
 
 
 def _qos_dict(q) -> dict:
