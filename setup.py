@@ -24,7 +24,13 @@ class BuildPyWithNativeStep(build_py):
             print(f"ftc_ros: compiled plant step not built ({exc}); the plant integrates in numpy")
 
 PACKAGE = "ftc_ros"
-NODES = ["plant_node", "controller_node", "trajectory_node", "recorder_node", "foxglove_node", "link_node"]
+# The one node list (ftc_ros/nodes/__init__.py imports nothing: read without the package's dependencies)
+_nodes: dict = {}
+exec(Path(__file__).with_name(PACKAGE).joinpath("nodes", "__init__.py").read_text(), _nodes)
+NODES = list(_nodes["NODES"])
+missing = [n for n in NODES if not Path(__file__).with_name(PACKAGE).joinpath("entry", n).is_file()]
+if missing:
+    raise SystemExit(f"setup.py: no launcher ftc_ros/entry/<name> for {missing}")
 
 setup(
     name=PACKAGE,

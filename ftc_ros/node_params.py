@@ -34,13 +34,16 @@ PLANT_EXTRA = {
     "summary_file": "",
     "safety.position_margin": SafeRange.POSITION_MARGIN,
     "safety.velocity_factor": SafeRange.VELOCITY_FACTOR,
+    "wait_for_recorder": True,
+    "recorder_lead": 200,
+    "max_real_time_factor": 0.0,
     "fault.onset_mode": "absolute",
     "actuator.saturate": False,
     "actuator.effort_limits": [0.0],
     **SENSOR_DEFAULTS,
 }
 PLANT_READ_ONLY = ("mode", "control_period", "integration_step", "initial_positions", "robot_description_file",
-                   "summary_file", "thread_priority", "realtime_policy")
+                   "summary_file", "thread_priority", "realtime_policy", "wait_for_recorder", "recorder_lead")
 CONTROLLER_EXTRA = {"robot_description_file": "", "switch_blend_time": 0.1, "publish_signals": True,
                     "signal_decimation": 10, "max_effort": 1.0e6, "thread_priority": 50, **DETECTION_DEFAULTS}
 CONTROLLER_READ_ONLY = ("control_period", "robot_description_file", "thread_priority")

@@ -82,6 +82,10 @@ def check(rules: dict[str, Rule], flat: dict[str, Any], names: Iterable[str] | N
             raise ParamError(name, flat[name], rule.allowed)
 
 
+PRIORITY = Rule("an integer in 0..99", lambda x: isinstance(x, int) and not isinstance(x, bool) and 0 <= x <= 99,
+                "SCHED_FIFO priority of the process in realtime runs (as ros2_control's); a lockstep run takes "
+                "normal priority; 0 = normal scheduling")
+
 PLANT_RULES: dict[str, Rule] = {
     "mode": choice(("lockstep", "realtime"), "lockstep: one period per answered state; realtime: wall clock"),
     "duration": at_least(0.0, "sim time after which the node exits with code 0; 0 = run until stopped", "s"),
@@ -95,9 +99,7 @@ PLANT_RULES: dict[str, Rule] = {
     "republish_period": at_least(0.01, "lockstep: wall time after which an unanswered state is re-sent and "
                                        "the stall reported", "s", hi=3600.0),
     "clock_period": at_least(0.0, "sim time between /clock messages; 0 = every control period", "s", hi=3600.0),
-    "thread_priority": Rule("an integer in 0..99", lambda x: isinstance(x, int) and not isinstance(x, bool)
-                            and 0 <= x <= 99, "SCHED_FIFO priority of the process (as ros2_control's); 0 = normal "
-                                              "scheduling"),
+    "thread_priority": PRIORITY,
     "realtime_policy": choice(("slip", "catch_up"), "realtime, after a stall of the plant itself: slip = step one "
                                                     "period and let sim time fall behind the wall clock; catch_up = "
                                                     "integrate every missed period under the held command"),
@@ -105,6 +107,12 @@ PLANT_RULES: dict[str, Rule] = {
     "safety.position_margin": at_least(0.0, "brake when a joint passes its URDF limit by more than this", "rad",
                                        strict=True),
     "safety.velocity_factor": at_least(1.0, "brake when a joint's speed exceeds this times its URDF limit"),
+    "wait_for_recorder": boolean("lockstep: do not run more than recorder_lead periods ahead of a recorder on the "
+                                 "graph (/recorder/progress): every message of the run is in the bag"),
+    "recorder_lead": Rule("an integer in 1..1000", lambda x: isinstance(x, int) and not isinstance(x, bool)
+                          and 1 <= x <= 1000, "lockstep: periods the plant may run ahead of the recorder"),
+    "max_real_time_factor": at_least(0.0, "lockstep: sim time advances at most this many times wall time (like "
+                                          "Gazebo's real-time factor); 0 = as fast as possible", hi=1e6),
     "fault.onset_mode": choice(("absolute", "relative"), "absolute: onset = fault.onset; relative: onset = now + "
                                                          "fault.onset, when set"),
     "actuator.saturate": boolean("saturate the delivered torque at actuator.effort_limits"),
@@ -120,9 +128,7 @@ CONTROLLER_RULES: dict[str, Rule] = {
                                        "this time", "s", hi=3600.0),
     "publish_signals": boolean("publish the law's internal signals on /controller/..."),
     "signal_decimation": integer_at_least(1, "publish the signals every N-th step (10: 100 Hz at 1 ms)"),
-    "thread_priority": Rule("an integer in 0..99", lambda x: isinstance(x, int) and not isinstance(x, bool)
-                            and 0 <= x <= 99, "SCHED_FIFO priority of the process (as ros2_control's); 0 = normal "
-                                              "scheduling"),
+    "thread_priority": PRIORITY,
     "max_effort": at_least(0.0, "refuse the law's own output beyond this |torque| (and any non-finite one): "
                                 "publish nothing, say so", "Nm", strict=True),
     "detection.enabled": boolean("fault detection from the law's estimate, on /controller/diagnostics"),

@@ -330,3 +330,68 @@ class PlantRun:
                            "latency_max_ms": float(lat.max()), "latency_samples": int(lat.size)}
             self._stats_at = now
         return self._stats
+
+
+class LockstepGate:
+    """When a lockstep plant may publish its next state, besides the controller's answer.
+
+    - **The recorder** (``wait_for_recorder``): a recorder on the graph acknowledges, on
+      ``/recorder/progress``, the newest state it has written; the plant publishes state k only
+      while k <= acknowledged + ``lead``. No writer then holds more than ``lead`` periods that the
+      recorder has not taken, so no queue overflows whatever the load: the bag is complete by
+      construction. The gate waits from the first acknowledgement (or from the start, when a
+      recorder is on the graph then) until the recorder leaves the graph.
+    - **The pace** (``max_real_time_factor``, like Gazebo's real-time factor): state k is not
+      published before ``k Ts / factor`` wall seconds from the start; 0 = as fast as possible.
+
+    Neither changes a number of the run: they only decide when the next state goes out.
+    """
+
+    def __init__(self, wait_for_recorder: bool, lead: int, max_real_time_factor: float, period: float):
+        self.enabled, self.lead, self.period = bool(wait_for_recorder), int(lead), float(period)
+        self.factor = float(max_real_time_factor)
+        self.waits_for_recorder = False
+        self.acked_k = -1
+        self.wall0: float | None = None
+        self.k0 = 0
+        self.counts = {"recorder_waits": 0, "pace_waits": 0}
+        self._held_for: str | None = None
+
+    def start(self, wall: float, recorder_present: bool) -> None:
+        """The run's first state goes out at ``wall``; with a recorder on the graph, wait for it."""
+        self.wall0 = wall
+        self.waits_for_recorder = self.enabled and (recorder_present or self.waits_for_recorder)
+
+    def acknowledged(self, stamp_ns: int) -> None:
+        """The recorder has every state up to ``stamp_ns`` (a recorder exists: wait for it from now)."""
+        self.acked_k = max(self.acked_k, int(round(stamp_ns / seconds_to_ns(self.period))))
+        self.waits_for_recorder = self.enabled or self.waits_for_recorder
+
+    def recorder_gone(self) -> None:
+        self.waits_for_recorder = False
+
+    def set_pace(self, factor: float, k: int, wall: float) -> None:
+        """A new real-time factor from state ``k`` on (no burst to make up for the old pace)."""
+        self.factor, self.k0, self.wall0 = float(factor), k, wall
+
+    def holds(self, k: int, wall: float) -> bool:
+        """True while state ``k`` must wait (counted once per wait and reason)."""
+        reason = None
+        if self.waits_for_recorder and k > self.acked_k + self.lead:
+            reason = "recorder_waits"
+        elif self.wait_s(k, wall) > 0:
+            reason = "pace_waits"
+        if reason is not None and self._held_for != f"{reason}{k}":
+            self._held_for = f"{reason}{k}"
+            self.counts[reason] += 1
+        return reason is not None
+
+    def wait_s(self, k: int, wall: float) -> float:
+        """Wall seconds until the pace lets state ``k`` out (0 when it may go now)."""
+        if self.factor <= 0 or self.wall0 is None:
+            return 0.0
+        return max(0.0, self.wall0 + (k - self.k0) * self.period / self.factor - wall)
+
+    def summary(self) -> dict:
+        return {"wait_for_recorder": self.waits_for_recorder, "recorder_acknowledged_k": self.acked_k,
+                "max_real_time_factor": self.factor, **self.counts}

@@ -21,12 +21,9 @@ def _label(run: dict) -> str:
 
 
 def _cell(run: dict, joint: str) -> str:
+    """The run's own MSE (a bag's number over ROS, the single run in simulate) / the paper's (ratio)."""
     ours = run["mse"][joint]
-    spread = run.get("ensemble", {})
     text = number(ours)
-    if spread.get("shown"):   # the number is the ensemble's mean, and so is the ratio below
-        ours = spread["mean"][joint]
-        text = f"{number(ours)} ± {number(spread['std'][joint], '.1e')}"
     if not run.get("comparable_to_paper", True):
         return f"{text} / not compared"
     paper = TABLE2.get(run["control_law"], {}).get(joint)
@@ -35,17 +32,30 @@ def _cell(run: dict, joint: str) -> str:
     return f"{text} / {paper:.3e} (x{ours / paper:.2g})"
 
 
+def _ensemble_cell(run: dict, joint: str) -> str:
+    spread = run.get("ensemble", {})
+    if not spread.get("shown"):
+        return "-"
+    return f"{number(spread['mean'][joint])} ± {number(spread['std'][joint], '.1e')}"
+
+
 def table2_markdown(runs: list[dict]) -> str:
     """Table 2 layout: one row per joint, per law our MSE and the paper's, and their ratio.
 
-    A run that is not the paper's scenario (``comparable_to_paper`` false) is not set against the
-    printed value; the notes under the table say why. A law whose MSE is not defined to the
-    printed precision (``ensemble.shown``) shows the ensemble mean ± standard deviation.
+    The MSE is the run's own (over ROS: the bag's). A law whose MSE is not defined to the printed
+    precision (``ensemble.shown``) gets a separate, labelled column: the mean ± standard
+    deviation of its in-process ensemble. A run that is not the paper's scenario
+    (``comparable_to_paper`` false) is not set against the printed value; the notes under the
+    table say why.
     """
     joints = list(runs[0]["mse"]) if runs else []
-    rows = ["| joint | " + " | ".join(f"{_label(r)} (ours / paper)" for r in runs) + " |",
-            "| --- |" + " --- |" * len(runs)]
-    rows += [f"| {j} | " + " | ".join(_cell(r, j) for r in runs) + " |" for j in joints]
+    columns = []   # (header, cell function)
+    for r in runs:
+        columns.append((f"{_label(r)} (ours / paper)", lambda j, r=r: _cell(r, j)))
+        if r.get("ensemble", {}).get("shown"):
+            columns.append((f"{_label(r)} ensemble (mean ± sd)", lambda j, r=r: _ensemble_cell(r, j)))
+    rows = ["| joint | " + " | ".join(h for h, _ in columns) + " |", "| --- |" + " --- |" * len(columns)]
+    rows += [f"| {j} | " + " | ".join(cell(j) for _, cell in columns) + " |" for j in joints]
     notes = table2_notes(runs)
     return "\n".join(rows + ([""] + notes if notes else []))
 
@@ -59,11 +69,14 @@ def table2_notes(runs: list[dict]) -> list[str]:
             more = len(r.get("paper_differences", [])) - 6
             notes.append(f"- {_label(r)}: not the paper's scenario, so not compared with its Table 2: {why}"
                          + (f" (and {more} more)" if more > 0 else ""))
+        if r.get("lost"):
+            notes.append(f"- {_label(r)}: the bag misses messages ({'; '.join(r['lost'])}); the MSE is over what "
+                         "was recorded")
         spread = r.get("ensemble", {})
         if spread.get("shown"):
-            notes.append(f"- {_label(r)}: mean ± standard deviation over {spread['runs']} in-process runs with "
-                         f"q(0) perturbed by {spread['perturbation']:g} rad (seed {spread['seed']}); the single "
-                         f"run's MSE is not defined to the printed precision (largest relative spread "
+            notes.append(f"- {_label(r)} ensemble: mean ± standard deviation over {spread['runs']} in-process runs "
+                         f"with q(0) perturbed by {spread['perturbation']:g} rad (seed {spread['seed']}); the "
+                         f"single run's MSE is not defined to the printed precision (largest relative spread "
                          f"{spread['max_relative_std']:.1e})")
     return notes
 

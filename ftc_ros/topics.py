@@ -31,3 +31,7 @@ RUN_TOPICS = {
 DERIVED_TOPICS = {"/tf": "tf2_msgs/msg/TFMessage", "/tf_static": "tf2_msgs/msg/TFMessage"}
 #: Transient local topics: a late subscriber gets the last sample.
 LATCHED_TOPICS = ("/reference", "/robot_description")
+
+#: The recorder's acknowledgement (std_msgs/Header, stamp = the newest /joint_states it has
+#: written): a lockstep plant does not run more than ``recorder_lead`` periods ahead of it.
+RECORDER_PROGRESS = "/recorder/progress"

@@ -1,12 +1,13 @@
 """Test helper: an isolated ROS 2 graph of real node processes, and an observer node in this process.
 
-Every Graph gets its own ROS_DOMAIN_ID (discovery on localhost only), so tests that run at
-the same time never hear each other.
+Every Graph reserves its own ROS_DOMAIN_ID through the project's graph runner
+(:class:`ftc_ros.cli.graph.DomainLease`: a lock file per domain, so tests and experiments that
+run at the same time never share one; discovery on localhost only). Waits are on conditions with
+deadlines, and a node that dies while a test waits fails it with the node's log.
 """
 
 from __future__ import annotations
 
-import itertools
 import os
 import threading
 import time
@@ -19,11 +20,10 @@ from rclpy.parameter import Parameter, parameter_value_to_python
 from rclpy.parameter_client import AsyncParameterClient
 from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy
 
-from ftc_ros.cli.procs import graph_env, start_node, stop
+from ftc_ros.cli.graph import DomainLease, GraphRunner
 from ftc_ros.nodes.common import REFERENCE_QOS
 
 os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
-_DOMAINS = itertools.count((os.getpid() * 7) % 60 + 1)
 OBSERVE_QOS = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_ALL)
 
 
@@ -31,10 +31,10 @@ class Graph:
     """Start nodes with ``start``; watch topics with ``watch``; stop everything on exit."""
 
     def __init__(self, tmp: Path):
-        self.domain = next(_DOMAINS) % 100 + 1
-        self.env = graph_env(self.domain)
+        self.runner = GraphRunner(tmp, DomainLease.reserve(), label="test graph")   # never the environment's
+        self.domain, self.env = self.runner.domain, self.runner.env
         self.tmp = tmp
-        self.procs: dict[str, object] = {}
+        self.procs = self.runner.procs   # role -> process; roles are "<node>#<n>"
         self.context = rclpy.Context()
         rclpy.init(context=self.context, domain_id=self.domain)
         self.node = rclpy.create_node("test_observer", context=self.context)
@@ -56,11 +56,21 @@ class Graph:
                 raise
 
     def start(self, name: str, *args: str):
-        log = self.tmp / f"{name}-{len([k for k in self.procs if k.startswith(name)])}.log"
-        proc = start_node(name, list(args), self.env, log)
-        self.procs[f"{name}#{proc.pid}"] = proc
-        proc.log_path = log
+        n = len([k for k in self.procs if k.startswith(name + "#")])
+        proc = self.runner.start(f"{name}#{n}", name, list(args), self.tmp / f"{name}-{n}.log")
+        proc.log_path = self.runner.logs[f"{name}#{n}"]
         return proc
+
+    def start_loop(self, law: str = "ftsmc", plant: tuple[str, ...] = (), controller: tuple[str, ...] = (),
+                   trajectory: tuple[str, ...] = (), observers: int = 0, duration: float = 0.0):
+        """Trajectory and controller (sim time), then the plant waiting for the controller and
+        ``observers`` subscriptions of this test (``watch`` them first); returns (controller, plant)."""
+        sim = ("-p", "use_sim_time:=true")
+        self.start("trajectory_node", *sim, *trajectory)
+        ctrl = self.start("controller_node", *sim, "-p", f"control_law:={law}", *controller)
+        plant_proc = self.start("plant_node", "-p", f"duration:={duration}", "-p",
+                                f"wait_for_subscribers:={1 + observers}", *plant)
+        return ctrl, plant_proc
 
     def watch(self, topic: str, msg_type, arrivals: list | None = None) -> list:
         """Collect messages of ``topic``; with ``arrivals``, also their arrival times (monotonic s)."""
@@ -79,7 +89,9 @@ class Graph:
         with self.lock:
             return self.node.create_publisher(msg_type, topic, OBSERVE_QOS)
 
-    def wait_for(self, predicate, timeout: float = 30.0, what: str = "condition") -> None:
+    def wait_for(self, predicate, timeout: float = 60.0, what: str = "condition") -> None:
+        """Until ``predicate()``, within a deadline generous for a busy machine (a condition, never a
+        measure of speed)."""
         deadline = time.monotonic() + timeout
         while time.monotonic() < deadline:
             if predicate():
@@ -87,27 +99,28 @@ class Graph:
             time.sleep(0.02)
         raise AssertionError(f"timed out after {timeout} s waiting for {what}\n{self.logs()}")
 
+    def _answer(self, fut, what: str, timeout: float = 30.0):
+        deadline = time.monotonic() + timeout
+        while not fut.done() and time.monotonic() < deadline:
+            time.sleep(0.005)
+        assert fut.done(), f"no answer within {timeout:g} s: {what}"
+        return fut.result()
+
     def set_params(self, node_name: str, **values) -> list:
         """Set parameters one by one (as ``ros2 param set`` does); returns the SetParametersResults."""
         client = AsyncParameterClient(self.node, node_name)
-        assert client.wait_for_services(timeout_sec=20), f"{node_name} parameter services not found"
+        assert client.wait_for_services(timeout_sec=60), f"{node_name} parameter services not found"
         results = []
         for name, value in values.items():
             fut = client.set_parameters([Parameter(name.replace("__", "."), value=value)])
-            deadline = time.monotonic() + 10
-            while not fut.done() and time.monotonic() < deadline:
-                time.sleep(0.005)
-            assert fut.done(), f"no answer from {node_name} setting {name}"
-            results.append(fut.result().results[0])
+            results.append(self._answer(fut, f"{node_name} setting {name}").results[0])
         return results
 
     def get_param(self, node_name: str, name: str):
         client = AsyncParameterClient(self.node, node_name)
-        assert client.wait_for_services(timeout_sec=20)
+        assert client.wait_for_services(timeout_sec=60), f"{node_name} parameter services not found"
         fut = client.get_parameters([name])
-        while not fut.done():
-            time.sleep(0.005)
-        return parameter_value_to_python(fut.result().values[0])
+        return parameter_value_to_python(self._answer(fut, f"{node_name} getting {name}").values[0])
 
     def logs(self) -> str:
         out = []
@@ -117,7 +130,7 @@ class Graph:
         return "\n".join(out)
 
     def close(self):
-        stop(list(self.procs.values()))
+        self.runner.close()   # every process stopped, the domain released
         self._stop = True
         self.thread.join(timeout=2)
         self.executor.shutdown()

@@ -31,8 +31,7 @@ def experiment(out: Path, *args: str, env=None, timeout=240):
 @pytest.fixture(scope="module")
 def recorded(tmp_path_factory):
     out = tmp_path_factory.mktemp("exp")
-    res = experiment(out, "--laws", "aftc_stsmc", "--duration", str(DURATION), "--set", f"fault.onset={ONSET}",
-                     "--domain-id", str(os.getpid() % 50 + 120))
+    res = experiment(out, "--laws", "aftc_stsmc", "--duration", str(DURATION), "--set", f"fault.onset={ONSET}")
     assert res.returncode == 0, res.stderr[-3000:]
     return out, res
 
@@ -172,8 +171,8 @@ def test_sigkill_leaves_a_readable_file_up_to_the_last_chunk(graph, tmp_path):
 def test_experiment_with_a_crashing_child_fails_and_leaves_no_process(tmp_path):
     marker = f"ftc-test-{os.getpid()}-{time.time_ns()}"
     env = dict(os.environ, FTC_TEST_MARKER=marker)
-    res = experiment(tmp_path, "--laws", "ftsmc", "--duration", "1", "--set", "ftsmc.lam=[0.6, 0.6]",
-                     "--domain-id", str(os.getpid() % 50 + 170), env=env, timeout=120)
+    res = experiment(tmp_path, "--laws", "ftsmc", "--duration", "1", "--set", "ftsmc.lam=[0.6, 0.6]", env=env,
+                     timeout=120)
     assert res.returncode != 0
     assert "controller_node" in res.stderr and "exit code 2" in res.stderr and "ftsmc.lam" in res.stderr
     time.sleep(0.5)
@@ -211,7 +210,7 @@ def test_the_run_says_what_made_it(recorded):
     assert "--laws aftc_stsmc" in prov["command"] and f"--set fault.onset={ONSET}" in prov["command"]
     assert prov["overrides"] == {"fault.onset": ONSET} and run_yaml["overrides"] == [f"fault.onset={ONSET}"]
     assert prov["urdf_sha256"] == hashlib.sha256(Path(prov["urdf"]).read_bytes()).hexdigest()
-    assert prov["ros_domain_id"] == str(os.getpid() % 50 + 120) and prov["machine"]["cpus"] >= 1
+    assert 1 <= int(prov["ros_domain_id"]) <= 101 and prov["machine"]["cpus"] >= 1
     assert prov["git_commit"] is None or len(prov["git_commit"]) >= 40
     bag_prov = yaml.safe_load(read_metadata(out / "aftc_stsmc" / "bag")["ftc_ros"]["provenance"])
     assert bag_prov["command"] == prov["command"]

@@ -20,7 +20,7 @@ from diagnostic_msgs.msg import DiagnosticArray
 from sensor_msgs.msg import JointState
 
 from ftc_ros.bag.reader import BagError, check_bag, read_run
-from ftc_ros.cli.procs import NODE_MODULES
+from ftc_ros.nodes import NODES as NODE_MODULES
 from ftc_ros.nodes.common import from_stamp
 
 SIM = ("-p", "use_sim_time:=true")
@@ -185,7 +185,7 @@ def test_experiment_names_a_killed_node_and_leaves_no_process(tmp_path):
     marker = f"ftc-kill-{os.getpid()}-{time.time_ns()}"
     env = dict(os.environ, FTC_TEST_MARKER=marker)
     proc = subprocess.Popen([sys.executable, "-m", "ftc_ros.cli", "experiment", "--out", str(tmp_path), "--laws",
-                             "ftsmc", "--duration", "30", "--domain-id", str(os.getpid() % 40 + 60)], env=env,
+                             "ftsmc", "--duration", "30"], env=env,
                             stderr=subprocess.PIPE, text=True)
     summary = tmp_path / "ftsmc" / "plant_summary.json"
     deadline = time.monotonic() + 90

@@ -8,8 +8,9 @@ from pathlib import Path
 
 import pytest
 
+from ftc_ros.nodes import NODES  # the one node list
+
 ROOT = Path(__file__).resolve().parent.parent
-NODES = ["plant_node", "controller_node", "trajectory_node", "recorder_node"]
 PREFIX = Path(sys.prefix)
 
 

@@ -24,6 +24,8 @@ from rclpy.parameter import Parameter  # noqa: E402
 from rclpy.serialization import serialize_message  # noqa: E402
 from sensor_msgs.msg import JointState  # noqa: E402
 
+from ftc_ros.cli.graph import DomainLease  # noqa: E402
+
 EXAMPLES = int(os.environ.get("FTC_ROS_HYPOTHESIS_EXAMPLES", "200"))
 JOINTS = ["joint1", "joint2", "joint3"]
 SETTINGS = settings(max_examples=EXAMPLES, deadline=None, derandomize=True,
@@ -32,11 +34,12 @@ SETTINGS = settings(max_examples=EXAMPLES, deadline=None, derandomize=True,
 
 @pytest.fixture(scope="module")
 def ros():
+    lease = DomainLease.reserve()   # in-process nodes only, but on a domain of their own all the same
     context = rclpy.Context()
-    rclpy.init(args=["--ros-args", "-p", "republish_period:=30.0"], context=context,
-               domain_id=(os.getpid() * 13) % 90 + 110)
+    rclpy.init(args=["--ros-args", "-p", "republish_period:=30.0"], context=context, domain_id=lease.domain)
     yield context
     rclpy.shutdown(context=context)
+    lease.release()
 
 
 def _build(ros, cls):
@@ -127,7 +130,8 @@ def plant_allows(name, value, current) -> bool:
     simple = {
         "duration": lambda: 0 <= v <= 1e9, "command_timeout": lambda: 0 < v <= 3600,
         "republish_period": lambda: 0.01 <= v <= 3600, "wait_for_subscribers": lambda: v >= 0,
-        "clock_period": lambda: 0 <= v <= 3600, "safety.position_margin": lambda: 0 < v <= 1e9,
+        "clock_period": lambda: 0 <= v <= 3600, "max_real_time_factor": lambda: 0 <= v <= 1e6,
+        "safety.position_margin": lambda: 0 < v <= 1e9,
         "safety.velocity_factor": lambda: 1 <= v <= 1e9, "fault.onset_mode": lambda: v in ("absolute", "relative"),
         "fault.enabled": lambda: True, "uncertainty.enabled": lambda: True, "fault.joint": lambda: v in JOINTS,
         "fault.onset": lambda: fin(v),

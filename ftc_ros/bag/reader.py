@@ -6,6 +6,7 @@ The bag is read with the plain ``mcap`` reader and decoded with the nodes' own C
 
 from __future__ import annotations
 
+import json
 from collections import defaultdict
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -19,6 +20,7 @@ from ..cdr import CdrError, parse_joint_state, parse_joint_trajectory
 from ..messages import ReferenceBook, order_by_name
 from ..metrics import RunSeries
 from ..topics import SIGNAL_TOPICS
+from .completeness import holes
 
 NS = 1_000_000_000
 TOPIC_TO_SIGNAL = {f"/controller/{v}": k for k, v in SIGNAL_TOPICS.items()}
@@ -95,14 +97,34 @@ class BagRun(RunSeries):
     counts: dict[str, int] = field(default_factory=dict)
     params: dict = field(default_factory=dict)
     events: list = field(default_factory=list)
+    lost: list = field(default_factory=list)   # what the bag misses (check_complete), for the table's notes
 
     @property
     def provenance(self) -> dict:
         """What made the run (:mod:`ftc_ros.provenance`), as the recorder stored it."""
         return yaml.safe_load(self.metadata.get("ftc_ros", {}).get("provenance", "") or "{}") or {}
 
+    @property
+    def completeness(self) -> dict | None:
+        """Expected against recorded per topic, as the recorder measured it (None: not recorded, e.g.
+        a bag of an older version or a killed recorder's)."""
+        text = self.metadata.get("ftc_ros", {}).get("completeness")
+        return json.loads(text) if text else None
+
     def summary(self, source: str | None = None) -> dict:
-        return super().summary(source or self.source)
+        out = super().summary(source or self.source)
+        out["completeness"] = self.completeness
+        return out
+
+    def check_complete(self, allow_gaps: bool = False) -> list[str]:
+        """Refuse (:class:`BagError`) a lockstep bag with a hole unless ``allow_gaps``; returns the
+        holes (what a realtime bag, or an allowed one, lost) for the table's notes."""
+        report = self.completeness or {}
+        lost = holes(report)
+        if lost and report.get("mode") == "lockstep" and not allow_gaps:
+            raise BagError(f"{self.source}: a lockstep bag with a hole: {'; '.join(lost)} (every message of a "
+                           "lockstep run should be there; --allow-gaps reports it anyway)")
+        return lost
 
 
 def read_run(bag: str | Path) -> BagRun:

@@ -87,6 +87,7 @@ class BagWriter:
         self.last_ns = 0
         self.closed = False
         self.run_metadata_written = False
+        self.custom_data: dict[str, str] = {}   # rosbag2's custom_data (string -> string) in metadata.yaml
         self.last_run_metadata: dict[str, str] | None = None
 
     def add_topic(self, name: str, type_name: str, qos_profiles: list[dict] | str, type_hash: str = "",
@@ -142,7 +143,7 @@ class BagWriter:
             "relative_file_paths": [self.path.name],
             "files": [{"path": self.path.name, "starting_time": {"nanoseconds_since_epoch": start},
                        "duration": {"nanoseconds": self.last_ns - start}, "message_count": total}],
-            "custom_data": {},
+            "custom_data": dict(self.custom_data),
         }}
 
     def close(self, run_metadata: dict[str, str] | None = None) -> None:

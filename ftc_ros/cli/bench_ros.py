@@ -25,8 +25,7 @@ from pathlib import Path
 
 import yaml
 
-from .experiment import read_summary
-from .procs import graph_env, start_node, stop
+from .graph import DomainLease, GraphRunner, graph_env, requested_domain, start_node, stop
 
 TICKS = os.sysconf("SC_CLK_TCK")
 
@@ -62,45 +61,31 @@ def cpu_seconds(pid: int) -> float:
 def run_loop(domain: int, out: Path, law: str = "nn_stsmc", duration: float = 4.0, plant_args: list[str] = (),
              record: bool = False, extra_env: dict | None = None, recorder_args: list[str] = (),
              controller_args: list[str] = (), live: bool = False) -> dict:
-    """One run of the graph, its logs (and bag) in ``out``; returns the plant's run summary (its
-    ``summary_file``: data, not log text), ``cpu`` (CPU s per node while the plant ran) and, with
-    ``record``, ``recorded`` (the bag's metadata.yaml message count) and ``bag``."""
-    env = graph_env(domain, extra_env)
-    out.mkdir(parents=True, exist_ok=True)
+    """One run of the graph on ``domain`` (held by the caller), its logs (and bag) in ``out``; returns the
+    plant's run summary (its ``summary_file``: data, not log text), ``cpu`` (CPU s per node while the
+    plant ran) and, with ``record``, ``recorded`` (the bag's metadata.yaml message count) and ``bag``."""
     summary_file, bag = out / "plant_summary.json", out / "bag"
-    procs = {"trajectory": start_node("trajectory_node", ["-p", "use_sim_time:=true"], env, out / "trajectory.log"),
-             "controller": start_node("controller_node", ["-p", "use_sim_time:=true", "-p", f"control_law:={law}",
-                                                          *controller_args], env, out / "controller.log")}
-    if record:
-        procs["recorder"] = start_node("recorder_node", ["-p", f"output:={bag}", *recorder_args], env,
-                                       out / "recorder.log")
-    client = None
-    if live:   # the live view with a client subscribed to every channel, as the Foxglove app with our layout
-        from ..live_client import LiveClient
-        port = free_port()
-        procs["foxglove"] = start_node("foxglove_node", ["-p", f"port:={port}"], env, out / "foxglove.log")
-        client = LiveClient(f"ws://127.0.0.1:{port}")
-        if not client.connected.wait(60):
-            raise RuntimeError(f"no live view:\n{(out / 'foxglove.log').read_text()[-2000:]}")
-    procs["plant"] = start_node("plant_node", ["-p", f"duration:={duration}", "-p",
-                                               f"wait_for_subscribers:={1 + record + live}", "-p",
-                                               f"summary_file:={summary_file}", *plant_args], env, out / "plant.log")
+    graph = GraphRunner(out, DomainLease.held(domain), extra_env, label=f"bench {law} run")
+    client, cpu = None, {}
     try:
-        deadline = time.monotonic() + 120 + 20 * duration
-        cpu = {}
-        while procs["plant"].poll() is None and time.monotonic() < deadline:
-            cpu = {name: cpu_seconds(p.pid) for name, p in procs.items()}   # the last sample before the end
-            time.sleep(0.2)
+        if live:   # the live view with a client subscribed to every channel, as the Foxglove app with our layout
+            from ..live_client import LiveClient
+            port = free_port()
+            graph.start("foxglove", "foxglove_node", ["-p", f"port:={port}"])
+            client = LiveClient(f"ws://127.0.0.1:{port}")
+            if not client.connected.wait(60):
+                raise RuntimeError(f"no live view:\n{graph.tail('foxglove', 40)}")
+        graph.start_run(law, controller=list(controller_args), observers=int(live),
+                        recorder=["-p", f"output:={bag}", *recorder_args] if record else None,
+                        plant=["-p", f"duration:={duration}", "-p", f"summary_file:={summary_file}", *plant_args])
+
+        def sample() -> None:   # the last CPU sample before the end
+            cpu.update({role: cpu_seconds(p.pid) for role, p in graph.procs.items()})
+        summary = graph.wait_plant(summary_file, duration, 120 + 20 * duration, on_tick=sample)
     finally:
-        stop([procs[k] for k in ("plant", "controller", "trajectory")])
-        if record:
-            stop([procs["recorder"]], timeout=30)
-        if live:
+        graph.stop()
+        if client is not None:
             client.close()
-            stop([procs["foxglove"]])
-    summary = read_summary(summary_file)
-    if not summary or summary.get("state") != "done":
-        raise RuntimeError(f"the plant did not finish its run:\n{(out / 'plant.log').read_text()[-2000:]}")
     summary["cpu"] = cpu
     if live:
         summary["live_messages"] = sum(len(v) for v in client.messages.values())
@@ -187,9 +172,15 @@ def replay(domain: int, bag: str, rate: float = 4.0) -> dict:
             "span": span, "wall": played["wall_s"], "target": span / rate}
 
 
-def run_ros_bench(domain: int = 60, duration: float = 5.0, realtime_s: float = 60.0, plot: Path | None = None) -> str:
-    with tempfile.TemporaryDirectory(prefix="ftc_ros_bench_") as tmp:
-        return _ros_bench(Path(tmp), domain, duration, realtime_s, plot)
+def run_ros_bench(duration: float = 5.0, realtime_s: float = 60.0, plot: Path | None = None) -> str:
+    """Every ROS benchmark, one graph after another on one domain: ROS_DOMAIN_ID when set, else a
+    free one reserved for the bench."""
+    lease = DomainLease.reserve(requested_domain())
+    try:
+        with tempfile.TemporaryDirectory(prefix="ftc_ros_bench_") as tmp:
+            return _ros_bench(Path(tmp), lease.domain, duration, realtime_s, plot)
+    finally:
+        lease.release()
 
 
 def _ros_bench(tmp: Path, domain: int, duration: float, realtime_s: float, plot: Path | None) -> str:
@@ -203,24 +194,24 @@ def _ros_bench(tmp: Path, domain: int, duration: float, realtime_s: float, plot:
     rt = echo_rate(domain)
     rows.append(f"| bare rclpy round trip (JointState ping-pong, 2 processes) | {rt:,.0f} | 1.00 |")
     for i, law in enumerate(("ftsmc", "nn_stsmc")):
-        r = run_loop(domain + 1 + i, tmp / f"lock{i}", law, duration)
+        r = run_loop(domain, tmp / f"lock{i}", law, duration)
         rows.append(f"| lockstep, `{law}` (3 processes) | {r['steps_per_s']:,.0f} | {r['steps_per_s'] / rt:.2f} |")
         cpu_rows.append(cpu_row(f"lockstep `{law}`, {r['steps_per_s']:,.0f} steps/s", r))
-    rt2 = echo_rate(domain + 9)
+    rt2 = echo_rate(domain)
     rows.append(f"| bare rclpy round trip again (drift check) | {rt2:,.0f} | {rt2 / rt:.2f} |")
     rows += ["", "| recorder (`nn_stsmc` lockstep), alternating pairs | without [steps/s] | with [steps/s] | "
              "slowdown | recorded msg/s |", "| --- | --- | --- | --- | --- |"]
     for i in range(3):
-        base = run_loop(domain + 20 + 2 * i, tmp / f"pair{i}a", "nn_stsmc", duration)
-        rec = run_loop(domain + 21 + 2 * i, tmp / f"pair{i}b", "nn_stsmc", duration, record=True)
+        base = run_loop(domain, tmp / f"pair{i}a", "nn_stsmc", duration)
+        rec = run_loop(domain, tmp / f"pair{i}b", "nn_stsmc", duration, record=True)
         rows.append(f"| pair {i + 1} | {base['steps_per_s']:,.0f} | {rec['steps_per_s']:,.0f} | "
                     f"{1 - rec['steps_per_s'] / base['steps_per_s']:.1%} | {rec['recorded'] / rec['wall_s']:,.0f} |")
         if i == 0:
             cpu_rows.append(cpu_row("lockstep `nn_stsmc` with recorder", rec))
-    rows += live_rows(domain + 40, tmp, duration, cpu_rows)
+    rows += live_rows(domain, tmp, duration, cpu_rows)
     figures = {}
     if realtime_s > 0:
-        r = run_loop(domain + 10, tmp / "rt", "nn_stsmc", realtime_s, ["-p", "mode:=realtime"], record=True)
+        r = run_loop(domain, tmp / "rt", "nn_stsmc", realtime_s, ["-p", "mode:=realtime"], record=True)
         f = figures["nn_stsmc"] = realtime_figures(r)
         cpu_rows.append(cpu_row(f"realtime `nn_stsmc` {realtime_s:g} s with recorder", r))
         rows += ["", f"Realtime at 1 kHz for {realtime_s:g} s (`nn_stsmc`, recorder on): {r['steps']} periods in "
@@ -232,18 +223,18 @@ def _ros_bench(tmp: Path, domain: int, duration: float, realtime_s: float, plot:
                  f"{r['brake_steps']}; {r['recorded']} messages recorded."]
         rows += ["", "| law | realtime 20 s: on time | p99 latency [ms] | MSE realtime / lockstep, joints 1-3 |",
                  "| --- | --- | --- | --- |"]
-        rows += realtime_mse_rows(domain + 40, tmp, figures)
-        rows += realtime_variant_rows(domain + 45, tmp)
+        rows += realtime_mse_rows(domain, tmp, figures)
+        rows += realtime_variant_rows(domain, tmp)
     rows += ["", "| recorder flood | sent | recorded | msg/s |", "| --- | --- | --- | --- |"]
-    for i, rate in enumerate((20_000.0, 40_000.0)):
-        fl = recorder_flood(domain + 50 + i, rate)
+    for rate in (20_000.0, 40_000.0):
+        fl = recorder_flood(domain, rate)
         rows.append(f"| JointState at {rate:,.0f} msg/s for 4 s | {fl['sent']:,} | {fl['recorded']:,} | "
                     f"{fl['rate']:,.0f} |")
-    paper = run_loop(domain + 60, tmp / "paper", "nn_stsmc", 20.0, record=True)
+    paper = run_loop(domain, tmp / "paper", "nn_stsmc", 20.0, record=True)
     rows += ["", "| `ftc-ros play` of a 20 s paper bag | messages | sent | received by a recorder | wall s | "
              "target s (span / rate) | off by |", "| --- | --- | --- | --- | --- | --- | --- |"]
     for rate in (2.0, 4.0):
-        pl = replay(domain + 61 + int(rate), paper["bag"], rate)
+        pl = replay(domain, paper["bag"], rate)
         rows.append(f"| `--rate {rate:g}` | {pl['messages']:,} | {pl['sent']:,} | {pl['received']:,} | "
                     f"{pl['wall']:.2f} | {pl['target']:.2f} | {100 * (pl['wall'] / pl['target'] - 1):+.1f} % |")
     avail2 = machine_availability(5.0)
@@ -268,8 +259,8 @@ def live_rows(domain: int, tmp: Path, duration: float, cpu_rows: list[str], pair
             "without [steps/s] | with [steps/s] | slowdown | messages to the client / s |",
             "| --- | --- | --- | --- | --- |"]
     for i in range(pairs):
-        base = run_loop(domain + 2 * i, tmp / f"live{i}a", "nn_stsmc", duration)
-        live = run_loop(domain + 2 * i + 1, tmp / f"live{i}b", "nn_stsmc", duration, live=True)
+        base = run_loop(domain, tmp / f"live{i}a", "nn_stsmc", duration)
+        live = run_loop(domain, tmp / f"live{i}b", "nn_stsmc", duration, live=True)
         rows.append(f"| pair {i + 1} | {base['steps_per_s']:,.0f} | {live['steps_per_s']:,.0f} | "
                     f"{1 - live['steps_per_s'] / base['steps_per_s']:.1%} | "
                     f"{live['live_messages'] / live['wall_s']:,.0f} |")
@@ -285,8 +276,8 @@ def realtime_mse_rows(domain: int, tmp: Path, figures: dict) -> list[str]:
     from ..scenario import Scenario
     from ..simulator import simulate
     rows = []
-    for i, law in enumerate(LAWS):
-        r = run_loop(domain + i, tmp / f"rt_{law}", law, 20.0, ["-p", "mode:=realtime"], record=True)
+    for law in LAWS:
+        r = run_loop(domain, tmp / f"rt_{law}", law, 20.0, ["-p", "mode:=realtime"], record=True)
         ours = read_run(r["bag"]).metrics()["mse"]
         lock = simulate(Scenario.paper(law)).metrics()["mse"]   # bit-identical to lockstep over ROS (tested)
         f = realtime_figures(r)
@@ -310,7 +301,7 @@ def realtime_variant_rows(domain: int, tmp: Path) -> list[str]:
                 ("`thread_priority:=0` (plant and controller)", ["-p", "thread_priority:=0"],
                  ["-p", "thread_priority:=0"])]
     for i, (label, plant_args, ctrl_args) in enumerate(variants):
-        r = run_loop(domain + i, tmp / f"variant{i}", "nn_stsmc", 20.0, ["-p", "mode:=realtime", *plant_args],
+        r = run_loop(domain, tmp / f"variant{i}", "nn_stsmc", 20.0, ["-p", "mode:=realtime", *plant_args],
                      record=True, controller_args=ctrl_args)
         ours, f = read_run(r["bag"]).metrics()["mse"], realtime_figures(r)
         ratios = " / ".join(f"{ours[j] / lock[j]:.3g}" for j in lock)

@@ -9,7 +9,6 @@ A child that dies makes the run stop with its log and a non-zero exit, with no p
 
 from __future__ import annotations
 
-import json
 import os
 import sys
 import time
@@ -18,30 +17,21 @@ from pathlib import Path
 import yaml
 
 from .. import jsonio, provenance
-from ..bag.reader import read_run
+from ..bag.reader import BagError, read_run
 from ..laws import LAWS
 from ..report import write_report
 from ..resources import default_params_file, default_urdf, robot_params_file, robot_urdf
 from ..scenario import load_params_file
 from ..tables import table2_markdown
 from .core_commands import add_ensembles, add_robot_option
+from .graph import ChildFailed, DomainBusy, DomainLease, GraphRunner, read_json, requested_domain, tail
 from .overrides import parse_overrides
-from .procs import graph_env, start_node, stop
-
-DOMAIN_DEFAULT = 42
 
 
-class ChildFailed(RuntimeError):
-    """A node process ended before its time."""
-
-
-def _tail(path: Path, lines: int = 15) -> str:
-    return "\n".join(path.read_text(errors="replace").splitlines()[-lines:]) if path.exists() else ""
-
-
-def run_law(law: str, out: Path, duration: float, params_file: Path, env: dict, timeout: float,
+def run_law(law: str, out: Path, duration: float, params_file: Path, lease: DomainLease, timeout: float,
             overrides: list[str] = (), provenance: dict | None = None, live: bool = False) -> Path:
-    """One recorded run of ``law``; returns the bag directory."""
+    """One recorded run of ``law`` on the leased domain (:class:`GraphRunner`); returns the bag directory.
+    A foreign publisher on the run's topics is an error of the run (:class:`ChildFailed`)."""
     run_dir = out / law
     run_dir.mkdir(parents=True, exist_ok=True)
     bag = run_dir / "bag"
@@ -53,89 +43,46 @@ def run_law(law: str, out: Path, duration: float, params_file: Path, env: dict, 
     meta.write_text(yaml.safe_dump({"control_law": law, "duration": duration, "params_file": str(params_file),
                                     "urdf": str(default_urdf()), "started": time.strftime("%Y-%m-%dT%H:%M:%S"),
                                     "overrides": list(overrides),
-                                    "provenance": {**(provenance or {}), "ros_domain_id": env["ROS_DOMAIN_ID"]}},
+                                    "provenance": {**(provenance or {}), "ros_domain_id": str(lease.domain)}},
                                    sort_keys=False))
     common = ["--params-file", str(params_file)]
     for item in overrides:
         name, _, value = item.partition("=")
         common += ["-p", f"{name}:={value}"]
-    logs = {name: run_dir / f"{name}.log" for name in ("recorder", "trajectory", "controller", "plant")}
-    procs = {}
+    summary_file = run_dir / "plant_summary.json"
+    summary_file.unlink(missing_ok=True)
+    graph = GraphRunner(run_dir, lease, label=f"{law} run")
     try:
-        ready = run_dir / "recorder.ready"
-        ready.unlink(missing_ok=True)
-        procs["recorder"] = start_node("recorder_node", ["-p", f"output:={bag}", "-p", f"metadata_file:={meta}",
-                                                         "-p", "use_sim_time:=true",
-                                                         "-p", f"ready_file:={ready}", "-p",
-                                                         "ready_topics:=[/joint_commands, /reference]"],
-                                       env, logs["recorder"])
-        procs["trajectory"] = start_node("trajectory_node", [*common, "-p", "use_sim_time:=true"], env,
-                                         logs["trajectory"])
-        procs["controller"] = start_node("controller_node", [*common, "-p", "use_sim_time:=true", "-p",
-                                                             f"control_law:={law}"], env, logs["controller"])
-        _wait_for_file(ready, procs, logs, law, timeout=60.0)   # the recorder has seen controller and trajectory
-        procs["plant"] = start_node("plant_node", [*common, "-p", f"duration:={duration}", "-p",
-                                                   f"wait_for_subscribers:={3 if live else 2}", "-p",
-                                                   f"summary_file:={run_dir / 'plant_summary.json'}"],
-                                    env, logs["plant"])
-        _wait_for_plant(law, procs, logs, duration, timeout, run_dir / "plant_summary.json")
+        graph.start_run(law, common, plant=["-p", f"duration:={duration}", "-p", f"summary_file:={summary_file}"],
+                        recorder=["-p", f"output:={bag}", "-p", f"metadata_file:={meta}"], observers=int(live))
+        summary = graph.wait_plant(summary_file, duration, timeout, show=True)
     finally:
-        order = [procs[k] for k in ("plant", "controller", "trajectory") if k in procs]
-        stop(order)
-        if "recorder" in procs:
-            stop([procs["recorder"]], timeout=30)
-    rc = procs["recorder"].returncode
+        graph.stop()
+    rc = graph.procs["recorder"].returncode
     if rc != 0:
-        raise ChildFailed(f"recorder_node exited with code {rc}; its log {logs['recorder']} ends:\n"
-                          f"{_tail(logs['recorder'])}")
+        raise ChildFailed(f"recorder_node exited with code {rc}; its log {graph.logs['recorder']} ends:\n"
+                          f"{graph.tail('recorder')}")
+    foreign = foreign_in_summary(summary)
+    if foreign:
+        raise ChildFailed(f"the {law} run was not alone on ROS_DOMAIN_ID {lease.domain}: {foreign}; its bag "
+                          f"{bag} mixes graphs and is not reported")
     return bag
 
 
-def _wait_for_file(path: Path, procs: dict, logs: dict, law: str, timeout: float) -> None:
-    """Until ``path`` exists; a node that dies meanwhile, or the timeout, stops the run."""
-    deadline = time.monotonic() + timeout
-    while not path.exists():
-        for name, p in procs.items():
-            if p.poll() is not None:
-                raise ChildFailed(f"{name}_node of the {law} run died (exit code {p.returncode}) while starting; "
-                                  f"its log {logs[name]} ends:\n{_tail(logs[name])}")
-        if time.monotonic() > deadline:
-            raise ChildFailed(f"the recorder of the {law} run did not see the controller and the trajectory in "
-                              f"{timeout:g} s:\n{_tail(logs['recorder'])}")
-        time.sleep(0.05)
+def foreign_in_summary(summary: dict) -> str:
+    """What the plant's summary says of other publishers of /joint_commands ("" when none)."""
+    commands = summary.get("command_publishers_seen") or summary.get("command_publishers") or []
+    states = summary.get("state_publishers_seen") or []
+    parts = []
+    if summary.get("foreign") or len(commands) > 1:
+        parts.append(f"{summary.get('foreign', 0)} foreign commands, publishers of /joint_commands seen at once: "
+                     f"{', '.join(commands) or 'unknown'}")
+    if len(states) > 1:
+        parts.append(f"publishers of /joint_states seen at once: {', '.join(states)}")
+    return "; ".join(parts)
 
 
-def read_summary(path: Path) -> dict | None:
-    """The plant's run summary (``summary_file``), None while there is none yet."""
-    try:
-        return json.loads(path.read_text())
-    except (OSError, ValueError):
-        return None
-
-
-def _wait_for_plant(law, procs, logs, duration, timeout, summary_file: Path) -> None:
-    """Until the plant is done; a node that dies stops the run, naming it and its log."""
-    start, shown = time.monotonic(), None
-    while True:
-        for name, p in procs.items():
-            rc = p.poll()
-            if rc is None or (name == "plant" and rc == 0):
-                continue
-            raise ChildFailed(f"{name}_node of the {law} run died (exit code {rc}); its log {logs[name]} ends:\n"
-                              f"{_tail(logs[name])}")
-        if procs["plant"].poll() == 0:
-            print(f"\r  {law}: {duration:g}/{duration:g} s of sim time done{' ' * 20}", file=sys.stderr)
-            return
-        summary = read_summary(summary_file) or {}
-        t = summary.get("time")
-        if t is not None and int(t) != shown:
-            shown = int(t)
-            held = f", held: {summary['hold_reason']}" if summary.get("state") == "held" else ""
-            print(f"\r  {law}: t = {t:5.1f}/{duration:g} s ({t / max(1e-9, time.monotonic() - start):.2f}x real "
-                  f"time){held}", end="", file=sys.stderr, flush=True)
-        if time.monotonic() - start > timeout:
-            raise ChildFailed(f"the {law} run did not finish in {timeout:g} s:\n{_tail(logs['plant'])}")
-        time.sleep(0.2)
+read_summary = read_json   # the plant's run summary (``summary_file``), None while there is none yet
 
 
 def cmd_experiment(args) -> int:
@@ -159,65 +106,68 @@ def cmd_experiment(args) -> int:
                                 urdf=robot_urdf(overrides.get("robot_description_file")))
     duration = args.duration if args.duration is not None else float(load_params_file(params_file)["duration"])
     out = Path(args.out)
-    env = graph_env(args.domain_id)
+    try:   # a graph no one else is on: the user's ROS_DOMAIN_ID, or a free one reserved for this run
+        lease = DomainLease.reserve(requested_domain(args.domain_id))
+    except DomainBusy as exc:
+        raise ValueError(str(exc)) from None
     bags = []
     try:
-        viewer = start_live_view(args, out, env) if args.live else None
+        viewer = start_live_view(args, out, lease) if args.live else None
+        try:
+            _run_laws(laws, out, duration, params_file, lease, args, record, bags, viewer is not None)
+        finally:
+            if viewer is not None:
+                viewer.close()
     except ChildFailed as exc:
-        print(f"ftc-ros experiment: {exc}", file=sys.stderr)
+        print(f"\nftc-ros experiment: {exc}", file=sys.stderr)
         return 1
-    try:
-        code = _run_laws(args, laws, out, duration, params_file, env, record, bags, viewer)
     finally:
-        if viewer is not None:
-            stop([viewer])
-    if code:
-        return code
+        lease.release()
+    record["ros_domain_id"] = str(lease.domain)
     return _report(args, bags, out, duration, params_file, overrides, record)
 
 
-def start_live_view(args, out: Path, env: dict):
+def start_live_view(args, out: Path, lease: DomainLease) -> GraphRunner:
     """foxglove_node for the whole experiment (each law's run in turn, on the same graph)."""
-    out.mkdir(parents=True, exist_ok=True)
-    viewer = start_node("foxglove_node", ["-p", f"port:={args.port}", "-p", "use_sim_time:=true"], env,
-                        out / "foxglove.log")
-    deadline = time.monotonic() + 30
-    while "serving the graph" not in (out / "foxglove.log").read_text(errors="replace"):
-        if viewer.poll() is not None or time.monotonic() > deadline:
-            stop([viewer])
-            raise ChildFailed(f"foxglove_node did not start; its log ends:\n{_tail(out / 'foxglove.log')}")
-        time.sleep(0.1)
+    viewer = GraphRunner(out, lease, label="live view")
+    viewer.start("foxglove", "foxglove_node", ["-p", f"port:={args.port}", "-p", "use_sim_time:=true"])
+    try:
+        viewer.wait_until(lambda: "serving the graph" in tail(viewer.logs["foxglove"], 50), 30,
+                          "foxglove_node to serve the graph", period=0.1)
+    except ChildFailed:
+        viewer.close()
+        raise
     print(f"live view: open Foxglove, connect to ws://localhost:{args.port} (layout: share/ftc_ros/foxglove/"
           "ftc_ros.json)", file=sys.stderr, flush=True)
     return viewer
 
 
-def _run_laws(args, laws, out, duration, params_file, env, record, bags, viewer) -> int:
+def _run_laws(laws, out, duration, params_file, lease, args, record, bags, live: bool) -> None:
     for i, law in enumerate(laws):
+        how = "the domain you set" if lease.requested else "reserved for this run"
         print(f"[{i + 1}/{len(laws)}] {law}: plant, trajectory, controller and recorder on ROS_DOMAIN_ID "
-              f"{args.domain_id}", file=sys.stderr, flush=True)
-        try:
-            bags.append(run_law(law, out, duration, params_file, env, args.timeout, args.set or [],
-                                {**record, "ros_domain_id": str(args.domain_id)}, live=viewer is not None))
-        except ChildFailed as exc:
-            print(f"\nftc-ros experiment: {exc}", file=sys.stderr)
-            return 1
-    return 0
+              f"{lease.domain} ({how})", file=sys.stderr, flush=True)
+        bags.append(run_law(law, out, duration, params_file, lease, args.timeout, args.set or [],
+                            {**record, "ros_domain_id": str(lease.domain)}, live=live))
 
 
 def _report(args, bags, out, duration, params_file, overrides, record) -> int:
     runs = {}
     for bag in bags:
         run = read_run(bag)
+        try:
+            run.lost = run.check_complete()
+        except BagError as exc:   # a lockstep bag with a hole: the run failed, its numbers are not shown
+            print(f"ftc-ros experiment: {exc}", file=sys.stderr)
+            return 1
         runs[run.law] = run
-    summaries = [r.summary() for r in runs.values()]
+    summaries = [{**r.summary(), "lost": r.lost} for r in runs.values()]
     if args.ensemble:
         print(f"ensemble: {args.ensemble} in-process runs per law with q(0) perturbed by 1e-14 rad, for the spread "
               "of each MSE", file=sys.stderr, flush=True)
         sets = [{**load_params_file(params_file), "control_law": r.law, "duration": duration, **overrides}
                 for r in runs.values()]
         add_ensembles(summaries, sets, args.ensemble, 2 * os.cpu_count())
-    record["ros_domain_id"] = str(args.domain_id)
     report = write_report(runs, summaries, out, "ftc_ros: the paper's experiment over ROS 2", record)
     (out / "table2.json").write_text(jsonio.dumps({"runs": summaries}))
     print(f"\nTable 2 (MSE, rad^2), ours over ROS / paper ({summaries[0]['samples']} samples each):")
@@ -236,7 +186,9 @@ def register(sub) -> None:
     p.add_argument("--out", default="runs", help="output directory (default runs/)")
     p.add_argument("--duration", type=float, help="seconds of sim time (default: the params file's, 20)")
     p.add_argument("--params-file", help="ROS 2 parameter file for all nodes (default config/paper.yaml)")
-    p.add_argument("--domain-id", type=int, default=DOMAIN_DEFAULT, help="ROS_DOMAIN_ID of the run's graph")
+    p.add_argument("--domain-id", type=int, default=None,
+                   help="ROS_DOMAIN_ID of the run's graph (default: ROS_DOMAIN_ID when set, else a free domain "
+                        "in 1-101 reserved for this run)")
     p.add_argument("--timeout", type=float, default=900.0, help="wall seconds a run may take")
     p.add_argument("--set", action="append", metavar="NAME=VALUE",
                    help="a parameter for every node (-p NAME:=VALUE), e.g. --set fault.onset=2.0")

@@ -18,8 +18,9 @@ def cmd_report(args) -> int:
     for bag in args.bags:
         print(f"reading {bag} ...", file=sys.stderr, flush=True)
         run = read_run(bag)
+        run.lost = run.check_complete(args.allow_gaps)   # a lockstep hole: refused (rc 2) unless allowed
         runs[run.law if run.law not in runs else f"{run.law} ({bag})"] = run
-    summaries = [r.summary() for r in runs.values()]
+    summaries = [{**r.summary(), "lost": r.lost} for r in runs.values()]
     if args.plots:
         report = write_report(runs, summaries, Path(args.plots), "ftc_ros: runs read back from bags",
                               provenance.collect(sys.argv, program="ftc-ros", params_file=""))
@@ -41,5 +42,8 @@ def register(sub) -> None:
                                    "scenario, with the provenance the recorder stored.")
     p.add_argument("bags", nargs="+", metavar="BAG", help="bag directories or .mcap files")
     p.add_argument("--json", action="store_true", help="one JSON object, as in the interface contract")
+    p.add_argument("--allow-gaps", action="store_true",
+                   help="report a lockstep bag that misses messages (refused otherwise: exit 2, naming the topic, "
+                        "the count and the first missing stamp)")
     p.add_argument("--plots", metavar="DIR", help="write the figures (PNG 300 dpi, PDF, SVG) and report.md into DIR")
     p.set_defaults(func=cmd_report)

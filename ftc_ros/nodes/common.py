@@ -34,9 +34,12 @@ LATEST_QOS = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE, history
 #: What the plant takes from /joint_commands: a short queue, drained in full, so that one sender's
 #: flood cannot displace another sender's answer; the run's stamp rules discard what is old.
 COMMAND_QOS = QoSProfile(depth=64, reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST)
-#: /reference: late joiners (a restarted controller) get the latest windows.
-REFERENCE_QOS = QoSProfile(depth=4, reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST,
+#: /reference: late joiners (a restarted controller) get the latest windows; 16 windows (1.6 s of
+#: reference at the defaults) are more than a lockstep plant may run ahead of the recorder.
+REFERENCE_QOS = QoSProfile(depth=16, reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST,
                            durability=DurabilityPolicy.TRANSIENT_LOCAL)
+#: /recorder/progress: every acknowledgement counts until a newer one arrives.
+PROGRESS_QOS = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST)
 #: /clock as simulators publish it.
 CLOCK_QOS = QoSProfile(depth=1, reliability=ReliabilityPolicy.BEST_EFFORT, history=HistoryPolicy.KEEP_LAST)
 

@@ -66,7 +66,7 @@ class ControllerNode(Node):
         self.names = self.model.joint_names
         self.max_effort = flat["max_effort"]
         self.refused_outputs = 0
-        set_thread_priority(self, flat["thread_priority"])
+        self.priority = int(flat["thread_priority"])   # taken once the plant is seen running realtime
         self.ts = float(flat["control_period"])
         self.switcher = LawSwitcher(self.build_law(flat["control_law"], flat), flat["switch_blend_time"])
         self.publish_signals, self.decimation = flat["publish_signals"], max(1, int(flat["signal_decimation"]))
@@ -90,9 +90,21 @@ class ControllerNode(Node):
         self.signal_msgs: dict[str, JointState] = {}
         self.create_subscription(JointState, "/joint_states", self.on_state_bytes, LATEST_QOS, raw=True)
         self.create_subscription(JointTrajectory, "/reference", self.on_reference, REFERENCE_QOS, raw=True)
+        self.status_sub = self.create_subscription(DiagnosticArray, "/fault_status", self.on_plant_status, 10)
         self.add_on_set_parameters_callback(self.on_set_parameters)
         self.get_logger().info(f"control law {self.switcher.active.name} ({self.switcher.active.equations}), "
                                f"joints {self.names}, Ts = {self.ts} s")
+
+    def on_plant_status(self, msg: DiagnosticArray) -> None:
+        """SCHED_FIFO (``thread_priority``) once the plant says it runs ``realtime``: a lockstep loop
+        runs free, and real-time priority there only starves the recorder and the command line."""
+        for status in msg.status:
+            mode = next((kv.value for kv in status.values if kv.key == "mode"), None)
+            if status.name == "plant: run" and mode is not None:
+                if mode == "realtime":
+                    set_thread_priority(self, self.priority)
+                self.destroy_subscription(self.status_sub)   # the plant's mode is read-only: once is enough
+                return
 
     def build_law(self, name: str, flat: dict):
         return law_class(name)(self.model, gains_for(name, flat, self.model.n), self.ts)

@@ -20,21 +20,25 @@ from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from rosgraph_msgs.msg import Clock as ClockMsg
 from sensor_msgs.msg import JointState
+from std_msgs.msg import Header
 
 from .. import jsonio
 from ..cdr import CdrError, parse_joint_state
 from ..messages import CommandError, command_from
 from ..node_params import PLANT_READ_ONLY, node_params, plant_defaults
 from ..params import PLANT_RULES, check, check_plant
-from ..plant_run import Phase, PlantRun
+from ..plant_run import LockstepGate, Phase, PlantRun
 from ..scenario import Scenario, saturation_from_params
 from ..sensors import sensor_from_params
 from ..timebase import seconds_to_ns
+from ..topics import RECORDER_PROGRESS
 from .common import (
     COMMAND_QOS,
+    PROGRESS_QOS,
     STATE_QOS,
     accept,
     declare_all,
+    from_stamp,
     merged_with,
     node_main,
     refuse,
@@ -83,7 +87,10 @@ class PlantNode(Node):
         self.last_status_wall = 0.0
         self.status_dirty = False
         self.last_warn: dict[str, float] = {}
+        self.final_wait: float | None = None
+        self.deferred = False   # lockstep: a stepped state not yet published (recorder behind, or the pace)
         self.command_publishers: list[str] = []
+        self.publishers_seen: dict[str, list[str]] = {}
 
         self.clock_msg, self.state_msg = ClockMsg(), JointState(name=self.names)
         self.pub_clock = self.create_publisher(ClockMsg, "/clock", STATE_QOS)
@@ -92,12 +99,16 @@ class PlantNode(Node):
         self.sensor, self.measured = self.scenario.sensor, (-1, None, None)
         self.pub_status = self.create_publisher(DiagnosticArray, "/fault_status", STATE_QOS)
         self.create_subscription(JointState, "/joint_commands", self.on_command, COMMAND_QOS, raw=True)
+        self.gate = LockstepGate(flat["wait_for_recorder"], flat["recorder_lead"], flat["max_real_time_factor"],
+                                 self.scenario.control_period) if self.mode == "lockstep" else None
+        self.create_subscription(Header, RECORDER_PROGRESS, self.on_recorder_progress, PROGRESS_QOS)
         self.add_on_set_parameters_callback(self.on_set_parameters)
         steady = Clock(clock_type=ClockType.STEADY_TIME)
         self.idle_timer = self.create_timer(flat["republish_period"], self.on_idle, clock=steady)
         self.create_timer(STATUS_WALL_S, self.on_wall_second, clock=steady)
-        self.poll = self.realtime_poll if self.mode == "realtime" else None
-        set_thread_priority(self, flat["thread_priority"])
+        self.poll = self.realtime_poll if self.mode == "realtime" else self.lockstep_poll
+        if self.mode == "realtime":   # lockstep runs free: real-time priority there only starves the rest
+            set_thread_priority(self, flat["thread_priority"])
         self.misses_at_second = (0, 0)
         self.get_logger().info(
             f"{self.mode} plant, joints {self.names}, Ts = {self.scenario.control_period} s, "
@@ -108,7 +119,16 @@ class PlantNode(Node):
 
     @property
     def done(self) -> bool:
-        return self.run.done
+        """The run is over and, with a recorder in the lockstep gate, it has the last state (or 10 s
+        of wall time have passed waiting for it)."""
+        if not self.run.done:
+            return False
+        gate = self.gate
+        if gate is None or not gate.waits_for_recorder or gate.acked_k >= self.plant.k:
+            return True
+        if self.final_wait is None:
+            self.final_wait = time.monotonic() + 10.0
+        return time.monotonic() > self.final_wait
 
     # ----- events from the run ----------------------------------------------------------------
     def on_run_event(self, level: str, text: str) -> None:
@@ -137,6 +157,9 @@ class PlantNode(Node):
         if self.published_first or self.pub_state.get_subscription_count() < self.wait_for:
             return
         self.published_first = True
+        self.note_publishers()
+        if self.gate is not None:
+            self.gate.start(time.monotonic(), self.count_publishers(RECORDER_PROGRESS) > 0)
         self.publish_state()
 
     def publish_state(self, with_clock: bool = False) -> None:
@@ -239,8 +262,11 @@ class PlantNode(Node):
         return run
 
     def summary(self) -> dict:
-        return {**self.run.summary(), "published_states": self.published, "joint_names": self.names,
-                "command_publishers": self.command_publishers}
+        gate = self.gate.summary() if self.gate is not None else {}
+        return {**self.run.summary(), **gate, "published_states": self.published, "joint_names": self.names,
+                "command_publishers": self.command_publishers,
+                "command_publishers_seen": self.publishers_seen.get("/joint_commands", []),
+                "state_publishers_seen": self.publishers_seen.get("/joint_states", [])}
 
     def write_summary(self) -> None:
         """The run summary as JSON (atomically replaced): what tools read instead of log text."""
@@ -270,8 +296,35 @@ class PlantNode(Node):
             self.after_step()
 
     def after_step(self) -> None:
+        if self.gate is not None and not self.run.done and self.gate.holds(self.plant.k, time.monotonic()):
+            self.deferred = True   # published by release_deferred() once the recorder and the pace allow
+            return
         self.publish_state()
+        self.finish_if_done()
+
+    def release_deferred(self) -> None:
+        """Publish the state held back by the lockstep gate once the recorder has caught up and the
+        pace allows it."""
+        if self.deferred and not self.gate.holds(self.plant.k, time.monotonic()):
+            self.deferred = False
+            self.publish_state()
+
+    def on_recorder_progress(self, msg: Header) -> None:
+        """A recorder's acknowledgement: it has written every /joint_states up to this stamp."""
+        if self.gate is not None:
+            self.gate.acknowledged(from_stamp(msg.stamp))
+            self.release_deferred()
+
+    def lockstep_poll(self) -> float:
+        """Between events: a state held back for the pace is due at a wall time; seconds to wait."""
+        if self.gate is None or not self.deferred:
+            return 0.1
+        self.release_deferred()
+        return self.gate.wait_s(self.plant.k, time.monotonic()) if self.deferred else 0.0
+
+    def finish_if_done(self) -> None:
         if self.run.done:
+            self.note_publishers()
             s = self.summary()
             rate = f"{s['steps_per_s']:.1f}" if s["steps_per_s"] else "-"
             self.get_logger().info(f"run summary: {s['steps']} steps in {s['wall_s']:.3f} s wall ({rate} steps/s), "
@@ -286,6 +339,8 @@ class PlantNode(Node):
             return
         if not self.published_first:
             self.try_first_publish()
+        elif self.deferred:   # the gate holds the state: not a stall of the controller
+            self.check_recorder_alive()
         elif self.mode == "lockstep" and self.plant.k == self.k_at_idle:
             stalled = "no command for the state"   # a whole period without an answer: time stands still
             if self.run.phase is Phase.RUNNING or self.run.hold_reason.startswith(stalled):
@@ -294,6 +349,14 @@ class PlantNode(Node):
         elif self.mode == "realtime" and self.run.phase is Phase.WAITING:
             self.publish_state()
         self.k_at_idle = self.plant.k
+
+    def check_recorder_alive(self) -> None:
+        """A recorder the gate waits for that has left the graph is waited for no more (said once)."""
+        if self.gate.waits_for_recorder and self.count_publishers(RECORDER_PROGRESS) == 0:
+            self.gate.recorder_gone()
+            self.on_run_event("warning", f"t={self.plant.time:g} s: the recorder left the graph; the lockstep loop "
+                                         "no longer waits for it (its bag ends here)")
+            self.release_deferred()
 
     def who_is_missing(self) -> str:
         """Why nobody answers, from the graph. A killed node stays in the graph until its DDS lease
@@ -306,12 +369,24 @@ class PlantNode(Node):
 
     def on_wall_second(self) -> None:
         """Once a wall second: /fault_status (also while held), the publishers of commands, the summary."""
-        infos = self.get_publishers_info_by_topic("/joint_commands")   # a killed one stays a few s (DDS lease)
-        self.command_publishers = sorted(f"{i.node_namespace.rstrip('/')}/{i.node_name}" for i in infos)
+        self.note_publishers()
         self.check_deadlines()
         if time.monotonic() - self.last_status_wall >= 0.5 * STATUS_WALL_S or self.status_dirty:
             self.publish_status_now()
         self.write_summary()
+
+    def note_publishers(self) -> None:
+        """The publishers of commands and states now, and the most seen at once during the run (more
+        than one is another graph's, or an intruder: the run's summary says so)."""
+        self.command_publishers = self.publishers_of("/joint_commands")   # a killed one stays a few s (DDS lease)
+        for topic, now in (("/joint_commands", self.command_publishers),
+                           ("/joint_states", self.publishers_of("/joint_states"))):
+            if len(now) > len(self.publishers_seen.get(topic, ())):
+                self.publishers_seen[topic] = now
+
+    def publishers_of(self, topic: str) -> list[str]:
+        """The nodes publishing ``topic`` (one entry per publisher: two graphs' /controller appear twice)."""
+        return sorted(f"{i.node_namespace.rstrip('/')}/{i.node_name}" for i in self.get_publishers_info_by_topic(topic))
 
     def check_deadlines(self) -> None:
         """Realtime: warn when more than 5 % of the last second's periods were stepped late."""
@@ -363,6 +438,10 @@ class PlantNode(Node):
             self.idle_timer.timer_period_ns = seconds_to_ns(flat["republish_period"])
         if "wait_for_subscribers" in names:
             self.wait_for = int(flat["wait_for_subscribers"])
+        if "max_real_time_factor" in names and self.gate is not None:
+            self.gate.set_pace(flat["max_real_time_factor"], self.plant.k, time.monotonic())
+            self.get_logger().info(f"pace at t={self.plant.time:g} s: "
+                                   f"{flat['max_real_time_factor'] or 'as fast as possible'}x real time")
         if "clock_period" in names:
             self.clock_every = max(1, int(round(flat["clock_period"] / self.scenario.control_period)))
         return accept()

@@ -18,19 +18,24 @@ import time
 from pathlib import Path
 
 import yaml
+from diagnostic_msgs.msg import DiagnosticArray
 from rclpy.clock import Clock, ClockType
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.parameter import parameter_value_to_python
 from rclpy.parameter_client import AsyncParameterClient
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+from rclpy.serialization import deserialize_message
+from std_msgs.msg import Header
 
+from .. import jsonio
+from ..bag.completeness import Tally, completeness, holes
 from ..bag.writer import BagWriter
 from ..cdr import header_stamp_ns, parse_joint_state
 from ..provenance import collect, sha256
 from ..tfmsg import TfDeriver, encode_tf, parse_string, tf_schema_text, tf_type_hash
-from ..topics import DERIVED_TOPICS, LATCHED_TOPICS, RUN_TOPICS
-from .common import declare_all, get_message, node_main
+from ..topics import DERIVED_TOPICS, LATCHED_TOPICS, RECORDER_PROGRESS, RUN_TOPICS
+from .common import PROGRESS_QOS, declare_all, get_message, node_main, to_stamp
 
 DEFAULTS = {"output": "", "topics": list(RUN_TOPICS), "metadata_file": "",
             "parameter_nodes": ["/plant", "/controller", "/trajectory"], "ready_file": "", "ready_topics": [""],
@@ -40,7 +45,8 @@ DOCS = {"output": "bag directory (default bag_<date>_<time>)", "topics": "topics
         "chunk_size": "bytes of messages per MCAP chunk", "batch_period": "wall s between drains of the queues",
         "flush_period": "wall s between writes of the chunk in progress to disk (what a kill may lose)",
         "queue_depth": "messages each topic's reliable queue holds between drains",
-        "ready_file": "written (a line per topic) once this recorder sees a publisher of every ready_topics topic: "
+        "ready_file": "written (a line per topic, then `node NAME` per node on the graph) once this recorder "
+                      "sees a publisher of every ready_topics topic: "
                       "a launcher starts the plant after it, so that no sample is lost to discovery",
         "ready_topics": "topics whose publishers must be seen before ready_file is written"}
 LATCHED_QOS = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST,
@@ -104,6 +110,9 @@ class RecorderNode(Node):
             qos = LATCHED_QOS if topic in LATCHED_TOPICS else record_qos
             sub = self.inbox.create_subscription(get_message(type_name), topic, lambda _m: None, qos, raw=True)
             self.subs.append((topic, type_name, sub))
+        # The lockstep plant runs at most recorder_lead periods ahead of what this says is written.
+        self.pub_progress = self.create_publisher(Header, RECORDER_PROGRESS, PROGRESS_QOS)
+        self.acked_ns, self.tally, self.last_run_status = -1, Tally(), None
         self.create_timer(get("batch_period"), self.drain, clock=self.wall)
         self.create_timer(get("flush_period"), self.flush, clock=self.wall)
         self.create_timer(0.1, self.fetch_parameters, clock=self.wall)
@@ -117,7 +126,10 @@ class RecorderNode(Node):
         """Write ``ready_file`` once every ``ready_topics`` topic has a publisher in this node's graph."""
         counts = {t: self.count_publishers(t) for t in self.ready_topics}
         if all(counts.values()):
-            self.ready_file.write_text("".join(f"{t} {c}\n" for t, c in counts.items()))
+            nodes = sorted(f"{ns.rstrip('/')}/{name}" for name, ns in self.get_node_names_and_namespaces())
+            tmp = self.ready_file.with_name(self.ready_file.name + ".tmp")   # whole or not at all
+            tmp.write_text("".join(f"{t} {c}\n" for t, c in counts.items()) + "".join(f"node {n}\n" for n in nodes))
+            tmp.replace(self.ready_file)
             self.destroy_timer(self.ready_timer)
 
     def drain(self) -> None:
@@ -142,10 +154,28 @@ class RecorderNode(Node):
                 if topic not in self.bag.topics:
                     self.register(topic, type_name)
                 self.bag.write(topic, data, log_ns, sent)
+                self.count(topic, data)
                 if self.tf is not None:
                     self.derive(topic, data, log_ns, sent)
         except OSError as exc:
             self.fail(exc)
+            return
+        self.acknowledge()
+
+    def count(self, topic: str, data: bytes) -> None:
+        """Tally what was written (:mod:`ftc_ros.bag.completeness`); keep the plant's last run status."""
+        stamped = topic.startswith(("/joint_", "/plant/", "/reference", "/controller/"))
+        self.tally.add(topic, header_stamp_ns(data) if stamped else None)
+        if topic == "/fault_status":
+            self.last_run_status = data
+
+    def acknowledge(self) -> None:
+        """Tell the plant the newest /joint_states written (/recorder/progress), when it moved on."""
+        stamps = self.tally.stamps.get("/joint_states")
+        newest = max(stamps) if stamps else -1
+        if newest > self.acked_ns:
+            self.acked_ns = newest
+            self.pub_progress.publish(Header(stamp=to_stamp(newest), frame_id="recorder"))
 
     def derive(self, topic: str, data: bytes, log_ns: int, sent: int) -> None:
         """/tf_static from /robot_description, /tf from each /joint_states (robot_state_publisher's)."""
@@ -234,10 +264,29 @@ class RecorderNode(Node):
             meta.setdefault("control_law", controller["control_law"])
         return meta
 
+    def run_completeness(self) -> dict:
+        """Expected against recorded per topic, from the plant's last run status and the parameters."""
+        steps = mode = None
+        if self.last_run_status is not None:
+            for status in deserialize_message(self.last_run_status, DiagnosticArray).status:
+                if status.name == "plant: run":
+                    values = {kv.key: kv.value for kv in status.values}
+                    steps, mode = int(values.get("steps", 0)), values.get("mode")
+        plant, trajectory = self.params.get("/plant", {}), self.params.get("/trajectory", {})
+        controller = self.params.get("/controller", {})
+        period = plant.get("control_period") or controller.get("control_period")
+        window = int(round(trajectory["horizon"] / trajectory["control_period"])) if "horizon" in trajectory else 0
+        return completeness(self.tally, steps, period, mode, max(window, 2) if window else 0,
+                            int(controller.get("signal_decimation", 0)), bool(controller.get("publish_signals")))
+
     def close(self) -> None:
         self.drain()
         try:
-            self.bag.close(self.run_metadata())
+            report = self.run_completeness()
+            self.bag.custom_data["completeness"] = jsonio.dumps(report, indent=None)
+            if report["known"] and not report["complete"]:
+                self.get_logger().warning("the bag misses messages: " + "; ".join(holes(report)))
+            self.bag.close({**self.run_metadata(), "completeness": jsonio.dumps(report, indent=None)})
         except OSError as exc:
             self.fail(exc)
             return

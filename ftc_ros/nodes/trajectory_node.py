@@ -58,7 +58,10 @@ class TrajectoryNode(Node):
 
     def on_clock(self, msg: ClockMsg) -> None:
         k_now = from_stamp(msg.clock) // self.period_ns
-        if k_now < self.next_k - self.window:   # time went backwards (a replay or restart): start over
+        # Time went backwards (a replay or restart): start over. Going forward, the clock is never more
+        # than 1.5 windows behind next_k (the last window starts at next_k - window and was sent when
+        # the clock passed its start minus half a window).
+        if k_now < self.next_k - 2 * self.window:
             self.next_k = k_now
         while k_now >= self.next_k - self.window // 2:
             self.publish_window()
