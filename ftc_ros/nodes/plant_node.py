@@ -44,6 +44,7 @@ from .common import (
     refuse,
     set_thread_priority,
     to_stamp,
+    yield_to_interactive,
 )
 from .description import RobotDescription
 
@@ -107,8 +108,10 @@ class PlantNode(Node):
         self.idle_timer = self.create_timer(flat["republish_period"], self.on_idle, clock=steady)
         self.create_timer(STATUS_WALL_S, self.on_wall_second, clock=steady)
         self.poll = self.realtime_poll if self.mode == "realtime" else self.lockstep_poll
-        if self.mode == "realtime":   # lockstep runs free: real-time priority there only starves the rest
+        if self.mode == "realtime":
             set_thread_priority(self, flat["thread_priority"])
+        else:   # lockstep runs free: real-time priority there would only starve the rest of the machine
+            yield_to_interactive(self)
         self.misses_at_second = (0, 0)
         self.get_logger().info(
             f"{self.mode} plant, joints {self.names}, Ts = {self.scenario.control_period} s, "
