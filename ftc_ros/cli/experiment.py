@@ -27,11 +27,17 @@ from .core_commands import add_ensembles, add_robot_option
 from .graph import ChildFailed, DomainBusy, DomainLease, GraphRunner, read_json, requested_domain, tail
 from .overrides import parse_overrides
 
+#: Seconds the first run of an experiment looks at its domain for another graph (beside its start):
+#: a participant already there is seen only at its next announcement, about 3 s apart here.
+PROBE_S = 3.5
+
 
 def run_law(law: str, out: Path, duration: float, params_file: Path, lease: DomainLease, timeout: float,
-            overrides: list[str] = (), provenance: dict | None = None, live: bool = False) -> Path:
+            overrides: list[str] = (), provenance: dict | None = None, live: bool = False,
+            probe: float = 0.0) -> Path:
     """One recorded run of ``law`` on the leased domain (:class:`GraphRunner`); returns the bag directory.
-    A foreign publisher on the run's topics is an error of the run (:class:`ChildFailed`)."""
+    Another graph on the domain before the run (``probe`` s of looking) or a foreign publisher on the
+    run's topics during it is an error of the run (:class:`ChildFailed`)."""
     run_dir = out / law
     run_dir.mkdir(parents=True, exist_ok=True)
     bag = run_dir / "bag"
@@ -54,7 +60,8 @@ def run_law(law: str, out: Path, duration: float, params_file: Path, lease: Doma
     graph = GraphRunner(run_dir, lease, label=f"{law} run")
     try:
         graph.start_run(law, common, plant=["-p", f"duration:={duration}", "-p", f"summary_file:={summary_file}"],
-                        recorder=["-p", f"output:={bag}", "-p", f"metadata_file:={meta}"], observers=int(live))
+                        recorder=["-p", f"output:={bag}", "-p", f"metadata_file:={meta}"], observers=int(live),
+                        probe=probe)
         summary = graph.wait_plant(summary_file, duration, timeout, show=True)
     finally:
         graph.stop()
@@ -148,7 +155,8 @@ def _run_laws(laws, out, duration, params_file, lease, args, record, bags, live:
         print(f"[{i + 1}/{len(laws)}] {law}: plant, trajectory, controller and recorder on ROS_DOMAIN_ID "
               f"{lease.domain} ({how})", file=sys.stderr, flush=True)
         bags.append(run_law(law, out, duration, params_file, lease, args.timeout, args.set or [],
-                            {**record, "ros_domain_id": str(lease.domain)}, live=live))
+                            {**record, "ros_domain_id": str(lease.domain)}, live=live,
+                            probe=PROBE_S if i == 0 else 0.0))
 
 
 def _report(args, bags, out, duration, params_file, overrides, record) -> int:

@@ -196,8 +196,9 @@ def read_ready_file(path: Path) -> tuple[dict[str, int], list[str]]:
 
 
 def foreign_nodes(nodes: list[str]) -> list[str]:
-    """Before our plant starts: a ``/plant`` on the graph, or more than one ``/controller``, is foreign."""
-    found = [n for n in nodes if n == "/plant"]
+    """Before our plant starts: a ``/plant`` on the graph, a publisher of /joint_states or /clock (``NODE
+    publishes TOPIC`` lines), or more than one ``/controller``, is foreign."""
+    found = [n for n in nodes if n == "/plant" or " publishes " in n]
     controllers = [n for n in nodes if n == "/controller"]
     return found + (controllers if len(controllers) > 1 else [])
 
@@ -237,7 +238,7 @@ class GraphRunner:
     def check_children(self, may_finish: Iterable[str] = ()) -> None:
         """Raise :class:`ChildFailed` for a child that has ended (``may_finish``: roles that may end
         with code 0)."""
-        may_finish = set(may_finish)
+        may_finish = {*may_finish, "probe"}   # the probe ends by itself
         for role, p in self.procs.items():
             rc = p.poll()
             if rc is None or (rc == 0 and role in may_finish):
@@ -259,12 +260,22 @@ class GraphRunner:
 
     def start_run(self, law: str, common: list[str] = (), plant: list[str] = (), controller: list[str] = (),
                   trajectory: list[str] = (), recorder: list[str] | None = None, observers: int = 0,
-                  ready_timeout: float = 60.0) -> subprocess.Popen:
+                  ready_timeout: float = 60.0, probe: float = 0.0) -> subprocess.Popen:
         """Recorder (when ``recorder`` is a list of its arguments), trajectory and controller; then,
         once the recorder sees them (the ready handshake) and no foreign plant or controller is on
         the graph, the plant, which waits for its subscribers (controller, recorder and
-        ``observers`` more) before its first state. Returns the plant's process."""
+        ``observers`` more) before its first state. With ``probe`` > 0, a look at the domain of that
+        many seconds (:mod:`ftc_ros.cli.probe`) runs beside the start and must find no other graph.
+        Returns the plant's process."""
         sim = ["-p", "use_sim_time:=true"]
+        seen = self.out / "probe.json"
+        if probe > 0:
+            seen.unlink(missing_ok=True)
+            with open(self.out / "probe.log", "w") as log:
+                self.procs["probe"] = subprocess.Popen([sys.executable, "-m", "ftc_ros.cli.probe", str(probe),
+                                                        str(seen)], env=self.env, stdout=log, stderr=log,
+                                                       start_new_session=True)
+            self.logs["probe"] = self.out / "probe.log"
         ready = self.out / "recorder.ready"
         if recorder is not None:
             ready.unlink(missing_ok=True)
@@ -280,8 +291,24 @@ class GraphRunner:
                 raise ChildFailed(f"ROS_DOMAIN_ID {self.domain} has another graph on it: the recorder sees "
                                   f"{', '.join(foreign)} before our plant started (nodes: {', '.join(nodes)}); "
                                   "stop it, or use another ROS_DOMAIN_ID")
+        if probe > 0:
+            self.wait_until(seen.exists, probe + 60, "the look at the domain", may_finish=("probe",))
+            self.refuse_foreign(json.loads(seen.read_text()))
         subscribers = 1 + (recorder is not None) + observers
         return self.start("plant", "plant_node", [*common, "-p", f"wait_for_subscribers:={subscribers}", *plant])
+
+    def refuse_foreign(self, seen: dict) -> None:
+        """Before our plant: any publisher of /joint_states or /clock, a /plant, or a second
+        /controller on the domain is another graph's (:class:`ChildFailed`, naming them)."""
+        foreign = [n for n in seen["nodes"] if n == "/plant"]
+        foreign += [f"{p.split('#')[0]} (publishes {t})" for t in ("/joint_states", "/clock")
+                    for p in seen["publishers"].get(t, [])]
+        commands = seen["publishers"].get("/joint_commands", [])
+        if len(commands) > 1:
+            foreign += [f"{p.split('#')[0]} (publishes /joint_commands)" for p in commands]
+        if foreign:
+            raise ChildFailed(f"ROS_DOMAIN_ID {self.domain} has another graph on it: {', '.join(sorted(set(foreign)))} "
+                              f"(nodes seen: {', '.join(seen['nodes'])}); stop it, or use another ROS_DOMAIN_ID")
 
     def wait_plant(self, summary_file: Path, duration: float, timeout: float, show: bool = False,
                    on_tick: Callable[[], None] | None = None) -> dict:

@@ -49,6 +49,9 @@ DOCS = {"output": "bag directory (default bag_<date>_<time>)", "topics": "topics
                       "sees a publisher of every ready_topics topic: "
                       "a launcher starts the plant after it, so that no sample is lost to discovery",
         "ready_topics": "topics whose publishers must be seen before ready_file is written"}
+#: How long the ready conditions must hold before ready_file is written: participants that were on
+#: the domain before this recorder (another graph's plant) have answered discovery by then.
+READY_SETTLE_S = 1.0
 LATCHED_QOS = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST,
                          durability=DurabilityPolicy.TRANSIENT_LOCAL)
 
@@ -118,15 +121,27 @@ class RecorderNode(Node):
         self.create_timer(0.1, self.fetch_parameters, clock=self.wall)
         self.ready_file = Path(get("ready_file")) if get("ready_file") else None
         self.ready_topics = [t for t in get("ready_topics") if t]
+        self.ready_since: float | None = None
         if self.ready_file:
             self.ready_timer = self.create_timer(0.05, self.check_ready, clock=self.wall)
         self.get_logger().info(f"recording {len(get('topics'))} topics to {self.bag.path}")
 
     def check_ready(self) -> None:
-        """Write ``ready_file`` once every ``ready_topics`` topic has a publisher in this node's graph."""
+        """Write ``ready_file`` once every ``ready_topics`` topic has had a publisher in this node's graph
+        (and its node in the graph's node list) for :data:`READY_SETTLE_S`; with the nodes seen then."""
         counts = {t: self.count_publishers(t) for t in self.ready_topics}
-        if all(counts.values()):
-            nodes = sorted(f"{ns.rstrip('/')}/{name}" for name, ns in self.get_node_names_and_namespaces())
+        nodes = sorted(f"{ns.rstrip('/')}/{name}" for name, ns in self.get_node_names_and_namespaces())
+        publishers = {f"{i.node_namespace.rstrip('/')}/{i.node_name}" for t in self.ready_topics
+                      for i in self.get_publishers_info_by_topic(t)}
+        if not (all(counts.values()) and publishers <= set(nodes)):   # the node list must have caught up too
+            self.ready_since = None
+            return
+        now = time.monotonic()
+        self.ready_since = self.ready_since or now
+        if now - self.ready_since >= READY_SETTLE_S:   # time for a graph already there to answer discovery
+            # who else publishes states and commands: before the plant starts, a state publisher is foreign
+            nodes += sorted(f"{i.node_namespace.rstrip('/')}/{i.node_name} publishes {topic}"
+                            for topic in ("/joint_states", "/clock") for i in self.get_publishers_info_by_topic(topic))
             tmp = self.ready_file.with_name(self.ready_file.name + ".tmp")   # whole or not at all
             tmp.write_text("".join(f"{t} {c}\n" for t, c in counts.items()) + "".join(f"node {n}\n" for n in nodes))
             tmp.replace(self.ready_file)
