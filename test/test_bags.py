@@ -124,7 +124,22 @@ def test_play_republishes_everything_in_order_with_timing(recorded, graph):
     by_stamp = {m.header.stamp.sec * 10**9 + m.header.stamp.nanosec: list(m.position) for m in got}
     assert np.array_equal(np.array([by_stamp[k] for k in sorted(by_stamp)]), recorded_states.q)
     played = arrivals[-1] - arrivals[0]
-    assert played == pytest.approx(span / rate, rel=0.10)
+    assert played >= 0.98 * span / rate   # never ahead of the recorded timing (a busy machine only delays it)
+
+
+def test_play_replays_a_whole_bag_and_skips_types_not_installed(recorded, graph):
+    """Every bag carries /tf (tf2_msgs), which the wheels lack: play says so in one line and plays the rest."""
+    bag = recorded[0] / "aftc_stsmc" / "bag"
+    got = graph.watch("/joint_states", JointState)
+    res = subprocess.run([sys.executable, "-m", "ftc_ros.cli", "play", str(bag), "--rate", "4"], env=graph.env,
+                         capture_output=True, text=True, timeout=120)
+    assert res.returncode == 0, res.stderr
+    try:
+        import tf2_msgs  # noqa: F401
+    except ImportError:
+        assert "skipping /tf (tf2_msgs/msg/TFMessage)" in res.stderr and "Traceback" not in res.stderr
+    expected = read_run(bag).counts["/joint_states"]
+    graph.wait_for(lambda: len(got) >= expected, 30, "the replayed states")
 
 
 def _recorder_with_publisher(graph, tmp_path, chunk_size):

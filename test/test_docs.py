@@ -8,7 +8,7 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
 PREFIXES = ("config/", "scripts/", "docs/", "ftc_ros/", "urdf/", "examples/", "foxglove/", "test/", ".ci/")
-PATH = re.compile(r"(?<![\w./-])((?:%s)[\w./-]*[\w/])" % "|".join(re.escape(p) for p in PREFIXES))
+PATH = re.compile(r"(?<![\w./-])((?:" + "|".join(re.escape(p) for p in PREFIXES) + r")[\w./-]*[\w/])")
 
 
 def tracked() -> set[str]:

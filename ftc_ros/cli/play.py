@@ -20,6 +20,7 @@ from ..bag.reader import check_bag, mcap_path
 
 
 def _msg_class(type_name: str):
+    """``pkg/msg/Type`` -> its Python class (ImportError when the package is not installed)."""
     pkg, kind, name = type_name.split("/")
     return getattr(importlib.import_module(f"{pkg}.{kind}"), name)
 
@@ -51,7 +52,15 @@ def play(bag: str, rate: float = 1.0, topics: list[str] | None = None, loop: boo
         channels = {cid: ch for cid, ch in summary.channels.items() if not topics or ch.topic in topics}
         for cid, ch in channels.items():
             type_name = summary.schemas[ch.schema_id].name
-            pubs[cid] = node.create_publisher(_msg_class(type_name), ch.topic, _qos_for(ch.topic))
+            try:
+                msg_class = _msg_class(type_name)
+            except (ImportError, AttributeError, ValueError):
+                print(f"skipping {ch.topic} ({type_name}): that message type is not installed here, and rclpy "
+                      "cannot publish a type without its type support", file=sys.stderr)
+                continue
+            pubs[cid] = node.create_publisher(msg_class, ch.topic, _qos_for(ch.topic))
+        if not pubs:
+            raise ValueError(f"{bag}: no topic to replay (none selected, or none of an installed type)")
         time.sleep(1.0)  # let subscribers discover the publishers
         deadline = time.monotonic() + 30.0
         while wait_for_subscribers and time.monotonic() < deadline and \
