@@ -41,13 +41,16 @@ PLANT_EXTRA = {
     "actuator.saturate": False,
     "actuator.effort_limits": [0.0],
     **SENSOR_DEFAULTS,
+    "events": [""],
 }
 PLANT_READ_ONLY = ("mode", "control_period", "integration_step", "initial_positions", "robot_description_file",
-                   "summary_file", "thread_priority", "realtime_policy", "wait_for_recorder", "recorder_lead")
+                   "summary_file", "thread_priority", "realtime_policy", "wait_for_recorder", "recorder_lead",
+                   "events")
 CONTROLLER_EXTRA = {"robot_description_file": "", "switch_blend_time": 0.1, "publish_signals": True,
-                    "signal_decimation": 10, "max_effort": 1.0e6, "thread_priority": 50, **DETECTION_DEFAULTS}
-CONTROLLER_READ_ONLY = ("control_period", "robot_description_file", "thread_priority")
-TRAJECTORY_EXTRA = {"horizon": 0.2, "robot_description_file": ""}
+                    "signal_decimation": 10, "max_effort": 1.0e6, "thread_priority": 50, **DETECTION_DEFAULTS,
+                    "events": [""]}
+CONTROLLER_READ_ONLY = ("control_period", "robot_description_file", "thread_priority", "events")
+TRAJECTORY_EXTRA = {"horizon": 0.2, "robot_description_file": "", "events": [""]}
 #: Parameters every rclpy node has; a ``--set`` of them is passed on, not refused.
 ROS_BUILTIN = ("use_sim_time",)
 
@@ -255,9 +258,70 @@ def unknown_message(name: str, known: Iterable[str], where: str = "ftc_ros") -> 
     return f"unknown parameter {name!r} (not a parameter of {where}){hint}"
 
 
-def check_known(names: Iterable[str]) -> None:
-    """Raise ValueError for the first name that no node declares, with the closest valid names."""
+def check_known(names: Iterable[str], values: dict[str, Any] | None = None) -> None:
+    """Raise ValueError for the first name that no node declares, with the closest valid names, and
+    (given ``values``) for a value of the wrong type."""
     known = known_parameters()
+    defaults = all_defaults() if values else {}
     for name in names:
         if name not in known:
             raise ValueError(unknown_message(name, known) + " (see `ftc-ros param describe NODE NAME`)")
+        if values and name in defaults:
+            check_type(name, values[name], defaults[name])
+
+
+_KIND_WORDS = {"bool": "true or false (a YAML boolean)", "integer": "an integer", "double": "a number",
+               "string": "a string"}
+
+
+def type_ok(value: Any, default: Any) -> bool:
+    """Whether ``value`` has the type of the parameter whose default is ``default`` (an integer is
+    taken for a double, as the nodes take it; a bool is never a number)."""
+    kind = _type_name(default)
+    if kind.endswith(" array"):
+        element = kind.removesuffix(" array")
+        sample = {"bool": True, "integer": 1, "double": 1.0, "string": ""}.get(element, 1.0)
+        return isinstance(value, (list, tuple)) and all(type_ok(v, sample) for v in value)
+    if kind == "bool":
+        return isinstance(value, bool)
+    if kind == "integer":
+        return isinstance(value, int) and not isinstance(value, bool)
+    if kind == "double":
+        return isinstance(value, (int, float)) and not isinstance(value, bool)
+    if kind == "string":
+        return isinstance(value, str)
+    return True
+
+
+def check_type(name: str, value: Any, default: Any) -> None:
+    """Raise ValueError, in the nodes' words, for a value of the wrong type (``'false'`` for a bool)."""
+    if not type_ok(value, default):
+        kind = _type_name(default)
+        words = _KIND_WORDS.get(kind, f"a list of {kind.removesuffix(' array')} values" if kind.endswith(" array")
+                                else kind)
+        raise ValueError(f"parameter {name} = {value!r} is not allowed: {name} must be {words}")
+
+
+def all_defaults() -> dict[str, Any]:
+    """Every node's defaults in one dict (a name two nodes share has one type)."""
+    out: dict[str, Any] = {}
+    for node in ("link", "trajectory", "controller", "plant"):
+        out.update(node_params(node).defaults())
+    return out
+
+
+def check_events(events) -> None:
+    """Each scheduled event names a parameter its node declares, that may change while running,
+    with a value of its type (the values themselves: :func:`ftc_ros.scenario.check_event_values`)."""
+    from .events import EventError
+    for e in events:
+        params = node_params(e.node)
+        defaults = params.defaults()
+        if e.name not in defaults:
+            raise EventError(f"--event {e.text()}: " + unknown_message(e.name, defaults, e.node))
+        if e.name in params.read_only or params.read_only == ("*",):
+            raise EventError(f"--event {e.text()}: {e.node} {e.name} is read-only: it cannot change while running")
+        try:
+            check_type(e.name, e.value, defaults[e.name])
+        except ValueError as exc:
+            raise EventError(f"--event {e.text()}: {exc}") from None

@@ -16,6 +16,7 @@ from typing import Any
 import numpy as np
 import yaml
 
+from .events import EventError, ParamEvent, parse_events
 from .faults import ActuatorFault, FaultError, FaultSet, Signal
 from .link import LockstepLink, link_from_params
 from .model import RobotModel
@@ -178,9 +179,13 @@ class Scenario:
     q0: np.ndarray | None = None
     sensor: SensorModel | None = None
     link: LockstepLink | None = None
+    events: list[ParamEvent] = field(default_factory=list)
 
     @classmethod
-    def from_params(cls, flat: dict[str, Any], model: RobotModel | None = None) -> Scenario:
+    def from_params(cls, flat: dict[str, Any], model: RobotModel | None = None,
+                    event_node: str | None = None) -> Scenario:
+        """The run ``flat`` describes; its ``events`` are checked (``event_node``: only that node's
+        values, as a node that holds only its own parameters checks them)."""
         model = model or RobotModel(robot_urdf(flat.get("robot_description_file")))
         n = model.n
         q0 = np.asarray(flat.get("initial_positions", [0.0] * n), float)
@@ -199,6 +204,7 @@ class Scenario:
             q0=q0,
             sensor=sensor_from_params(flat, model.joint_names),
             link=link_from_params(flat),
+            events=events_from_params(flat, model, event_node),
         )
 
     @classmethod
@@ -221,3 +227,59 @@ class Scenario:
                       q0=self.q0)
         plant.set_saturation(saturation_from_params(self.params, self.model))
         return plant
+
+
+@dataclass
+class PlantChange:
+    """What a change of /plant parameters does to a running plant (:func:`plant_change`)."""
+
+    names: set[str]
+    faults: FaultSet
+    uncertainty: Uncertainty | None
+    saturation: np.ndarray | None
+    sensor: SensorModel | None
+
+    def apply(self, plant: Plant, sensor: SensorModel | None) -> SensorModel | None:
+        """Put the change into ``plant``; returns the encoder model from now on (``sensor`` if untouched)."""
+        if any(n.startswith("actuator.") for n in self.names):
+            plant.set_saturation(self.saturation)
+        if any(n.startswith(("fault.", "uncertainty.")) for n in self.names):
+            plant.faults = self.faults
+            plant.set_uncertainty(self.uncertainty)
+        if any(n.startswith("sensor.") for n in self.names):
+            return self.sensor
+        return sensor
+
+
+def plant_change(flat: dict[str, Any], names: set[str], model: RobotModel, now: float) -> PlantChange:
+    """Check a change of /plant parameters (``flat``: every value after it; ``names``: what changed)
+    and build what it describes, raising ValueError with the reason; the plant node and ``simulate``
+    both apply it with :meth:`PlantChange.apply`."""
+    from .params import check_plant  # params builds core objects through this module
+    faults, uncertainty = check_plant(flat, model.joint_names, names, now=now)
+    return PlantChange(set(names), faults, uncertainty, saturation_from_params(flat, model),
+                       sensor_from_params(flat, model.joint_names) if any(n.startswith("sensor.") for n in names)
+                       else None)
+
+
+def events_from_params(flat: dict[str, Any], model: RobotModel, node: str | None = None) -> list[ParamEvent]:
+    """The scheduled changes of ``events`` (``T:NODE:NAME=VALUE`` strings), checked before the run:
+    names, types, and every value against its node's rules as it would be when applied (in time
+    order, each on top of the ones before). ``node``: only that node's values (a node checks its own)."""
+    from .node_params import check_events
+    from .params import check_controller
+    events = parse_events([e for e in flat.get("events", []) or [] if e])
+    check_events(events)
+    merged = dict(flat)
+    for e in events:
+        if node is not None and e.node != node:
+            continue
+        merged[e.name] = e.value
+        try:
+            if e.node == "/plant":
+                plant_change(merged, {e.name}, model, now=e.t)
+            elif e.node == "/controller":
+                check_controller(merged, model.n, {e.name})
+        except ValueError as exc:
+            raise EventError(f"--event {e.text()}: {exc}") from None
+    return events

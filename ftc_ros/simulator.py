@@ -14,12 +14,14 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .detection import detector_for
+from .events import ParamEvent, Schedule
 from .laws import ControlLaw, make_law
 from .laws.switching import LawSwitcher
 from .messages import Command
 from .metrics import RunSeries
+from .node_params import CONTROLLER_EXTRA
 from .plant_run import PlantRun
-from .scenario import Scenario
+from .scenario import Scenario, plant_change
 from .timebase import ns_to_seconds
 from .trajectory import Reference
 
@@ -72,15 +74,20 @@ def simulate(scenario: Scenario, law: ControlLaw | None = None,
     law = law or make_law(scenario.law_name, scenario.model, scenario.params, scenario.control_period)
     first_law = law.name
     switcher = LawSwitcher(law, blend_time)
-    pending = sorted(switches)
+    schedule = Schedule([*scenario.events, *(ParamEvent(t, "/controller", "control_law", name)
+                                             for t, name in switches)])
+    # the parameters as events change them; a law switch blends as the controller node's does by default
+    flat = {"switch_blend_time": blend_time if switches else CONTROLLER_EXTRA["switch_blend_time"], **scenario.params}
     plant = scenario.make_plant()
+    sensor = scenario.sensor
     run = PlantRun(plant, "lockstep", safe=scenario.safe_range())
     traj = scenario.trajectory
     n, total = plant.n, sample_count(scenario.duration, scenario.control_period)
     arrays = {k: np.empty((total, n)) for k in ("q", "qd", "q_ref", "tau_cmd", "tau_delivered")}
-    measured = {"q_measured": np.empty((total, n))} if scenario.sensor is not None else {}
-    if scenario.sensor is not None:
-        scenario.sensor.reset()
+    measured = {"q_measured": np.empty((total, n))} if sensor is not None or any(
+        e.name.startswith("sensor.") for e in schedule.pending) else {}
+    if sensor is not None:
+        sensor.reset()
     link = scenario.link
     if link is not None:
         link.reset()
@@ -95,13 +102,13 @@ def simulate(scenario: Scenario, law: ControlLaw | None = None,
         t = ns_to_seconds(plant.time_ns)
         ref = Reference(ref_q[k], ref_qd[k], ref_qdd[k])
         q, qd = plant.q, plant.qd
-        while pending and t >= pending[0][0]:
-            name = pending.pop(0)[1]
-            events.append({"t": t, "node": "/controller", "name": "control_law", "value": name})
-            switcher.switch_to(make_law(name, scenario.model, scenario.params, scenario.control_period))
+        due = schedule.due(plant.time_ns)
+        if due:
+            sensor = _apply_events(due, t, flat, scenario, switcher, plant, sensor, events)
         q_seen, qd_seen = q, qd
-        if scenario.sensor is not None:   # the law sees the encoders; the arrays keep the truth
-            q_seen, qd_seen = scenario.sensor.measure(k, t, q, qd)
+        if sensor is not None:   # the law sees the encoders; the arrays keep the truth
+            q_seen, qd_seen = sensor.measure(k, t, q, qd)
+        if measured:
             arrays["q_measured"][k] = q_seen
         if link is not None:              # ... and the encoders' values as the link delivers them
             q_seen, qd_seen = link.state(k, q_seen, qd_seen)
@@ -127,3 +134,23 @@ def simulate(scenario: Scenario, law: ControlLaw | None = None,
                      params=dict(scenario.params), events=events, detections=detections,
                      wall_time_s=time.perf_counter() - started, run=run.summary(), **arrays)
 
+
+
+def _apply_events(due: list[ParamEvent], t: float, flat: dict, scenario: Scenario, switcher: LawSwitcher,
+                  plant, sensor, log: list[dict]):
+    """Scheduled changes of this period, as the nodes apply them (:mod:`ftc_ros.events`): the
+    controller's through :meth:`LawSwitcher.apply`, the plant's through
+    :func:`~ftc_ros.scenario.plant_change`; returns the encoder model from now on."""
+    for node in ("/plant", "/controller"):
+        names = {e.name for e in due if e.node == node}
+        if not names:
+            continue
+        for e in due:
+            if e.node == node:
+                flat[e.name] = e.value
+                log.append({"t": t, "node": node, "name": e.name, "value": e.value})
+        if node == "/plant":
+            sensor = plant_change(flat, names, scenario.model, t).apply(plant, sensor)
+        else:
+            switcher.apply(flat, names, lambda name, f: make_law(name, scenario.model, f, scenario.control_period))
+    return sensor

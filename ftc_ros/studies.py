@@ -39,7 +39,8 @@ from typing import Any
 import numpy as np
 import yaml
 
-from .node_params import known_parameters, unknown_message
+from .events import parse_events
+from .node_params import all_defaults, check_events, check_type, known_parameters, unknown_message
 
 #: Study-only names: not node parameters, turned into them per run.
 SPECIAL = {"uncertainty.scale": "multiplies uncertainty.coulomb and uncertainty.viscous",
@@ -137,7 +138,7 @@ def parse_study(doc: dict, fail=None) -> Study:
     def default_fail(key, why):
         raise StudyError(f"{key}: {why}")
     fail = fail or default_fail
-    allowed = {"laws", "runs", "seed", "set", "grid", "random", "duration", "params_file"}
+    allowed = {"laws", "runs", "seed", "set", "grid", "random", "duration", "params_file", "events"}
     for key in doc:
         if key not in allowed:
             fail(key, f"unknown key {key!r}; a study has {', '.join(sorted(allowed))}")
@@ -162,10 +163,23 @@ def parse_study(doc: dict, fail=None) -> Study:
         for name in body:
             if name not in known:
                 fail(f"{section}.{name}", unknown_message(name, known, "the nodes or a study"))
+    defaults = all_defaults()
+    for name, value in (doc.get("set") or {}).items():   # every value of its parameter's type, before any run
+        if name in defaults:
+            _typed(f"set.{name}", name, value, defaults[name], fail)
+    if "events" in doc:
+        if not isinstance(doc["events"], list):
+            fail("events", "events must be a list of T:NODE:NAME=VALUE strings")
+        try:
+            settings["events"] = event_texts(doc["events"])
+        except ValueError as exc:
+            fail("events", str(exc))
     grid = {}
     for name, values in (doc.get("grid") or {}).items():
         if not isinstance(values, list) or not values:
             fail(f"grid.{name}", f"grid {name}: a non-empty list of values, got {values!r}")
+        for value in values if name in defaults else ():
+            _typed(f"grid.{name}", name, value, defaults[name], fail)
         grid[name] = values
     random = {}
     for name, spec in (doc.get("random") or {}).items():
@@ -174,6 +188,20 @@ def parse_study(doc: dict, fail=None) -> Study:
     if clash:
         fail("random", f"{sorted(clash)} both on the grid and drawn at random")
     return Study(laws, runs, seed, settings, grid, random, doc.get("params_file"))
+
+
+def _typed(key: str, name: str, value: Any, default: Any, fail) -> None:
+    try:
+        check_type(name, value, default)
+    except ValueError as exc:
+        fail(key, str(exc))
+
+
+def event_texts(items: list) -> list[str]:
+    """Scheduled changes (``T:NODE:NAME=VALUE``), parsed and checked, in time order."""
+    events = parse_events(items)
+    check_events(events)
+    return [e.text() for e in events]
 
 
 def _distribution(name: str, spec: Any, fail) -> tuple[str, list]:

@@ -140,6 +140,7 @@ def read_run(bag: str | Path) -> BagRun:
     events: list[dict] = []
     truth: dict[int, tuple] = {}   # /plant/true_joint_states (recorded when sensor.* is on)
     declared: dict[str, dict] = {}   # node -> values declared at its start (its initial parameters)
+    plant_pending: list = []   # /plant parameter events waiting for the state they act on
     with open(path, "rb") as f:
         for schema, channel, message in make_reader(f).iter_messages(
                 topics=["/joint_states", "/plant/true_joint_states", "/reference", "/parameter_events",
@@ -147,10 +148,12 @@ def read_run(bag: str | Path) -> BagRun:
             counts[channel.topic] += 1
             try:
                 if channel.topic == "/parameter_events":
-                    sim_ns = max(states) if states else 0   # log-time order: the state last recorded
                     event = decode(schema, message.data)
-                    events += parameter_changes(event, sim_ns / NS)
                     declared.setdefault(event.node, {}).update(parameter_declarations(event))
+                    if event.node == "/plant":   # the plant changes before it publishes the state it acts on
+                        plant_pending.append(event)
+                    else:                        # the controller, on the state last recorded (log-time order)
+                        events += parameter_changes(event, (max(states) if states else 0) / NS)
                     continue
                 if channel.topic == "/reference":
                     windows.append(parse_joint_trajectory(message.data))
@@ -159,6 +162,8 @@ def read_run(bag: str | Path) -> BagRun:
             except CdrError as exc:
                 raise BagError(f"{path}: a {channel.topic} message cannot be decoded: {exc}") from None
             if channel.topic in ("/joint_states", "/plant/true_joint_states"):
+                while plant_pending and channel.topic == "/joint_states":
+                    events += parameter_changes(plant_pending.pop(0), msg.stamp_ns / NS)
                 names = names or list(msg.name)
                 values = tuple(order_by_name(msg.name, v, names) for v in (msg.position, msg.velocity, msg.effort))
                 (truth if channel.topic != "/joint_states" else states)[msg.stamp_ns] = values
@@ -166,6 +171,9 @@ def read_run(bag: str | Path) -> BagRun:
                 sig[TOPIC_TO_SIGNAL[channel.topic]][msg.stamp_ns] = msg.position
     if not states:
         raise BagError(f"{path}: no /joint_states messages")
+    for event in plant_pending:   # changed after the last state
+        events += parameter_changes(event, max(states) / NS)
+    events.sort(key=lambda e: e["t"])
     states.update(truth)   # the encoders may have lied to the controller: the metrics use the truth
     book = ReferenceBook(names, keep_ns=1 << 62)
     for window in windows:

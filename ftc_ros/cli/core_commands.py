@@ -27,12 +27,19 @@ def add_scenario_options(p) -> None:
     add_robot_option(p)
     p.add_argument("--set", action="append", metavar="NAME=VALUE",
                    help="override one parameter, e.g. --set nn_stsmc.eta=0.02 --set fault.enabled=false")
+    add_event_option(p)
     p.add_argument("--ensemble", type=int, default=0, metavar="N",
                    help="also run N copies with q(0) perturbed by 1e-14 rad (seeded) and show the MSE's mean and "
                         "spread where it exceeds the printed precision (default 0: none)")
     p.add_argument("--jobs", type=int, default=2 * multiprocessing.cpu_count(),
                    help="runs simulated in parallel processes (default: twice the cores, so that time-slicing "
                         "evens out runs of unequal length)")
+
+
+def add_event_option(p) -> None:
+    p.add_argument("--event", action="append", metavar="T:NODE:NAME=VALUE",
+                   help="set NODE's parameter NAME to VALUE at the first control period whose time is >= T s "
+                        "(repeatable), e.g. --event 12.0:/controller:control_law=aftc_stsmc")
 
 
 def add_robot_option(p) -> None:
@@ -63,7 +70,11 @@ def scenario_params(args, law: str) -> dict:
         flat["duration"] = args.duration
     if args.control_period is not None:
         flat["control_period"] = args.control_period
-    return apply_overrides(flat, args.set)
+    flat = apply_overrides(flat, args.set)
+    if getattr(args, "event", None):
+        from ..studies import event_texts
+        flat["events"] = event_texts(args.event)
+    return flat
 
 
 def _run_one(flat: dict) -> SimResult:

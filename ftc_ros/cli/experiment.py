@@ -9,6 +9,7 @@ A child that dies makes the run stop with its log and a non-zero exit, with no p
 
 from __future__ import annotations
 
+import json
 import os
 import sys
 import time
@@ -21,9 +22,10 @@ from ..bag.reader import BagError, read_run
 from ..laws import LAWS
 from ..report import write_report
 from ..resources import default_params_file, default_urdf, robot_params_file, robot_urdf
-from ..scenario import load_params_file
+from ..scenario import Scenario, load_params_file
+from ..studies import event_texts
 from ..tables import table2_markdown
-from .core_commands import add_ensembles, add_robot_option
+from .core_commands import add_ensembles, add_event_option, add_robot_option
 from .graph import ChildFailed, DomainBusy, DomainLease, GraphRunner, read_json, requested_domain, tail
 from .overrides import parse_overrides
 
@@ -108,7 +110,12 @@ def cmd_experiment(args) -> int:
         args.set = [*(args.set or []), f"robot_description_file={args.robot}"]
         args.params_file = args.params_file or str(robot_params_file(args.robot))
     overrides = parse_overrides(args.set)   # refused here, before any node starts
+    if args.event:   # checked here too, and against the nodes' rules as the runs will apply them
+        args.set = [*(args.set or []), "events=" + json.dumps(event_texts(args.event))]
+        overrides = parse_overrides(args.set)
     params_file = Path(args.params_file) if args.params_file else default_params_file()
+    for law in laws:   # every value and event against the nodes' rules, before any node starts
+        Scenario.from_params({**load_params_file(params_file), **overrides, "control_law": law})
     record = provenance.collect(sys.argv, overrides, params_file, program="ftc-ros",
                                 urdf=robot_urdf(overrides.get("robot_description_file")))
     duration = args.duration if args.duration is not None else float(load_params_file(params_file)["duration"])
@@ -201,6 +208,7 @@ def register(sub) -> None:
     p.add_argument("--set", action="append", metavar="NAME=VALUE",
                    help="a parameter for every node (-p NAME:=VALUE), e.g. --set fault.onset=2.0")
     add_robot_option(p)
+    add_event_option(p)
     p.add_argument("--live", action="store_true", help="also serve the running graph to Foxglove (foxglove_node) "
                                                         "at ws://localhost:PORT while the laws run")
     p.add_argument("--port", type=int, default=8765, help="--live: the WebSocket port (default 8765)")

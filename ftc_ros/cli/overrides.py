@@ -23,7 +23,7 @@ def parse_overrides(items: list[str] | None) -> dict[str, Any]:
     """Every ``--set``, checked: a name that no node declares is refused with the closest valid ones."""
     from ..node_params import check_known
     parsed = dict(parse_override(item) for item in items or [])
-    check_known(parsed)
+    check_known(parsed, parsed)   # and each value of its parameter's type ('false' is not a bool)
     return parsed
 
 

@@ -43,3 +43,29 @@ class LawSwitcher:
             self.outgoing = None
             return tau
         return weight * tau + (1.0 - weight) * self.outgoing.step(t, q, qd, ref)
+
+    def update_gains(self, law: ControlLaw) -> None:
+        """The active law with new gains, keeping its state (observer, weights, integrals)."""
+        law.take_state_from(self.active)
+        self.active = law
+
+    def abort(self) -> None:
+        """Drop a blend in progress and reset the active law (after a refused output)."""
+        self.outgoing = None
+        self.active.reset()
+
+    def apply(self, flat: dict, names: set[str], build) -> str | None:
+        """A change of /controller parameters (``flat``: all values after it, ``names``: what changed)
+        on the running law, as the controller node and ``simulate`` both do it: a new ``control_law``
+        is switched to (blended); a gain of the active law rebuilds it keeping its state; ``build(name,
+        flat)`` makes a law. Returns ``"switch"``, ``"gains"`` or None (nothing to do for the law)."""
+        self.blend_time = float(flat.get("switch_blend_time", self.blend_time))
+        target, active = flat["control_law"], self.active.name
+        if target == active and not any(n.startswith(active + ".") for n in names):
+            return None
+        law = build(target, flat)
+        if law.name == active:
+            self.update_gains(law)
+            return "gains"
+        self.switch_to(law)
+        return "switch"

@@ -211,3 +211,24 @@ def get_message(type_name: str):
     """``pkg/msg/Type`` -> the generated Python class."""
     pkg, kind, name = type_name.split("/")
     return getattr(importlib.import_module(f"{pkg}.{kind}"), name)
+
+
+class EventPlayer:
+    """A node's share of the scheduled changes (its ``events`` parameter, :mod:`ftc_ros.events`),
+    applied through the node's own parameter services when sim time reaches them: checked by its
+    rules, recorded on /parameter_events, exactly as ``ros2 param set`` would."""
+
+    def __init__(self, node: Node, texts: Iterable[str]):
+        from ..events import Schedule, parse_events
+        self.node = node
+        self.schedule = Schedule(parse_events([t for t in texts if t]), f"/{node.get_name()}")
+
+    def play(self, time_ns: int) -> None:
+        """Apply every event due at the period starting at ``time_ns``."""
+        for e in self.schedule.due(time_ns) if self.schedule.pending else ():
+            result = self.node.set_parameters([Parameter(e.name, value=e.value)])[0]
+            log = self.node.get_logger()
+            if result.successful:
+                log.info(f"event at t={time_ns / 1e9:g} s: {e.name} = {e.value!r}")
+            else:
+                log.error(f"event at t={time_ns / 1e9:g} s: {e.name} = {e.value!r} refused: {result.reason}")

@@ -29,12 +29,14 @@ from ..model import RobotModel
 from ..node_params import CONTROLLER_READ_ONLY, controller_defaults, node_params
 from ..params import CONTROLLER_RULES, check, check_controller
 from ..resources import robot_urdf
+from ..scenario import events_from_params
 from ..timebase import ns_to_seconds
 from ..topics import SIGNAL_TOPICS
 from .common import (
     LATEST_QOS,
     REFERENCE_QOS,
     STATE_QOS,
+    EventPlayer,
     accept,
     declare_all,
     merged_with,
@@ -64,6 +66,8 @@ class ControllerNode(Node):
         check(CONTROLLER_RULES, flat)
         self.model = RobotModel(robot_urdf(flat["robot_description_file"]))
         check_controller(flat, self.model.n)
+        events_from_params(flat, self.model, "/controller")   # a bad schedule: refused at start
+        self.events = EventPlayer(self, flat["events"])
         self.names = self.model.joint_names
         self.max_effort = flat["max_effort"]
         self.refused_outputs = 0
@@ -155,6 +159,7 @@ class ControllerNode(Node):
             self.warn_throttled(f"no /reference sample for t={ns_to_seconds(stamp):.6f} s: not acting until one "
                                 f"arrives (have {len(self.reference)} samples)")
             return
+        self.events.play(stamp)   # the period's scheduled changes, before its command
         tau = self.switcher.step(ns_to_seconds(stamp), q, qd, ref)
         if not (np.all(np.isfinite(tau)) and np.all(np.abs(tau) <= self.max_effort)):
             self.refuse_output(stamp, tau)
@@ -200,8 +205,7 @@ class ControllerNode(Node):
             f"t={ns_to_seconds(stamp):.6f} s: {self.switcher.active.name} computed {tau.tolist()} Nm "
             f"(non-finite or beyond max_effort = {self.max_effort:g} Nm): not published, law reset; "
             f"{self.refused_outputs} outputs refused so far", throttle_duration_sec=2.0)
-        self.switcher.active.reset()
-        self.switcher.outgoing = None
+        self.switcher.abort()
 
     def send_command(self, stamp: int, tau: np.ndarray) -> None:
         self.cmd_msg.header.stamp = to_stamp(stamp)
@@ -230,25 +234,19 @@ class ControllerNode(Node):
             check_controller(flat, self.model.n, names)
         except ValueError as exc:
             return refuse(str(exc))
-        target, active = flat["control_law"], self.switcher.active.name
-        new_law = None
-        if target != active or any(n.startswith(active + ".") for n in names):
-            new_law = self.build_law(target, flat)
+        law_changed = flat["control_law"] != self.switcher.active.name
         self.max_effort = flat["max_effort"]
-        self.switcher.blend_time = flat["switch_blend_time"]
         self.flat = flat
-        if target != active or any(n.startswith("detection.") for n in names):
+        if law_changed or any(n.startswith("detection.") for n in names):
             self.detector = None   # a new law, or new thresholds: the diagnosis starts over
         self.publish_signals, self.decimation = flat["publish_signals"], int(flat["signal_decimation"])
-        if new_law is not None:
-            if new_law.name == self.switcher.active.name:
-                new_law.take_state_from(self.switcher.active)
-                self.switcher.active = new_law
-                self.get_logger().info(f"gains of {new_law.name} updated (state kept)")
-            else:
-                self.switcher.switch_to(new_law)
-                self.get_logger().info(f"control law -> {new_law.name} ({new_law.equations}) from the next step, "
-                                       f"blend {self.switcher.blend_time:g} s")
+        done = self.switcher.apply(flat, names, self.build_law)
+        if done == "gains":
+            self.get_logger().info(f"gains of {self.switcher.active.name} updated (state kept)")
+        elif done == "switch":
+            law = self.switcher.active
+            self.get_logger().info(f"control law -> {law.name} ({law.equations}) from the next step, "
+                                   f"blend {self.switcher.blend_time:g} s")
         return accept()
 
 

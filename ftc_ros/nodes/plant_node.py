@@ -28,14 +28,14 @@ from ..messages import CommandError, command_from
 from ..node_params import PLANT_READ_ONLY, node_params, plant_defaults
 from ..params import PLANT_RULES, check, check_plant
 from ..plant_run import LockstepGate, Phase, PlantRun
-from ..scenario import Scenario, saturation_from_params
-from ..sensors import sensor_from_params
+from ..scenario import Scenario, plant_change
 from ..timebase import seconds_to_ns
 from ..topics import RECORDER_PROGRESS
 from .common import (
     COMMAND_QOS,
     PROGRESS_QOS,
     STATE_QOS,
+    EventPlayer,
     accept,
     declare_all,
     from_stamp,
@@ -67,7 +67,7 @@ class PlantNode(Node):
         declare_all(self, self.defaults, READ_ONLY, plant_docs())
         flat = merged_with(self, self.defaults, [])
         check(PLANT_RULES, flat)   # before anything is built from them: the refusal names the parameter
-        self.scenario = Scenario.from_params(flat)
+        self.scenario = Scenario.from_params(flat, event_node="/plant")
         self.names = self.scenario.model.joint_names
         check_plant(flat, self.names)
         self.plant = self.scenario.make_plant()
@@ -118,6 +118,7 @@ class PlantNode(Node):
             f"duration {flat['duration']} s, fault {'on' if self.plant.faults else 'off'}, "
             f"uncertainty {'on' if self.plant.uncertainty is not None else 'off'}")
         self.description = RobotDescription(self, self.scenario.model.urdf_path)
+        self.events = EventPlayer(self, flat["events"])
         self.try_first_publish()
 
     @property
@@ -167,8 +168,10 @@ class PlantNode(Node):
 
     def publish_state(self, with_clock: bool = False) -> None:
         """The state (and, every ``clock_period`` or when asked, /clock: a re-sent state carries it,
-        so that a node that joins during a hold learns the time)."""
+        so that a node that joins during a hold learns the time). The period's scheduled changes
+        (``events``) act first: the encoders measure this state with them."""
         ns = self.plant.time_ns
+        self.events.play(ns)
         stamp = to_stamp(ns)
         msg = self.state_msg
         msg.header.stamp = stamp
@@ -415,23 +418,20 @@ class PlantNode(Node):
         names = {p.name for p in params}
         flat = merged_with(self, self.defaults, params)
         try:
-            faults, uncertainty = check_plant(flat, self.names, names, now=self.plant.time)
-            saturation = saturation_from_params(flat, self.scenario.model)
+            change = plant_change(flat, names, self.scenario.model, self.plant.time)
         except ValueError as exc:
             return refuse(str(exc))
+        sensor = change.apply(self.plant, self.sensor)
         if any(n.startswith("sensor.") for n in names):
-            self.sensor, self.measured = sensor_from_params(flat, self.names), (-1, None, None)
+            self.sensor, self.measured = sensor, (-1, None, None)
             self.get_logger().info(f"encoder model at t={self.plant.time:g} s: "
                                    f"{'off' if self.sensor is None else 'on'}")
         if any(n.startswith("actuator.") for n in names):
-            self.plant.set_saturation(saturation)
             self.get_logger().info(f"actuator saturation at t={self.plant.time:g} s: "
-                                   f"{'off' if saturation is None else saturation.tolist()} Nm")
+                                   f"{'off' if change.saturation is None else change.saturation.tolist()} Nm")
         if any(n.startswith(("fault.", "uncertainty.")) for n in names):
-            self.plant.faults = faults
-            self.plant.set_uncertainty(uncertainty)
-            self.get_logger().info(f"fault/uncertainty updated at t={self.plant.time:g} s: "
-                                   f"{[dict(r, joint=self.names[r['joint']]) for r in faults.status(self.plant.time)]}")
+            rows = [dict(r, joint=self.names[r["joint"]]) for r in change.faults.status(self.plant.time)]
+            self.get_logger().info(f"fault/uncertainty updated at t={self.plant.time:g} s: {rows}")
             self.last_status_key = None
         if "duration" in names:
             self.run.set_duration(flat["duration"])
