@@ -12,6 +12,7 @@ import json
 import math
 import multiprocessing
 import sys
+import threading
 import time
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from pathlib import Path
@@ -19,7 +20,7 @@ from typing import Any
 
 from .studies import Study, run_id, run_one, summary_by_law
 
-SCHEDULER_TIMEOUT_S = 5.0
+SCHEDULER_TIMEOUT_S = 5.0   # the connect; the whole handshake gets 5 s more
 
 
 def read_table(path: Path) -> list[dict[str, Any]]:
@@ -92,16 +93,28 @@ class Progress:
 
 
 def dask_client(address: str):
-    """A client of the Dask scheduler at ``address``; a clear error within seconds when unreachable."""
+    """A client of the Dask scheduler at ``address``. Unreachable, or answered by something that is not
+    a Dask scheduler (an HTTP server, say): one clear error within :data:`SCHEDULER_TIMEOUT_S` + 5 s."""
     try:
         from distributed import Client
     except ImportError:
         raise ValueError("--scheduler needs the dask[distributed] package (./scripts/setup-venv installs it)") from None
-    try:
-        return Client(address, timeout=SCHEDULER_TIMEOUT_S)
-    except (OSError, TimeoutError) as exc:
-        raise ValueError(f"cannot reach the Dask scheduler at {address} within {SCHEDULER_TIMEOUT_S:g} s: "
-                         f"{type(exc).__name__}: {exc}") from None
+    found: dict[str, Any] = {}
+
+    def connect() -> None:   # in a thread: a peer that accepts but never answers the handshake cannot hang us
+        try:
+            found["client"] = Client(address, timeout=SCHEDULER_TIMEOUT_S)
+        except BaseException as exc:  # noqa: BLE001 - any failure of the handshake is the same answer
+            found["error"] = exc
+    thread = threading.Thread(target=connect, daemon=True, name="dask-connect")
+    thread.start()
+    thread.join(SCHEDULER_TIMEOUT_S + 5.0)
+    if "client" in found:
+        return found["client"]
+    why = found.get("error")
+    what = (f"{type(why).__name__}: {str(why).splitlines()[0][:200] if str(why) else ''}" if why is not None
+            else "something accepts connections there but does not answer as a Dask scheduler")
+    raise ValueError(f"no Dask scheduler at {address} within {SCHEDULER_TIMEOUT_S + 5.0:g} s ({what})")
 
 
 def run_study(study: Study, base: dict[str, Any], table: Path, jobs: int = 0,

@@ -5,10 +5,10 @@ Subcommands that need ROS import it lazily, so the in-process ones run without a
 
 from __future__ import annotations
 
-import argparse
 import sys
 
 from . import core_commands, tune
+from .argtypes import OneLineParser
 
 ROS_COMMANDS = {
     "experiment": "ftc_ros.cli.experiment",
@@ -19,8 +19,8 @@ ROS_COMMANDS = {
 }
 
 
-def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(prog="ftc-ros", description=__doc__.splitlines()[0])
+def build_parser() -> OneLineParser:
+    parser = OneLineParser(prog="ftc-ros", description=__doc__.splitlines()[0])
     sub = parser.add_subparsers(dest="command", required=True)
     core_commands.register(sub)
     tune.register(sub)
@@ -47,7 +47,7 @@ def main(argv: list[str] | None = None) -> int:
         parser.error(f"unrecognized arguments: {' '.join(extra)}")
     try:
         return int(args.func(args) or 0)
-    except (ValueError, FileNotFoundError) as exc:
+    except (ValueError, OSError) as exc:   # a bad value, a missing file, a symlink loop, a full disk
         print(f"ftc-ros {args.command}: error: {exc}", file=sys.stderr)
         return 2
     except ImportError as exc:   # an optional dependency, imported when first needed

@@ -16,22 +16,23 @@ from ..node_params import check_known
 from ..scenario import Scenario, load_params_file
 from ..simulator import SimResult, simulate
 from ..tables import metrics_markdown, table2_markdown
+from .argtypes import integer, number, writable_dir
 from .overrides import apply_overrides, parse_overrides
 
 
 def add_scenario_options(p) -> None:
-    p.add_argument("--duration", type=float, help="seconds of sim time (default: the params file's, 20)")
-    p.add_argument("--control-period", type=float, help="control period in s (default 0.001)")
+    p.add_argument("--duration", type=number(), help="seconds of sim time (default: the params file's, 20)")
+    p.add_argument("--control-period", type=number(hi=10.0), help="control period in s (default 0.001)")
     p.add_argument("--params-file", help="ROS 2 parameter file (default: the packaged config/paper.yaml, or the "
                                          "robot's config/<robot>.yaml with --robot)")
     add_robot_option(p)
     p.add_argument("--set", action="append", metavar="NAME=VALUE",
                    help="override one parameter, e.g. --set nn_stsmc.eta=0.02 --set fault.enabled=false")
     add_event_option(p)
-    p.add_argument("--ensemble", type=int, default=0, metavar="N",
+    p.add_argument("--ensemble", type=integer(0, 10000), default=0, metavar="N",
                    help="also run N copies with q(0) perturbed by 1e-14 rad (seeded) and show the MSE's mean and "
                         "spread where it exceeds the printed precision (default 0: none)")
-    p.add_argument("--jobs", type=int, default=2 * multiprocessing.cpu_count(),
+    p.add_argument("--jobs", type=integer(1, 1024), default=2 * multiprocessing.cpu_count(),
                    help="runs simulated in parallel processes (default: twice the cores, so that time-slicing "
                         "evens out runs of unequal length)")
 
@@ -126,6 +127,8 @@ def add_ensembles(summaries: list[dict], param_sets: list[dict], runs: int, jobs
 
 
 def cmd_simulate(args) -> int:
+    if args.plots:
+        writable_dir(args.plots, "--plots")
     laws = resolve_laws(args.law)
     param_sets = [scenario_params(args, law) for law in laws]
     results = run_many(param_sets, args.jobs)
@@ -290,8 +293,8 @@ def register(sub) -> None:
                    help="study: a random draw, e.g. fault.onset=uniform:2,8 (uniform, loguniform, normal, "
                         "integer, choice)")
     p.add_argument("--laws", nargs="+", help="study: the laws (default all)")
-    p.add_argument("--runs", type=int, default=1, help="study: draws per law and grid point (default 1)")
-    p.add_argument("--seed", type=int, default=0, help="study: the seed of the draws (default 0)")
+    p.add_argument("--runs", type=integer(1), default=1, help="study: draws per law and grid point (default 1)")
+    p.add_argument("--seed", type=integer(0), default=0, help="study: the seed of the draws (default 0)")
     p.add_argument("--out", default="studies", help="study: directory of the table and plots (default studies/)")
     p.add_argument("--table", default="runs.csv", help="study: table file name in --out; .parquet for Parquet "
                                                         "(default runs.csv)")
@@ -307,8 +310,8 @@ def register(sub) -> None:
     p.add_argument("what", nargs="?", choices=["core", "ros", "all"], default="core",
                    help="core: plant period, control steps, scenario steps/s; ros: the DDS graph (lockstep, "
                         "realtime, recorder, replay); all: both (default core)")
-    p.add_argument("--realtime", type=float, default=60.0, help="seconds of the realtime run (0: skip)")
-    p.add_argument("--duration", type=float, help="scenario length for the steps/s figure (default 20)")
-    p.add_argument("--repeat", type=int, default=2000, help="steps timed per micro-benchmark")
+    p.add_argument("--realtime", type=number(strict=False), default=60.0, help="seconds of the realtime run (0: skip)")
+    p.add_argument("--duration", type=number(), help="scenario length for the steps/s figure (default 20)")
+    p.add_argument("--repeat", type=integer(1), default=2000, help="steps timed per micro-benchmark")
     p.add_argument("--plot", metavar="PNG", help="ros: also draw the realtime figures into PNG")
     p.set_defaults(func=cmd_bench)

@@ -25,6 +25,7 @@ from ..resources import default_params_file, default_urdf, robot_params_file, ro
 from ..scenario import Scenario, load_params_file
 from ..studies import event_texts
 from ..tables import table2_markdown
+from .argtypes import integer, number, writable_dir
 from .core_commands import add_ensembles, add_event_option, add_robot_option
 from .graph import ChildFailed, DomainBusy, DomainLease, GraphRunner, read_json, requested_domain, tail
 from .overrides import parse_overrides
@@ -101,8 +102,7 @@ def cmd_experiment(args) -> int:
         raise ValueError(f"unknown control law(s) {bad}; valid laws: {', '.join(LAWS)}")
     if args.duration is not None and not (args.duration > 0 and args.duration < 1e6):
         raise ValueError(f"--duration must be > 0 s of sim time, got {args.duration:g}")
-    if Path(args.out).exists() and not Path(args.out).is_dir():
-        raise ValueError(f"--out {args.out} is a file, not a directory")
+    writable_dir(args.out, "--out")
     if not args.timeout > 0:
         raise ValueError(f"--timeout must be > 0 s, got {args.timeout:g}")
     if args.robot:   # every node on the robot, with its parameter file unless one is given
@@ -199,20 +199,20 @@ def register(sub) -> None:
                                    "each law's MSE spread from an in-process ensemble and the run's provenance.")
     p.add_argument("--laws", nargs="+", help=f"default: all ({', '.join(LAWS)})")
     p.add_argument("--out", default="runs", help="output directory (default runs/)")
-    p.add_argument("--duration", type=float, help="seconds of sim time (default: the params file's, 20)")
+    p.add_argument("--duration", type=number(), help="seconds of sim time (default: the params file's, 20)")
     p.add_argument("--params-file", help="ROS 2 parameter file for all nodes (default config/paper.yaml)")
-    p.add_argument("--domain-id", type=int, default=None,
+    p.add_argument("--domain-id", type=integer(0, 232), default=None,
                    help="ROS_DOMAIN_ID of the run's graph (default: ROS_DOMAIN_ID when set, else a free domain "
                         "in 1-101 reserved for this run)")
-    p.add_argument("--timeout", type=float, default=900.0, help="wall seconds a run may take")
+    p.add_argument("--timeout", type=number(hi=1e7), default=900.0, help="wall seconds a run may take")
     p.add_argument("--set", action="append", metavar="NAME=VALUE",
                    help="a parameter for every node (-p NAME:=VALUE), e.g. --set fault.onset=2.0")
     add_robot_option(p)
     add_event_option(p)
     p.add_argument("--live", action="store_true", help="also serve the running graph to Foxglove (foxglove_node) "
                                                         "at ws://localhost:PORT while the laws run")
-    p.add_argument("--port", type=int, default=8765, help="--live: the WebSocket port (default 8765)")
-    p.add_argument("--ensemble", type=int, default=8, metavar="N",
+    p.add_argument("--port", type=integer(1, 65535), default=8765, help="--live: the WebSocket port (default 8765)")
+    p.add_argument("--ensemble", type=integer(0, 10000), default=8, metavar="N",
                    help="N in-process runs per law with q(0) perturbed by 1e-14 rad, to show the spread of an MSE "
                         "that is not defined to the printed precision (default 8; 0: none)")
     p.set_defaults(func=cmd_experiment)

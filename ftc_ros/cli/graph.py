@@ -301,11 +301,10 @@ class GraphRunner:
         """Before our plant: any publisher of /joint_states or /clock, a /plant, or a second
         /controller on the domain is another graph's (:class:`ChildFailed`, naming them)."""
         foreign = [n for n in seen["nodes"] if n == "/plant"]
-        foreign += [f"{p.split('#')[0]} (publishes {t})" for t in ("/joint_states", "/clock")
-                    for p in seen["publishers"].get(t, [])]
+        foreign += [f"{p} (publishes {t})" for t in ("/joint_states", "/clock") for p in seen["publishers"].get(t, [])]
         commands = seen["publishers"].get("/joint_commands", [])
         if len(commands) > 1:
-            foreign += [f"{p.split('#')[0]} (publishes /joint_commands)" for p in commands]
+            foreign += [f"{p} (publishes /joint_commands)" for p in commands]
         if foreign:
             raise ChildFailed(f"ROS_DOMAIN_ID {self.domain} has another graph on it: {', '.join(sorted(set(foreign)))} "
                               f"(nodes seen: {', '.join(seen['nodes'])}); stop it, or use another ROS_DOMAIN_ID")

@@ -17,6 +17,7 @@ import yaml
 from mcap.reader import make_reader
 
 from ..bag.reader import check_bag, mcap_path
+from .argtypes import integer, number
 
 
 def _msg_class(type_name: str):
@@ -118,10 +119,10 @@ def register(sub) -> None:
                        description="Publish a bag's messages onto the graph with their recorded timing (scaled "
                                    "by --rate) and /clock, as ros2 bag play does.")
     p.add_argument("bag", help="bag directory or .mcap file")
-    p.add_argument("--rate", type=float, default=1.0, help="speed factor (default 1)")
+    p.add_argument("--rate", type=number(hi=1e6), default=1.0, help="speed factor (default 1)")
     p.add_argument("--topics", nargs="+", help="only these topics")
     p.add_argument("--loop", action="store_true", help="replay until interrupted")
-    p.add_argument("--wait-for-subscribers", type=int, default=0, metavar="N",
+    p.add_argument("--wait-for-subscribers", type=integer(0), default=0, metavar="N",
                    help="start only when every replayed topic has N subscribers (up to 30 s)")
     p.add_argument("--report", metavar="FILE", help="write messages sent and wall time (YAML) to FILE")
     p.set_defaults(func=cmd_play)

@@ -22,20 +22,22 @@ def probe(seconds: float) -> dict:
     rclpy.init()
     node = rclpy.create_node("ftc_ros_probe")
     nodes: set[str] = set()
-    publishers: dict[str, set[str]] = {t: set() for t in WATCHED}
+    publishers: dict[str, dict[str, str]] = {t: {} for t in WATCHED}   # topic -> endpoint gid -> node
     end = time.monotonic() + seconds
     try:
         while time.monotonic() < end:
             rclpy.spin_once(node, timeout_sec=0.1)
             nodes |= {f"{ns.rstrip('/')}/{name}" for name, ns in node.get_node_names_and_namespaces()}
-            for topic in WATCHED:
-                publishers[topic] |= {f"{i.node_namespace.rstrip('/')}/{i.node_name}#{i.endpoint_gid}"
-                                      for i in node.get_publishers_info_by_topic(topic)}
+            for topic in WATCHED:   # one entry per endpoint; its node's name may arrive after it
+                for i in node.get_publishers_info_by_topic(topic):
+                    name = f"{i.node_namespace.rstrip('/')}/{i.node_name}"
+                    if "_NODE_NAME_UNKNOWN_" not in name or str(i.endpoint_gid) not in publishers[topic]:
+                        publishers[topic][str(i.endpoint_gid)] = name
     finally:
         node.destroy_node()
         rclpy.shutdown()
     nodes.discard("/ftc_ros_probe")
-    return {"nodes": sorted(nodes), "publishers": {t: sorted(p) for t, p in publishers.items()}}
+    return {"nodes": sorted(nodes), "publishers": {t: sorted(p.values()) for t, p in publishers.items()}}
 
 
 def main(argv: list[str]) -> int:

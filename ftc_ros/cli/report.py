@@ -9,9 +9,12 @@ from .. import jsonio, provenance
 from ..bag.reader import check_bag, read_run
 from ..report import write_report
 from ..tables import metrics_markdown, table2_markdown
+from .argtypes import writable_dir
 
 
 def cmd_report(args) -> int:
+    if args.plots:
+        writable_dir(args.plots, "--plots")
     for bag in args.bags:   # every file checked before any work: a bad one is one line, rc 2
         check_bag(bag)
     runs = {}

@@ -9,6 +9,7 @@ from .. import provenance
 from ..laws import LAWS
 from ..resources import default_params_file
 from ..scenario import Scenario
+from .argtypes import integer
 from .core_commands import add_scenario_options, scenario_params
 
 
@@ -72,14 +73,14 @@ def register(sub) -> None:
                                    "Optuna storage and resumes when rerun; the best gains come out as a complete "
                                    "ROS 2 parameter file for simulate, experiment and the nodes.")
     p.add_argument("--law", required=True, choices=list(LAWS), help="the law whose gains are tuned")
-    p.add_argument("--trials", type=int, default=50, help="trials to run now (default 50)")
+    p.add_argument("--trials", type=integer(1), default=50, help="trials to run now (default 50)")
     p.add_argument("--storage", help="Optuna storage URL (default sqlite:///<--out without suffix>.db; e.g. "
                                      "postgresql://user@host/db to share one study between machines)")
     p.add_argument("--study", help="study name (default <law>-paper or <law>-mc<K>-seed<S>)")
     p.add_argument("--out", default="tuned.yaml", help="the parameter file with the best gains (default tuned.yaml)")
-    p.add_argument("--scenarios", type=int, default=0, metavar="K",
+    p.add_argument("--scenarios", type=integer(0), default=0, metavar="K",
                    help="robust tuning: K seeded Monte Carlo fault draws (joint, onset, rho, bias) instead of the "
                         "paper's scenario (default 0: the paper's)")
-    p.add_argument("--seed", type=int, default=0, help="seed of the scenario draws (default 0)")
+    p.add_argument("--seed", type=integer(0), default=0, help="seed of the scenario draws (default 0)")
     add_scenario_options(p)
     p.set_defaults(func=cmd_tune)
