@@ -68,7 +68,10 @@ def envelope(t: np.ndarray, y: np.ndarray, max_points: int = MAX_POINTS) -> tupl
 
 
 def _onsets(runs: dict) -> list[float]:
-    return sorted({r.fault_onset for r in runs.values() if r.fault_onset is not None})
+    """The fault onsets that fall within their run (a run that ends before its fault has none to show:
+    no empty zoom panel, no marker stretching the time axis)."""
+    return sorted({r.fault_onset for r in runs.values()
+                   if r.fault_onset is not None and len(r.t) and r.t[0] <= r.fault_onset <= r.t[-1]})
 
 
 def _mark_time(ax, runs: dict, window: tuple[float, float] | None = None, label: bool = True) -> None:

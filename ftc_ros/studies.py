@@ -250,6 +250,24 @@ def run_id(config: dict[str, Any], base: dict[str, Any] | None = None) -> str:
     return hashlib.sha256(text.encode()).hexdigest()[:16]
 
 
+def settings_id(base: dict[str, Any]) -> str:
+    """A digest of every setting that changes a run besides its drawn values (duration, control period,
+    overrides, robot, the parameter file's values, events): a table holds the runs of one setting."""
+    return hashlib.sha256(json.dumps(base, sort_keys=True, default=str).encode()).hexdigest()[:12]
+
+
+def settings_columns(base: dict[str, Any]) -> dict[str, Any]:
+    """The settings a reader of the table wants to see beside each row (and their digest)."""
+    return {"settings": settings_id(base), "duration": base.get("duration"),
+            "control_period": base.get("control_period"), "robot": base.get("robot_description_file") or "",
+            "events": json.dumps([e for e in base.get("events", []) if e])}
+
+
+def study_size(study: Study) -> int:
+    """Runs in the study, without listing them."""
+    return len(study.laws) * math.prod(len(v) for v in study.grid.values()) * study.runs
+
+
 def effort_limits(model) -> np.ndarray:
     return np.asarray(model.model.effortLimit, float)
 
@@ -260,7 +278,7 @@ def run_one(base: dict[str, Any], config: dict[str, Any]) -> dict[str, Any]:
     from .simulator import simulate
     started = time.perf_counter()
     row: dict[str, Any] = {"id": run_id(config, base), "law": config["law"], "point": config["point"],
-                           "k": config["k"]}
+                           "k": config["k"], **settings_columns(base)}
     row.update({f"p.{k}": (json.dumps(v) if isinstance(v, list) else v) for k, v in config["values"].items()})
     worker = f"{socket.gethostname()}:{os.getpid()}"
     try:

@@ -18,7 +18,7 @@ from concurrent.futures import ProcessPoolExecutor, as_completed
 from pathlib import Path
 from typing import Any
 
-from .studies import Study, run_id, run_one, summary_by_law
+from .studies import Study, run_id, run_one, settings_columns, study_size, summary_by_law
 
 SCHEDULER_TIMEOUT_S = 5.0   # the connect; the whole handshake gets 5 s more
 
@@ -34,7 +34,7 @@ def read_table(path: Path) -> list[dict[str, Any]]:
         return [_typed(r) for r in csv.DictReader(f)]
 
 
-TEXT_COLUMNS = ("id", "law", "worker", "error")
+TEXT_COLUMNS = ("id", "law", "worker", "error", "settings", "robot", "events")
 
 
 def _typed(row: dict[str, str]) -> dict[str, Any]:
@@ -121,14 +121,26 @@ def run_study(study: Study, base: dict[str, Any], table: Path, jobs: int = 0,
               scheduler: str | None = None) -> list[dict[str, Any]]:
     """Every configuration of ``study`` not yet in ``table`` (process pool, or Dask at ``scheduler``)."""
     rows = read_table(table)
+    settings = settings_columns(base)
+    other = [r for r in rows if r.get("settings") != settings["settings"]]
+    if other:   # resume never mixes runs of different settings into one table and its summaries
+        r = other[0]
+        keys = ("duration", "control_period", "robot", "events")
+        differ = [f"{k} {r.get(k)!r} there, {settings[k]!r} now" for k in keys if str(r.get(k)) != str(settings[k])]
+        raise ValueError(f"{table} holds {len(other)} runs made with other settings ("
+                         f"{'; '.join(differ) or 'other overrides or parameter file values'}); give another --out, "
+                         "or remove the table to start over")
     have = {r["id"] for r in rows}
-    todo = [c for c in study.configurations() if run_id(c, base) not in have]
-    if len(todo) < len(study.configurations()):
-        print(f"resuming: {len(study.configurations()) - len(todo)} runs already in {table}", file=sys.stderr)
+    print(f"preparing {study_size(study):,} runs ...", file=sys.stderr, flush=True)
+    configurations = study.configurations()
+    todo = [c for c in configurations if run_id(c, base) not in have]
+    if len(todo) < len(configurations):
+        print(f"resuming: {len(configurations) - len(todo)} runs already in {table}", file=sys.stderr)
     if not todo:
         return rows
     client = dask_client(scheduler) if scheduler else None   # unreachable: said before anything runs
-    progress = Progress(len(todo), f"study ({len(study.laws)} laws)")
+    laws = f"{len(study.laws)} law{'s' if len(study.laws) != 1 else ''}"
+    progress = Progress(len(todo), f"study ({laws})")
     try:
         for row in _execute(todo, base, jobs, client):
             rows.append(row)

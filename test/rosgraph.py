@@ -24,6 +24,9 @@ from ftc_ros.cli.graph import DomainLease, GraphRunner
 from ftc_ros.nodes.common import REFERENCE_QOS
 
 os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
+#: Deadlines of waits are stretched by this factor (FTC_TEST_PATIENCE, default 4): a machine 3x slower
+#: and busy with other work still meets them; only a condition that never comes fails.
+PATIENCE = float(os.environ.get("FTC_TEST_PATIENCE", "4"))
 OBSERVE_QOS = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_ALL)
 
 
@@ -90,9 +93,9 @@ class Graph:
             return self.node.create_publisher(msg_type, topic, OBSERVE_QOS)
 
     def wait_for(self, predicate, timeout: float = 60.0, what: str = "condition") -> None:
-        """Until ``predicate()``, within a deadline generous for a busy machine (a condition, never a
-        measure of speed)."""
-        deadline = time.monotonic() + timeout
+        """Until ``predicate()``, within ``timeout`` times :data:`PATIENCE` (a condition with a deadline
+        generous for a busy machine, never a measure of speed)."""
+        deadline = time.monotonic() + timeout * PATIENCE
         while time.monotonic() < deadline:
             if predicate():
                 return

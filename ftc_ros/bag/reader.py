@@ -37,7 +37,10 @@ def check_bag(bag: str | Path):
     A file that starts like MCAP but has no summary is an unfinished recording (a recorder that
     was killed, a full disk): ``ftc-ros reindex`` rebuilds what it lacks from what is on disk.
     """
-    path = mcap_path(bag)
+    files = bag_files(bag)
+    for path in files[1:]:   # every split checked; the first one's summary returned
+        check_bag(path)
+    path = files[0]
     size = path.stat().st_size
     if size == 0:
         raise BagError(f"{path}: empty file (0 bytes): nothing was recorded")
@@ -58,24 +61,64 @@ def check_bag(bag: str | Path):
     return summary
 
 
-def mcap_path(bag: str | Path) -> Path:
-    """A bag directory (with ``*.mcap`` inside) or an ``.mcap`` file."""
+def bag_files(bag: str | Path) -> list[Path]:
+    """The MCAP files of a bag, in order: an ``.mcap`` file, or a bag directory read through its
+    ``metadata.yaml`` file list (splits in the order listed; a file there that the list does not name
+    is refused). A directory without metadata.yaml (a killed recording) holds one file."""
     bag = Path(bag)
-    if bag.is_dir():
-        files = sorted(bag.glob("*.mcap"))
-        if not files:
-            raise FileNotFoundError(f"no .mcap file in bag directory {bag}")
-        return files[0]
-    if not bag.is_file():
+    if bag.is_file():
+        return [bag]
+    if not bag.is_dir():
         raise FileNotFoundError(f"bag not found: {bag}")
-    return bag
+    files = sorted(bag.glob("*.mcap"))
+    meta = bag / "metadata.yaml"
+    if meta.is_file():
+        try:
+            info = yaml.safe_load(meta.read_text())["rosbag2_bagfile_information"]
+            listed = [bag / name for name in info["relative_file_paths"]]
+        except (yaml.YAMLError, KeyError, TypeError) as exc:
+            raise BagError(f"{meta}: not a rosbag2 metadata file ({type(exc).__name__}: {exc}); rebuild it with: "
+                           f"ftc-ros reindex {bag}") from None
+        missing = [p.name for p in listed if not p.is_file()]
+        if missing:
+            raise BagError(f"{bag}: metadata.yaml lists {', '.join(missing)}, which is not there")
+        extra = [f.name for f in files if f not in listed]
+        if extra:
+            raise BagError(f"{bag}: {', '.join(extra)} is in the bag directory but not in its metadata.yaml "
+                           "(a file of another recording?): refused")
+        if not listed:
+            raise BagError(f"{meta}: lists no file")
+        return listed
+    if not files:
+        raise FileNotFoundError(f"no .mcap file in bag directory {bag}")
+    if len(files) > 1:
+        raise BagError(f"{bag}: {len(files)} .mcap files and no metadata.yaml to say their order")
+    return files
+
+
+def mcap_path(bag: str | Path) -> Path:
+    """The one MCAP file of a bag (a bag split into several files is refused: give one of them)."""
+    files = bag_files(bag)
+    if len(files) > 1:
+        raise BagError(f"{bag}: a bag split into {len(files)} files; this command reads one file (give its path)")
+    return files[0]
+
+
+def iter_messages(bag: str | Path, topics: list[str] | None = None):
+    """(schema, channel, message) of every file of the bag, file by file in order, each in log-time order."""
+    for path in bag_files(bag):
+        with open(path, "rb") as f:
+            yield from make_reader(f).iter_messages(topics=topics, log_time_order=True)
 
 
 def read_metadata(bag: str | Path) -> dict[str, dict[str, str]]:
     """All MCAP metadata records, name -> {key: value}."""
     check_bag(bag)
-    with open(mcap_path(bag), "rb") as f:
-        return {m.name: dict(m.metadata) for m in make_reader(f).iter_metadata()}
+    out: dict[str, dict[str, str]] = {}
+    for path in bag_files(bag):   # a later split's record of a name wins (the recorder rewrites it)
+        with open(path, "rb") as f:
+            out.update({m.name: dict(m.metadata) for m in make_reader(f).iter_metadata()})
+    return out
 
 
 @dataclass
@@ -130,7 +173,7 @@ class BagRun(RunSeries):
 def read_run(bag: str | Path) -> BagRun:
     """Decode /joint_states, /reference and /controller/* of a bag into a :class:`BagRun` (with the
     nodes' own CDR decoders, :mod:`ftc_ros.cdr`)."""
-    path = mcap_path(bag)
+    path = Path(bag)
     meta = read_metadata(path)
     states: dict[int, tuple] = {}
     windows = []
@@ -141,34 +184,34 @@ def read_run(bag: str | Path) -> BagRun:
     truth: dict[int, tuple] = {}   # /plant/true_joint_states (recorded when sensor.* is on)
     declared: dict[str, dict] = {}   # node -> values declared at its start (its initial parameters)
     plant_pending: list = []   # /plant parameter events waiting for the state they act on
-    with open(path, "rb") as f:
-        for schema, channel, message in make_reader(f).iter_messages(
-                topics=["/joint_states", "/plant/true_joint_states", "/reference", "/parameter_events",
-                        *TOPIC_TO_SIGNAL], log_time_order=True):
-            counts[channel.topic] += 1
-            try:
-                if channel.topic == "/parameter_events":
-                    event = decode(schema, message.data)
-                    declared.setdefault(event.node, {}).update(parameter_declarations(event))
-                    if event.node == "/plant":   # the plant changes before it publishes the state it acts on
-                        plant_pending.append(event)
-                    else:                        # the controller, on the state last recorded (log-time order)
-                        events += parameter_changes(event, (max(states) if states else 0) / NS)
-                    continue
-                if channel.topic == "/reference":
-                    windows.append(parse_joint_trajectory(message.data))
-                    continue
-                msg = parse_joint_state(message.data)
-            except CdrError as exc:
-                raise BagError(f"{path}: a {channel.topic} message cannot be decoded: {exc}") from None
-            if channel.topic in ("/joint_states", "/plant/true_joint_states"):
-                while plant_pending and channel.topic == "/joint_states":
-                    events += parameter_changes(plant_pending.pop(0), msg.stamp_ns / NS)
-                names = names or list(msg.name)
-                values = tuple(order_by_name(msg.name, v, names) for v in (msg.position, msg.velocity, msg.effort))
-                (truth if channel.topic != "/joint_states" else states)[msg.stamp_ns] = values
-            else:
-                sig[TOPIC_TO_SIGNAL[channel.topic]][msg.stamp_ns] = msg.position
+    # one pass over every split of the bag, in order
+    for schema, channel, message in iter_messages(
+            path, ["/joint_states", "/plant/true_joint_states", "/reference", "/parameter_events",
+                   *TOPIC_TO_SIGNAL]):
+        counts[channel.topic] += 1
+        try:
+            if channel.topic == "/parameter_events":
+                event = decode(schema, message.data)
+                declared.setdefault(event.node, {}).update(parameter_declarations(event))
+                if event.node == "/plant":   # the plant changes before it publishes the state it acts on
+                    plant_pending.append(event)
+                else:                        # the controller, on the state last recorded (log-time order)
+                    events += parameter_changes(event, (max(states) if states else 0) / NS)
+                continue
+            if channel.topic == "/reference":
+                windows.append(parse_joint_trajectory(message.data))
+                continue
+            msg = parse_joint_state(message.data)
+        except CdrError as exc:
+            raise BagError(f"{path}: a {channel.topic} message cannot be decoded: {exc}") from None
+        if channel.topic in ("/joint_states", "/plant/true_joint_states"):
+            while plant_pending and channel.topic == "/joint_states":
+                events += parameter_changes(plant_pending.pop(0), msg.stamp_ns / NS)
+            names = names or list(msg.name)
+            values = tuple(order_by_name(msg.name, v, names) for v in (msg.position, msg.velocity, msg.effort))
+            (truth if channel.topic != "/joint_states" else states)[msg.stamp_ns] = values
+        else:
+            sig[TOPIC_TO_SIGNAL[channel.topic]][msg.stamp_ns] = msg.position
     if not states:
         raise BagError(f"{path}: no /joint_states messages")
     for event in plant_pending:   # changed after the last state

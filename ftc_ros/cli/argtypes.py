@@ -31,7 +31,7 @@ def integer(lo: int, hi: int | None = None) -> Callable[[str], int]:
     return parse
 
 
-def number(lo: float = 0.0, strict: bool = True, hi: float = 1e9) -> Callable[[str], float]:
+def real(lo: float = 0.0, strict: bool = True, hi: float = 1e9) -> Callable[[str], float]:
     """A finite number > lo (>= lo unless ``strict``) and <= hi."""
     def parse(text: str) -> float:
         try:
@@ -41,7 +41,7 @@ def number(lo: float = 0.0, strict: bool = True, hi: float = 1e9) -> Callable[[s
         if not math.isfinite(value) or (value <= lo if strict else value < lo) or value > hi:
             raise argparse.ArgumentTypeError(f"{value:g} must be {'>' if strict else '>='} {lo:g} and <= {hi:g}")
         return value
-    parse.__name__ = "number"
+    parse.__name__ = "real"
     return parse
 
 

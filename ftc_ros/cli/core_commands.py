@@ -15,14 +15,14 @@ from ..laws import LAWS
 from ..node_params import check_known
 from ..scenario import Scenario, load_params_file
 from ..simulator import SimResult, simulate
-from ..tables import metrics_markdown, table2_markdown
-from .argtypes import integer, number, writable_dir
+from ..tables import metrics_markdown, number, table2_markdown
+from .argtypes import integer, real, writable_dir
 from .overrides import apply_overrides, parse_overrides
 
 
 def add_scenario_options(p) -> None:
-    p.add_argument("--duration", type=number(), help="seconds of sim time (default: the params file's, 20)")
-    p.add_argument("--control-period", type=number(hi=10.0), help="control period in s (default 0.001)")
+    p.add_argument("--duration", type=real(), help="seconds of sim time (default: the params file's, 20)")
+    p.add_argument("--control-period", type=real(hi=10.0), help="control period in s (default 0.001)")
     p.add_argument("--params-file", help="ROS 2 parameter file (default: the packaged config/paper.yaml, or the "
                                          "robot's config/<robot>.yaml with --robot)")
     add_robot_option(p)
@@ -183,11 +183,14 @@ def study_from_flags(args) -> dict:
     return doc
 
 
+STUDY_SIZE_GUARD = 100_000   # runs; a bigger study asks for --yes (a typo in runs: or a grid costs days)
+
+
 def cmd_study(args) -> int:
     """``sweep --study FILE`` or ``--grid``/``--random``: the tidy table, summary and plots in --out."""
     import time
 
-    from ..studies import load_study, parse_study
+    from ..studies import load_study, parse_study, study_size
     from ..study_runner import plot_study, run_study, summary_markdown, wall_summary
     study = load_study(args.study) if args.study else parse_study(study_from_flags(args))
     if args.study and args.laws:   # a study file's laws, narrowed from the command line
@@ -195,6 +198,11 @@ def cmd_study(args) -> int:
         if bad:
             raise ValueError(f"unknown control law(s) {bad}; valid laws: {', '.join(LAWS)}")
         study.laws = list(args.laws)
+    size = study_size(study)
+    if size > STUDY_SIZE_GUARD and not args.yes:
+        points = size // len(study.laws) // study.runs
+        raise ValueError(f"the study has {size:,} runs ({len(study.laws)} laws x {points:,} grid points x "
+                         f"{study.runs:,} draws); --yes runs it anyway")
     if study.params_file and not args.params_file:
         args.params_file = study.params_file
     flat = robot_base(args)
@@ -224,8 +232,9 @@ def cmd_sweep(args) -> int:
         raise ValueError("sweep needs --law, --param and --values (one parameter), or --study FILE, or "
                          "--grid/--random (a study)")
     name = args.param
-    check_known([name])
     values = parse_values(args.values)
+    for value in values:   # the name, and every value of its type, before anything runs
+        check_known([name], {name: value})
     base = scenario_params(args, args.law)
     sets = [dict(base, **{name: v}) for v in values]
     if args.scheduler:
@@ -247,8 +256,8 @@ def cmd_sweep(args) -> int:
     print("| --- |" + " --- |" * (2 * len(joints)))
     for row in rows:
         peaks = row.get("peak_abs_error_after_onset", {})
-        print(f"| {row['value']} | " + " | ".join(f"{row['mse'][j]:.3e}" for j in joints) + " | " +
-              " | ".join(f"{peaks.get(j, float('nan')):.2e}" for j in joints) + " |")
+        print(f"| {row['value']} | " + " | ".join(number(row["mse"][j]) for j in joints) + " | " +
+              " | ".join(number(peaks.get(j), ".2e") for j in joints) + " |")
     return 0
 
 
@@ -293,6 +302,7 @@ def register(sub) -> None:
                    help="study: a random draw, e.g. fault.onset=uniform:2,8 (uniform, loguniform, normal, "
                         "integer, choice)")
     p.add_argument("--laws", nargs="+", help="study: the laws (default all)")
+    p.add_argument("--yes", action="store_true", help=f"run a study of more than {STUDY_SIZE_GUARD:,} runs")
     p.add_argument("--runs", type=integer(1), default=1, help="study: draws per law and grid point (default 1)")
     p.add_argument("--seed", type=integer(0), default=0, help="study: the seed of the draws (default 0)")
     p.add_argument("--out", default="studies", help="study: directory of the table and plots (default studies/)")
@@ -310,8 +320,8 @@ def register(sub) -> None:
     p.add_argument("what", nargs="?", choices=["core", "ros", "all"], default="core",
                    help="core: plant period, control steps, scenario steps/s; ros: the DDS graph (lockstep, "
                         "realtime, recorder, replay); all: both (default core)")
-    p.add_argument("--realtime", type=number(strict=False), default=60.0, help="seconds of the realtime run (0: skip)")
-    p.add_argument("--duration", type=number(), help="scenario length for the steps/s figure (default 20)")
+    p.add_argument("--realtime", type=real(strict=False), default=60.0, help="seconds of the realtime run (0: skip)")
+    p.add_argument("--duration", type=real(), help="scenario length for the steps/s figure (default 20)")
     p.add_argument("--repeat", type=integer(1), default=2000, help="steps timed per micro-benchmark")
     p.add_argument("--plot", metavar="PNG", help="ros: also draw the realtime figures into PNG")
     p.set_defaults(func=cmd_bench)

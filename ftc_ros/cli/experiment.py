@@ -25,7 +25,7 @@ from ..resources import default_params_file, default_urdf, robot_params_file, ro
 from ..scenario import Scenario, load_params_file
 from ..studies import event_texts
 from ..tables import table2_markdown
-from .argtypes import integer, number, writable_dir
+from .argtypes import integer, real, writable_dir
 from .core_commands import add_ensembles, add_event_option, add_robot_option
 from .graph import ChildFailed, DomainBusy, DomainLease, GraphRunner, read_json, requested_domain, tail
 from .overrides import parse_overrides
@@ -199,12 +199,12 @@ def register(sub) -> None:
                                    "each law's MSE spread from an in-process ensemble and the run's provenance.")
     p.add_argument("--laws", nargs="+", help=f"default: all ({', '.join(LAWS)})")
     p.add_argument("--out", default="runs", help="output directory (default runs/)")
-    p.add_argument("--duration", type=number(), help="seconds of sim time (default: the params file's, 20)")
+    p.add_argument("--duration", type=real(), help="seconds of sim time (default: the params file's, 20)")
     p.add_argument("--params-file", help="ROS 2 parameter file for all nodes (default config/paper.yaml)")
     p.add_argument("--domain-id", type=integer(0, 232), default=None,
                    help="ROS_DOMAIN_ID of the run's graph (default: ROS_DOMAIN_ID when set, else a free domain "
                         "in 1-101 reserved for this run)")
-    p.add_argument("--timeout", type=number(hi=1e7), default=900.0, help="wall seconds a run may take")
+    p.add_argument("--timeout", type=real(hi=1e7), default=900.0, help="wall seconds a run may take")
     p.add_argument("--set", action="append", metavar="NAME=VALUE",
                    help="a parameter for every node (-p NAME:=VALUE), e.g. --set fault.onset=2.0")
     add_robot_option(p)

@@ -11,7 +11,7 @@ import sys
 
 import yaml
 
-from .argtypes import number
+from .argtypes import real
 
 TYPE_NAMES = {1: "Boolean", 2: "Integer", 3: "Double", 4: "String", 5: "Byte array", 6: "Boolean array",
               7: "Integer array", 8: "Double array", 9: "String array"}
@@ -146,7 +146,7 @@ def register(sub) -> None:
     p.add_argument("name", nargs="?", help="parameter name, e.g. nn_stsmc.eta (get, set, describe)")
     p.add_argument("value", nargs="?", help="set: the value, parsed as YAML (6 is an integer, which a double "
                                             "parameter takes as 6.0; [1.0, 2.0] a double array)")
-    p.add_argument("--timeout", type=number(hi=1e6), default=10.0, help="seconds to wait for the node (default 10)")
+    p.add_argument("--timeout", type=real(hi=1e6), default=10.0, help="seconds to wait for the node (default 10)")
     p.add_argument("--offline", action="store_true", help="describe: from the installed package, without asking "
                                                           "a running node")
     p.set_defaults(func=cmd_param)

@@ -17,7 +17,7 @@ import yaml
 from mcap.reader import make_reader
 
 from ..bag.reader import check_bag, mcap_path
-from .argtypes import integer, number
+from .argtypes import integer, real
 
 
 def _msg_class(type_name: str):
@@ -119,7 +119,7 @@ def register(sub) -> None:
                        description="Publish a bag's messages onto the graph with their recorded timing (scaled "
                                    "by --rate) and /clock, as ros2 bag play does.")
     p.add_argument("bag", help="bag directory or .mcap file")
-    p.add_argument("--rate", type=number(hi=1e6), default=1.0, help="speed factor (default 1)")
+    p.add_argument("--rate", type=real(hi=1e6), default=1.0, help="speed factor (default 1)")
     p.add_argument("--topics", nargs="+", help="only these topics")
     p.add_argument("--loop", action="store_true", help="replay until interrupted")
     p.add_argument("--wait-for-subscribers", type=integer(0), default=0, metavar="N",

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import contextlib
+import signal
 import sys
 from pathlib import Path
 
@@ -9,6 +11,7 @@ from .. import provenance
 from ..laws import LAWS
 from ..resources import default_params_file
 from ..scenario import Scenario
+from ..studies import settings_id
 from .argtypes import integer
 from .core_commands import add_scenario_options, scenario_params
 
@@ -27,16 +30,21 @@ def cmd_tune(args) -> int:
         import optuna
     except ImportError:
         raise ValueError("ftc-ros tune needs optuna (./scripts/setup-venv installs it: extra 'studies')") from None
-    if args.trials < 1:
-        raise ValueError(f"--trials must be >= 1, got {args.trials}")
     base = scenario_params(args, args.law)
     n = Scenario.from_params(base).model.n
     space = search_space(args.law, base, n)
     scenario_set = scenarios(base, args.law, args.scenarios, args.seed, n)
     Path(args.out).parent.mkdir(parents=True, exist_ok=True)
     storage = args.storage or f"sqlite:///{Path(args.out).with_suffix('.db')}"
-    name = args.study or f"{args.law}-{'paper' if args.scenarios <= 0 else f'mc{args.scenarios}-seed{args.seed}'}"
+    settings = settings_id({**base, "scenarios": args.scenarios, "seed": args.seed})   # what changes a trial's value
+    name = args.study or (f"{args.law}-{'paper' if args.scenarios <= 0 else f'mc{args.scenarios}-seed{args.seed}'}"
+                          f"-{settings}")
     study = open_study(name, storage)
+    kept = study.user_attrs.get("settings")
+    if kept is not None and kept != settings:   # e.g. --duration 0.5 on a study made with --duration 1
+        raise ValueError(f"study {name!r} in {storage} was made with other settings (duration, control period, "
+                         "overrides, robot, parameter file or scenarios differ); give another --study, or none")
+    study.set_user_attr("settings", settings)
     optuna.logging.set_verbosity(optuna.logging.WARNING)
     if not study.trials:   # the law's current gains are trial 0: the tuned ones are never worse
         study.enqueue_trial(default_params(space))
@@ -49,7 +57,9 @@ def cmd_tune(args) -> int:
         print(f"  trial {trial.number}: {trial.state.name.lower()}"
               f"{f', {trial.value:.3e}' if trial.value is not None else ''}; best {best:.3e}" if best is not None
               else f"  trial {trial.number}: {trial.state.name.lower()}", file=sys.stderr, flush=True)
-    study.optimize(objective_factory(args.law, base, space, scenario_set), n_trials=args.trials, callbacks=[progress])
+    with stop_after_trial_on_ctrl_c(study):
+        study.optimize(objective_factory(args.law, base, space, scenario_set), n_trials=args.trials,
+                       callbacks=[progress])
     best = study.best_trial
     gains = gains_of(best.params, space)
     header = (f"Tuned by: {provenance.command_line(program='ftc-ros')}\nOptuna study {name!r} in {storage}: "
@@ -63,6 +73,22 @@ def cmd_tune(args) -> int:
     for key, value in gains.items():
         print(f"  {key}: {value}")
     return 0
+
+
+@contextlib.contextmanager
+def stop_after_trial_on_ctrl_c(study):
+    """Ctrl-C once: the trial in progress finishes (no failed trial is left in the study), then the
+    best gains so far are written; twice: stop at once (one line, exit 130)."""
+    def on_sigint(signum, frame):
+        signal.signal(signal.SIGINT, signal.default_int_handler)
+        print("\nftc-ros tune: stopping after the current trial (Ctrl-C again to stop now)", file=sys.stderr,
+              flush=True)
+        study.stop()
+    previous = signal.signal(signal.SIGINT, on_sigint)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGINT, previous)
 
 
 def register(sub) -> None:

@@ -52,6 +52,7 @@ READ_ONLY = PLANT_READ_ONLY
 STATUS_PERIOD_S = 0.1   # /fault_status at least at 10 Hz of sim time ...
 STATUS_WALL_S = 1.0     # ... and at 1 Hz of wall time (a held plant's sim time stands still)
 WARN_EVERY_S = 2.0
+STALL_TICKS = 5         # lockstep: idle periods (republish_period each) without an answer before a stall is said
 
 
 def plant_docs() -> dict[str, str]:
@@ -84,6 +85,7 @@ class PlantNode(Node):
         self.published = 0   # /joint_states messages sent, re-sends included
         self.published_first = False
         self.k_at_idle = -1
+        self.idle_ticks = 0   # idle periods in a row without a step
         self.last_status_key = None
         self.last_status_wall = 0.0
         self.status_dirty = False
@@ -343,15 +345,22 @@ class PlantNode(Node):
         """Wall-clock tick: start when subscribers are there, re-send an unanswered state."""
         if self.run.done:
             return
+        if self.plant.k != self.k_at_idle:
+            self.idle_ticks = 0
         if not self.published_first:
             self.try_first_publish()
         elif self.deferred:   # the gate holds the state: not a stall of the controller
             self.check_recorder_alive()
         elif self.mode == "lockstep" and self.plant.k == self.k_at_idle:
-            stalled = "no command for the state"   # a whole period without an answer: time stands still
-            if self.run.phase is Phase.RUNNING or self.run.hold_reason.startswith(stalled):
+            # No answer for a whole idle period: re-send (a late, restarted or missed controller or
+            # trajectory gets it). Only a silence of STALL_TICKS periods is a stall worth saying: on a
+            # busy machine a controller that is alive can take a few hundred ms to answer.
+            self.idle_ticks += 1
+            stalled = "no command for the state"   # time stands still meanwhile
+            if self.idle_ticks >= STALL_TICKS and (self.run.phase is Phase.RUNNING
+                                                   or self.run.hold_reason.startswith(stalled)):
                 self.run.hold(f"{stalled} at t={self.plant.time:g} s ({self.who_is_missing()})")
-            self.publish_state(with_clock=True)   # for a late, restarted or missed controller or trajectory
+            self.publish_state(with_clock=True)
         elif self.mode == "realtime" and self.run.phase is Phase.WAITING:
             self.publish_state()
         self.k_at_idle = self.plant.k
@@ -371,7 +380,7 @@ class PlantNode(Node):
             return "no publisher of /joint_commands: controller gone?"
         if self.count_publishers("/reference") == 0:
             return "/reference has no publisher: trajectory gone? The controller waits for its reference"
-        return "controller gone or not answering?"
+        return "the controller is on the graph but has not answered: a busy machine, or it waits for its reference"
 
     def on_wall_second(self) -> None:
         """Once a wall second: /fault_status (also while held), the publishers of commands, the summary."""
