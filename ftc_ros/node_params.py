@@ -119,6 +119,9 @@ DESCRIBED: dict[str, Rule] = {
     "trajectory.omega": Rule("a finite number", _ANY, "omega of Eq. 45", "rad/s"),
     "trajectory.offset": Rule("a list of finite numbers, one per joint", _ANY, "c of Eq. 45 per joint", "rad"),
 }
+DESCRIBED["events"] = Rule("a list of T:NODE:NAME=VALUE strings", _ANY,
+                           "changes scheduled at sim times (--event): the node applies its own at the first control "
+                           "period whose time is >= T")
 DESCRIBED.update({
     "sensor.enabled": Rule("true or false", _ANY, "encoder faults and noise on /joint_states as the controller sees "
                                                   "it (the truth on /plant/true_joint_states)"),

@@ -35,7 +35,7 @@ class Graph:
 
     def __init__(self, tmp: Path):
         self.runner = GraphRunner(tmp, DomainLease.reserve(), label="test graph")   # never the environment's
-        self.domain, self.env = self.runner.domain, self.runner.env
+        self.domain = self.runner.domain
         self.tmp = tmp
         self.procs = self.runner.procs   # role -> process; roles are "<node>#<n>"
         self.context = rclpy.Context()
@@ -48,6 +48,15 @@ class Graph:
         self._stop = False
         self.thread = threading.Thread(target=self._spin, daemon=True)
         self.thread.start()
+
+    @property
+    def env(self) -> dict[str, str]:
+        """The graph's environment (its domain, discovery on localhost); a test may extend it."""
+        return self.runner.env
+
+    @env.setter
+    def env(self, value: dict[str, str]) -> None:
+        self.runner.env = value
 
     def _spin(self):
         while not self._stop and self.context.ok():

@@ -105,16 +105,18 @@ def test_fault_injected_at_run_time(graph):
     assert all(r.successful for r in results), [r.reason for r in results]
     graph.wait_for(lambda: any("fault active on joint2" in s.message for a in status for s in a.status), 20,
                    "fault status")
-    n, n_cmd = len(states), len(commands)
-    graph.wait_for(lambda: len(states) > n + 200 and len(commands) > n_cmd + 200, 20, "more states and commands")
-    cmd = {from_stamp(m.header.stamp): np.array(m.effort) for m in list(commands)}
     period = 1_000_000
     onset = min(float(status_values(a)["plant: actuator fault/onset"]) for a in list(status)
                 if any("fault active on joint2" in s.message for s in a.status))
-    after = [m for m in list(states) if from_stamp(m.header.stamp) > round(onset * 1e9) + period]   # by stamp:
-    deltas = [m.effort[1] - cmd[from_stamp(m.header.stamp) - period][1]        # this observer may lag the plant
-              for m in after if from_stamp(m.header.stamp) - period in cmd]
-    assert len(deltas) > 100, (len(states), len(commands), n, n_cmd)
+
+    def deltas_after_onset() -> list:   # by stamp: this observer may lag the plant by any amount
+        cmd = {from_stamp(m.header.stamp): np.array(m.effort) for m in list(commands)}
+        after = [m for m in list(states) if from_stamp(m.header.stamp) > round(onset * 1e9) + period]
+        return [m.effort[1] - cmd[from_stamp(m.header.stamp) - period][1]
+                for m in after if from_stamp(m.header.stamp) - period in cmd]
+    graph.wait_for(lambda: len(deltas_after_onset()) > 100, 60, "100 states after the onset, with their commands")
+    deltas = deltas_after_onset()
+    cmd = {from_stamp(m.header.stamp): np.array(m.effort) for m in list(commands)}
     assert np.allclose(deltas, 30.0, atol=1e-9)   # effort = command + bias on joint 2
     before = [m.effort[1] - cmd[from_stamp(m.header.stamp) - period][1]
               for m in states[:n_set] if from_stamp(m.header.stamp) - period in cmd]

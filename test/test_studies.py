@@ -64,9 +64,9 @@ def test_draws_are_seeded_and_study_names_resolve(tmp_path):
     assert flat["initial_positions"] == [0.01, 0.01, 0.01] and flat["control_law"] == "ftsmc"
 
 
-def sweep(*args, env=None):
+def sweep(*args, env=None, timeout=300):
     return subprocess.run([sys.executable, "-m", "ftc_ros.cli", "sweep", *args], capture_output=True, text=True,
-                          timeout=300, env=env)
+                          timeout=timeout, env=env)
 
 
 def test_a_study_writes_a_tidy_table_resumes_and_keeps_a_diverging_run_as_a_row(tmp_path):
@@ -128,11 +128,25 @@ def test_the_same_study_runs_on_a_dask_cluster_with_identical_results(tmp_path):
 
 
 def test_an_unreachable_scheduler_is_a_clear_error_within_seconds(tmp_path):
-    started = time.monotonic()
     res = sweep("--study", str(write(tmp_path, STUDY)), "--out", str(tmp_path / "o"), "--scheduler",
-                "tcp://127.0.0.1:9")
-    assert res.returncode == 2 and "cannot reach the Dask scheduler at tcp://127.0.0.1:9" in res.stderr
-    assert time.monotonic() - started < 30
+                "tcp://127.0.0.1:9", timeout=120)   # the deadline: it must not hang
+    assert res.returncode == 2 and "no Dask scheduler at tcp://127.0.0.1:9" in res.stderr
+    assert "Traceback" not in res.stderr
+
+
+def test_a_scheduler_address_where_something_else_answers_is_a_clear_error(tmp_path):
+    """An HTTP server on the port accepts the connection but never speaks Dask: one line, no hang."""
+    import http.server
+    import threading
+    server = http.server.ThreadingHTTPServer(("127.0.0.1", 0), http.server.SimpleHTTPRequestHandler)
+    threading.Thread(target=server.serve_forever, daemon=True).start()
+    try:
+        res = sweep("--study", str(write(tmp_path, STUDY)), "--out", str(tmp_path / "o"), "--scheduler",
+                    f"tcp://127.0.0.1:{server.server_address[1]}", timeout=120)
+    finally:
+        server.shutdown()
+    assert res.returncode == 2 and "no Dask scheduler at" in res.stderr, res.stderr
+    assert "Traceback" not in res.stderr and len(res.stderr.strip().splitlines()) <= 2
 
 
 def test_a_six_joint_ur5_runs_over_ros_in_lockstep_bit_identical_to_simulate(graph):

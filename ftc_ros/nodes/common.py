@@ -5,6 +5,7 @@ from __future__ import annotations
 import gc
 import importlib
 import os
+import re
 import signal
 import sys
 import threading
@@ -61,6 +62,7 @@ def declare_all(node: Node, defaults: dict[str, Any], read_only: Iterable[str] =
     for doubles, on the command line or later, are taken as doubles (:func:`as_declared`)."""
     read_only, docs = set(read_only), docs or {}
     overrides = getattr(node, "_parameter_overrides", {})   # -p NAME:=VALUE and --params-file values
+    check_overrides(node, defaults, overrides)
     for name, value in defaults.items():
         declared = Parameter.Type.from_parameter_value(value)
         if name in overrides:
@@ -72,6 +74,40 @@ def declare_all(node: Node, defaults: dict[str, Any], read_only: Iterable[str] =
         return [as_declared(p, node.get_parameter(p.name).type_) if node.has_parameter(p.name) else p
                 for p in params]
     node.add_pre_set_parameters_callback(coerce)
+
+
+def command_line_params(argv: list[str]) -> dict[str, Any]:
+    """``-p NAME:=VALUE`` (or ``--param``) items after ``--ros-args``, values read as YAML, as rcl does."""
+    import yaml
+    out, ros = {}, False
+    for i, arg in enumerate(argv):
+        if arg == "--ros-args":
+            ros = True
+        elif ros and arg in ("-p", "--param") and i + 1 < len(argv):
+            name, _, raw = argv[i + 1].partition(":=")
+            try:
+                out[name.strip()] = yaml.safe_load(raw)
+            except yaml.YAMLError:
+                out[name.strip()] = raw
+    return out
+
+
+def check_overrides(node: Node, defaults: dict[str, Any], overrides: dict[str, Parameter]) -> None:
+    """Refuse at start (ValueError: one line, exit 2): a ``-p`` name no ftc_ros node declares (a typo:
+    with the closest valid names), and a value of the wrong type for one of this node's parameters
+    (``fault.onset:=abc``, ``fault.enabled:=2``). A parameter file's names for other nodes (``/**``)
+    are theirs, not refused here."""
+    from ..node_params import ROS_BUILTIN, check_type, known_parameters, unknown_message
+    known = known_parameters() | set(defaults) | set(ROS_BUILTIN)
+    given = command_line_params(sys.argv)
+    for name, value in given.items():
+        if name not in known:
+            raise ValueError(unknown_message(name, known, f"/{node.get_name()} or any ftc_ros node"))
+        if name in defaults:   # checked as given: a parameter file's value for it may take its place
+            check_type(name, value, defaults[name])
+    for name, param in overrides.items():
+        if name in defaults:
+            check_type(name, param.value, defaults[name])
 
 
 def current_params(node: Node, names: Iterable[str]) -> dict[str, Any]:
@@ -115,7 +151,8 @@ def node_main(node_name: str, doc: str, defaults: Callable[[], dict], factory: C
 
 def print_help(node_name: str, summary: str, defaults: dict[str, Any], docs: dict[str, str]) -> None:
     summary = summary.split(":", 1)[1].strip() if summary.startswith(node_name + ":") else summary
-    print(f"{node_name}: {summary.replace('``', '')}\n\nusage: ros2 run ftc_ros {node_name} [--ros-args "
+    summary = re.sub(r":(?:mod|class|func|meth|data|attr):`~?([^`]+)`", r"\1", summary).replace("``", "")
+    print(f"{node_name}: {summary}\n\nusage: ros2 run ftc_ros {node_name} [--ros-args "
           "-p NAME:=VALUE --params-file FILE ...]\n\nparameters (defaults from config/paper.yaml):")
     for name, value in defaults.items():
         print(f"  {name} = {value!r}")
