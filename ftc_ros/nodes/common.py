@@ -184,19 +184,6 @@ def set_thread_priority(node: Node, priority: int) -> None:
                                   "normal scheduling: realtime deadlines may be missed on a busy machine")
 
 
-LOCKSTEP_NICENESS = 10
-
-
-def yield_to_interactive(node: Node) -> None:
-    """A lockstep loop runs as fast as it can: at niceness 10 it still takes every idle cycle, but a
-    command line, the recorder or a browser on the same cores comes first (``ftc-ros param set``
-    during a run answers in about a second instead of several)."""
-    try:
-        os.setpriority(os.PRIO_PROCESS, 0, max(os.getpriority(os.PRIO_PROCESS, 0), LOCKSTEP_NICENESS))
-    except (PermissionError, OSError, AttributeError) as exc:
-        node.get_logger().info(f"could not lower the lockstep loop's priority ({exc})")
-
-
 def stop_on_signals() -> threading.Event:
     """SIGINT and SIGTERM set the returned event: the spin loop ends and the node closes in order
     (rclpy's own handler would shut the context down under a running callback)."""

@@ -44,7 +44,6 @@ from .common import (
     refuse,
     set_thread_priority,
     to_stamp,
-    yield_to_interactive,
 )
 
 WARN_EVERY_S = 2.0
@@ -108,8 +107,6 @@ class ControllerNode(Node):
             if status.name == "plant: run" and mode is not None:
                 if mode == "realtime":
                     set_thread_priority(self, self.priority)
-                else:
-                    yield_to_interactive(self)
                 self.destroy_subscription(self.status_sub)   # the plant's mode is read-only: once is enough
                 return
 

@@ -44,7 +44,6 @@ from .common import (
     refuse,
     set_thread_priority,
     to_stamp,
-    yield_to_interactive,
 )
 from .description import RobotDescription
 
@@ -110,10 +109,8 @@ class PlantNode(Node):
         self.idle_timer = self.create_timer(flat["republish_period"], self.on_idle, clock=steady)
         self.create_timer(STATUS_WALL_S, self.on_wall_second, clock=steady)
         self.poll = self.realtime_poll if self.mode == "realtime" else self.lockstep_poll
-        if self.mode == "realtime":
+        if self.mode == "realtime":   # lockstep runs free: real-time priority there only starves the rest
             set_thread_priority(self, flat["thread_priority"])
-        else:   # lockstep runs free: real-time priority there would only starve the rest of the machine
-            yield_to_interactive(self)
         self.misses_at_second = (0, 0)
         self.get_logger().info(
             f"{self.mode} plant, joints {self.names}, Ts = {self.scenario.control_period} s, "
