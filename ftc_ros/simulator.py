@@ -13,10 +13,10 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from .controller_run import ControllerRun
 from .detection import detector_for
 from .events import ParamEvent, Schedule
 from .laws import ControlLaw, make_law
-from .laws.switching import LawSwitcher
 from .messages import Command
 from .metrics import RunSeries
 from .node_params import CONTROLLER_EXTRA
@@ -46,10 +46,24 @@ class SimResult(RunSeries):
     detections: list = field(default_factory=list)
     wall_time_s: float = 0.0
     run: dict = field(default_factory=dict)
+    effort_limits: np.ndarray | None = None   # the URDF's, per joint (Nm)
+
+    def verdict(self) -> dict:
+        """The one verdict of a run, for tables, studies and tuning alike: ``diverged`` (the safety brake
+        held the arm, the controller refused its own output, the run ended early, or the MSE is not
+        finite), the peak commanded torque, and how far it went beyond the URDF's effort limits."""
+        mse_sum = float(sum(self.metrics()["mse"].values())) if len(self.t) else float("nan")
+        diverged = bool(self.run.get("brake_steps", 0) > 0 or self.run.get("controller_refused", 0) > 0
+                        or self.run.get("ended_early") or not np.isfinite(mse_sum))
+        tau = np.abs(self.tau_cmd) if len(self.tau_cmd) else np.zeros((1, len(self.joint_names)))
+        limits = self.effort_limits if self.effort_limits is not None else np.full(tau.shape[1], np.inf)
+        excess = float(np.max(tau / np.where(limits > 0, limits, np.inf)) - 1.0)
+        return {"diverged": diverged, "mse_sum": mse_sum, "max_torque": float(tau.max()),
+                "effort_excess": excess, "over_effort_limit": bool(np.any(tau > limits))}
 
     def summary(self, source: str = "simulate") -> dict:
         return {**super().summary(source), "wall_time_s": self.wall_time_s, "integrator": self.run.get("integrator"),
-                "brake_steps": self.run.get("brake_steps", 0), "diverged": self.run.get("brake_steps", 0) > 0,
+                "brake_steps": self.run.get("brake_steps", 0), "diverged": self.verdict()["diverged"],
                 **{k: self.run[k] for k in ("saturated_time_s", "peak_demand_nm") if k in self.run}}
 
 
@@ -71,13 +85,16 @@ def simulate(scenario: Scenario, law: ControlLaw | None = None,
     if scenario.trajectory is None:
         raise ValueError(f"the scenario has no reference for its {scenario.model.n} joints: give "
                          "trajectory.amplitude (and offset) one value per joint")
-    law = law or make_law(scenario.law_name, scenario.model, scenario.params, scenario.control_period)
+    def build(name: str, params: dict) -> ControlLaw:
+        return make_law(name, scenario.model, params, scenario.control_period)
+    law = law or build(scenario.law_name, scenario.params)
     first_law = law.name
-    switcher = LawSwitcher(law, blend_time)
     schedule = Schedule([*scenario.events, *(ParamEvent(t, "/controller", "control_law", name)
                                              for t, name in switches)])
     # the parameters as events change them; a law switch blends as the controller node's does by default
-    flat = {"switch_blend_time": blend_time if switches else CONTROLLER_EXTRA["switch_blend_time"], **scenario.params}
+    flat = {"switch_blend_time": blend_time if switches else CONTROLLER_EXTRA["switch_blend_time"],
+            **scenario.params, "control_law": first_law}
+    controller = ControllerRun(scenario.model.joint_names, flat, build, law=law, blend_time=blend_time, detect=False)
     plant = scenario.make_plant()
     sensor = scenario.sensor
     run = PlantRun(plant, "lockstep", safe=scenario.safe_range())
@@ -104,7 +121,7 @@ def simulate(scenario: Scenario, law: ControlLaw | None = None,
         q, qd = plant.q, plant.qd
         due = schedule.due(plant.time_ns)
         if due:
-            sensor = _apply_events(due, t, flat, scenario, switcher, plant, sensor, events)
+            sensor = _apply_events(due, t, flat, scenario, controller, plant, sensor, events)
         q_seen, qd_seen = q, qd
         if sensor is not None:   # the law sees the encoders; the arrays keep the truth
             q_seen, qd_seen = sensor.measure(k, t, q, qd)
@@ -112,14 +129,20 @@ def simulate(scenario: Scenario, law: ControlLaw | None = None,
             arrays["q_measured"][k] = q_seen
         if link is not None:              # ... and the encoders' values as the link delivers them
             q_seen, qd_seen = link.state(k, q_seen, qd_seen)
-        tau = switcher.step(t, q_seen, qd_seen, ref)
+        out = controller.update(plant.time_ns, q_seen, qd_seen, ref)
+        if out.refused:   # over ROS the plant re-sends the state and the reset law answers it
+            out = controller.update(plant.time_ns, q_seen, qd_seen, ref)
+            if out.refused:   # refused twice: over ROS the loop would stand still; the run ends here
+                total = k
+                break
+        tau = out.tau
         t_arr[k] = t
         arrays["q"][k], arrays["qd"][k], arrays["q_ref"][k] = q, qd, ref.q
         arrays["tau_cmd"][k] = tau
         if link is not None:              # the torque the plant gets, as the link delivers it
             tau = link.command(k, tau)
         arrays["tau_delivered"][k] = plant.delivered(t, tau)   # what the actuators give over [t, t + Ts)
-        for name, value in switcher.active.signals().items():
+        for name, value in controller.law.signals().items():
             if name not in signals:
                 signals[name] = np.zeros((total, *np.shape(value)))
             signals[name][k] = value
@@ -127,19 +150,25 @@ def simulate(scenario: Scenario, law: ControlLaw | None = None,
             run.offer(Command(plant.time_ns, tau))
         if progress and k % every == 0:
             progress(k / (total - 1))
+    if total < len(t_arr):   # the controller refused its own output twice: the run ended early
+        t_arr, arrays = t_arr[:total], {key: a[:total] for key, a in arrays.items()}
+        signals = {key: a[:total] for key, a in signals.items()}
     onset = min((f.onset for f in scenario.faults.faults), default=None)
     found = detector_for(signals, scenario.model.joint_names, scenario.params)
     detections = found[1].run(t_arr, signals[found[0]]) if found else []
+    summary = {**run.summary(), "controller_refused": controller.refused_outputs,
+               "ended_early": total < sample_count(scenario.duration, scenario.control_period)}
     return SimResult(first_law, scenario.model.joint_names, t_arr, signals=signals, fault_onset=onset,
                      params=dict(scenario.params), events=events, detections=detections,
-                     wall_time_s=time.perf_counter() - started, run=run.summary(), **arrays)
+                     wall_time_s=time.perf_counter() - started, run=summary,
+                     effort_limits=np.asarray(scenario.model.model.effortLimit, float), **arrays)
 
 
 
-def _apply_events(due: list[ParamEvent], t: float, flat: dict, scenario: Scenario, switcher: LawSwitcher,
+def _apply_events(due: list[ParamEvent], t: float, flat: dict, scenario: Scenario, controller: ControllerRun,
                   plant, sensor, log: list[dict]):
     """Scheduled changes of this period, as the nodes apply them (:mod:`ftc_ros.events`): the
-    controller's through :meth:`LawSwitcher.apply`, the plant's through
+    controller's through :meth:`ControllerRun.change`, the plant's through
     :func:`~ftc_ros.scenario.plant_change`; returns the encoder model from now on."""
     for node in ("/plant", "/controller"):
         names = {e.name for e in due if e.node == node}
@@ -152,5 +181,5 @@ def _apply_events(due: list[ParamEvent], t: float, flat: dict, scenario: Scenari
         if node == "/plant":
             sensor = plant_change(flat, names, scenario.model, t).apply(plant, sensor)
         else:
-            switcher.apply(flat, names, lambda name, f: make_law(name, scenario.model, f, scenario.control_period))
+            controller.change(flat, names)
     return sensor

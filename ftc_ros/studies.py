@@ -268,10 +268,6 @@ def study_size(study: Study) -> int:
     return len(study.laws) * math.prod(len(v) for v in study.grid.values()) * study.runs
 
 
-def effort_limits(model) -> np.ndarray:
-    return np.asarray(model.model.effortLimit, float)
-
-
 def run_one(base: dict[str, Any], config: dict[str, Any]) -> dict[str, Any]:
     """Simulate one configuration; its row (a run that diverges is a row with diverged = true)."""
     from .scenario import Scenario
@@ -291,7 +287,7 @@ def run_one(base: dict[str, Any], config: dict[str, Any]) -> dict[str, Any]:
         return {**row, "diverged": True, "error": str(exc)[:300], "wall_time_s": time.perf_counter() - started,
                 "worker": worker}
     m = result.metrics()
-    limits = effort_limits(scenario.model)
+    verdict = result.verdict()
     tau = np.abs(result.tau_cmd)
     for i, j in enumerate(result.joint_names):
         row[f"mse.{j}"] = m["mse"][j]
@@ -304,9 +300,9 @@ def run_one(base: dict[str, Any], config: dict[str, Any]) -> dict[str, Any]:
     row["detect.joint"] = first["joint"] if first else ""
     row["detect.delay"] = first["t"] - onset if first and onset is not None else None
     row["false_alarm"] = bool(first is not None and (onset is None or first["t"] < onset))
-    row["max_torque"] = float(tau.max())
-    row["over_effort_limit"] = bool(np.any(tau > limits))
-    row["diverged"] = bool(result.run.get("brake_steps", 0) > 0 or not np.isfinite(row["mse_sum"]))
+    row["max_torque"] = verdict["max_torque"]
+    row["over_effort_limit"] = verdict["over_effort_limit"]
+    row["diverged"] = verdict["diverged"]
     row["error"] = ""
     row["wall_time_s"] = time.perf_counter() - started
     row["worker"] = worker

@@ -20,7 +20,6 @@ import dataclasses
 from pathlib import Path
 from typing import Any
 
-import numpy as np
 import yaml
 
 from .studies import parse_study, run_parameters
@@ -112,11 +111,10 @@ def cost(flat: dict[str, Any]) -> tuple[float, dict]:
     from .simulator import simulate
     sc = Scenario.from_params(flat)
     result = simulate(sc)
-    mse = float(sum(result.metrics()["mse"].values()))
-    if result.run.get("brake_steps", 0) or not np.isfinite(mse):
+    verdict = result.verdict()
+    mse, excess = verdict["mse_sum"], verdict["effort_excess"]
+    if verdict["diverged"]:
         return DIVERGED, {"diverged": True}
-    limits = np.asarray(sc.model.model.effortLimit, float)
-    excess = float(np.max(np.abs(result.tau_cmd) / np.where(limits > 0, limits, np.inf)) - 1.0)
     penalty = 1.0 + EFFORT_PENALTY * max(0.0, excess)
     return mse * penalty, {"mse": mse, "effort_excess": excess, "diverged": False}
 

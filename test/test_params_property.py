@@ -236,8 +236,9 @@ def test_controller_parameter(controller, name):
     default = controller_defaults()[name]
 
     def internal():
-        law = controller.switcher.active
-        return (law.name, id(law), controller.switcher.blend_time, controller.decimation, controller.max_effort)
+        law = controller.run.law
+        return (law.name, id(law), controller.run.switcher.blend_time, controller.run.decimation,
+                controller.run.max_effort)
 
     @SETTINGS
     @given(st.one_of(anything, st.just(default)))

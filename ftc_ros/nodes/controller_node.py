@@ -21,16 +21,14 @@ from std_msgs.msg import Header
 from trajectory_msgs.msg import JointTrajectory
 
 from ..cdr import CdrError, JointStateView, parse_joint_state, parse_joint_trajectory
-from ..detection import detector_for
+from ..controller_run import ControllerRun
 from ..laws import gains_for, law_class
-from ..laws.switching import LawSwitcher
-from ..messages import ReferenceBook, order_by_name
+from ..messages import order_by_name
 from ..model import RobotModel
 from ..node_params import CONTROLLER_READ_ONLY, controller_defaults, node_params
 from ..params import CONTROLLER_RULES, check, check_controller
 from ..resources import robot_urdf
 from ..scenario import events_from_params
-from ..timebase import ns_to_seconds
 from ..topics import SIGNAL_TOPICS
 from .common import (
     LATEST_QOS,
@@ -68,24 +66,16 @@ class ControllerNode(Node):
         events_from_params(flat, self.model, "/controller")   # a bad schedule: refused at start
         self.events = EventPlayer(self, flat["events"])
         self.names = self.model.joint_names
-        self.max_effort = flat["max_effort"]
-        self.refused_outputs = 0
         self.priority = int(flat["thread_priority"])   # taken once the plant is seen running realtime
         self.ts = float(flat["control_period"])
-        self.switcher = LawSwitcher(self.build_law(flat["control_law"], flat), flat["switch_blend_time"])
-        self.publish_signals, self.decimation = flat["publish_signals"], max(1, int(flat["signal_decimation"]))
-        self.reference = ReferenceBook(self.names)
+        self.run = ControllerRun(self.names, flat, self.build_law)   # the law, its switch, guard, detection
         self.pending: JointStateView | None = None
-        self.answered: tuple[int, np.ndarray] | None = None
-        self.steps = 0
         self.last_warn = 0.0
         self.pub_cmd = self.create_publisher(JointState, "/joint_commands", STATE_QOS)
         self.pub_diag = self.create_publisher(DiagnosticArray, "/controller/diagnostics", STATE_QOS)
-        self.flat, self.detector, self.last_stamp = flat, None, 0
+        self.last_stamp = 0
         # diagnostics as diagnostic_updater publishes them: on a change, and at 1 Hz of wall time
-        self.create_timer(1.0, lambda: self.detector and self.detector[2] is not None and
-                          self.publish_detections(self.last_stamp, self.detector[2]),
-                          clock=Clock(clock_type=ClockType.STEADY_TIME))
+        self.create_timer(1.0, self.publish_diagnosis, clock=Clock(clock_type=ClockType.STEADY_TIME))
         # header.frame_id names this sender: the plant follows one controller when several publish
         self.cmd_msg = JointState(name=self.names)
         self.cmd_msg.header.frame_id = f"{self.get_fully_qualified_name()}#{os.getpid()}"
@@ -96,7 +86,7 @@ class ControllerNode(Node):
         self.create_subscription(JointTrajectory, "/reference", self.on_reference, REFERENCE_QOS, raw=True)
         self.status_sub = self.create_subscription(DiagnosticArray, "/fault_status", self.on_plant_status, 10)
         self.add_on_set_parameters_callback(self.on_set_parameters)
-        self.get_logger().info(f"control law {self.switcher.active.name} ({self.switcher.active.equations}), "
+        self.get_logger().info(f"control law {self.run.law.name} ({self.run.law.equations}), "
                                f"joints {self.names}, Ts = {self.ts} s")
 
     def on_plant_status(self, msg: DiagnosticArray) -> None:
@@ -124,7 +114,7 @@ class ControllerNode(Node):
         """A /reference window (raw CDR: decoding 201 points as rclpy objects costs milliseconds,
         which the 1 kHz loop cannot spare)."""
         try:
-            self.reference.add(parse_joint_trajectory(data))
+            self.run.reference.add(parse_joint_trajectory(data))
         except (CdrError, ValueError) as exc:
             self.warn_throttled(f"ignored a /reference window: {exc}")
             return
@@ -140,9 +130,11 @@ class ControllerNode(Node):
             self.warn_throttled(f"ignored /joint_states: {exc}")
 
     def on_state(self, msg: JointStateView) -> None:
+        """A state: its command from the run (:meth:`ControllerRun.update`), then the law's signals and
+        any detection; a state without its reference waits for it."""
         stamp = msg.stamp_ns
-        if self.answered is not None and self.answered[0] == stamp:
-            self.send_command(*self.answered)  # a re-sent state: answer again, do not step twice
+        if self.run.answered is not None and self.run.answered.stamp_ns == stamp:
+            self.send_command(stamp, self.run.answered.tau)  # a re-sent state: answer again, do not step twice
             return
         q = order_by_name(msg.name, msg.position, self.names)
         qd = order_by_name(msg.name, msg.velocity, self.names)
@@ -150,42 +142,35 @@ class ControllerNode(Node):
             self.warn_throttled(f"ignored /joint_states: joints {msg.name} do not match {self.names} "
                                 "or position/velocity are missing or non-finite")
             return
-        ref = self.reference.at(stamp)
-        if ref is None:
+        if self.run.reference.at(stamp) is not None:
+            self.events.play(stamp)   # the period's scheduled changes, before its command
+        out = self.run.update(stamp, q, qd)
+        if out.waiting:
             self.pending = msg
-            self.warn_throttled(f"no /reference sample for t={ns_to_seconds(stamp):.6f} s: not acting until one "
-                                f"arrives (have {len(self.reference)} samples)")
+            self.warn_throttled(out.waiting)
             return
-        self.events.play(stamp)   # the period's scheduled changes, before its command
-        tau = self.switcher.step(ns_to_seconds(stamp), q, qd, ref)
-        if not (np.all(np.isfinite(tau)) and np.all(np.abs(tau) <= self.max_effort)):
-            self.refuse_output(stamp, tau)
+        if out.refused:
+            self.get_logger().error(out.refused, throttle_duration_sec=2.0)
             return
-        self.send_command(stamp, tau)
-        self.detect(stamp)
-        self.answered = (stamp, tau)
-        self.steps += 1
-        if self.publish_signals and self.steps % self.decimation == 0:
-            self.publish_law_signals(to_stamp(stamp))
-
-    def detect(self, stamp: int) -> None:
-        """Fault detection on the active law's estimate (:mod:`ftc_ros.detection`); a detection goes
-        out on /controller/diagnostics at once."""
-        law = self.switcher.active
-        if self.detector is None or self.detector[0] != law.name:
-            found = detector_for(law.signals(), self.names, self.flat)
-            self.detector = (law.name, *found) if found else (law.name, None, None)
-        _, signal, detector = self.detector
+        self.send_command(stamp, out.tau)
         self.last_stamp = stamp
-        if detector is None:
-            return
-        for d in detector.update(ns_to_seconds(stamp), law.signals()[signal]):
+        for d in out.detections:
+            detector = self.run.diagnosis.detector
             self.get_logger().warning(f"fault detected on {d['joint']} at t={d['t']:.3f} s ({d['source']} residual "
                                       f"{d['residual']:.3g} Nm > {detector.threshold:g} Nm for {detector.hold:g} s)")
-            self.publish_detections(stamp, detector)
+        if out.detections:
+            self.publish_diagnosis()
+        if out.signals_due:
+            self.publish_law_signals(to_stamp(stamp))
+
+    def publish_diagnosis(self) -> None:
+        """/controller/diagnostics: the active law's detections (when it has a detector)."""
+        diagnosis = self.run.diagnosis
+        if diagnosis is not None and diagnosis.detector is not None:
+            self.publish_detections(self.last_stamp, diagnosis.detector)
 
     def publish_detections(self, stamp: int, detector) -> None:
-        status = DiagnosticStatus(name="controller: fault detection", hardware_id=self.switcher.active.name,
+        status = DiagnosticStatus(name="controller: fault detection", hardware_id=self.run.law.name,
                                   level=DiagnosticStatus.WARN if detector.detections else DiagnosticStatus.OK)
         status.message = "; ".join(f"fault on {d['joint']} at t={d['t']:.3f} s ({d['source']})"
                                    for d in detector.detections) or "no fault detected"
@@ -194,23 +179,13 @@ class ControllerNode(Node):
                                        else str(d[k])) for k in ("joint", "t", "source", "residual")]
         self.pub_diag.publish(DiagnosticArray(header=Header(stamp=to_stamp(stamp)), status=[status]))
 
-    def refuse_output(self, stamp: int, tau: np.ndarray) -> None:
-        """The law's own torque is non-finite or beyond ``max_effort``: publish nothing (the plant's
-        brake then holds the arm), say so; the law is reset so that it can start over."""
-        self.refused_outputs += 1
-        self.get_logger().error(
-            f"t={ns_to_seconds(stamp):.6f} s: {self.switcher.active.name} computed {tau.tolist()} Nm "
-            f"(non-finite or beyond max_effort = {self.max_effort:g} Nm): not published, law reset; "
-            f"{self.refused_outputs} outputs refused so far", throttle_duration_sec=2.0)
-        self.switcher.abort()
-
     def send_command(self, stamp: int, tau: np.ndarray) -> None:
         self.cmd_msg.header.stamp = to_stamp(stamp)
         self.cmd_msg.effort = tau.tolist()
         self.pub_cmd.publish(self.cmd_msg)
 
     def publish_law_signals(self, stamp) -> None:
-        for key, value in self.switcher.active.signals().items():
+        for key, value in self.run.law.signals().items():
             topic = SIGNAL_TOPICS.get(key)
             if topic is None:
                 continue
@@ -231,19 +206,13 @@ class ControllerNode(Node):
             check_controller(flat, self.model.n, names)
         except ValueError as exc:
             return refuse(str(exc))
-        law_changed = flat["control_law"] != self.switcher.active.name
-        self.max_effort = flat["max_effort"]
-        self.flat = flat
-        if law_changed or any(n.startswith("detection.") for n in names):
-            self.detector = None   # a new law, or new thresholds: the diagnosis starts over
-        self.publish_signals, self.decimation = flat["publish_signals"], int(flat["signal_decimation"])
-        done = self.switcher.apply(flat, names, self.build_law)
+        done = self.run.change(flat, names)
         if done == "gains":
-            self.get_logger().info(f"gains of {self.switcher.active.name} updated (state kept)")
+            self.get_logger().info(f"gains of {self.run.law.name} updated (state kept)")
         elif done == "switch":
-            law = self.switcher.active
+            law = self.run.law
             self.get_logger().info(f"control law -> {law.name} ({law.equations}) from the next step, "
-                                   f"blend {self.switcher.blend_time:g} s")
+                                   f"blend {self.run.switcher.blend_time:g} s")
         return accept()
 
 

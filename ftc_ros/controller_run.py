@@ -1,0 +1,150 @@
+"""The controller's run without ROS: the twin of :class:`~ftc_ros.plant_run.PlantRun`.
+
+:class:`ControllerRun` owns everything the controller decides, so that ``ftc-ros simulate`` and
+``controller_node`` share it line for line:
+
+- the active law and the switch between laws (:class:`~ftc_ros.laws.switching.LawSwitcher`): a
+  new ``control_law`` is blended in, a gain of the active law rebuilds it keeping its state;
+- the reference book (:class:`~ftc_ros.messages.ReferenceBook`) the node fills from
+  ``/reference``; ``simulate`` hands the exact sample instead;
+- *deduplication*: a state the run has already answered (the plant re-sends an unanswered one)
+  gets the same command again, and the law does not step twice;
+- *the ``max_effort`` guard*: the law's own torque, when non-finite or beyond ``max_effort``, is
+  refused (no command; the plant's brake then holds the arm) and the law is reset, so that it
+  starts over on the state when it comes again;
+- *fault detection* (:mod:`ftc_ros.detection`) on the active law's estimate, started over on a
+  new law or new thresholds;
+- which steps publish the law's signals (every ``signal_decimation``-th).
+
+One call, :meth:`ControllerRun.update`, maps a state to an :class:`Outcome`.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from typing import Any, NamedTuple
+
+import numpy as np
+
+from .detection import FaultDetector, detector_for
+from .laws.base import ControlLaw
+from .laws.switching import LawSwitcher
+from .messages import ReferenceBook
+from .timebase import ns_to_seconds
+
+DEFAULT_MAX_EFFORT = 1.0e6   # Nm: the controller node's default (node_params.CONTROLLER_EXTRA)
+DEFAULT_BLEND_S = 0.1
+
+
+class Answer(NamedTuple):
+    """The command given for a state: its stamp and torque."""
+
+    stamp_ns: int
+    tau: np.ndarray
+
+
+class Diagnosis(NamedTuple):
+    """The detector of the active law: the law, the signal it reads and the detector (None: none)."""
+
+    law: str
+    signal: str | None
+    detector: FaultDetector | None
+
+
+@dataclass
+class Outcome:
+    """What one state brings. ``tau`` is the command to send (None: send nothing); ``repeated``: the
+    answer to a state already answered; ``waiting``: no reference yet (the caller keeps the state);
+    ``refused``: the law's output broke the guard (why, in words); ``detections`` raised now;
+    ``signals_due``: publish the law's signals for this step."""
+
+    stamp_ns: int
+    tau: np.ndarray | None = None
+    repeated: bool = False
+    waiting: str | None = None
+    refused: str | None = None
+    detections: list[dict[str, Any]] = field(default_factory=list)
+    signals_due: bool = False
+
+
+class ControllerRun:
+    """The controller's decisions for one run; see the module docstring.
+
+    ``build(name, flat)`` makes a law from the parameters (the node's and ``simulate``'s own
+    factory); ``flat`` holds the /controller parameters (``control_law``, gains, ``max_effort``,
+    ``switch_blend_time``, ``signal_decimation``, ``publish_signals``, ``detection.*``). With
+    ``detect`` false the run does not diagnose online (``simulate`` runs the same detector over the
+    run's arrays afterwards, :meth:`FaultDetector.run`, with the same result).
+    """
+
+    def __init__(self, joint_names: list[str], flat: dict[str, Any], build: Callable[[str, dict], ControlLaw],
+                 law: ControlLaw | None = None, blend_time: float | None = None, detect: bool = True):
+        self.names, self.build, self.detect = list(joint_names), build, detect
+        self.flat = dict(flat)
+        first = law or build(str(flat["control_law"]), self.flat)
+        self.switcher = LawSwitcher(first, float(flat.get("switch_blend_time", DEFAULT_BLEND_S)
+                                                 if blend_time is None else blend_time))
+        self.reference = ReferenceBook(self.names)
+        self.answered: Answer | None = None
+        self.diagnosis: Diagnosis | None = None
+        self.steps = 0
+        self.refused_outputs = 0
+        self._read(self.flat)
+
+    def _read(self, flat: dict[str, Any]) -> None:
+        self.max_effort = float(flat.get("max_effort", DEFAULT_MAX_EFFORT))
+        self.publish_signals = bool(flat.get("publish_signals", True))
+        self.decimation = max(1, int(flat.get("signal_decimation", 10)))
+
+    @property
+    def law(self) -> ControlLaw:
+        return self.switcher.active
+
+    # ----- one state ------------------------------------------------------------------------------
+    def update(self, stamp_ns: int, q: np.ndarray, qd: np.ndarray, ref=None) -> Outcome:
+        """The command for the state sampled at ``stamp_ns`` (reference: ``ref``, else the book's
+        sample at that stamp); see :class:`Outcome`."""
+        if self.answered is not None and self.answered.stamp_ns == stamp_ns:
+            return Outcome(stamp_ns, self.answered.tau, repeated=True)   # a re-sent state: answer again
+        ref = ref if ref is not None else self.reference.at(stamp_ns)
+        if ref is None:
+            return Outcome(stamp_ns, waiting=f"no /reference sample for t={ns_to_seconds(stamp_ns):.6f} s: not "
+                                              f"acting until one arrives (have {len(self.reference)} samples)")
+        t = ns_to_seconds(stamp_ns)
+        tau = self.switcher.step(t, q, qd, ref)
+        if not (np.all(np.isfinite(tau)) and np.all(np.abs(tau) <= self.max_effort)):
+            return self._refuse(stamp_ns, tau)
+        detections = self._detect(t) if self.detect else []
+        self.answered = Answer(stamp_ns, tau)
+        self.steps += 1
+        return Outcome(stamp_ns, tau, detections=detections,
+                       signals_due=self.publish_signals and self.steps % self.decimation == 0)
+
+    def _refuse(self, stamp_ns: int, tau: np.ndarray) -> Outcome:
+        """The ``max_effort`` guard: nothing goes out, the law starts over."""
+        self.refused_outputs += 1
+        why = (f"t={ns_to_seconds(stamp_ns):.6f} s: {self.law.name} computed {tau.tolist()} Nm (non-finite or "
+               f"beyond max_effort = {self.max_effort:g} Nm): not published, law reset; {self.refused_outputs} "
+               "outputs refused so far")
+        self.switcher.abort()
+        return Outcome(stamp_ns, refused=why)
+
+    def _detect(self, t: float) -> list[dict[str, Any]]:
+        law = self.law
+        if self.diagnosis is None or self.diagnosis.law != law.name:
+            found = detector_for(law.signals(), self.names, self.flat)
+            self.diagnosis = Diagnosis(law.name, *found) if found else Diagnosis(law.name, None, None)
+        if self.diagnosis.detector is None:
+            return []
+        return self.diagnosis.detector.update(t, law.signals()[self.diagnosis.signal])
+
+    # ----- parameters -----------------------------------------------------------------------------
+    def change(self, flat: dict[str, Any], names: set[str]) -> str | None:
+        """A change of /controller parameters, already checked (``flat``: every value after it;
+        ``names``: what changed). Returns ``"switch"``, ``"gains"`` or None (the law is untouched)."""
+        if flat["control_law"] != self.law.name or any(n.startswith("detection.") for n in names):
+            self.diagnosis = None   # a new law, or new thresholds: the diagnosis starts over
+        self.flat = dict(flat)
+        self._read(self.flat)
+        return self.switcher.apply(self.flat, names, self.build)
