@@ -9,8 +9,9 @@ import re
 import signal
 import sys
 import threading
+import time
 from collections.abc import Callable, Iterable
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 import rclpy
@@ -256,3 +257,45 @@ class EventPlayer:
                 log.info(f"event at t={time_ns / 1e9:g} s: {e.name} = {e.value!r}")
             else:
                 log.error(f"event at t={time_ns / 1e9:g} s: {e.name} = {e.value!r} refused: {result.reason}")
+
+
+class Received(NamedTuple):
+    """One message taken from an :class:`Inbox`: when it arrived and was sent (ns), where, and its CDR."""
+
+    received_ns: int
+    topic: str
+    type_name: str
+    data: bytes
+    sent_ns: int
+
+
+class Inbox:
+    """Raw subscriptions on a node no executor waits on (the recorder's and the live view's): nothing
+    wakes per message; :meth:`take` drains every queue in one batch, in the order received. Latched
+    topics (``latched``) subscribe transient local, the others reliable with ``depth`` each."""
+
+    def __init__(self, owner: Node, name: str, topics: dict[str, str], depth: int, latched: Iterable[str] = (),
+                 latched_depth: int = 10):
+        latched_qos = QoSProfile(depth=latched_depth, reliability=ReliabilityPolicy.RELIABLE,
+                                 history=HistoryPolicy.KEEP_LAST, durability=DurabilityPolicy.TRANSIENT_LOCAL)
+        queue = QoSProfile(depth=int(depth), reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST)
+        self.node = Node(name, context=owner.context)
+        latched = set(latched)
+        self.subs = [(topic, type_name, self.node.create_subscription(
+            get_message(type_name), topic, lambda _m: None, latched_qos if topic in latched else queue, raw=True))
+            for topic, type_name in topics.items()]
+
+    def take(self) -> list[Received]:
+        """Every message waiting, sorted by receive time."""
+        batch = []
+        for topic, type_name, sub in self.subs:
+            while (taken := sub.handle.take_message(sub.msg_type, True)) is not None:
+                data, info = taken
+                now = time.time_ns()
+                batch.append(Received(info.get("received_timestamp") or now, topic, type_name, data,
+                                      info.get("source_timestamp") or now))
+        batch.sort(key=lambda m: m.received_ns)
+        return batch
+
+    def destroy(self) -> None:
+        self.node.destroy_node()

@@ -15,20 +15,18 @@ from __future__ import annotations
 
 import sys
 import threading
-import time
 
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from rclpy.parameter import Parameter as RosParameter
 from rclpy.parameter import parameter_value_to_python
 from rclpy.parameter_client import AsyncParameterClient
-from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 from rclpy.serialization import deserialize_message
 
 from ..cdr import header_stamp_ns, parse_joint_state
 from ..tfmsg import TfDeriver, encode_tf, parse_string, schema_for
 from ..topics import DERIVED_TOPICS, LATCHED_TOPICS, RUN_TOPICS
-from .common import declare_all, get_message, node_main
+from .common import Inbox, declare_all, get_message, node_main
 
 DEFAULTS = {"port": 8765, "host": "127.0.0.1", "topics": list(RUN_TOPICS), "parameter_nodes": ["/plant", "/controller"],
             "drain_period": 0.02, "queue_depth": 2000, "backlog": 1024}
@@ -39,8 +37,6 @@ DOCS = {"port": "WebSocket port (foxglove_bridge's default 8765; 0: any free por
         "drain_period": "wall s between drains of the subscriptions",
         "queue_depth": "messages each subscription holds between drains",
         "backlog": "messages buffered per client; a slow client loses its oldest, the graph never waits"}
-LATCHED = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST,
-                     durability=DurabilityPolicy.TRANSIENT_LOCAL)
 SET_TIMEOUT_S = 5.0
 
 
@@ -88,12 +84,8 @@ class FoxgloveNode(Node):
             self.channels[topic] = self._channel(topic, type_name)
         self.latched: dict[str, bytes] = {}
         self.tf, self.sim_now = TfDeriver(), 0
-        self.inbox = Node("foxglove_inbox", context=self.context)
-        queue = QoSProfile(depth=int(get("queue_depth")), reliability=ReliabilityPolicy.RELIABLE,
-                           history=HistoryPolicy.KEEP_LAST)
-        self.subs = [(t, self.inbox.create_subscription(get_message(RUN_TOPICS[t]), t, lambda _m: None,
-                                                        LATCHED if t in LATCHED_TOPICS else queue, raw=True))
-                     for t in get("topics")]
+        self.inbox = Inbox(self, "foxglove_inbox", {t: RUN_TOPICS[t] for t in get("topics")}, get("queue_depth"),
+                           LATCHED_TOPICS, latched_depth=1)
         self.event_type = get_message("rcl_interfaces/msg/ParameterEvent")
         wall = Clock(clock_type=ClockType.STEADY_TIME)
         self.create_timer(float(get("drain_period")), self.drain, clock=wall)
@@ -108,13 +100,7 @@ class FoxgloveNode(Node):
     # ----- data --------------------------------------------------------------------------------
     def drain(self) -> None:
         """Pass every waiting message on (log time = sim time), with /tf derived from the states."""
-        batch = []
-        for topic, sub in self.subs:
-            while (taken := sub.handle.take_message(sub.msg_type, True)) is not None:
-                data, info = taken
-                batch.append((info.get("received_timestamp") or time.time_ns(), topic, data))
-        batch.sort(key=lambda m: m[0])
-        for _, topic, data in batch:
+        for _, topic, _, data, _ in self.inbox.take():
             if topic in ("/clock", "/joint_states"):
                 stamp = header_stamp_ns(data)
                 if stamp > self.sim_now:
@@ -203,7 +189,7 @@ class FoxgloveNode(Node):
 
     def close(self) -> None:
         self.server.stop()
-        self.inbox.destroy_node()
+        self.inbox.destroy()
 
 
 def _plain(value):

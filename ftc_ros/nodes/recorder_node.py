@@ -24,7 +24,6 @@ from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.parameter import parameter_value_to_python
 from rclpy.parameter_client import AsyncParameterClient
-from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 from rclpy.serialization import deserialize_message
 from std_msgs.msg import Header
 
@@ -35,7 +34,7 @@ from ..cdr import header_stamp_ns, parse_joint_state
 from ..provenance import collect, sha256
 from ..tfmsg import TfDeriver, encode_tf, parse_string, tf_schema_text, tf_type_hash
 from ..topics import DERIVED_TOPICS, LATCHED_TOPICS, RECORDER_PROGRESS, RUN_TOPICS
-from .common import PROGRESS_QOS, declare_all, get_message, node_main, to_stamp
+from .common import PROGRESS_QOS, Inbox, declare_all, node_main, to_stamp
 
 DEFAULTS = {"output": "", "topics": list(RUN_TOPICS), "metadata_file": "",
             "parameter_nodes": ["/plant", "/controller", "/trajectory"], "ready_file": "", "ready_topics": [""],
@@ -52,8 +51,6 @@ DOCS = {"output": "bag directory (default bag_<date>_<time>)", "topics": "topics
 #: How long the ready conditions must hold before ready_file is written: participants that were on
 #: the domain before this recorder (another graph's plant) have answered discovery by then.
 READY_SETTLE_S = 1.0
-LATCHED_QOS = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST,
-                         durability=DurabilityPolicy.TRANSIENT_LOCAL)
 
 
 def tf2_missing() -> bool:
@@ -104,15 +101,8 @@ class RecorderNode(Node):
         self.done, self.exit_code, self.failed = False, 0, None
         # The subscriptions live on a node that no executor waits on: nothing wakes per message;
         # drain() takes what the queues hold, every batch_period.
-        self.inbox = Node("recorder_inbox", context=self.context)
-        record_qos = QoSProfile(depth=int(get("queue_depth")), reliability=ReliabilityPolicy.RELIABLE,
-                                history=HistoryPolicy.KEEP_LAST)
-        self.subs = []
-        for topic in get("topics"):
-            type_name = RUN_TOPICS[topic]
-            qos = LATCHED_QOS if topic in LATCHED_TOPICS else record_qos
-            sub = self.inbox.create_subscription(get_message(type_name), topic, lambda _m: None, qos, raw=True)
-            self.subs.append((topic, type_name, sub))
+        self.inbox = Inbox(self, "recorder_inbox", {t: RUN_TOPICS[t] for t in get("topics")}, get("queue_depth"),
+                           LATCHED_TOPICS)
         # The lockstep plant runs at most recorder_lead periods ahead of what this says is written.
         self.pub_progress = self.create_publisher(Header, RECORDER_PROGRESS, PROGRESS_QOS)
         self.acked_ns, self.tally, self.last_run_status = -1, Tally(), None
@@ -153,14 +143,7 @@ class RecorderNode(Node):
         time = send time), and the /tf and /tf_static derived from them."""
         if self.failed is not None:
             return
-        batch = []
-        for topic, type_name, sub in self.subs:
-            while (taken := sub.handle.take_message(sub.msg_type, True)) is not None:
-                data, info = taken
-                now = time.time_ns()
-                batch.append((info.get("received_timestamp") or now, topic, type_name, data,
-                              info.get("source_timestamp") or now))
-        batch.sort(key=lambda m: m[0])
+        batch = self.inbox.take()
         try:
             for received, topic, type_name, data, sent in batch:
                 if topic in ("/clock", "/joint_states"):
@@ -306,7 +289,7 @@ class RecorderNode(Node):
             self.fail(exc)
             return
         finally:
-            self.inbox.destroy_node()
+            self.inbox.destroy()
         counts = {t.name: t.count for t in self.bag.topics.values()}
         self.get_logger().info(f"wrote {self.bag.path} ({sum(counts.values())} messages: {counts})")
 
