@@ -132,13 +132,15 @@ def simulate(scenario: Scenario, law: ControlLaw | None = None,
         out = controller.update(plant.time_ns, q_seen, qd_seen, ref)
         if out.refused:   # over ROS the plant re-sends the state and the reset law answers it
             out = controller.update(plant.time_ns, q_seen, qd_seen, ref)
-            if out.refused:   # refused twice: over ROS the loop would stand still; the run ends here
-                total = k
-                break
-        tau = out.tau
+        refused = out.refused is not None   # refused twice: over ROS the loop would stand still here
+        tau = np.full(n, np.nan) if refused else out.tau
         t_arr[k] = t
         arrays["q"][k], arrays["qd"][k], arrays["q_ref"][k] = q, qd, ref.q
         arrays["tau_cmd"][k] = tau
+        if refused:                       # the state is kept, no command went out: the run ends here
+            arrays["tau_delivered"][k] = 0.0
+            total = k + 1
+            break
         if link is not None:              # the torque the plant gets, as the link delivers it
             tau = link.command(k, tau)
         arrays["tau_delivered"][k] = plant.delivered(t, tau)   # what the actuators give over [t, t + Ts)
@@ -150,7 +152,7 @@ def simulate(scenario: Scenario, law: ControlLaw | None = None,
             run.offer(Command(plant.time_ns, tau))
         if progress and k % every == 0:
             progress(k / (total - 1))
-    if total < len(t_arr):   # the controller refused its own output twice: the run ended early
+    if total < len(t_arr):   # the controller refused its own output twice: the run ended at that state
         t_arr, arrays = t_arr[:total], {key: a[:total] for key, a in arrays.items()}
         signals = {key: a[:total] for key, a in signals.items()}
     onset = min((f.onset for f in scenario.faults.faults), default=None)

@@ -67,6 +67,6 @@ def test_simulate_has_the_guard_too_a_refused_run_ends_early_and_diverged():
     result = simulate(sc)
     verdict = result.verdict()
     assert result.run["controller_refused"] >= 2 and result.run["ended_early"] and verdict["diverged"]
-    assert len(result.t) < 201
+    assert 1 <= len(result.t) < 201 and np.isnan(result.tau_cmd[-1]).all()   # the state kept, no command
     ok = simulate(Scenario.paper("ftsmc", duration=0.2)).verdict()
     assert not ok["diverged"] and ok["max_torque"] > 1.0 and not ok["over_effort_limit"]
