@@ -14,6 +14,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .timebase import stamp_to_ns
+
 
 class CdrError(ValueError):
     """Bytes that are not a JointState in CDR."""
@@ -54,7 +56,7 @@ class _Cursor:
         self.align(4)
         sec, nanosec = struct.unpack_from(self.e + "iI", self.body, self.off)
         self.off += 8
-        return sec * 1_000_000_000 + nanosec
+        return stamp_to_ns(sec, nanosec)
 
     def string(self) -> str:
         n = self.u32_()
@@ -127,4 +129,4 @@ def header_stamp_ns(data: bytes) -> int:
     4-byte CDR encapsulation header)."""
     end = "<" if data[1] & 1 else ">"
     sec, nanosec = struct.unpack_from(end + "iI", data, 4)
-    return sec * 1_000_000_000 + nanosec
+    return stamp_to_ns(sec, nanosec)

@@ -19,10 +19,10 @@ from mcap.reader import make_reader
 from ..cdr import CdrError, parse_joint_state, parse_joint_trajectory
 from ..messages import ReferenceBook, order_by_name
 from ..metrics import RunSeries
+from ..timebase import ns_to_seconds
 from ..topics import SIGNAL_TOPICS
 from .completeness import holes
 
-NS = 1_000_000_000
 TOPIC_TO_SIGNAL = {f"/controller/{v}": k for k, v in SIGNAL_TOPICS.items()}
 MCAP_MAGIC = b"\x89MCAP0\r\n"
 
@@ -196,7 +196,7 @@ def read_run(bag: str | Path) -> BagRun:
                 if event.node == "/plant":   # the plant changes before it publishes the state it acts on
                     plant_pending.append(event)
                 else:                        # the controller, on the state last recorded (log-time order)
-                    events += parameter_changes(event, (max(states) if states else 0) / NS)
+                    events += parameter_changes(event, ns_to_seconds(max(states) if states else 0))
                 continue
             if channel.topic == "/reference":
                 windows.append(parse_joint_trajectory(message.data))
@@ -206,7 +206,7 @@ def read_run(bag: str | Path) -> BagRun:
             raise BagError(f"{path}: a {channel.topic} message cannot be decoded: {exc}") from None
         if channel.topic in ("/joint_states", "/plant/true_joint_states"):
             while plant_pending and channel.topic == "/joint_states":
-                events += parameter_changes(plant_pending.pop(0), msg.stamp_ns / NS)
+                events += parameter_changes(plant_pending.pop(0), ns_to_seconds(msg.stamp_ns))
             names = names or list(msg.name)
             values = tuple(order_by_name(msg.name, v, names) for v in (msg.position, msg.velocity, msg.effort))
             (truth if channel.topic != "/joint_states" else states)[msg.stamp_ns] = values
@@ -215,7 +215,7 @@ def read_run(bag: str | Path) -> BagRun:
     if not states:
         raise BagError(f"{path}: no /joint_states messages")
     for event in plant_pending:   # changed after the last state
-        events += parameter_changes(event, max(states) / NS)
+        events += parameter_changes(event, ns_to_seconds(max(states)))
     events.sort(key=lambda e: e["t"])
     states.update(truth)   # the encoders may have lied to the controller: the metrics use the truth
     book = ReferenceBook(names, keep_ns=1 << 62)
@@ -226,7 +226,7 @@ def read_run(bag: str | Path) -> BagRun:
     missing = [s for s, r in zip(stamps, refs) if r is None]
     if missing:
         raise BagError(f"{path}: /reference has no sample for {len(missing)} of {len(stamps)} states "
-                       f"(first at t={missing[0] / NS:g} s)")
+                       f"(first at t={ns_to_seconds(missing[0]):g} s)")
     arr = lambda i: np.array([states[s][i] for s in stamps])  # noqa: E731
     q_ref = np.array([r.q for r in refs])
     signals, signal_times = {}, {}
@@ -235,13 +235,13 @@ def read_run(bag: str | Path) -> BagRun:
         ts = sorted(series)
         values = np.array([series[s] for s in ts])
         signals[key] = values.reshape(len(ts), n, -1) if key == "weights" else values
-        signal_times[key] = np.array(ts) / NS
+        signal_times[key] = ns_to_seconds(np.array(ts))
     params = run_parameters(meta)
     for node in ("/trajectory", "/plant", "/controller"):   # the values at start, where they were recorded
         params.update(declared.get(node, {}))
     law = declared.get("/controller", {}).get("control_law") or meta.get("ftc_ros", {}).get(
         "control_law", params.get("control_law", "unknown"))
-    return BagRun(str(bag), law, names, np.array(stamps) / NS, arr(0), arr(1), q_ref, arr(2),
+    return BagRun(str(bag), law, names, ns_to_seconds(np.array(stamps)), arr(0), arr(1), q_ref, arr(2),
                   fault_onset(params, events), signals, signal_times, meta, dict(counts), params, events)
 
 

@@ -19,6 +19,7 @@ from mcap.exceptions import McapError
 from mcap.records import Channel, Message, Metadata, Schema
 from mcap.stream_reader import StreamReader
 
+from ..timebase import ns_to_seconds
 from .reader import MCAP_MAGIC, mcap_path
 from .writer import BagWriter
 
@@ -90,7 +91,7 @@ def _rewrite(source: Path, bag_dir: Path, target: Path) -> ReindexResult:
 
 def cmd_reindex(args) -> int:
     result = reindex(args.bag)
-    span = f", up to log time {result.end_ns / 1e9:.3f} s" if result.end_ns else ""
+    span = f", up to log time {ns_to_seconds(result.end_ns):.3f} s" if result.end_ns else ""
     print(f"reindexed {result.path}: {result.messages} messages on {len(result.topics)} topics{span}; "
           f"{result.stopped_at}; metadata.yaml written")
     return 0

@@ -25,6 +25,7 @@ from pathlib import Path
 
 import yaml
 
+from ..timebase import ns_to_seconds
 from .graph import DomainLease, GraphRunner, graph_env, requested_domain, start_node, stop
 
 TICKS = os.sysconf("SC_CLK_TCK")
@@ -157,7 +158,7 @@ def replay(domain: int, bag: str, rate: float = 4.0) -> dict:
     env = graph_env(domain)
     with open(mcap_path(bag), "rb") as f:
         stats = make_reader(f).get_summary().statistics
-    span = (stats.message_end_time - stats.message_start_time) / 1e9
+    span = ns_to_seconds(stats.message_end_time - stats.message_start_time)
     with tempfile.TemporaryDirectory() as tmp:
         rec = start_node("recorder_node", ["-p", f"output:={tmp}/bag"], env, Path(tmp) / "rec.log")
         res = subprocess.run([sys.executable, "-m", "ftc_ros.cli", "play", str(bag), "--rate", str(rate),

@@ -17,6 +17,7 @@ import yaml
 from mcap.reader import make_reader
 
 from ..bag.reader import check_bag, mcap_path
+from ..timebase import ns_to_seconds
 from .argtypes import integer, real
 
 
@@ -95,13 +96,13 @@ def _play_once(path, pubs, rate, progress) -> int:
                 continue
             if t0_bag is None:
                 t0_bag = message.log_time
-            delay = t0_wall + (message.log_time - t0_bag) / 1e9 / rate - time.monotonic()
+            delay = t0_wall + ns_to_seconds(message.log_time - t0_bag) / rate - time.monotonic()
             if delay > 0:
                 time.sleep(delay)
             pub.publish(message.data)
             sent += 1
             if progress and sent % 5000 == 0:
-                print(f"\r  played {sent} messages, {(message.log_time - t0_bag) / 1e9:.1f} s of the bag",
+                print(f"\r  played {sent} messages, {ns_to_seconds(message.log_time - t0_bag):.1f} s of the bag",
                       end="", file=sys.stderr, flush=True)
     if progress:
         print(f"\r  played {sent} messages{' ' * 30}", file=sys.stderr)

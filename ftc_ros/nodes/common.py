@@ -24,7 +24,7 @@ from rclpy.parameter import Parameter
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 from rclpy.signals import SignalHandlerOptions
 
-from ..timebase import ns_to_stamp, stamp_ns
+from ..timebase import ns_to_seconds, ns_to_stamp, stamp_ns
 
 #: State, command and signal topics: reliable, with a queue deep enough that a recorder which
 #: pauses to write a chunk loses nothing.
@@ -254,9 +254,9 @@ class EventPlayer:
             result = self.node.set_parameters([Parameter(e.name, value=e.value)])[0]
             log = self.node.get_logger()
             if result.successful:
-                log.info(f"event at t={time_ns / 1e9:g} s: {e.name} = {e.value!r}")
+                log.info(f"event at t={ns_to_seconds(time_ns):g} s: {e.name} = {e.value!r}")
             else:
-                log.error(f"event at t={time_ns / 1e9:g} s: {e.name} = {e.value!r} refused: {result.reason}")
+                log.error(f"event at t={ns_to_seconds(time_ns):g} s: {e.name} = {e.value!r} refused: {result.reason}")
 
 
 class Received(NamedTuple):

@@ -14,7 +14,9 @@ import os
 import sys
 import time
 from pathlib import Path
+from typing import NamedTuple
 
+import numpy as np
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
@@ -52,6 +54,17 @@ STATUS_PERIOD_S = 0.1   # /fault_status at least at 10 Hz of sim time ...
 STATUS_WALL_S = 1.0     # ... and at 1 Hz of wall time (a held plant's sim time stands still)
 WARN_EVERY_S = 2.0
 STALL_TICKS = 5         # lockstep: idle periods (republish_period each) without an answer before a stall is said
+
+
+class Measured(NamedTuple):
+    """What the encoders reported for sample ``k`` (a re-sent state measures nothing new)."""
+
+    k: int
+    q: np.ndarray | None
+    qd: np.ndarray | None
+
+
+NOT_MEASURED = Measured(-1, None, None)
 
 
 def plant_docs() -> dict[str, str]:
@@ -98,7 +111,7 @@ class PlantNode(Node):
         self.pub_clock = self.create_publisher(ClockMsg, "/clock", STATE_QOS)
         self.pub_state = self.create_publisher(JointState, "/joint_states", STATE_QOS)
         self.pub_true = self.create_publisher(JointState, "/plant/true_joint_states", STATE_QOS)
-        self.sensor, self.measured = self.scenario.sensor, (-1, None, None)
+        self.sensor, self.measured = self.scenario.sensor, NOT_MEASURED
         self.pub_status = self.create_publisher(DiagnosticArray, "/fault_status", STATE_QOS)
         self.create_subscription(JointState, "/joint_commands", self.on_command, COMMAND_QOS, raw=True)
         self.gate = LockstepGate(flat["wait_for_recorder"], flat["recorder_lead"], flat["max_real_time_factor"],
@@ -179,10 +192,10 @@ class PlantNode(Node):
             msg.position, msg.velocity = self.plant.q.tolist(), self.plant.qd.tolist()
             self.pub_state.publish(msg)          # the state first: it is on the controller's critical path
         else:   # the encoders' view to the controller, the truth beside it (a re-send measures nothing new)
-            if self.measured[0] != self.plant.k:
-                self.measured = (self.plant.k, *self.sensor.measure(self.plant.k, self.plant.time, self.plant.q,
+            if self.measured.k != self.plant.k:
+                self.measured = Measured(self.plant.k, *self.sensor.measure(self.plant.k, self.plant.time, self.plant.q,
                                                                      self.plant.qd))
-            msg.position, msg.velocity = self.measured[1].tolist(), self.measured[2].tolist()
+            msg.position, msg.velocity = self.measured.q.tolist(), self.measured.qd.tolist()
             self.pub_state.publish(msg)
             msg.position, msg.velocity = self.plant.q.tolist(), self.plant.qd.tolist()
             self.pub_true.publish(msg)
@@ -429,7 +442,7 @@ class PlantNode(Node):
             return refuse(str(exc))
         sensor = change.apply(self.plant, self.sensor)
         if any(n.startswith("sensor.") for n in names):
-            self.sensor, self.measured = sensor, (-1, None, None)
+            self.sensor, self.measured = sensor, NOT_MEASURED
             self.get_logger().info(f"encoder model at t={self.plant.time:g} s: "
                                    f"{'off' if self.sensor is None else 'on'}")
         if any(n.startswith("actuator.") for n in names):
