@@ -18,7 +18,10 @@ exceeds their spacing), lost with probability ``*_drop``, sent twice with probab
 
 from __future__ import annotations
 
+import heapq
+import itertools
 import math
+import time
 from dataclasses import dataclass
 from typing import Any
 
@@ -118,3 +121,43 @@ def link_from_params(flat: dict[str, Any]) -> LockstepLink | None:
     link = LockstepLink(p["link.state_delay_periods"], p["link.command_delay_periods"], float(p["link.state_drop"]),
                         float(p["link.command_drop"]), p["link.seed"])
     return link if link.active else None
+
+
+class RealtimeLink:
+    """A network in real time (no ROS): each message is lost with probability ``drop``, held back
+    until the next one of its kind with probability ``reorder``, sent twice with probability
+    ``duplicate``, and delivered ``delay`` + uniform(0, ``jitter``) seconds after it was offered.
+
+    The clock (``clock() -> seconds``) and the random source (a numpy ``Generator``) are injected, so
+    the schedule is testable without ROS or waiting; ``link_node`` gives it the monotonic clock and
+    a generator seeded by ``link.seed``. Items are opaque (the node passes (publisher, message)).
+    """
+
+    def __init__(self, params: dict, rng: np.random.Generator, clock=time.monotonic):
+        self.p, self.rng, self.clock = params, rng, clock
+        self.queue: list = []                      # (release time, seq, item)
+        self.seq = itertools.count()
+        self.held: dict[str, tuple] = {}           # reorder: an item waiting for the next one of its kind
+
+    def offer(self, kind: str, item, delay: float, drop: float) -> None:
+        """Take one message of ``kind`` ("state" or "command") into the link."""
+        if self.rng.random() < drop:
+            return
+        if self.rng.random() < self.p["link.reorder"] and kind not in self.held:
+            self.held[kind] = (item, delay)      # goes out after the next one of its kind
+            return
+        copies = 2 if self.rng.random() < self.p["link.duplicate"] else 1
+        items = [(item, delay)] * copies
+        if kind in self.held:
+            items.append(self.held.pop(kind))
+        now = self.clock()
+        for item_, delay_ in items:
+            release = now + delay_ + self.rng.uniform(0.0, self.p["link.jitter"])
+            heapq.heappush(self.queue, (release, next(self.seq), item_))
+
+    def due(self) -> list:
+        """The items whose delivery time has come, in delivery order."""
+        now, out = self.clock(), []
+        while self.queue and self.queue[0][0] <= now:
+            out.append(heapq.heappop(self.queue)[2])
+        return out

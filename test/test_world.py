@@ -231,3 +231,34 @@ def test_in_realtime_the_link_delays_duplicates_and_the_plant_sees_it(graph, tmp
     # The brake held the arm until the first command came through the link; whether the loop then holds
     # 1 kHz is this machine's business (bench ros measures it), not this test's: not the whole run.
     assert s["brake_steps"] < s["steps"]
+
+
+def test_the_realtime_link_delays_duplicates_drops_and_reorders_on_its_own_clock():
+    """The realtime link without ROS: a fake clock and a seeded generator give an exact schedule."""
+    from ftc_ros.link import RealtimeLink
+    now = [0.0]
+    base = {"link.reorder": 0.0, "link.duplicate": 0.0, "link.jitter": 0.0}
+    link = RealtimeLink(base, np.random.default_rng(1), clock=lambda: now[0])
+    link.offer("state", "a", 0.002, 0.0)
+    assert link.due() == []
+    now[0] = 0.0019
+    assert link.due() == []
+    now[0] = 0.002
+    assert link.due() == ["a"]
+    twice = RealtimeLink({**base, "link.duplicate": 1.0}, np.random.default_rng(1), clock=lambda: now[0])
+    twice.offer("command", "c", 0.0, 0.0)
+    assert twice.due() == ["c", "c"]
+    lost = RealtimeLink(base, np.random.default_rng(1), clock=lambda: now[0])
+    lost.offer("state", "x", 0.0, 1.0)
+    assert lost.due() == []
+    swapped = RealtimeLink({**base, "link.reorder": 1.0}, np.random.default_rng(1), clock=lambda: now[0])
+    swapped.offer("state", "first", 0.0, 0.0)    # held back for the next one
+    swapped.offer("state", "second", 0.0, 0.0)   # held too? no: one is held at a time, so this goes, then it
+    assert swapped.due() == ["second", "first"]
+    late = RealtimeLink({**base, "link.jitter": 0.001}, np.random.default_rng(3), clock=lambda: now[0])
+    for i in range(50):
+        late.offer("state", i, 0.001, 0.0)
+    now[0] += 0.001
+    early = len(late.due())
+    now[0] += 0.001
+    assert early < 50 and early + len(late.due()) == 50   # jitter spreads them over [delay, delay + jitter]

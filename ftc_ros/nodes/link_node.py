@@ -9,8 +9,6 @@ duplication and reordering. The recorder keeps the plant's own /joint_states: th
 
 from __future__ import annotations
 
-import heapq
-import itertools
 import sys
 import time
 
@@ -20,7 +18,7 @@ from rclpy.node import Node
 from sensor_msgs.msg import JointState
 
 from ..cdr import CdrError, parse_joint_state
-from ..link import LockstepLink, check_link
+from ..link import LockstepLink, RealtimeLink, check_link
 from ..node_params import link_defaults, node_params
 from .common import COMMAND_QOS, STATE_QOS, accept, declare_all, merged_with, node_main, refuse, to_stamp
 
@@ -42,10 +40,7 @@ class LinkNode(Node):
         self.pub_cmd = self.create_publisher(JointState, "/joint_commands", STATE_QOS)
         self.create_subscription(JointState, "/joint_states", self.on_state, COMMAND_QOS, raw=True)
         self.create_subscription(JointState, "/link/joint_commands", self.on_command, COMMAND_QOS, raw=True)
-        self.queue: list = []                      # realtime: (release time, seq, publisher, message)
-        self.seq = itertools.count()
-        self.rng = np.random.default_rng(self.p["link.seed"])
-        self.held: dict[str, tuple] = {}           # realtime reorder: a message waiting for the next one
+        self.realtime = RealtimeLink(self.p, np.random.default_rng(self.p["link.seed"]), time.monotonic)
         if not self.lockstep:
             self.create_timer(0.0005, self.release, clock=Clock(clock_type=ClockType.STEADY_TIME))
         self.add_on_set_parameters_callback(self.on_set_parameters)
@@ -105,24 +100,11 @@ class LinkNode(Node):
 
     # ----- real time ----------------------------------------------------------------------------
     def schedule(self, kind: str, pub, msg, delay: float, drop: float) -> None:
-        if self.rng.random() < drop:
-            return
-        if self.rng.random() < self.p["link.reorder"] and kind not in self.held:
-            self.held[kind] = (pub, msg, delay)      # goes out after the next one of its kind
-            return
-        copies = 2 if self.rng.random() < self.p["link.duplicate"] else 1
-        items = [(pub, msg, delay)] * copies
-        if kind in self.held:
-            items.append(self.held.pop(kind))
-        now = time.monotonic()
-        for pub_, msg_, delay_ in items:
-            release = now + delay_ + self.rng.uniform(0.0, self.p["link.jitter"])
-            heapq.heappush(self.queue, (release, next(self.seq), pub_, msg_))
+        """Into the realtime link (:class:`~ftc_ros.link.RealtimeLink`): lost, delayed, duplicated, reordered."""
+        self.realtime.offer(kind, (pub, msg), delay, drop)
 
     def release(self) -> None:
-        now = time.monotonic()
-        while self.queue and self.queue[0][0] <= now:
-            _, _, pub, msg = heapq.heappop(self.queue)
+        for pub, msg in self.realtime.due():
             pub.publish(msg)
 
     def on_set_parameters(self, params):
@@ -131,7 +113,7 @@ class LinkNode(Node):
             p = check_link(flat)
         except ValueError as exc:
             return refuse(str(exc))
-        self.p = p
+        self.p = self.realtime.p = p
         if any(q.name in ("link.state_delay_periods", "link.command_delay_periods", "link.state_drop",
                           "link.command_drop", "link.seed") for q in params):
             self.link = self._lockstep_link(p)
