@@ -17,10 +17,11 @@ from typing import Any
 
 from .detection import DEFAULTS as DETECTION_DEFAULTS
 from .link import DEFAULTS as LINK_DEFAULTS
-from .params import CONTROLLER_RULES, PLANT_RULES, TRAJECTORY_RULES, Rule
+from .params import CONTROLLER_RULES, FOXGLOVE_RULES, PLANT_RULES, RECORDER_RULES, TRAJECTORY_RULES, Rule
 from .plant_run import SafeRange
 from .scenario import load_params_file
 from .sensors import DEFAULTS as SENSOR_DEFAULTS
+from .topics import RUN_TOPICS
 
 PLANT_EXTRA = {
     "mode": "lockstep",
@@ -51,6 +52,13 @@ CONTROLLER_EXTRA = {"robot_description_file": "", "switch_blend_time": 0.1, "pub
                     "events": [""]}
 CONTROLLER_READ_ONLY = ("control_period", "robot_description_file", "thread_priority", "events")
 TRAJECTORY_EXTRA = {"horizon": 0.2, "robot_description_file": "", "events": [""]}
+RECORDER_DEFAULTS = {"output": "", "topics": list(RUN_TOPICS), "metadata_file": "",
+                     "parameter_nodes": ["/plant", "/controller", "/trajectory"], "ready_file": "",
+                     "ready_topics": [""], "chunk_size": 128 * 1024, "batch_period": 0.05, "flush_period": 0.5,
+                     "queue_depth": 5000}
+FOXGLOVE_DEFAULTS = {"port": 8765, "host": "127.0.0.1", "topics": list(RUN_TOPICS),
+                     "parameter_nodes": ["/plant", "/controller"], "drain_period": 0.02, "queue_depth": 2000,
+                     "backlog": 1024}
 #: Parameters every rclpy node has; a ``--set`` of them is passed on, not refused.
 ROS_BUILTIN = ("use_sim_time",)
 
@@ -234,16 +242,21 @@ NODES: dict[str, NodeParams] = {
     "plant": NodeParams("plant", plant_defaults, PLANT_READ_ONLY, PLANT_RULES),
     "trajectory": NodeParams("trajectory", trajectory_defaults, ("*",), TRAJECTORY_RULES),
     "link": NodeParams("link", link_defaults, ("control_period", "link.mode"), {}),
+    "recorder": NodeParams("recorder", lambda: dict(RECORDER_DEFAULTS), ("*",), RECORDER_RULES),
+    "foxglove": NodeParams("foxglove", lambda: dict(FOXGLOVE_DEFAULTS), ("*",), FOXGLOVE_RULES),
 }
 
 
 def node_params(node: str) -> NodeParams:
-    """The parameters of ``/plant``, ``/controller`` or ``/trajectory`` (with or without the slash)."""
+    """The parameters of ``/plant``, ``/controller``, ``/trajectory``, ``/link``, ``/recorder`` or
+    ``/foxglove`` (with or without the slash): one table per node, from which the nodes declare, check
+    and describe them."""
     name = node.strip("/")
     if name == "controller":
         return NodeParams("controller", controller_defaults, CONTROLLER_READ_ONLY, _controller_rules())
     if name not in NODES:
-        raise ValueError(f"no parameters known for node {node!r}; nodes: /plant, /controller, /trajectory, /link")
+        raise ValueError(f"no parameters known for node {node!r}; nodes: /plant, /controller, /trajectory, /link, "
+                         "/recorder, /foxglove")
     return NODES[name]
 
 

@@ -144,6 +144,54 @@ TRAJECTORY_RULES: dict[str, Rule] = {
 }
 
 
+def topic_list(doc: str = "") -> Rule:
+    """A list of the run's topics (:data:`ftc_ros.topics.RUN_TOPICS`)."""
+    from .topics import RUN_TOPICS
+    return Rule(f"a list of the run's topics ({', '.join(RUN_TOPICS)})",
+                lambda x: isinstance(x, (list, tuple)) and all(t in RUN_TOPICS for t in x), doc)
+
+
+def seconds_in(lo: float, hi: float, doc: str) -> Rule:
+    """A wall-clock period in (lo, hi] seconds."""
+    return Rule(f"a number of seconds in ({lo:g}, {hi:g}]", lambda x: _number(x) and lo < x <= hi, doc, "s")
+
+
+def strings(doc: str = "") -> Rule:
+    return Rule("a list of strings", lambda x: isinstance(x, (list, tuple)) and all(isinstance(v, str) for v in x),
+                doc)
+
+
+#: /recorder (``recorder_node``): what ``ros2 bag record`` would take, and the ready handshake.
+RECORDER_RULES: dict[str, Rule] = {
+    "output": text("bag directory (default bag_<date>_<time>)"),
+    "topics": topic_list("topics to record"),
+    "metadata_file": text("YAML of extra run metadata to store (empty: none)"),
+    "parameter_nodes": strings("nodes whose parameters are stored in the bag"),
+    "ready_file": text("written (a line per topic, then `node NAME` per node on the graph) once this recorder has "
+                       "seen a publisher of every ready_topics topic for 1 s: a launcher starts the plant after it, "
+                       "so that no sample is lost to discovery (empty: none)"),
+    "ready_topics": strings("topics whose publishers must be seen before ready_file is written"),
+    "chunk_size": integer_at_least(1024, "bytes of messages per MCAP chunk"),
+    "batch_period": seconds_in(0.0, 10.0, "wall s between drains of the queues"),
+    "flush_period": seconds_in(0.0, 10.0, "wall s between writes of the chunk in progress to disk (what a kill "
+                                          "may lose)"),
+    "queue_depth": integer_at_least(1, "messages each topic's reliable queue holds between drains"),
+}
+
+#: /foxglove (``foxglove_node``): the live view.
+FOXGLOVE_RULES: dict[str, Rule] = {
+    "port": Rule("an integer in 0..65535", lambda x: isinstance(x, int) and not isinstance(x, bool)
+                 and 0 <= x <= 65535, "WebSocket port (foxglove_bridge's default 8765; 0: any free port, logged)"),
+    "host": text("address to listen on (127.0.0.1: this machine only; 0.0.0.0: the network)"),
+    "topics": topic_list("topics to serve (besides the derived /tf and /tf_static)"),
+    "parameter_nodes": strings("nodes whose parameters Foxglove's Parameters panel lists and sets"),
+    "drain_period": seconds_in(0.0, 10.0, "wall s between drains of the subscriptions"),
+    "queue_depth": integer_at_least(1, "messages each subscription holds between drains"),
+    "backlog": integer_at_least(1, "messages buffered per client; a slow client loses its oldest, the graph never "
+                                   "waits"),
+}
+
+
 def check_plant(flat: dict[str, Any], joint_names: list[str], names: Iterable[str] | None = None,
                 now: float = 0.0) -> tuple:
     """Every /plant value (or those in ``names``); returns the (faults, uncertainty) they describe."""

@@ -24,19 +24,19 @@ from rclpy.parameter_client import AsyncParameterClient
 from rclpy.serialization import deserialize_message
 
 from ..cdr import header_stamp_ns, parse_joint_state
+from ..node_params import FOXGLOVE_DEFAULTS, node_params
+from ..params import FOXGLOVE_RULES, check
 from ..tfmsg import TfDeriver, encode_tf, parse_string, schema_for
 from ..topics import DERIVED_TOPICS, LATCHED_TOPICS, RUN_TOPICS
 from .common import Inbox, declare_all, get_message, node_main
 
-DEFAULTS = {"port": 8765, "host": "127.0.0.1", "topics": list(RUN_TOPICS), "parameter_nodes": ["/plant", "/controller"],
-            "drain_period": 0.02, "queue_depth": 2000, "backlog": 1024}
-DOCS = {"port": "WebSocket port (foxglove_bridge's default 8765; 0: any free port, logged)",
-        "host": "address to listen on (127.0.0.1: this machine only; 0.0.0.0: the network)",
-        "topics": "topics to serve (besides the derived /tf and /tf_static)",
-        "parameter_nodes": "nodes whose parameters Foxglove's Parameters panel lists and sets",
-        "drain_period": "wall s between drains of the subscriptions",
-        "queue_depth": "messages each subscription holds between drains",
-        "backlog": "messages buffered per client; a slow client loses its oldest, the graph never waits"}
+DEFAULTS = FOXGLOVE_DEFAULTS
+
+
+def foxglove_docs() -> dict[str, str]:
+    return node_params("foxglove").docs()
+
+
 SET_TIMEOUT_S = 5.0
 
 
@@ -54,8 +54,9 @@ class FoxgloveNode(Node):
 
     def __init__(self):
         super().__init__("foxglove")
-        declare_all(self, DEFAULTS, tuple(DEFAULTS), DOCS)
+        declare_all(self, DEFAULTS, tuple(DEFAULTS), foxglove_docs())
         get = lambda n: self.get_parameter(n).value  # noqa: E731
+        check(FOXGLOVE_RULES, {n: get(n) for n in DEFAULTS})   # every value against its rule, one message format
         try:
             import foxglove
         except ImportError:
@@ -77,8 +78,6 @@ class FoxgloveNode(Node):
                                f"choose another with -p port:=N)") from None
         self.channels = {}
         for topic in get("topics"):
-            if topic not in RUN_TOPICS:
-                raise ValueError(f"parameter topics: unknown topic {topic!r}; known: {list(RUN_TOPICS)}")
             self.channels[topic] = self._channel(topic, RUN_TOPICS[topic])
         for topic, type_name in DERIVED_TOPICS.items():
             self.channels[topic] = self._channel(topic, type_name)
@@ -226,7 +225,7 @@ class ParameterBridge(_listener_base()):
 
 
 def main(argv: list[str] | None = None) -> int:
-    return node_main("foxglove_node", __doc__, lambda: DEFAULTS, FoxgloveNode, argv, docs=DOCS)
+    return node_main("foxglove_node", __doc__, lambda: DEFAULTS, FoxgloveNode, argv, docs=foxglove_docs())
 
 
 if __name__ == "__main__":

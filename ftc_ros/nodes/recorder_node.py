@@ -31,23 +31,20 @@ from .. import jsonio
 from ..bag.completeness import Tally, completeness, holes
 from ..bag.writer import BagWriter
 from ..cdr import header_stamp_ns, parse_joint_state
+from ..node_params import RECORDER_DEFAULTS, node_params
+from ..params import RECORDER_RULES, check
 from ..provenance import collect, sha256
 from ..tfmsg import TfDeriver, encode_tf, parse_string, tf_schema_text, tf_type_hash
 from ..topics import DERIVED_TOPICS, LATCHED_TOPICS, RECORDER_PROGRESS, RUN_TOPICS
 from .common import PROGRESS_QOS, Inbox, declare_all, node_main, to_stamp
 
-DEFAULTS = {"output": "", "topics": list(RUN_TOPICS), "metadata_file": "",
-            "parameter_nodes": ["/plant", "/controller", "/trajectory"], "ready_file": "", "ready_topics": [""],
-            "chunk_size": 128 * 1024, "batch_period": 0.05, "flush_period": 0.5, "queue_depth": 5000}
-DOCS = {"output": "bag directory (default bag_<date>_<time>)", "topics": "topics to record",
-        "metadata_file": "YAML of extra run metadata to store", "parameter_nodes": "nodes whose parameters are stored",
-        "chunk_size": "bytes of messages per MCAP chunk", "batch_period": "wall s between drains of the queues",
-        "flush_period": "wall s between writes of the chunk in progress to disk (what a kill may lose)",
-        "queue_depth": "messages each topic's reliable queue holds between drains",
-        "ready_file": "written (a line per topic, then `node NAME` per node on the graph) once this recorder "
-                      "sees a publisher of every ready_topics topic: "
-                      "a launcher starts the plant after it, so that no sample is lost to discovery",
-        "ready_topics": "topics whose publishers must be seen before ready_file is written"}
+DEFAULTS = RECORDER_DEFAULTS
+
+
+def recorder_docs() -> dict[str, str]:
+    return node_params("recorder").docs()
+
+
 #: How long the ready conditions must hold before ready_file is written: participants that were on
 #: the domain before this recorder (another graph's plant) have answered discovery by then.
 READY_SETTLE_S = 1.0
@@ -71,7 +68,7 @@ class RecorderNode(Node):
 
     def __init__(self):
         super().__init__("recorder")
-        declare_all(self, DEFAULTS, tuple(DEFAULTS), DOCS)
+        declare_all(self, DEFAULTS, tuple(DEFAULTS), recorder_docs())
         get = lambda n: self.get_parameter(n).value  # noqa: E731
         out = get("output") or time.strftime("bag_%Y_%m_%d-%H_%M_%S")
         self.extra = {}
@@ -82,14 +79,7 @@ class RecorderNode(Node):
                 raise FileNotFoundError(f"metadata_file not found: {path}")
             self.extra = {str(k): v if isinstance(v, str) else yaml.safe_dump(v) for k, v in
                           (yaml.safe_load(path.read_text()) or {}).items()}
-        for name in ("batch_period", "flush_period"):
-            if not 0 < get(name) <= 10:
-                raise ValueError(f"parameter {name} = {get(name)!r} is not allowed: {name} must be in (0, 10] s")
-        if get("queue_depth") < 1 or get("chunk_size") < 1024:
-            raise ValueError("queue_depth must be >= 1 and chunk_size >= 1024 bytes")
-        unknown = [t for t in get("topics") if t not in RUN_TOPICS]
-        if unknown:
-            raise ValueError(f"parameter topics: unknown topic(s) {unknown}; the recorder knows {list(RUN_TOPICS)}")
+        check(RECORDER_RULES, {n: get(n) for n in DEFAULTS})   # every value against its rule, one message format
         self.bag = BagWriter(out, chunk_size=int(get("chunk_size")))
         self.sim_time, self.sim_now = bool(get("use_sim_time")), 0
         self.wall = Clock(clock_type=ClockType.STEADY_TIME)   # timers on wall time: sim time may stand still
@@ -295,7 +285,8 @@ class RecorderNode(Node):
 
 
 def main(argv: list[str] | None = None) -> int:
-    return node_main("recorder_node", __doc__, lambda: DEFAULTS, RecorderNode, argv, SingleThreadedExecutor, DOCS)
+    return node_main("recorder_node", __doc__, lambda: DEFAULTS, RecorderNode, argv, SingleThreadedExecutor,
+                     recorder_docs())
 
 
 if __name__ == "__main__":
