@@ -109,7 +109,7 @@ class Graph:
             if predicate():
                 return
             time.sleep(0.02)
-        raise AssertionError(f"timed out after {timeout} s waiting for {what}\n{self.logs()}")
+        raise AssertionError(f"timed out after {timeout * PATIENCE:g} s waiting for {what}\n{self.logs()}")
 
     def _answer(self, fut, what: str, timeout: float = 30.0):
         deadline = time.monotonic() + timeout

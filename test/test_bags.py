@@ -138,8 +138,9 @@ def test_play_replays_a_whole_bag_and_skips_types_not_installed(recorded, graph)
         import tf2_msgs  # noqa: F401
     except ImportError:
         assert "skipping /tf (tf2_msgs/msg/TFMessage)" in res.stderr and "Traceback" not in res.stderr
-    expected = read_run(bag).counts["/joint_states"]
-    graph.wait_for(lambda: len(got) >= expected, 30, "the replayed states")
+    last = read_run(bag).t[-1]   # without --wait-for-subscribers the first states may go before we hear them
+    graph.wait_for(lambda: got and got[-1].header.stamp.sec + got[-1].header.stamp.nanosec * 1e-9 >= last - 1e-9, 60,
+                   "the replay to reach the bag's last state")
 
 
 def _recorder_with_publisher(graph, tmp_path, chunk_size):

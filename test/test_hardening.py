@@ -233,13 +233,13 @@ def test_a_killed_recorder_loses_at_most_a_second_and_reindex_makes_the_bag_whol
 
 def test_a_full_disk_stops_the_recorder_with_an_error_and_keeps_what_it_wrote(graph, tmp_path):
     bag = tmp_path / "bag"
-    limit = 150_000   # bytes a file may grow to (RLIMIT_FSIZE): a disk that fills up
+    limit = 400_000   # bytes a file may grow to (RLIMIT_FSIZE): a disk that fills up mid-run
     log = tmp_path / "rec.log"
     with open(log, "w") as out:
         rec = subprocess.Popen([sys.executable, "-m", NODE_MODULES["recorder_node"], "--ros-args", "-p",
                                 f"output:={bag}"], env=graph.env, stdout=out, stderr=subprocess.STDOUT,
                                preexec_fn=lambda: resource.setrlimit(resource.RLIMIT_FSIZE, (limit, limit)))
-    states, _, _, plant = start_loop(graph, "ftsmc", "-p", "wait_for_subscribers:=2")
+    states, _, _, plant = start_loop(graph, "ftsmc", "-p", "wait_for_subscribers:=3")   # + this test, + recorder
     assert rec.wait(timeout=60) == 1
     text = log.read_text()
     assert "cannot write" in text and "Traceback" not in text
