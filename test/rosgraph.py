@@ -73,13 +73,14 @@ class Graph:
         proc.log_path = self.runner.logs[f"{name}#{n}"]
         return proc
 
-    def start_loop(self, law: str = "ftsmc", plant: tuple[str, ...] = (), controller: tuple[str, ...] = (),
+    def start_loop(self, law: str | None = "ftsmc", plant: tuple[str, ...] = (), controller: tuple[str, ...] = (),
                    trajectory: tuple[str, ...] = (), observers: int = 0, duration: float = 0.0):
-        """Trajectory and controller (sim time), then the plant waiting for the controller and
-        ``observers`` subscriptions of this test (``watch`` them first); returns (controller, plant)."""
+        """The one start sequence of the tests: trajectory and controller (sim time; ``law`` None: the
+        node's default), then the plant waiting for the controller (or the link that relays for it) and
+        ``observers`` subscriptions more (``watch`` them first); returns (controller, plant)."""
         sim = ("-p", "use_sim_time:=true")
         self.start("trajectory_node", *sim, *trajectory)
-        ctrl = self.start("controller_node", *sim, "-p", f"control_law:={law}", *controller)
+        ctrl = self.start("controller_node", *sim, *(("-p", f"control_law:={law}") if law else ()), *controller)
         plant_proc = self.start("plant_node", "-p", f"duration:={duration}", "-p",
                                 f"wait_for_subscribers:={1 + observers}", *plant)
         return ctrl, plant_proc

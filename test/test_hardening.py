@@ -43,9 +43,7 @@ def cli(*args, env=None, timeout=120):
 def start_loop(graph, law="ftsmc", *plant_args):
     states = graph.watch("/joint_states", JointState)
     status = graph.watch("/fault_status", DiagnosticArray)
-    graph.start("trajectory_node", *SIM)
-    ctrl = graph.start("controller_node", *SIM, "-p", f"control_law:={law}")
-    plant = graph.start("plant_node", "-p", "duration:=0.0", "-p", "wait_for_subscribers:=2", *plant_args)
+    ctrl, plant = graph.start_loop(law, plant=tuple(plant_args), observers=1, duration=0.0)
     graph.wait_for(lambda: len(states) > 300, 60, "the loop to run")
     return states, status, ctrl, plant
 
@@ -205,9 +203,7 @@ def test_a_killed_recorder_loses_at_most_a_second_and_reindex_makes_the_bag_whol
     bag = tmp_path / "bag"
     rec = graph.start("recorder_node", "-p", f"output:={bag}")
     states = graph.watch("/joint_states", JointState)
-    graph.start("trajectory_node", *SIM)
-    graph.start("controller_node", *SIM, "-p", "control_law:=ftsmc")
-    graph.start("plant_node", "-p", "duration:=0.0", "-p", "wait_for_subscribers:=3")
+    graph.start_loop("ftsmc", observers=2, duration=0.0)
     graph.wait_for(lambda: len(states) > 1500, 60, "the recorded loop to run")
     killed_wall = time.time_ns()
     rec.send_signal(signal.SIGKILL)
@@ -325,9 +321,7 @@ def test_a_starved_realtime_loop_says_so_and_never_commands_a_runaway_torque(gra
     commands = graph.watch("/joint_commands", JointState)
     states = graph.watch("/joint_states", JointState)
     status = graph.watch("/fault_status", DiagnosticArray)
-    graph.start("trajectory_node", *SIM)
-    ctrl = graph.start("controller_node", *SIM, "-p", "control_law:=nn_stsmc")
-    plant = graph.start("plant_node", "-p", "mode:=realtime", "-p", "duration:=0.0", "-p", "wait_for_subscribers:=2")
+    ctrl, plant = graph.start_loop("nn_stsmc", plant=("-p", "mode:=realtime"), observers=1, duration=0.0)
     graph.wait_for(lambda: len(states) > 500, 60, "the realtime loop to run")
     for _ in range(6):   # starve both on purpose: 120 ms stops of the controller, then of the plant
         for proc in (ctrl, plant):

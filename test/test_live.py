@@ -74,9 +74,7 @@ def test_the_live_view_serves_the_graph_and_a_leaving_client_changes_nothing(gra
     assert ch["schemaName"] == "sensor_msgs/msg/JointState"
     assert client.channels["/tf"]["schemaName"] == TF_TYPE and "MSG: geometry_msgs/TransformStamped" in \
         client.channels["/tf"]["schema"]
-    graph.start("trajectory_node", "-p", "use_sim_time:=true")
-    graph.start("controller_node", "-p", "use_sim_time:=true", "-p", "control_law:=ftsmc")
-    plant = graph.start("plant_node", "-p", "duration:=1.5", "-p", "wait_for_subscribers:=3", "-p", "fault.onset:=0.5")
+    _, plant = graph.start_loop("ftsmc", plant=("-p", "fault.onset:=0.5"), observers=2, duration=1.5)
     graph.wait_for(lambda: len(client.messages["/joint_states"]) > 300, 60, "states at the client")
     client.close()   # a client that leaves in the middle of the run
     assert plant.wait(timeout=120) == 0, graph.logs()

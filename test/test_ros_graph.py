@@ -63,9 +63,7 @@ def test_lockstep_over_ros_equals_simulate(graph, law):
 def test_switch_law_at_run_time_and_refuse_unknown(graph):
     states = graph.watch("/joint_states", JointState)
     weights = graph.watch("/controller/nn_weights", JointState)
-    graph.start("trajectory_node", *SIM)
-    graph.start("controller_node", *SIM, "-p", "control_law:=aftc_stsmc", "-p", "signal_decimation:=1")
-    graph.start("plant_node", "-p", "duration:=0.0", "-p", "wait_for_subscribers:=2")
+    graph.start_loop("aftc_stsmc", controller=("-p", "signal_decimation:=1"), observers=1, duration=0.0)
     graph.wait_for(lambda: len(states) > 300, 60, "the loop to run")
     bad = graph.set_params("/controller", control_law="pid")[0]
     assert not bad.successful and "valid laws" in bad.reason and "nn_stsmc" in bad.reason
@@ -92,9 +90,7 @@ def test_fault_injected_at_run_time(graph):
     states = graph.watch("/joint_states", JointState)
     commands = graph.watch("/joint_commands", JointState)
     status = graph.watch("/fault_status", DiagnosticArray)
-    graph.start("trajectory_node", *SIM)
-    graph.start("controller_node", *SIM, "-p", "control_law:=nn_stsmc")
-    graph.start("plant_node", "-p", "duration:=0.0", "-p", "fault.enabled:=false", "-p", "wait_for_subscribers:=2")
+    graph.start_loop("nn_stsmc", plant=("-p", "fault.enabled:=false"), observers=1, duration=0.0)
     graph.wait_for(lambda: len(commands) > 200, 60, "the loop to run with commands observed")
     n_set = len(states)   # states before any fault parameter is touched
     refused = graph.set_params("/plant", fault__rho__form="constant", fault__rho__offset=1.2)
@@ -129,10 +125,8 @@ def test_fault_injected_at_run_time(graph):
 def test_killed_controller_brakes_the_plant_and_restart_resumes(graph):
     states = graph.watch("/joint_states", JointState)
     status = graph.watch("/fault_status", DiagnosticArray)
-    graph.start("trajectory_node", *SIM)
-    ctrl = graph.start("controller_node", *SIM, "-p", "control_law:=aftc_stsmc")
-    graph.start("plant_node", "-p", "mode:=realtime", "-p", "duration:=0.0", "-p", "command_timeout:=0.05",
-                "-p", "wait_for_subscribers:=2")
+    ctrl, _ = graph.start_loop("aftc_stsmc", plant=("-p", "mode:=realtime", "-p", "command_timeout:=0.05"), observers=1,
+                               duration=0.0)
     graph.wait_for(lambda: len(states) > 500, 60, "the realtime loop to run")
     killed_at = from_stamp(states[-1].header.stamp)
     ctrl.kill()
@@ -222,9 +216,7 @@ def test_a_diverging_command_brakes_instead_of_integrating_nan(graph):
 def test_lockstep_plant_reports_a_dead_controller_and_resumes_with_a_new_one(graph):
     states = graph.watch("/joint_states", JointState)
     status = graph.watch("/fault_status", DiagnosticArray)
-    graph.start("trajectory_node", *SIM)
-    ctrl = graph.start("controller_node", *SIM, "-p", "control_law:=ftsmc")
-    graph.start("plant_node", "-p", "duration:=0.0", "-p", "wait_for_subscribers:=2")
+    ctrl, _ = graph.start_loop("ftsmc", observers=1, duration=0.0)
     graph.wait_for(lambda: len(states) > 300, 60, "the loop to run")
     ctrl.kill()
     ctrl.wait()

@@ -40,9 +40,7 @@ def test_effort_limits_default_to_the_urdf_and_bad_ones_are_refused():
 def test_saturation_switched_on_at_run_time_shows_on_fault_status(graph):
     status = graph.watch("/fault_status", DiagnosticArray)
     states = graph.watch("/joint_states", JointState)
-    graph.start("trajectory_node", "-p", "use_sim_time:=true")
-    graph.start("controller_node", "-p", "use_sim_time:=true")
-    graph.start("plant_node", "-p", "duration:=0.0", "-p", "wait_for_subscribers:=1", "-p", "fault.onset:=0.0")
+    graph.start_loop(None, plant=("-p", "fault.onset:=0.0"), duration=0.0)   # the default law
     graph.wait_for(lambda: len(states) > 100, 60, "the loop to run")
     bad = graph.set_params("/plant", actuator__effort_limits=[1.0, -2.0, 3.0])[0]
     assert not bad.successful and "actuator.effort_limits" in bad.reason
@@ -111,9 +109,7 @@ def test_in_lockstep_the_noisy_graph_equals_simulate_and_the_truth_is_published(
     states = graph.watch("/joint_states", JointState)
     truth = graph.watch("/plant/true_joint_states", JointState)
     args = ("-p", "sensor.enabled:=true", "-p", "sensor.noise_sd:=0.001", "-p", "sensor.seed:=3")
-    graph.start("trajectory_node", "-p", "use_sim_time:=true")
-    graph.start("controller_node", "-p", "use_sim_time:=true", "-p", "control_law:=pftc_stsmc")
-    plant = graph.start("plant_node", "-p", "duration:=0.5", "-p", "wait_for_subscribers:=2", *args)   # + observer
+    _, plant = graph.start_loop("pftc_stsmc", plant=tuple(args), observers=1, duration=0.5)   # + observer
     assert plant.wait(timeout=120) == 0, graph.logs()
     stamp = lambda m: m.header.stamp.sec * 10**9 + m.header.stamp.nanosec  # noqa: E731
     graph.wait_for(lambda: len({stamp(m) for m in truth}) >= 501, 10, "all true states")
@@ -154,9 +150,7 @@ def test_simulate_reports_when_and_where_each_estimate_sees_the_fault():
 
 def test_the_controller_publishes_its_diagnosis(graph):
     diag = graph.watch("/controller/diagnostics", DiagnosticArray)
-    graph.start("trajectory_node", "-p", "use_sim_time:=true")
-    graph.start("controller_node", "-p", "use_sim_time:=true", "-p", "control_law:=aftc_stsmc")
-    plant = graph.start("plant_node", "-p", "duration:=1.0", "-p", "wait_for_subscribers:=1", "-p", "fault.onset:=0.5")
+    _, plant = graph.start_loop("aftc_stsmc", plant=("-p", "fault.onset:=0.5"), duration=1.0)
     assert plant.wait(timeout=120) == 0, graph.logs()
     graph.wait_for(lambda: diag, 20, "a diagnosis")
     values = {kv.key: kv.value for kv in diag[-1].status[0].values}
@@ -194,9 +188,7 @@ def test_plant_link_controller_in_lockstep_equals_simulate(graph):
     link_args = ("-p", "link.state_delay_periods:=2", "-p", "link.command_delay_periods:=1", "-p",
                  "link.command_drop:=0.05", "-p", "link.seed:=4")
     graph.start("link_node", *link_args)
-    graph.start("trajectory_node", "-p", "use_sim_time:=true")
-    graph.start("controller_node", "-p", "use_sim_time:=true", "-p", "control_law:=pftc_stsmc", *relay)
-    plant = graph.start("plant_node", "-p", "duration:=0.5", "-p", "wait_for_subscribers:=2")   # link + observer
+    _, plant = graph.start_loop("pftc_stsmc", controller=relay, observers=1, duration=0.5)   # link + observer
     assert plant.wait(timeout=120) == 0, graph.logs()
     stamp = lambda m: m.header.stamp.sec * 10**9 + m.header.stamp.nanosec  # noqa: E731
     graph.wait_for(lambda: len({stamp(m) for m in states}) >= 501, 10, "all states")
