@@ -84,7 +84,7 @@ def _mark_time(ax, runs: dict, window: tuple[float, float] | None = None, label:
                 ax.annotate(f"fault onset {onset:g} s", (onset, 1.0), xycoords=("data", "axes fraction"),
                             xytext=(3, -10), textcoords="offset points", fontsize=7)
     for run in runs.values():
-        for e in getattr(run, "events", ()):
+        for e in run.events:
             if lo <= e["t"] <= hi:
                 ax.axvline(e["t"], color="0.35", ls="--", lw=0.8)
                 if label:
@@ -95,7 +95,7 @@ def _mark_time(ax, runs: dict, window: tuple[float, float] | None = None, label:
 
 def _legend_handles(runs: dict) -> list[Line2D]:
     handles = [Line2D([], [], color="k", ls=":", label="fault onset")] if _onsets(runs) else []
-    if any(getattr(r, "events", ()) for r in runs.values()):
+    if any(r.events for r in runs.values()):
         handles.append(Line2D([], [], color="0.35", ls="--", label="parameter change while running"))
     return handles
 

@@ -5,6 +5,9 @@ Arrays: t shape (N,), e shape (N, n) with e = q_d - q sampled every control peri
 
 from __future__ import annotations
 
+from collections.abc import Mapping, Sequence
+from types import MappingProxyType
+
 import numpy as np
 
 PEAK_WINDOW_S = 0.5
@@ -38,8 +41,14 @@ def tracking_metrics(t: np.ndarray, e: np.ndarray, onset: float | None, joint_na
 
 
 class RunSeries:
-    """What a run's time series offers, from ``t``, ``q``, ``q_ref``, ``joint_names``, ``law`` and
-    ``fault_onset`` (a simulated run and a run read from a bag alike)."""
+    """What a run's time series offers, from ``t``, ``q``, ``q_ref``, ``tau_delivered``, ``joint_names``,
+    ``law``, ``fault_onset``, ``events``, ``params`` and ``detections``: the names both a simulated run
+    (:class:`~ftc_ros.simulator.SimResult`) and a run read from a bag (:class:`~ftc_ros.bag.reader.BagRun`)
+    give the same quantities."""
+
+    events: Sequence[dict] = ()
+    params: Mapping = MappingProxyType({})
+    detections: Sequence[dict] = ()
 
     @property
     def e(self) -> np.ndarray:
@@ -56,7 +65,7 @@ class RunSeries:
     @property
     def law_switches(self) -> list[dict]:
         """The run's changes of ``control_law`` (``{"t", "value", ...}``), in time order."""
-        return [e for e in getattr(self, "events", ()) if e["name"] == "control_law"]
+        return [e for e in self.events if e["name"] == "control_law"]
 
     @property
     def title(self) -> str:
@@ -68,11 +77,11 @@ class RunSeries:
         whether it is the paper's scenario (only then is it compared with the printed Table 2)."""
         from .paper import paper_differences
         duration = float(self.t[-1] - self.t[0])
-        events = list(getattr(self, "events", ()))
-        differences = paper_differences(self.law, getattr(self, "params", {}) or {}, duration, events)
+        events = list(self.events)
+        differences = paper_differences(self.law, self.params or {}, duration, events)
         return {"control_law": self.law, "title": self.title, "source": source, "duration_s": duration,
                 "samples": self.samples, **self.metrics(), "events": events,
-                "detections": [{k: d[k] for k in ("joint", "t", "source")} for d in getattr(self, "detections", ())],
+                "detections": [{k: d[k] for k in ("joint", "t", "source")} for d in self.detections],
                 "comparable_to_paper": not differences, "paper_differences": differences}
 
 

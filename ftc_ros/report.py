@@ -16,7 +16,7 @@ def events_markdown(runs: dict) -> list[str]:
     """Parameter changes made while the runs ran (law switches, fault changes), with sim times."""
     lines = []
     for key, run in runs.items():
-        for e in getattr(run, "events", ()):
+        for e in run.events:
             lines.append(f"- `{key}` at t = {e['t']:.3f} s: `{e['node']}` `{e['name']}` = `{e['value']!r}`")
     return lines
 

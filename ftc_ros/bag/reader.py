@@ -132,7 +132,7 @@ class BagRun(RunSeries):
     q: np.ndarray
     qd: np.ndarray
     q_ref: np.ndarray
-    effort: np.ndarray
+    tau_delivered: np.ndarray   # /joint_states effort: the torque the actuators delivered (SimResult's name)
     fault_onset: float | None
     signals: dict[str, np.ndarray] = field(default_factory=dict)
     signal_times: dict[str, np.ndarray] = field(default_factory=dict)
@@ -146,6 +146,11 @@ class BagRun(RunSeries):
     def provenance(self) -> dict:
         """What made the run (:mod:`ftc_ros.provenance`), as the recorder stored it."""
         return yaml.safe_load(self.metadata.get("ftc_ros", {}).get("provenance", "") or "{}") or {}
+
+    @property
+    def effort(self) -> np.ndarray:
+        """The recorded /joint_states effort (the name of the message field): :attr:`tau_delivered`."""
+        return self.tau_delivered
 
     @property
     def completeness(self) -> dict | None:
