@@ -23,6 +23,7 @@ class CdrError(ValueError):
 
 @dataclass
 class JointStateView:
+    """A decoded ``sensor_msgs/JointState`` (stamp in ns, the sender in frame_id, arrays per joint)."""
     stamp_ns: int
     frame_id: str
     name: list[str]

@@ -46,6 +46,7 @@ Event = Callable[[str, str], None]   # (level "info" | "warning" | "error", text
 
 
 class Phase(StrEnum):
+    """The phases of a plant run (see the module docstring)."""
     WAITING = "waiting"
     RUNNING = "running"
     HELD = "held"

@@ -26,6 +26,7 @@ from .writer import BagWriter
 
 @dataclass
 class ReindexResult:
+    """What ``reindex`` rebuilt: the file, its messages in all and per topic, and the last log time."""
     path: Path
     messages: int
     topics: dict[str, int]

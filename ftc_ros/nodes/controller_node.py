@@ -200,6 +200,9 @@ class ControllerNode(Node):
 
     # ----- parameters ---------------------------------------------------------------------------
     def on_set_parameters(self, params):
+        """``ros2 param set /controller ...``: every value checked (``params.check_controller``, the gains of
+        inactive laws too); accepted, the run takes it (:meth:`ControllerRun.change`): a law switch is
+        blended, a gain change keeps the law's state."""
         names = {p.name for p in params}
         flat = merged_with(self, self.defaults, params)
         try:

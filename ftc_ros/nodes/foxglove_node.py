@@ -187,6 +187,7 @@ class FoxgloveNode(Node):
         return None
 
     def close(self) -> None:
+        """Stop serving: the server and the inbox."""
         self.server.stop()
         self.inbox.destroy()
 
@@ -213,6 +214,8 @@ class ParameterBridge(_listener_base()):
         return self.node.get_values(list(param_names))
 
     def on_set_parameters(self, client, parameters, request_id=None):
+        """Foxglove's Parameters panel set ``/<node>.<name>``: through that node's own services (its rules
+        decide); a refusal goes back to the client as a status with the node's reason."""
         for p in parameters:
             reason = self.node.set_value(p.name, p.get_value())
             if reason:

@@ -78,6 +78,7 @@ class LinkNode(Node):
             return None
 
     def on_state(self, data: bytes) -> None:
+        """A plant state into the link (lockstep: delayed and lost in periods; realtime: scheduled)."""
         if (view := self._parse(data, "/joint_states")) is None:
             return
         if self.lockstep:
@@ -89,6 +90,7 @@ class LinkNode(Node):
                           self.p["link.state_drop"])
 
     def on_command(self, data: bytes) -> None:
+        """A controller command into the link, towards the plant."""
         if (view := self._parse(data, "/link/joint_commands")) is None:
             return
         if self.lockstep:
@@ -108,6 +110,8 @@ class LinkNode(Node):
             pub.publish(msg)
 
     def on_set_parameters(self, params):
+        """``link.*`` changed while running: checked (``check_link``), the lockstep link rebuilt when its
+        delays, losses or seed change."""
         flat = merged_with(self, self.defaults, params)
         try:
             p = check_link(flat)

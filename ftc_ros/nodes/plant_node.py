@@ -299,6 +299,8 @@ class PlantNode(Node):
 
     # ----- commands ---------------------------------------------------------------------------
     def on_command(self, data: bytes) -> None:
+        """A /joint_commands message: decoded and checked (``command_from``: names, finite efforts), then
+        offered to the run, whose rules (stamps, sources) decide whether it steps the plant."""
         if self.run.done:
             return
         try:
@@ -434,6 +436,8 @@ class PlantNode(Node):
 
     # ----- parameters -------------------------------------------------------------------------
     def on_set_parameters(self, params):
+        """``ros2 param set /plant ...``: checked by the rules (``params.check_plant``) as a whole change set;
+        a refusal leaves the plant untouched and says why; accepted changes act from the next period."""
         names = {p.name for p in params}
         flat = merged_with(self, self.defaults, params)
         try:

@@ -192,6 +192,7 @@ class RecorderNode(Node):
             self.bag.write("/tf", tf, log_ns, sent)
 
     def flush(self) -> None:
+        """Put the chunk in progress on disk (what a killed recorder may lose is at most ``flush_period``)."""
         if self.failed is None:
             try:
                 self.bag.flush()
@@ -268,6 +269,7 @@ class RecorderNode(Node):
                             int(controller.get("signal_decimation", 0)), bool(controller.get("publish_signals")))
 
     def close(self) -> None:
+        """Drain, then finish the bag: completeness, summary, index, metadata (also on SIGINT/SIGTERM)."""
         self.drain()
         try:
             report = self.run_completeness()

@@ -57,6 +57,8 @@ class TrajectoryNode(Node):
         self.publish_window()
 
     def on_clock(self, msg: ClockMsg) -> None:
+        """Send the next window whenever sim time passes the middle of the last one (a clock that went back
+        more than two windows, a replay or restart, starts over from there)."""
         k_now = from_stamp(msg.clock) // self.period_ns
         # Time went backwards (a replay or restart): start over. Going forward, the clock is never more
         # than 1.5 windows behind next_k (the last window starts at next_k - window and was sent when
