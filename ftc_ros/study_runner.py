@@ -10,14 +10,13 @@ from __future__ import annotations
 import csv
 import json
 import math
-import multiprocessing
 import sys
 import threading
 import time
-from concurrent.futures import ProcessPoolExecutor, as_completed
 from pathlib import Path
 from typing import Any
 
+from .executor import execute
 from .studies import Study, run_id, run_one, settings_columns, study_size, summary_by_law
 
 SCHEDULER_TIMEOUT_S = 5.0   # the connect; the whole handshake gets 5 s more
@@ -154,23 +153,13 @@ def run_study(study: Study, base: dict[str, Any], table: Path, jobs: int = 0,
 
 
 def _execute(todo, base, jobs, client):
-    if client is not None:
-        try:
-            futures = client.map(run_one, [base] * len(todo), todo, pure=False)
-            from distributed import as_completed as dask_completed
-            for fut in dask_completed(futures):
-                yield fut.result()
-        finally:
+    """Each configuration's row as it finishes (:func:`ftc_ros.executor.execute`: here, a local pool or Dask)."""
+    try:
+        for _, row in execute(run_one, [(base, c) for c in todo], jobs, client):
+            yield row
+    finally:
+        if client is not None:
             client.close()
-        return
-    jobs = jobs or multiprocessing.cpu_count()
-    if jobs <= 1:
-        for config in todo:
-            yield run_one(base, config)
-        return
-    with ProcessPoolExecutor(max_workers=jobs, mp_context=multiprocessing.get_context("fork")) as pool:
-        for fut in as_completed([pool.submit(run_one, base, c) for c in todo]):
-            yield fut.result()
 
 
 def summary_markdown(rows: list[dict[str, Any]]) -> str:

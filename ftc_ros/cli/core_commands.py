@@ -4,13 +4,13 @@ from __future__ import annotations
 
 import multiprocessing
 import sys
-from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
 import yaml
 
 from .. import jsonio, provenance
 from ..ensemble import perturbed_params, spread
+from ..executor import execute_ordered
 from ..laws import LAWS
 from ..node_params import check_known
 from ..scenario import Scenario, load_params_file
@@ -82,24 +82,17 @@ def _run_one(flat: dict) -> SimResult:
     return simulate(Scenario.from_params(flat))
 
 
-def run_many(param_sets: list[dict], jobs: int, label=lambda f: f["control_law"]) -> list[SimResult]:
-    """Simulate each parameter set (in ``jobs`` processes), reporting progress on stderr."""
+def run_many(param_sets: list[dict], jobs: int, label=lambda f: f["control_law"], client=None) -> list[SimResult]:
+    """Simulate each parameter set (:func:`ftc_ros.executor.execute_ordered`: here, ``jobs`` processes
+    or a Dask ``client``), reporting progress on stderr; results in the order given."""
     for flat in param_sets:  # fail fast, in this process, on a bad configuration
         Scenario.from_params(flat)
-    if jobs <= 1 or len(param_sets) == 1:
-        results = []
-        for i, flat in enumerate(param_sets):
-            print(f"[{i + 1}/{len(param_sets)}] {label(flat)} ...", file=sys.stderr, flush=True)
-            results.append(_run_one(flat))
-        return results
-    ctx = multiprocessing.get_context("fork")
-    with ProcessPoolExecutor(max_workers=jobs, mp_context=ctx) as pool:
-        futures = [pool.submit(_run_one, flat) for flat in param_sets]
-        results = []
-        for i, fut in enumerate(futures):
-            results.append(fut.result())
-            print(f"[{i + 1}/{len(param_sets)}] {label(param_sets[i])} done", file=sys.stderr, flush=True)
-        return results
+    count = [0]
+
+    def done(i: int) -> None:
+        count[0] += 1
+        print(f"[{count[0]}/{len(param_sets)}] {label(param_sets[i])} done", file=sys.stderr, flush=True)
+    return execute_ordered(_run_one, [(flat,) for flat in param_sets], jobs, client, on_done=done)
 
 
 def resolve_laws(names: list[str]) -> list[str]:
@@ -237,15 +230,15 @@ def cmd_sweep(args) -> int:
         check_known([name], {name: value})
     base = scenario_params(args, args.law)
     sets = [dict(base, **{name: v}) for v in values]
+    client = None
     if args.scheduler:
         from ..study_runner import dask_client
         client = dask_client(args.scheduler)
-        try:
-            results = client.gather(client.map(_run_one, sets, pure=False))
-        finally:
+    try:
+        results = run_many(sets, args.jobs, label=lambda f: f"{args.law} {name}={f[name]}", client=client)
+    finally:
+        if client is not None:
             client.close()
-    else:
-        results = run_many(sets, args.jobs, label=lambda f: f"{args.law} {name}={f[name]}")
     rows = [{"value": v, **r.summary("simulate")} for v, r in zip(values, results)]
     if args.json:
         print(jsonio.dumps({"law": args.law, "param": name, "runs": rows}))
