@@ -24,10 +24,9 @@ class BuildPyWithNativeStep(build_py):
             print(f"ftc_ros: compiled plant step not built ({exc}); the plant integrates in numpy")
 
 PACKAGE = "ftc_ros"
-# The one node list (ftc_ros/nodes/__init__.py imports nothing: read without the package's dependencies)
-_nodes: dict = {}
-exec(Path(__file__).with_name(PACKAGE).joinpath("nodes", "__init__.py").read_text(), _nodes)
-NODES = list(_nodes["NODES"])
+# The package's executables, declared here for colcon, pip and `ros2 run` (test_install.py checks that
+# ftc_ros.nodes.NODES, which the graph runner starts, names the same ones).
+NODES = ["plant_node", "controller_node", "trajectory_node", "recorder_node", "foxglove_node", "link_node"]
 missing = [n for n in NODES if not Path(__file__).with_name(PACKAGE).joinpath("entry", n).is_file()]
 if missing:
     raise SystemExit(f"setup.py: no launcher ftc_ros/entry/<name> for {missing}")

@@ -14,6 +14,16 @@ ROOT = Path(__file__).resolve().parent.parent
 PREFIX = Path(sys.prefix)
 
 
+def test_setup_py_declares_every_node_the_package_starts():
+    """setup.py's executables (console scripts, lib/ftc_ros launchers) are the graph runner's nodes."""
+    import ast
+    tree = ast.parse((ROOT / "setup.py").read_text())
+    declared = next(ast.literal_eval(n.value) for n in tree.body if isinstance(n, ast.Assign)
+                    and any(getattr(t, "id", None) == "NODES" for t in n.targets))
+    assert declared == list(NODES)
+    assert all((ROOT / "ftc_ros" / "entry" / name).is_file() for name in declared)
+
+
 def test_ament_index_finds_the_package_in_the_venv():
     code = ("from ament_index_python.packages import get_package_prefix, get_package_share_directory;"
             "print(get_package_prefix('ftc_ros')); print(get_package_share_directory('ftc_ros'))")

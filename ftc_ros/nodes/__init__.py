@@ -1,8 +1,8 @@
 """Thin rclpy adapters over the core: parameters and messages in, a core call, messages out.
 
-:data:`NODES` is the one list of the package's executables: ``setup.py`` (console scripts and
-the ``lib/ftc_ros/`` launchers), the graph runner and the install test read it from here. This
-module imports nothing, so that ``setup.py`` can read it without the package's dependencies.
+:data:`NODES` maps each executable to its module, for the graph runner (``cli/graph.py``) and the
+tests; ``setup.py`` declares the same names for the console scripts and the ``lib/ftc_ros/``
+launchers (``test_install.py`` checks that the two agree).
 """
 
 #: executable name -> module (``ros2 run ftc_ros <name>`` runs ``python -m <module>``)
