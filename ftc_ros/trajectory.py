@@ -55,3 +55,9 @@ class CosineTrajectory:
     def paper(cls) -> CosineTrajectory:
         """Eq. 45."""
         return cls(np.array([0.5, 0.3, 0.2]), omega=0.5)
+
+
+def window_periods(horizon: float, control_period: float) -> int:
+    """Control periods per ``/reference`` window (at least 2): what the trajectory node sends each time,
+    and what a recorder counts its windows by."""
+    return max(2, int(round(horizon / control_period)))

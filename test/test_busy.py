@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import json
 import os
+import struct
 import subprocess
 import sys
 from pathlib import Path
@@ -18,7 +19,15 @@ import yaml
 
 from ftc_ros.bag.completeness import Tally, completeness, holes
 from ftc_ros.bag.reader import read_run
-from ftc_ros.cli.graph import DomainBusy, DomainLease, GraphRunner, foreign_nodes, read_json, requested_domain
+from ftc_ros.cli.graph import (
+    DomainBusy,
+    DomainLease,
+    GraphRunner,
+    foreign_before_plant,
+    read_json,
+    read_ready_file,
+    requested_domain,
+)
 
 CLI = [sys.executable, "-m", "ftc_ros.cli"]
 
@@ -65,10 +74,20 @@ def test_the_users_domain_is_honoured_and_checked():
         DomainLease.reserve(300)
 
 
-def test_foreign_nodes_are_a_plant_before_ours_or_a_second_controller():
-    assert foreign_nodes(["/controller", "/recorder", "/trajectory"]) == []
-    assert foreign_nodes(["/controller", "/plant", "/recorder"]) == ["/plant"]
-    assert foreign_nodes(["/controller", "/controller", "/recorder"]) == ["/controller", "/controller"]
+def test_another_graph_is_a_plant_before_ours_a_state_publisher_or_a_second_controller(tmp_path):
+    ours = ["/controller", "/recorder", "/trajectory"]
+    assert foreign_before_plant(ours, {"/joint_commands": ["/controller"]}) == []
+    assert foreign_before_plant([*ours, "/plant"], {}) == ["/plant"]
+    assert foreign_before_plant([*ours, "/controller"], {}) == ["/controller", "/controller"]
+    assert foreign_before_plant(ours, {"/clock": ["/sim"]}) == ["/sim (publishes /clock)"]
+    assert foreign_before_plant(ours, {"/joint_commands": ["/controller", "/teleop"]}) == [
+        "/controller (publishes /joint_commands)", "/teleop (publishes /joint_commands)"]
+    ready = tmp_path / "ready"   # what the recorder writes
+    ready.write_text("/joint_commands 1\n/reference 1\nnode /controller\nnode /plant\n"
+                     "node /plant publishes /joint_states\n")
+    topics, nodes, publishers = read_ready_file(ready)
+    assert topics == {"/joint_commands": 1, "/reference": 1} and nodes == ["/controller", "/plant"]
+    assert publishers == {"/joint_states": ["/plant"]}
 
 
 def test_two_experiments_at_once_are_isolated_complete_and_equal_simulate(tmp_path):
@@ -115,15 +134,18 @@ def test_a_foreign_plant_on_the_domain_stops_the_experiment_before_it_runs(tmp_p
 
 # ----- complete records ---------------------------------------------------------------------------
 def test_completeness_counts_what_the_run_published():
+    def header(ns):   # a CDR message that opens with a stamp (all Tally reads)
+        return b"\x00\x01\x00\x00" + struct.pack("<iI", *divmod(ns, 1_000_000_000))
     tally = Tally()
     for k in range(11):
-        tally.add("/joint_states", k * 1_000_000)
+        tally.add("/joint_states", header(k * 1_000_000))
     for k in range(10):
         if k != 4:
-            tally.add("/joint_commands", k * 1_000_000)
+            tally.add("/joint_commands", header(k * 1_000_000))
     for k in (0, 4, 8):
-        tally.add("/reference", k * 1_000_000)
-    tally.add("/clock", None)
+        tally.add("/reference", header(k * 1_000_000))
+    tally.add("/clock", header(0))
+    assert tally.newest["/joint_states"] == 10_000_000 and "/clock" not in tally.stamps
     report = completeness(tally, steps=10, period_s=0.001, mode="lockstep", window=4)
     topics = report["topics"]
     assert topics["/joint_states"]["missing"] == 0 and topics["/reference"]["expected"] == 3

@@ -22,6 +22,7 @@ from __future__ import annotations
 
 from collections import Counter, defaultdict
 
+from ..cdr import header_stamp_ns
 from ..timebase import ns_to_seconds
 
 STAMPED = ("/joint_states", "/plant/true_joint_states", "/joint_commands", "/reference",
@@ -29,16 +30,22 @@ STAMPED = ("/joint_states", "/plant/true_joint_states", "/joint_commands", "/ref
 
 
 class Tally:
-    """Messages written per topic, and the header stamps of the topics whose expected count is known."""
+    """Messages written per topic, the header stamps of the topics whose expected count is known
+    (:data:`STAMPED`), and the newest of each."""
 
     def __init__(self):
         self.messages: Counter[str] = Counter()
         self.stamps: dict[str, set[int]] = defaultdict(set)
+        self.newest: dict[str, int] = {}
 
-    def add(self, topic: str, stamp_ns: int | None) -> None:
+    def add(self, topic: str, data: bytes) -> None:
+        """One message as written (CDR): counted, and its header stamp kept for a :data:`STAMPED` topic."""
         self.messages[topic] += 1
-        if topic in STAMPED and stamp_ns is not None:
-            self.stamps[topic].add(stamp_ns)
+        if topic in STAMPED:
+            stamp = header_stamp_ns(data)
+            self.stamps[topic].add(stamp)
+            if stamp > self.newest.get(topic, -1):
+                self.newest[topic] = stamp
 
 
 def _expected_stamps(topic: str, steps: int, period_ns: int, window: int, decimation: int,

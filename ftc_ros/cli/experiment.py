@@ -27,7 +27,7 @@ from ..studies import event_texts
 from ..tables import table2_markdown
 from .argtypes import integer, real, writable_dir
 from .core_commands import add_ensembles, add_event_option, add_robot_option
-from .graph import ChildFailed, DomainBusy, DomainLease, GraphRunner, read_json, requested_domain, tail
+from .graph import ChildFailed, DomainBusy, DomainLease, GraphRunner, requested_domain, tail
 from .overrides import parse_overrides
 
 #: Seconds the first run of an experiment looks at its domain for another graph (beside its start):
@@ -90,9 +90,6 @@ def foreign_in_summary(summary: dict) -> str:
     if len(states) > 1:
         parts.append(f"publishers of /joint_states seen at once: {', '.join(states)}")
     return "; ".join(parts)
-
-
-read_summary = read_json   # the plant's run summary (``summary_file``), None while there is none yet
 
 
 def cmd_experiment(args) -> int:

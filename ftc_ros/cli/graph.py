@@ -41,7 +41,6 @@ DOMAINS = range(1, 102)
 MAX_DOMAIN = 232   # the highest id Fast DDS maps to ports at all (a requested id may be up to it)
 #: SIGINT order at the end of a run: the plant first (no new samples), the recorder last.
 STOP_ORDER = ("plant", "link", "controller", "trajectory", "foxglove")
-NODE_MODULES = NODES   # the name this module had when it was cli/procs.py
 
 
 class ChildFailed(RuntimeError):
@@ -182,25 +181,34 @@ def read_json(path: Path) -> dict | None:
         return None
 
 
-def read_ready_file(path: Path) -> tuple[dict[str, int], list[str]]:
-    """The recorder's ``ready_file``: publishers per topic (``TOPIC COUNT`` lines) and the nodes it
-    saw on the graph (``node NAME`` lines)."""
-    topics, nodes = {}, []
+def read_ready_file(path: Path) -> tuple[dict[str, int], list[str], dict[str, list[str]]]:
+    """The recorder's ``ready_file``: publishers per ready topic (``TOPIC COUNT`` lines), the nodes it
+    saw on the graph (``node NAME``) and who published the plant's topics (``node NAME publishes TOPIC``)."""
+    topics, nodes, publishers = {}, [], {}
     for line in path.read_text().splitlines():
         key, _, value = line.partition(" ")
         if key == "node":
-            nodes.append(value)
+            name, _, topic = value.partition(" publishes ")
+            if topic:
+                publishers.setdefault(topic, []).append(name)
+            else:
+                nodes.append(name)
         elif key:
             topics[key] = int(value or 0)
-    return topics, nodes
+    return topics, nodes, publishers
 
 
-def foreign_nodes(nodes: list[str]) -> list[str]:
-    """Before our plant starts: a ``/plant`` on the graph, a publisher of /joint_states or /clock (``NODE
-    publishes TOPIC`` lines), or more than one ``/controller``, is foreign."""
-    found = [n for n in nodes if n == "/plant" or " publishes " in n]
+def foreign_before_plant(nodes: list[str], publishers: dict[str, list[str]]) -> list[str]:
+    """The one rule, for the recorder's ready file and the probe alike: before our plant starts, a
+    ``/plant``, any publisher of /joint_states or /clock, and a second ``/controller`` (or publisher of
+    /joint_commands) belong to another graph."""
+    found = [n for n in nodes if n == "/plant"]
+    found += [f"{p} (publishes {t})" for t in ("/joint_states", "/clock") for p in publishers.get(t, [])]
     controllers = [n for n in nodes if n == "/controller"]
-    return found + (controllers if len(controllers) > 1 else [])
+    commands = publishers.get("/joint_commands", [])
+    found += controllers if len(controllers) > 1 else []
+    found += [f"{p} (publishes /joint_commands)" for p in commands] if len(commands) > 1 else []
+    return found
 
 
 class GraphRunner:
@@ -285,29 +293,22 @@ class GraphRunner:
         self.start("controller", "controller_node", [*common, *sim, "-p", f"control_law:={law}", *controller])
         if recorder is not None:
             self.wait_until(ready.exists, ready_timeout, "the recorder to see the controller and the trajectory")
-            _, nodes = read_ready_file(ready)
-            foreign = foreign_nodes(nodes)
-            if foreign:
-                raise ChildFailed(f"ROS_DOMAIN_ID {self.domain} has another graph on it: the recorder sees "
-                                  f"{', '.join(foreign)} before our plant started (nodes: {', '.join(nodes)}); "
-                                  "stop it, or use another ROS_DOMAIN_ID")
+            _, nodes, publishers = read_ready_file(ready)
+            self.refuse_foreign("the recorder sees", nodes, publishers)
         if probe > 0:
             self.wait_until(seen.exists, probe + 60, "the look at the domain", may_finish=("probe",))
-            self.refuse_foreign(json.loads(seen.read_text()))
+            found = json.loads(seen.read_text())
+            self.refuse_foreign("a look at the domain found", found["nodes"], found["publishers"])
         subscribers = 1 + (recorder is not None) + observers
         return self.start("plant", "plant_node", [*common, "-p", f"wait_for_subscribers:={subscribers}", *plant])
 
-    def refuse_foreign(self, seen: dict) -> None:
-        """Before our plant: any publisher of /joint_states or /clock, a /plant, or a second
-        /controller on the domain is another graph's (:class:`ChildFailed`, naming them)."""
-        foreign = [n for n in seen["nodes"] if n == "/plant"]
-        foreign += [f"{p} (publishes {t})" for t in ("/joint_states", "/clock") for p in seen["publishers"].get(t, [])]
-        commands = seen["publishers"].get("/joint_commands", [])
-        if len(commands) > 1:
-            foreign += [f"{p} (publishes /joint_commands)" for p in commands]
+    def refuse_foreign(self, who: str, nodes: list[str], publishers: dict[str, list[str]]) -> None:
+        """:class:`ChildFailed`, naming them, when another graph is on the domain (:func:`foreign_before_plant`)."""
+        foreign = foreign_before_plant(nodes, publishers)
         if foreign:
-            raise ChildFailed(f"ROS_DOMAIN_ID {self.domain} has another graph on it: {', '.join(sorted(set(foreign)))} "
-                              f"(nodes seen: {', '.join(seen['nodes'])}); stop it, or use another ROS_DOMAIN_ID")
+            raise ChildFailed(f"ROS_DOMAIN_ID {self.domain} has another graph on it: {who} "
+                              f"{', '.join(sorted(set(foreign)))} before our plant started (nodes: "
+                              f"{', '.join(nodes)}); stop it, or use another ROS_DOMAIN_ID")
 
     def wait_plant(self, summary_file: Path, duration: float, timeout: float, show: bool = False,
                    on_tick: Callable[[], None] | None = None) -> dict:

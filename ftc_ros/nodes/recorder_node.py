@@ -36,6 +36,7 @@ from ..params import RECORDER_RULES, check
 from ..provenance import collect, sha256
 from ..tfmsg import TfDeriver, encode_tf, parse_string, tf_schema_text, tf_type_hash
 from ..topics import DERIVED_TOPICS, LATCHED_TOPICS, RECORDER_PROGRESS, RUN_TOPICS
+from ..trajectory import window_periods
 from .common import PROGRESS_QOS, Inbox, declare_all, node_main, to_stamp
 
 DEFAULTS = RECORDER_DEFAULTS
@@ -152,15 +153,13 @@ class RecorderNode(Node):
 
     def count(self, topic: str, data: bytes) -> None:
         """Tally what was written (:mod:`ftc_ros.bag.completeness`); keep the plant's last run status."""
-        stamped = topic.startswith(("/joint_", "/plant/", "/reference", "/controller/"))
-        self.tally.add(topic, header_stamp_ns(data) if stamped else None)
+        self.tally.add(topic, data)
         if topic == "/fault_status":
             self.last_run_status = data
 
     def acknowledge(self) -> None:
         """Tell the plant the newest /joint_states written (/recorder/progress), when it moved on."""
-        stamps = self.tally.stamps.get("/joint_states")
-        newest = max(stamps) if stamps else -1
+        newest = self.tally.newest.get("/joint_states", -1)
         if newest > self.acked_ns:
             self.acked_ns = newest
             self.pub_progress.publish(Header(stamp=to_stamp(newest), frame_id="recorder"))
@@ -264,8 +263,8 @@ class RecorderNode(Node):
         plant, trajectory = self.params.get("/plant", {}), self.params.get("/trajectory", {})
         controller = self.params.get("/controller", {})
         period = plant.get("control_period") or controller.get("control_period")
-        window = int(round(trajectory["horizon"] / trajectory["control_period"])) if "horizon" in trajectory else 0
-        return completeness(self.tally, steps, period, mode, max(window, 2) if window else 0,
+        window = window_periods(trajectory["horizon"], trajectory["control_period"]) if "horizon" in trajectory else 0
+        return completeness(self.tally, steps, period, mode, window,
                             int(controller.get("signal_decimation", 0)), bool(controller.get("publish_signals")))
 
     def close(self) -> None:

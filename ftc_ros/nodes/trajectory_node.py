@@ -22,6 +22,7 @@ from ..params import TRAJECTORY_RULES, check, check_trajectory
 from ..resources import robot_urdf
 from ..scenario import trajectory_from_params
 from ..timebase import ns_to_seconds, ns_to_stamp, seconds_to_ns
+from ..trajectory import window_periods
 from .common import (
     CLOCK_QOS,
     REFERENCE_QOS,
@@ -50,7 +51,7 @@ class TrajectoryNode(Node):
         check_trajectory(flat, len(self.names))
         self.trajectory = trajectory_from_params(flat, len(self.names))
         self.period_ns = seconds_to_ns(flat["control_period"])
-        self.window = max(2, int(round(flat["horizon"] / flat["control_period"])))
+        self.window = window_periods(flat["horizon"], flat["control_period"])
         self.next_k = 0  # first sample index not yet published
         self.pub = self.create_publisher(JointTrajectory, "/reference", REFERENCE_QOS)
         self.create_subscription(ClockMsg, "/clock", self.on_clock, CLOCK_QOS)
