@@ -21,8 +21,8 @@ One call, :meth:`ControllerRun.update`, maps a state to an :class:`Outcome`.
 
 from __future__ import annotations
 
-from collections.abc import Callable
-from dataclasses import dataclass, field
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
 from typing import Any, NamedTuple
 
 import numpy as np
@@ -52,7 +52,7 @@ class Diagnosis(NamedTuple):
     detector: FaultDetector | None
 
 
-@dataclass
+@dataclass(slots=True)
 class Outcome:
     """What one state brings. ``tau`` is the command to send (None: send nothing); ``repeated``: the
     answer to a state already answered; ``waiting``: no reference yet (the caller keeps the state);
@@ -64,7 +64,7 @@ class Outcome:
     repeated: bool = False
     waiting: str | None = None
     refused: str | None = None
-    detections: list[dict[str, Any]] = field(default_factory=list)
+    detections: Sequence[dict[str, Any]] = ()
     signals_due: bool = False
 
 
@@ -113,9 +113,10 @@ class ControllerRun:
                                               f"acting until one arrives (have {len(self.reference)} samples)")
         t = ns_to_seconds(stamp_ns)
         tau = self.switcher.step(t, q, qd, ref)
-        if not (np.all(np.isfinite(tau)) and np.all(np.abs(tau) <= self.max_effort)):
+        limit = self.max_effort
+        if not all(-limit <= v <= limit for v in tau.tolist()):   # NaN and infinity fail it too
             return self._refuse(stamp_ns, tau)
-        detections = self._detect(t) if self.detect else []
+        detections = self._detect(t) if self.detect else ()
         self.answered = Answer(stamp_ns, tau)
         self.steps += 1
         return Outcome(stamp_ns, tau, detections=detections,

@@ -85,16 +85,23 @@ def parse_events(items) -> list[ParamEvent]:
 
 
 class Schedule:
-    """The events of one node (or all), handed out as sim time reaches them."""
+    """The events of one node (or all), handed out as sim time reaches them. ``next_ns`` is the time of
+    the next one (infinity when none is left): a loop compares it with the period's time, one
+    comparison per step, and calls :meth:`due` only when it has come."""
 
     def __init__(self, events: list[ParamEvent], node: str | None = None):
         self.pending = [e for e in sorted(events, key=lambda e: e.t) if node is None or e.node == node]
+        self._next()
+
+    def _next(self) -> None:
+        self.next_ns = self.pending[0].t_ns if self.pending else math.inf
 
     def due(self, time_ns: int) -> list[ParamEvent]:
         """The events whose time has come at a period starting at ``time_ns`` (removed from the schedule)."""
         out = []
         while self.pending and self.pending[0].t_ns <= time_ns:
             out.append(self.pending.pop(0))
+        self._next()
         return out
 
     def __len__(self) -> int:

@@ -119,9 +119,8 @@ def simulate(scenario: Scenario, law: ControlLaw | None = None,
         t = ns_to_seconds(plant.time_ns)
         ref = Reference(ref_q[k], ref_qd[k], ref_qdd[k])
         q, qd = plant.q, plant.qd
-        due = schedule.due(plant.time_ns)
-        if due:
-            sensor = _apply_events(due, t, flat, scenario, controller, plant, sensor, events)
+        if plant.time_ns >= schedule.next_ns:
+            sensor = _apply_events(schedule.due(plant.time_ns), t, flat, scenario, controller, plant, sensor, events)
         q_seen, qd_seen = q, qd
         if sensor is not None:   # the law sees the encoders; the arrays keep the truth
             q_seen, qd_seen = sensor.measure(k, t, q, qd)

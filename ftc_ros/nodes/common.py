@@ -250,7 +250,9 @@ class EventPlayer:
 
     def play(self, time_ns: int) -> None:
         """Apply every event due at the period starting at ``time_ns``."""
-        for e in self.schedule.due(time_ns) if self.schedule.pending else ():
+        if time_ns < self.schedule.next_ns:   # nothing due: one comparison in the 1 kHz loop
+            return
+        for e in self.schedule.due(time_ns):
             result = self.node.set_parameters([Parameter(e.name, value=e.value)])[0]
             log = self.node.get_logger()
             if result.successful:

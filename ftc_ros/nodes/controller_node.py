@@ -142,13 +142,13 @@ class ControllerNode(Node):
             self.warn_throttled(f"ignored /joint_states: joints {msg.name} do not match {self.names} "
                                 "or position/velocity are missing or non-finite")
             return
-        if self.run.reference.at(stamp) is not None:
-            self.events.play(stamp)   # the period's scheduled changes, before its command
-        out = self.run.update(stamp, q, qd)
-        if out.waiting:
+        ref = self.run.reference.at(stamp)   # looked up once: the run takes it as given
+        if ref is None:
             self.pending = msg
-            self.warn_throttled(out.waiting)
+            self.warn_throttled(self.run.update(stamp, q, qd).waiting)
             return
+        self.events.play(stamp)   # the period's scheduled changes, before its command
+        out = self.run.update(stamp, q, qd, ref)
         if out.refused:
             self.get_logger().error(out.refused, throttle_duration_sec=2.0)
             return
