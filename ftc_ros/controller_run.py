@@ -14,7 +14,13 @@
   starts over on the state when it comes again;
 - *fault detection* (:mod:`ftc_ros.detection`) on the active law's estimate, started over on a
   new law or new thresholds;
-- which steps publish the law's signals (every ``signal_decimation``-th).
+- which steps publish the law's signals (every ``signal_decimation``-th);
+- *the period*: the time since the previous state, over which the law advances its integrators
+  (:meth:`ControlLaw.step_over`). In lockstep it is the control period. A realtime run that skips
+  states integrates over the time that passed, from the stamps, clamped to [0, ``MAX_GAP_PERIODS``
+  control periods]: a state older than the last one (out of order) integrates nothing, and after a
+  longer gap (the arm was not under control: the plant's brake held it) the integrators advance by
+  at most that many periods under inputs that no longer describe the arm.
 
 One call, :meth:`ControllerRun.update`, maps a state to an :class:`Outcome`.
 """
@@ -35,6 +41,7 @@ from .timebase import ns_to_seconds
 
 DEFAULT_MAX_EFFORT = 1.0e6   # Nm: the controller node's default (node_params.CONTROLLER_EXTRA)
 DEFAULT_BLEND_S = 0.1
+MAX_GAP_PERIODS = 10   # the longest time a step integrates over, in control periods
 
 
 class Answer(NamedTuple):
@@ -87,6 +94,7 @@ class ControllerRun:
                                                  if blend_time is None else blend_time))
         self.reference = ReferenceBook(self.names)
         self.answered: Answer | None = None
+        self.newest_ns: int | None = None   # the newest state stepped on
         self.diagnosis: Diagnosis | None = None
         self.steps = 0
         self.refused_outputs = 0
@@ -102,9 +110,10 @@ class ControllerRun:
         return self.switcher.active
 
     # ----- one state ------------------------------------------------------------------------------
-    def update(self, stamp_ns: int, q: np.ndarray, qd: np.ndarray, ref=None) -> Outcome:
+    def update(self, stamp_ns: int, q: np.ndarray, qd: np.ndarray, ref=None, period: float | None = None) -> Outcome:
         """The command for the state sampled at ``stamp_ns`` (reference: ``ref``, else the book's
-        sample at that stamp); see :class:`Outcome`."""
+        sample at that stamp; ``period``: the time since the previous state, else from the stamps,
+        :meth:`period`); see :class:`Outcome`."""
         if self.answered is not None and self.answered.stamp_ns == stamp_ns:
             return Outcome(stamp_ns, self.answered.tau, repeated=True)   # a re-sent state: answer again
         ref = ref if ref is not None else self.reference.at(stamp_ns)
@@ -112,7 +121,7 @@ class ControllerRun:
             return Outcome(stamp_ns, waiting=f"no /reference sample for t={ns_to_seconds(stamp_ns):.6f} s: not "
                                               f"acting until one arrives (have {len(self.reference)} samples)")
         t = ns_to_seconds(stamp_ns)
-        tau = self.switcher.step(t, q, qd, ref)
+        tau = self.switcher.step(t, q, qd, ref, self.period(stamp_ns) if period is None else period)
         limit = self.max_effort
         if not all(-limit <= v <= limit for v in tau.tolist()):   # NaN and infinity fail it too
             return self._refuse(stamp_ns, tau)
@@ -121,6 +130,18 @@ class ControllerRun:
         self.steps += 1
         return Outcome(stamp_ns, tau, detections=detections,
                        signals_due=self.publish_signals and self.steps % self.decimation == 0)
+
+    def period(self, stamp_ns: int) -> float:
+        """The time since the newest state stepped on, clamped to [0, MAX_GAP_PERIODS periods]; the
+        control period itself for the first state and whenever the stamps are one period apart."""
+        ts = self.law.ts
+        newest, self.newest_ns = self.newest_ns, stamp_ns if self.newest_ns is None else max(self.newest_ns, stamp_ns)
+        if newest is None:
+            return ts
+        elapsed = ns_to_seconds(stamp_ns - newest)
+        if elapsed == ts:
+            return ts
+        return min(max(elapsed, 0.0), MAX_GAP_PERIODS * ts)
 
     def _refuse(self, stamp_ns: int, tau: np.ndarray) -> Outcome:
         """The ``max_effort`` guard: nothing goes out, the law starts over."""

@@ -7,8 +7,10 @@ Per joint, with x1 = q, f_hat = M^-1(q) (tau - H(q, x2_hat)):
     phi_hat' =        (a3/eps^3) (x1 - x1_hat)       (the paper prints a1/eps^3)
 
 phi_hat estimates phi = -M^-1 zeta. The observer is linear in its state z = [x1_hat, x2_hat,
-phi_hat] with inputs u = [x1, f_hat]; it is discretised exactly over the control period Ts
-with u held (zero-order hold). a1 = a2 = 3, a3 = 1 puts all error poles at -1/eps.
+phi_hat] with inputs u = [x1, f_hat]; it is discretised exactly over the time between two
+samples with u held (zero-order hold): once for the control period Ts, and again for any other
+period a realtime run brings (a skipped state; cached). a1 = a2 = 3, a3 = 1 puts all error poles
+at -1/eps.
 """
 
 from __future__ import annotations
@@ -47,7 +49,9 @@ class ExtendedStateObserver:
         l1, l2, l3 = a1 / eps, a2 / eps**2, a3 / eps**3
         a = np.array([[-l1, 1.0, 0.0], [-l2, 0.0, 1.0], [-l3, 0.0, 0.0]])
         b = np.array([[l1, 0.0], [l2, 1.0], [l3, 0.0]])
+        self.ts, self._a, self._b = ts, a, b
         self.ad, self.bd = zoh_discretise(a, b, ts)
+        self._other: dict[float, tuple[np.ndarray, np.ndarray]] = {}   # (Ad, Bd) of other periods
         self.n = n
         self.z = np.zeros((3, n))
         self._inputs = np.zeros((2, n))   # [q, f_hat], reused each period
@@ -70,7 +74,18 @@ class ExtendedStateObserver:
     def phi_hat(self) -> np.ndarray:
         return self.z[2]
 
-    def update(self, q: np.ndarray, f_hat: np.ndarray) -> None:
-        """Advance one control period with q and f_hat held."""
+    def update(self, q: np.ndarray, f_hat: np.ndarray, period: float | None = None) -> None:
+        """Advance over ``period`` (default: the control period) with q and f_hat held."""
         self._inputs[0], self._inputs[1] = q, f_hat
-        self.z = self.ad @ self.z + self.bd @ self._inputs
+        ad, bd = self.ad, self.bd
+        if period is not None and period != self.ts:
+            ad, bd = self.discretised(period)
+        self.z = ad @ self.z + bd @ self._inputs
+
+    def discretised(self, period: float) -> tuple[np.ndarray, np.ndarray]:
+        """(Ad, Bd) over ``period`` (cached: a realtime run's gaps repeat a few values)."""
+        if period not in self._other:
+            if len(self._other) >= 64:
+                self._other.clear()
+            self._other[period] = zoh_discretise(self._a, self._b, period)
+        return self._other[period]

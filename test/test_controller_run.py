@@ -70,3 +70,54 @@ def test_simulate_has_the_guard_too_a_refused_run_ends_early_and_diverged():
     assert 1 <= len(result.t) < 201 and np.isnan(result.tau_cmd[-1]).all()   # the state kept, no command
     ok = simulate(Scenario.paper("ftsmc", duration=0.2)).verdict()
     assert not ok["diverged"] and ok["max_torque"] > 1.0 and not ok["over_effort_limit"]
+
+
+# ----- the period: the time since the previous state -----------------------------------------------
+def test_the_period_comes_from_the_stamps_clamped():
+    from ftc_ros.controller_run import MAX_GAP_PERIODS
+    _, run = make_run()
+    ts = run.law.ts
+    assert run.period(0) == ts                        # the first state: one period
+    assert run.period(1_000_000) == ts                # one period later: exactly ts, as in lockstep
+    assert run.period(4_000_000) == 3 * ts            # two states skipped: the time that passed
+    assert run.period(3_000_000) == 0.0               # out of order: nothing to integrate
+    assert run.period(5_000_000) == ts                # from the newest state seen
+    assert run.period(1_005_000_000) == MAX_GAP_PERIODS * ts   # a long gap: clamped
+
+
+def test_the_observer_over_two_periods_equals_two_periods():
+    """Eq. 52's zero-order hold redone per period: one step over 2 Ts is two steps over Ts with the
+    inputs held (the exact discretisation composes)."""
+    from ftc_ros.eso import ExtendedStateObserver
+    one, two = (ExtendedStateObserver(3, 0.001, 3.0, 3.0, 1.0, 0.01) for _ in range(2))
+    q0, q, f = np.zeros(3), np.array([0.1, -0.2, 0.3]), np.array([5.0, -1.0, 2.0])
+    one.start(q0, q0), two.start(q0, q0)
+    one.update(q, f, 0.002)
+    two.update(q, f), two.update(q, f)
+    assert np.allclose(one.z, two.z, rtol=1e-12, atol=1e-15) and not np.array_equal(one.z, q0)
+
+
+def run_every(law_name, ts, spacing_periods, steps=400, period=None):
+    """Step a law designed for ``ts`` on the reference sampled every ``spacing_periods`` ms (``period``:
+    the time each step integrates over, else from the stamps)."""
+    sc = Scenario.paper(law_name, duration=1.0)
+    law = make_law(law_name, sc.model, sc.params, ts)
+    run = ControllerRun(sc.model.joint_names, {**sc.params, "control_law": law_name},
+                        lambda n, p: law, law=law)
+    taus = []
+    for k in range(steps):
+        t_ns = k * spacing_periods * 1_000_000
+        q, qd, qdd = sc.trajectory.samples(np.array([t_ns / 1e9]))
+        state = sc.q0 + 0.01 * np.sin(k / 7.0), 0.05 * np.cos(np.arange(3) + k / 9.0)
+        taus.append(run.update(t_ns, *state, Reference(q[0], qd[0], qdd[0]), period=period).tau)
+    return np.array(taus)
+
+
+def test_a_run_that_skips_every_other_state_integrates_as_a_law_at_twice_the_period():
+    """A 1 ms law fed a state every 2 ms (realtime, skipping) integrates its observer, weights and
+    integrals over 2 ms: exactly what the same law designed for 2 ms computes."""
+    for law in ("aftc_stsmc", "nn_stsmc"):
+        skipping, designed = run_every(law, 0.001, 2), run_every(law, 0.002, 2)
+        fixed = run_every(law, 0.001, 2, period=0.001)   # integrating one period per state, as before
+        assert np.array_equal(skipping, designed), law
+        assert not np.allclose(skipping, fixed, rtol=1e-6, atol=0), law   # the period matters to these laws

@@ -94,6 +94,8 @@ def test_nn_update_decreases_lyapunov_function_frozen_state(arm):
     w_before = law.network.weights.copy()
     tau = law.step(0.0, q, qd, ref)
     sig = law.signals()
+    assert np.array_equal(law.network.weights, w_before)   # the torque came from the current weights
+    law.step(law.ts, q, qd, ref)   # the update over the period since the sample, before the next torque
     w_dot = (law.network.weights - w_before) / law.ts
     # true lumped disturbance of the frozen state, representable by the network (epsilon = 0)
     st = law.surface(q, qd, ref)

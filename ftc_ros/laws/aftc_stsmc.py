@@ -8,7 +8,9 @@
     tau_0  = M K1 sat(S),   tau_ob = -M phi_hat                             (Eq. 51)
 
 phi_hat comes from the extended state observer of Eq. 52 (:mod:`ftc_ros.eso`), fed with the
-commanded torque. The integral is explicit Euler at the control rate.
+commanded torque. The integral and the observer advance at the start of each step over the time
+since the previous sample (``dt``) with that sample's inputs held: explicit Euler for the integral,
+the observer's exact zero-order hold for the period (:mod:`ftc_ros.eso`).
 """
 
 from __future__ import annotations
@@ -57,16 +59,22 @@ class AftcStsmc(ControlLaw):
         self.t_matrix = sync_matrix(gains.psi)
         self.observer = ExtendedStateObserver(self.n, ts, gains.eso_a1, gains.eso_a2, gains.eso_a3, gains.eso_eps)
         self.integral = np.zeros(self.n)
+        self.held: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None   # (eps_pow, q, f_hat) of the last step
 
     def reset(self):
         super().reset()
         self.observer.reset()
         self.integral = np.zeros(self.n)
+        self.held = None
 
     def step(self, t, q, qd, ref):
         g = self.gains
         if not self.observer.initialised:
             self.observer.start(q, qd)
+        elif self.held is not None:   # the time since the last sample, under its inputs
+            eps_pow_held, q_held, f_hat_held = self.held
+            self.integral = self.integral + self.dt * eps_pow_held
+            self.observer.update(q_held, f_hat_held, self.dt)
         m, h = self.model.inertia_and_bias(q, qd)
         e, ed = ref.q - q, ref.qd - qd
         eps, eps_dot = self.t_matrix @ e, self.t_matrix @ ed
@@ -82,8 +90,7 @@ class AftcStsmc(ControlLaw):
         self._signals = {"e": e, "eps": eps, "E": big_e, "S": s, "phi_hat": phi_hat,
                          "d_hat": m @ phi_hat}   # the disturbance in torque: the residual of fault detection
         f_hat = solve(m, tau - self.model.bias(q, self.observer.x2_hat))
-        self.observer.update(q, f_hat)
-        self.integral = self.integral + self.ts * eps_pow
+        self.held = (eps_pow, q.copy(), f_hat)
         return tau
 
     def state_arrays(self):
@@ -92,3 +99,4 @@ class AftcStsmc(ControlLaw):
     def take_state_from(self, other):
         super().take_state_from(other)
         self.observer.initialised = getattr(getattr(other, "observer", None), "initialised", False)
+        self.held = getattr(other, "held", None)

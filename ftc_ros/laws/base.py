@@ -159,10 +159,15 @@ def build_gains(cls: type, prefix: str, flat: dict[str, Any], n: int):
 class ControlLaw(ABC):
     """A control law with explicit state.
 
-    ``step(t, q, q_dot, ref)`` maps one sample to the torque held until the next sample
-    (period ``ts``); ``reset()`` returns the state to its initial value (the next step
-    re-initialises from the state it sees); ``signals()`` reads out the internal signals of
-    the last step (for Figures 4 and 5).
+    ``step(t, q, q_dot, ref)`` maps one sample to the torque held until the next sample;
+    ``reset()`` returns the state to its initial value (the next step re-initialises from the
+    state it sees); ``signals()`` reads out the internal signals of the last step (for Figures 4
+    and 5).
+
+    Time: ``ts`` is the control period the law is designed for; ``dt`` is the time since the
+    previous sample, over which a law with integrators (observer, weights, integrals) advances
+    them at the start of a step (:meth:`step_over` sets it; ``ts`` in lockstep, where every sample
+    is one period after the last; see docs/errata-resolutions.md, "the period").
     """
 
     name: ClassVar[str]
@@ -173,7 +178,13 @@ class ControlLaw(ABC):
         if not (math.isfinite(ts) and ts > 0):
             raise GainError(f"control period must be > 0, got {ts}")
         self.model, self.gains, self.ts, self.n = model, gains, ts, model.n
+        self.dt = ts
         self._signals: dict[str, np.ndarray] = {}
+
+    def step_over(self, period: float, t: float, q: np.ndarray, qd: np.ndarray, ref: Reference) -> np.ndarray:
+        """:meth:`step` for a sample ``period`` seconds after the previous one (``dt``)."""
+        self.dt = period
+        return self.step(t, q, qd, ref)
 
     @abstractmethod
     def step(self, t: float, q: np.ndarray, qd: np.ndarray, ref: Reference) -> np.ndarray:

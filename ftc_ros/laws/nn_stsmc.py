@@ -7,13 +7,16 @@
 
 The printed update dW/dt = -eta S^T M^-1 Psi does not cancel the cross term of V_dot for
 V = S^T S / 2 + eta tr(W~^T W~) / 2 (Eq. 38, 43): with W~ = W - W_hat that needs the sign +
-and the gain 1/eta. It is discretised by explicit Euler at the control rate, after the torque
-of the sample has been computed with the current weights.
+and the gain 1/eta. It is discretised by explicit Euler: at the start of each step the weights
+advance over the time since the previous sample (``dt``) at the rate of that sample; the torque
+is then computed with them.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
+
+import numpy as np
 
 from ..chebyshev import ChebyshevNetwork
 from .base import scalar_field, solve
@@ -40,19 +43,30 @@ class NnStsmc(SynchronousLaw):
     def __init__(self, model, gains, ts):
         super().__init__(model, gains, ts)
         self.network = ChebyshevNetwork(self.n, int(gains.order), gains.bound_eps, gains.bound_eps_dot)
+        self.held: tuple[np.ndarray, np.ndarray] | None = None   # (M^-1 S, Psi) of the last step
 
     def reset(self):
         super().reset()
         self.network.reset()
+        self.held = None
 
     def step(self, t, q, qd, ref):
+        if self.held is not None:   # Eq. 33 over the time since the last sample
+            m_inv_s, basis_held = self.held
+            self.network.weights += (self.dt / self.gains.eta) * m_inv_s[:, None] * basis_held
         st = self.surface(q, qd, ref)
         basis = self.network.basis(st.eps, st.eps_dot)
         zeta_hat = self.network.output(basis)
         self._signals = {"e": st.e, "eps": st.eps, "S": st.s, "zeta_hat": zeta_hat,
                          "weights": self.network.weights.copy()}
-        self.network.weights += (self.ts / self.gains.eta) * solve(st.m, st.s)[:, None] * basis
+        self.held = (solve(st.m, st.s), basis)
         return st.tau0 + st.tau1 + zeta_hat
 
     def state_arrays(self):
         return {"weights": self.network.weights}
+
+    def take_state_from(self, other):
+        super().take_state_from(other)
+        held = getattr(other, "held", None)
+        if held is not None and held[1].shape == self.network.weights.shape:
+            self.held = held

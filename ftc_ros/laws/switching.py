@@ -32,8 +32,10 @@ class LawSwitcher:
             self.outgoing = None
         self.active = law
 
-    def step(self, t: float, q: np.ndarray, qd: np.ndarray, ref) -> np.ndarray:
-        tau = self.active.step(t, q, qd, ref)
+    def step(self, t: float, q: np.ndarray, qd: np.ndarray, ref, period: float | None = None) -> np.ndarray:
+        """The torque for the sample at ``t``, ``period`` seconds after the previous one (None: the
+        control period): the active law's, blended with the outgoing law's during a switch."""
+        tau = self.active.step_over(self.active.ts if period is None else period, t, q, qd, ref)
         if self.outgoing is None:
             return tau
         if self.blend_start is None:
@@ -42,7 +44,8 @@ class LawSwitcher:
         if weight >= 1.0:
             self.outgoing = None
             return tau
-        return weight * tau + (1.0 - weight) * self.outgoing.step(t, q, qd, ref)
+        old = self.outgoing.step_over(self.outgoing.ts if period is None else period, t, q, qd, ref)
+        return weight * tau + (1.0 - weight) * old
 
     def update_gains(self, law: ControlLaw) -> None:
         """The active law with new gains, keeping its state (observer, weights, integrals)."""
