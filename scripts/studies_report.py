@@ -10,7 +10,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ftc_ros.study_runner import read_table
+from ftc_ros.studies.runner import read_table
 
 LAWS = ("ftsmc", "aftc_stsmc", "pftc_stsmc", "nn_stsmc")
 

@@ -29,7 +29,7 @@ for sd in ("0.0001", "0.001"):
 LAWS = ("ftsmc", "aftc_stsmc", "pftc_stsmc", "nn_stsmc")
 delay, loss = Path("studies/link-delay/runs.csv"), Path("studies/link-loss/runs.csv")
 if delay.exists() and loss.exists():   # ftc-ros sweep --laws ... --grid link.* (docs/world.md)
-    from ftc_ros.study_runner import read_table
+    from ftc_ros.studies.runner import read_table
     d = read_table(delay)
     print("## link delay (periods = ms)")
     for law in LAWS:

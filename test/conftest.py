@@ -2,8 +2,8 @@
 
 import pytest
 
-from ftc_ros.model import RobotModel
-from ftc_ros.resources import default_urdf
+from ftc_ros.arm.model import RobotModel
+from ftc_ros.arm.resources import default_urdf
 
 
 @pytest.fixture(scope="session")

@@ -17,8 +17,8 @@ from mcap_ros2.reader import read_ros2_messages
 from sensor_msgs.msg import JointState
 
 from ftc_ros.bag.reader import read_metadata, read_run
-from ftc_ros.scenario import Scenario
-from ftc_ros.simulator import simulate
+from ftc_ros.run.scenario import Scenario
+from ftc_ros.run.simulator import simulate
 
 DURATION, ONSET = 1.5, 0.5
 
@@ -238,8 +238,8 @@ def test_the_run_says_what_made_it(recorded):
 def test_the_bag_is_on_sim_time_and_carries_the_arm(recorded):
     """Log times are sim time (a 1.5 s run spans 1.5 s), /robot_description is in it, and /tf holds
     robot_state_publisher's link poses of every recorded state (Pinocchio FK)."""
-    from ftc_ros.kinematics import LinkPoses
-    from ftc_ros.resources import default_urdf
+    from ftc_ros.arm.kinematics import LinkPoses
+    from ftc_ros.arm.resources import default_urdf
     out, _ = recorded
     bag = out / "aftc_stsmc" / "bag"
     info = yaml.safe_load((bag / "metadata.yaml").read_text())["rosbag2_bagfile_information"]

@@ -5,7 +5,7 @@ import pytest
 from rclpy.serialization import serialize_message
 from sensor_msgs.msg import JointState
 
-from ftc_ros.cdr import CdrError, parse_joint_state
+from ftc_ros.wire.cdr import CdrError, parse_joint_state
 
 RNG = np.random.default_rng(11)
 
@@ -31,7 +31,7 @@ def test_trajectory_decoder_matches_rclpy():
     from builtin_interfaces.msg import Duration
     from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 
-    from ftc_ros.cdr import parse_joint_trajectory
+    from ftc_ros.wire.cdr import parse_joint_trajectory
     msg = JointTrajectory(joint_names=["a", "bb", "ccc"])
     msg.header.stamp.sec, msg.header.stamp.nanosec, msg.header.frame_id = 3, 5, "world"
     values = RNG.normal(size=(7, 3, 3))

@@ -2,7 +2,7 @@
 
 import numpy as np
 
-from ftc_ros.chebyshev import ChebyshevNetwork, chebyshev, normalise
+from ftc_ros.laws.chebyshev import ChebyshevNetwork, chebyshev, normalise
 
 
 def test_recurrence_matches_cos_k_arccos():

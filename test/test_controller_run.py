@@ -5,11 +5,11 @@ from __future__ import annotations
 
 import numpy as np
 
-from ftc_ros.controller_run import ControllerRun
+from ftc_ros.arm.trajectory import Reference
 from ftc_ros.laws import make_law
-from ftc_ros.scenario import Scenario
-from ftc_ros.simulator import simulate
-from ftc_ros.trajectory import Reference
+from ftc_ros.run.controller_run import ControllerRun
+from ftc_ros.run.scenario import Scenario
+from ftc_ros.run.simulator import simulate
 
 
 def make_run(flat_extra=None):
@@ -74,7 +74,7 @@ def test_simulate_has_the_guard_too_a_refused_run_ends_early_and_diverged():
 
 # ----- the period: the time since the previous state -----------------------------------------------
 def test_the_period_comes_from_the_stamps_clamped():
-    from ftc_ros.controller_run import MAX_GAP_PERIODS
+    from ftc_ros.run.controller_run import MAX_GAP_PERIODS
     _, run = make_run()
     ts = run.law.ts
     assert run.period(0) == ts                        # the first state: one period
@@ -88,7 +88,7 @@ def test_the_period_comes_from_the_stamps_clamped():
 def test_the_observer_over_two_periods_equals_two_periods():
     """Eq. 52's zero-order hold redone per period: one step over 2 Ts is two steps over Ts with the
     inputs held (the exact discretisation composes)."""
-    from ftc_ros.eso import ExtendedStateObserver
+    from ftc_ros.laws.eso import ExtendedStateObserver
     one, two = (ExtendedStateObserver(3, 0.001, 3.0, 3.0, 1.0, 0.01) for _ in range(2))
     q0, q, f = np.zeros(3), np.array([0.1, -0.2, 0.3]), np.array([5.0, -1.0, 2.0])
     one.start(q0, q0), two.start(q0, q0)

@@ -11,10 +11,10 @@ import sys
 import pytest
 
 from ftc_ros.bag.reader import read_run
-from ftc_ros.events import EventError, ParamEvent, Schedule, parse_event, parse_events
-from ftc_ros.node_params import check_events
-from ftc_ros.scenario import Scenario
-from ftc_ros.simulator import simulate
+from ftc_ros.params.schema import check_events
+from ftc_ros.run.events import EventError, ParamEvent, Schedule, parse_event, parse_events
+from ftc_ros.run.scenario import Scenario
+from ftc_ros.run.simulator import simulate
 
 CLI = [sys.executable, "-m", "ftc_ros.cli"]
 

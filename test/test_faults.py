@@ -5,9 +5,9 @@ import math
 import numpy as np
 import pytest
 
-from ftc_ros.faults import ActuatorFault, FaultError, FaultSet, Signal, paper_fault
-from ftc_ros.scenario import fault_from_params, load_params_file
-from ftc_ros.uncertainty import Uncertainty
+from ftc_ros.arm.faults import ActuatorFault, FaultError, FaultSet, Signal, paper_fault
+from ftc_ros.arm.uncertainty import Uncertainty
+from ftc_ros.run.scenario import fault_from_params, load_params_file
 
 TAU = np.array([10.0, 20.0, 30.0])
 

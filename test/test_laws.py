@@ -3,11 +3,11 @@
 import numpy as np
 import pytest
 
+from ftc_ros.arm.trajectory import Reference
 from ftc_ros.laws import LAWS, GainError, make_law
 from ftc_ros.laws.base import power_rate, sig_power, switching
-from ftc_ros.scenario import Scenario
-from ftc_ros.simulator import simulate
-from ftc_ros.trajectory import Reference
+from ftc_ros.run.scenario import Scenario
+from ftc_ros.run.simulator import simulate
 
 
 def test_sig_power_is_odd_and_fractional():

@@ -12,16 +12,16 @@ from mcap.records import Schema
 from mcap_ros2.decoder import DecoderFactory
 from sensor_msgs.msg import JointState
 
-from ftc_ros.cdr import parse_joint_state
-from ftc_ros.kinematics import LinkPoses
-from ftc_ros.resources import default_urdf
-from ftc_ros.scenario import Scenario
-from ftc_ros.simulator import simulate
-from ftc_ros.tfmsg import TF_TYPE, encode_tf, tf_schema_text
+from ftc_ros.arm.kinematics import LinkPoses
+from ftc_ros.arm.resources import default_urdf
+from ftc_ros.run.scenario import Scenario
+from ftc_ros.run.simulator import simulate
+from ftc_ros.wire.cdr import parse_joint_state
+from ftc_ros.wire.tfmsg import TF_TYPE, encode_tf, tf_schema_text
 
 pytest.importorskip("foxglove")
 pytest.importorskip("websockets")
-from ftc_ros.live_client import LiveClient  # noqa: E402
+from ftc_ros.wire.live_client import LiveClient  # noqa: E402
 
 
 def free_port() -> int:
@@ -87,7 +87,7 @@ def test_the_live_view_serves_the_graph_and_a_leaving_client_changes_nothing(gra
         assert np.array_equal(msg.position, by_stamp[msg.stamp_ns].position)
     log_times = [t for t, _ in client.messages["/joint_states"]]
     assert log_times == sorted(log_times) and log_times[-1] == received[-1].stamp_ns   # sim time
-    from ftc_ros.tfmsg import parse_string
+    from ftc_ros.wire.tfmsg import parse_string
     assert parse_string(client.messages["/robot_description"][0][1]) == default_urdf().read_text()
     poses, decode = LinkPoses(default_urdf()), tf_decoder()
     for _, data in client.messages["/tf"][::50]:
@@ -141,7 +141,7 @@ def test_the_layout_is_shipped_and_names_only_topics_the_stack_publishes():
     import re
     from pathlib import Path
 
-    from ftc_ros.topics import DERIVED_TOPICS, RUN_TOPICS
+    from ftc_ros.wire.topics import DERIVED_TOPICS, RUN_TOPICS
     root = Path(__file__).resolve().parents[1]
     layout = json.loads((root / "foxglove" / "ftc_ros.json").read_text())
     text = json.dumps(layout["configById"])

@@ -8,7 +8,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from ftc_ros.resources import default_urdf
+from ftc_ros.arm.resources import default_urdf
 
 RNG = np.random.default_rng(7)
 
@@ -55,7 +55,7 @@ def test_urdf_is_what_the_generator_writes(tmp_path):
 
 
 def test_missing_urdf_is_a_clear_error(tmp_path):
-    from ftc_ros.model import RobotModel
+    from ftc_ros.arm.model import RobotModel
     with pytest.raises(FileNotFoundError, match="URDF not found"):
         RobotModel(tmp_path / "nope.urdf")
 
@@ -64,7 +64,7 @@ def test_the_compiled_plant_step_gives_the_numbers_of_the_numpy_one():
     """ftc_ros.native (C++ RK4, Pinocchio's C++ ABA) against Plant's numpy loop, bit for bit,
     over 300 periods through the fault onset, uncertainty on."""
     from ftc_ros.native import backend
-    from ftc_ros.scenario import Scenario
+    from ftc_ros.run.scenario import Scenario
     if backend() != "native":
         pytest.skip("the compiled plant step is not built here (python -m ftc_ros.native)")
     sc = Scenario.paper("ftsmc", **{"fault.onset": 0.1})

@@ -3,10 +3,10 @@
 import numpy as np
 import pytest
 
+from ftc_ros.arm.model import RobotModel
 from ftc_ros.laws import LAWS
-from ftc_ros.model import RobotModel
-from ftc_ros.scenario import Scenario, load_params_file
-from ftc_ros.simulator import simulate
+from ftc_ros.run.scenario import Scenario, load_params_file
+from ftc_ros.run.simulator import simulate
 
 LINK = """  <link name="l{i}"><inertial><origin xyz="0 0 0.15"/><mass value="{m}"/>
     <inertia ixx="0.4" ixy="0" ixz="0" iyy="0.4" iyz="0" izz="0.3"/></inertial></link>

@@ -4,10 +4,10 @@ periods, the safety brake and the summary."""
 import numpy as np
 import pytest
 
-from ftc_ros.messages import Command, CommandError, command_from
-from ftc_ros.plant_run import Phase, PlantRun, SafeRange
-from ftc_ros.scenario import Scenario
-from ftc_ros.simulator import simulate
+from ftc_ros.run.plant_run import Phase, PlantRun, SafeRange
+from ftc_ros.run.scenario import Scenario
+from ftc_ros.run.simulator import simulate
+from ftc_ros.wire.messages import Command, CommandError, command_from
 
 PERIOD = 1_000_000
 

@@ -130,9 +130,9 @@ def test_tune_keys_its_study_by_its_settings_and_stops_cleanly_on_ctrl_c(tmp_pat
 
 
 def test_figures_of_a_run_that_ends_before_its_fault_have_no_onset_panels(tmp_path):
-    from ftc_ros.figures import _onsets
-    from ftc_ros.scenario import Scenario
-    from ftc_ros.simulator import simulate
+    from ftc_ros.results.figures import _onsets
+    from ftc_ros.run.scenario import Scenario
+    from ftc_ros.run.simulator import simulate
     run_ = simulate(Scenario.paper("ftsmc", duration=0.2))   # the fault is at 5 s
     assert run_.fault_onset == 5.0 and _onsets({"ftsmc": run_}) == []
     res = run(*CLI, "simulate", "--law", "ftsmc", "--duration", "0.2", "--plots", str(tmp_path), timeout=300)

@@ -12,14 +12,14 @@ from sensor_msgs.msg import JointState
 
 from ftc_ros.bag.reader import read_run
 from ftc_ros.cli import main
-from ftc_ros.ensemble import perturbed_params, spread
-from ftc_ros.figures import _panel_order
-from ftc_ros.jsonio import dumps
-from ftc_ros.node_params import check_known, known_parameters, node_params
-from ftc_ros.paper import paper_differences
-from ftc_ros.scenario import Scenario, load_params_file
-from ftc_ros.simulator import simulate
-from ftc_ros.tables import table2_markdown
+from ftc_ros.params.schema import check_known, known_parameters, node_params
+from ftc_ros.results.ensemble import perturbed_params, spread
+from ftc_ros.results.figures import _panel_order
+from ftc_ros.results.paper import paper_differences
+from ftc_ros.results.tables import table2_markdown
+from ftc_ros.run.scenario import Scenario, load_params_file
+from ftc_ros.run.simulator import simulate
+from ftc_ros.wire.jsonio import dumps
 
 
 @pytest.mark.parametrize("bad, hint", [("fault.onsett", "fault.onset"), ("nn_stsmc.etaa", "nn_stsmc.eta"),
@@ -60,7 +60,7 @@ def test_a_run_shorter_than_the_onset_says_n_a_and_null():
     run = simulate(Scenario.paper("ftsmc", duration=0.05)).summary("simulate")
     assert math.isnan(run["peak_abs_error_after_onset"]["joint1"])
     assert json.loads(dumps(run))["peak_abs_error_after_onset"]["joint1"] is None
-    from ftc_ros.tables import metrics_markdown
+    from ftc_ros.results.tables import metrics_markdown
     assert "n/a" in metrics_markdown([run]) and not run["comparable_to_paper"]
     assert "not compared" in table2_markdown([run]) and "0.05 s sampled" in table2_markdown([run])
 
@@ -97,7 +97,7 @@ def test_figure_4_has_the_papers_panels_first():
 
 
 def test_figures_come_as_png_pdf_and_svg_with_events_marked(tmp_path):
-    from ftc_ros.figures import write_figures
+    from ftc_ros.results.figures import write_figures
     sim = simulate(Scenario.paper("nn_stsmc", duration=0.6, **{"fault.onset": 0.2}), switches=[(0.4, "ftsmc")])
     assert sim.title == "nn_stsmc -> ftsmc at 0.4 s" and sim.summary("simulate")["events"][0]["value"] == "ftsmc"
     paths = write_figures({"nn_stsmc": sim}, tmp_path)

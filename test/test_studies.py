@@ -10,8 +10,8 @@ from pathlib import Path
 
 import pytest
 
-from ftc_ros.studies import StudyError, load_study, parse_study, run_parameters
-from ftc_ros.study_runner import read_table
+from ftc_ros.studies.runner import read_table
+from ftc_ros.studies.study import StudyError, load_study, parse_study, run_parameters
 
 STUDY = """\
 laws: [ftsmc, pftc_stsmc]
@@ -155,9 +155,9 @@ def test_a_six_joint_ur5_runs_over_ros_in_lockstep_bit_identical_to_simulate(gra
     pytest.importorskip("pinocchio")
     from sensor_msgs.msg import JointState
 
-    from ftc_ros.resources import example_robots_dir, share_dir
-    from ftc_ros.scenario import Scenario, load_params_file
-    from ftc_ros.simulator import simulate
+    from ftc_ros.arm.resources import example_robots_dir, share_dir
+    from ftc_ros.run.scenario import Scenario, load_params_file
+    from ftc_ros.run.simulator import simulate
     if example_robots_dir() is None:
         pytest.skip("example-robot-data is not installed")
     params = share_dir() / "config" / "ur5.yaml"
@@ -178,7 +178,7 @@ def test_a_six_joint_ur5_runs_over_ros_in_lockstep_bit_identical_to_simulate(gra
     assert np.array_equal(np.array([by_stamp[k].position for k in sorted(by_stamp)]), sim.q)
     summary = sim.summary("simulate")
     assert len(summary["mse"]) == 6 and not summary["comparable_to_paper"]
-    from ftc_ros.tables import table2_markdown
+    from ftc_ros.results.tables import table2_markdown
     assert table2_markdown([summary]).count("| wrist_") == 3
 
 
@@ -190,7 +190,7 @@ def test_tune_writes_a_parameter_file_that_simulate_takes_unchanged_and_resumes(
                          timeout=300)
     assert res.returncode == 0, res.stderr
     assert "(0 trials already)" in res.stderr and out.with_suffix(".db").is_file()
-    from ftc_ros.scenario import load_params_file
+    from ftc_ros.run.scenario import load_params_file
     tuned = load_params_file(out)
     assert tuned["control_law"] == "ftsmc" and tuned["fault.enabled"] is True   # a complete parameter file
     sim = subprocess.run([sys.executable, "-m", "ftc_ros.cli", "simulate", "--params-file", str(out), "--law",
@@ -206,7 +206,7 @@ def test_tune_writes_a_parameter_file_that_simulate_takes_unchanged_and_resumes(
 
 
 def test_ids_that_look_like_numbers_stay_ids(tmp_path):
-    from ftc_ros.study_runner import write_table
+    from ftc_ros.studies.runner import write_table
     rows = [{"id": "0012345678901234", "law": "ftsmc", "mse_sum": 1.5}, {"id": "8e93000000000000", "law": "x",
                                                                          "mse_sum": 2.0}]
     write_table(tmp_path / "t.csv", rows)

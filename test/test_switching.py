@@ -3,8 +3,8 @@
 import numpy as np
 import pytest
 
-from ftc_ros.scenario import Scenario
-from ftc_ros.simulator import simulate
+from ftc_ros.run.scenario import Scenario
+from ftc_ros.run.simulator import simulate
 
 SWITCH_T = 6.0
 

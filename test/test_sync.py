@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from ftc_ros.sync import sync_matrix
+from ftc_ros.laws.sync import sync_matrix
 
 
 def test_n3_paper_gains_is_7I_minus_2_ones():

@@ -5,8 +5,8 @@ import pytest
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from sensor_msgs.msg import JointState
 
-from ftc_ros.scenario import Scenario, load_params_file, saturation_from_params
-from ftc_ros.simulator import simulate
+from ftc_ros.run.scenario import Scenario, load_params_file, saturation_from_params
+from ftc_ros.run.simulator import simulate
 
 TX60L = [126.0, 47.0, 32.0]
 
@@ -64,7 +64,7 @@ def test_saturation_switched_on_at_run_time_shows_on_fault_status(graph):
 
 # ----- sensor faults and noise -------------------------------------------------------------------
 def test_the_encoder_model_is_seeded_per_sample_and_does_what_it_says():
-    from ftc_ros.sensors import sensor_from_params
+    from ftc_ros.arm.sensors import sensor_from_params
     names = ["joint1", "joint2", "joint3"]
     q, qd = np.array([0.1, 0.2, 0.3]), np.array([1.0, 2.0, 3.0])
     noisy = sensor_from_params({"sensor.enabled": True, "sensor.noise_sd": 1e-3, "sensor.seed": 5}, names)
@@ -89,7 +89,7 @@ def test_the_encoder_model_is_seeded_per_sample_and_does_what_it_says():
                                                 ("sensor.joint", "elbow", "a joint of"),
                                                 ("sensor.seed", -3, "integer >= 0")])
 def test_a_bad_sensor_value_is_refused_even_while_switched_off(name, value, words):
-    from ftc_ros.sensors import sensor_from_params
+    from ftc_ros.arm.sensors import sensor_from_params
     with pytest.raises(ValueError, match=words):
         sensor_from_params({"sensor.enabled": False, name: value}, ["joint1", "joint2", "joint3"])
 
@@ -124,7 +124,7 @@ def test_in_lockstep_the_noisy_graph_equals_simulate_and_the_truth_is_published(
 
 # ----- fault detection ---------------------------------------------------------------------------
 def test_the_detector_online_and_over_arrays_agree():
-    from ftc_ros.detection import FaultDetector
+    from ftc_ros.laws.detection import FaultDetector
     t = np.arange(0, 1, 0.001)
     r = np.zeros((t.size, 3))
     r[(t > 0.3) & (t < 0.305), 0] = 9.0        # a spike shorter than the hold time: no detection
@@ -162,7 +162,7 @@ def test_the_controller_publishes_its_diagnosis(graph):
 
 # ----- a lossy link ------------------------------------------------------------------------------
 def test_the_lockstep_link_delays_and_holds_deterministically():
-    from ftc_ros.link import LockstepLink
+    from ftc_ros.run.link import LockstepLink
     link = LockstepLink(state_delay=2, command_delay=1)
     seen = [link.state(k, np.array([float(k)]), np.array([0.0]))[0][0] for k in range(5)]
     assert seen == [0.0, 0.0, 0.0, 1.0, 2.0]
@@ -177,7 +177,7 @@ def test_the_lockstep_link_delays_and_holds_deterministically():
 @pytest.mark.parametrize("name, value", [("link.state_drop", 1.5), ("link.command_delay", -0.001),
                                          ("link.state_delay_periods", -1), ("link.mode", "udp")])
 def test_a_bad_link_value_is_refused(name, value):
-    from ftc_ros.link import check_link
+    from ftc_ros.run.link import check_link
     with pytest.raises(ValueError, match=name):
         check_link({name: value})
 
@@ -227,7 +227,7 @@ def test_in_realtime_the_link_delays_duplicates_and_the_plant_sees_it(graph, tmp
 
 def test_the_realtime_link_delays_duplicates_drops_and_reorders_on_its_own_clock():
     """The realtime link without ROS: a fake clock and a seeded generator give an exact schedule."""
-    from ftc_ros.link import RealtimeLink
+    from ftc_ros.run.link import RealtimeLink
     now = [0.0]
     base = {"link.reorder": 0.0, "link.duplicate": 0.0, "link.jitter": 0.0}
     link = RealtimeLink(base, np.random.default_rng(1), clock=lambda: now[0])

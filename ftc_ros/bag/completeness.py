@@ -22,8 +22,8 @@ from __future__ import annotations
 
 from collections import Counter, defaultdict
 
-from ..cdr import header_stamp_ns
-from ..timebase import ns_to_seconds
+from ..wire.cdr import header_stamp_ns
+from ..wire.timebase import ns_to_seconds
 
 STAMPED = ("/joint_states", "/plant/true_joint_states", "/joint_commands", "/reference",
            "/controller/tracking_error")

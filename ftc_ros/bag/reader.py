@@ -1,7 +1,7 @@
 """Read a run back from a bag: the time series behind Table 2 and Figures 3-5.
 
 The bag is read with the plain ``mcap`` reader and decoded with the nodes' own CDR decoders
-(:mod:`ftc_ros.cdr`, no rclpy), so the report runs on any machine with the ``sim`` extras.
+(:mod:`ftc_ros.wire.cdr`, no rclpy), so the report runs on any machine with the ``sim`` extras.
 """
 
 from __future__ import annotations
@@ -16,11 +16,11 @@ import yaml
 from mcap.exceptions import McapError
 from mcap.reader import make_reader
 
-from ..cdr import CdrError, parse_joint_state, parse_joint_trajectory
-from ..messages import ReferenceBook, order_by_name
-from ..metrics import RunSeries
-from ..timebase import ns_to_seconds
-from ..topics import SIGNAL_TOPICS
+from ..results.metrics import RunSeries
+from ..wire.cdr import CdrError, parse_joint_state, parse_joint_trajectory
+from ..wire.messages import ReferenceBook, order_by_name
+from ..wire.timebase import ns_to_seconds
+from ..wire.topics import SIGNAL_TOPICS
 from .completeness import holes
 
 TOPIC_TO_SIGNAL = {f"/controller/{v}": k for k, v in SIGNAL_TOPICS.items()}
@@ -123,7 +123,7 @@ def read_metadata(bag: str | Path) -> dict[str, dict[str, str]]:
 
 @dataclass
 class BagRun(RunSeries):
-    """A run from a bag; arrays shaped like :class:`~ftc_ros.simulator.SimResult`'s."""
+    """A run from a bag; arrays shaped like :class:`~ftc_ros.run.simulator.SimResult`'s."""
 
     source: str
     law: str
@@ -144,7 +144,7 @@ class BagRun(RunSeries):
 
     @property
     def provenance(self) -> dict:
-        """What made the run (:mod:`ftc_ros.provenance`), as the recorder stored it."""
+        """What made the run (:mod:`ftc_ros.results.provenance`), as the recorder stored it."""
         return yaml.safe_load(self.metadata.get("ftc_ros", {}).get("provenance", "") or "{}") or {}
 
     @property
@@ -177,7 +177,7 @@ class BagRun(RunSeries):
 
 def read_run(bag: str | Path) -> BagRun:
     """Decode /joint_states, /reference and /controller/* of a bag into a :class:`BagRun` (with the
-    nodes' own CDR decoders, :mod:`ftc_ros.cdr`)."""
+    nodes' own CDR decoders, :mod:`ftc_ros.wire.cdr`)."""
     path = Path(bag)
     meta = read_metadata(path)
     states: dict[int, tuple] = {}

@@ -19,7 +19,7 @@ from mcap.exceptions import McapError
 from mcap.records import Channel, Message, Metadata, Schema
 from mcap.stream_reader import StreamReader
 
-from ..timebase import ns_to_seconds
+from ..wire.timebase import ns_to_seconds
 from .reader import MCAP_MAGIC, mcap_path
 from .writer import BagWriter
 

@@ -25,7 +25,13 @@ from pathlib import Path
 
 import yaml
 
-from ..timebase import ns_to_seconds
+from ..bag.reader import mcap_path, read_run
+from ..laws import LAWS
+from ..run.bench import machine_availability
+from ..run.scenario import Scenario
+from ..run.simulator import simulate
+from ..wire.live_client import LiveClient
+from ..wire.timebase import ns_to_seconds
 from .graph import DomainLease, GraphRunner, graph_env, requested_domain, start_node, stop
 
 TICKS = os.sysconf("SC_CLK_TCK")
@@ -70,7 +76,6 @@ def run_loop(domain: int, out: Path, law: str = "nn_stsmc", duration: float = 4.
     client, cpu = None, {}
     try:
         if live:   # the live view with a client subscribed to every channel, as the Foxglove app with our layout
-            from ..live_client import LiveClient
             port = free_port()
             graph.start("foxglove", "foxglove_node", ["-p", f"port:={port}"])
             client = LiveClient(f"ws://127.0.0.1:{port}")
@@ -117,7 +122,7 @@ def recorder_flood(domain: int, rate: float = 25_000.0, seconds: float = 4.0) ->
     from rclpy.serialization import serialize_message
     from sensor_msgs.msg import JointState
 
-    from ..nodes.common import STATE_QOS
+    from ..nodes.common import STATE_QOS  # rclpy: only when a graph runs
     env = graph_env(domain)
     with tempfile.TemporaryDirectory() as tmp:
         rec = start_node("recorder_node", ["-p", f"output:={tmp}/bag", "-p", "topics:=[/joint_states]"], env,
@@ -154,7 +159,6 @@ def replay(domain: int, bag: str, rate: float = 4.0) -> dict:
     """``ftc-ros play BAG --rate R`` to a recorder: messages received and the replay's wall span."""
     from mcap.reader import make_reader
 
-    from ..bag.reader import mcap_path
     env = graph_env(domain)
     with open(mcap_path(bag), "rb") as f:
         stats = make_reader(f).get_summary().statistics
@@ -185,7 +189,6 @@ def run_ros_bench(duration: float = 5.0, realtime_s: float = 60.0, plot: Path | 
 
 
 def _ros_bench(tmp: Path, domain: int, duration: float, realtime_s: float, plot: Path | None) -> str:
-    from ..bench import machine_availability
     rows, cpu_rows = [], ["| run | CPU per process (% of one core over the run) |", "| --- | --- |"]
     avail = machine_availability(5.0)
     rows += [f"Machine: a busy thread that never sleeps found {100 * avail['late_fraction']:.1f} % of 1 ms periods "
@@ -272,10 +275,6 @@ def live_rows(domain: int, tmp: Path, duration: float, cpu_rows: list[str], pair
 
 def realtime_mse_rows(domain: int, tmp: Path, figures: dict) -> list[str]:
     """Each law 20 s in realtime with the recorder; its bag's MSE against the lockstep numbers."""
-    from ..bag.reader import read_run
-    from ..laws import LAWS
-    from ..scenario import Scenario
-    from ..simulator import simulate
     rows = []
     for law in LAWS:
         r = run_loop(domain, tmp / f"rt_{law}", law, 20.0, ["-p", "mode:=realtime"], record=True)
@@ -291,9 +290,6 @@ def realtime_mse_rows(domain: int, tmp: Path, figures: dict) -> list[str]:
 def realtime_variant_rows(domain: int, tmp: Path) -> list[str]:
     """`nn_stsmc` 20 s in realtime with the recorder: the defaults against the old catch-up policy
     and against normal scheduling, one after another."""
-    from ..bag.reader import read_run
-    from ..scenario import Scenario
-    from ..simulator import simulate
     lock = simulate(Scenario.paper("nn_stsmc")).metrics()["mse"]
     rows = ["", "| realtime 20 s, `nn_stsmc`, recorder on | on time | p99 latency [ms] | brake steps | "
             "MSE realtime / lockstep, joints 1-3 |", "| --- | --- | --- | --- | --- |"]

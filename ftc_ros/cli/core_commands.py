@@ -8,15 +8,21 @@ from pathlib import Path
 
 import yaml
 
-from .. import jsonio, provenance
-from ..ensemble import perturbed_params, spread
-from ..executor import execute_ordered
+from ..arm.resources import robot_params_file, robot_urdf
 from ..laws import LAWS
-from ..node_params import check_known
-from ..scenario import Scenario, load_params_file
-from ..simulator import SimResult, simulate
-from ..tables import metrics_markdown, number, table2_markdown
+from ..params.schema import check_known
+from ..results import provenance
+from ..results.ensemble import perturbed_params, spread
+from ..results.tables import metrics_markdown, number, table2_markdown
+from ..run.bench import run_core_bench
+from ..run.executor import execute_ordered
+from ..run.scenario import Scenario, load_params_file
+from ..run.simulator import SimResult, simulate
+from ..studies.runner import dask_client, plot_study, run_study, summary_markdown, wall_summary
+from ..studies.study import event_texts, load_study, parse_study, study_size
+from ..wire import jsonio
 from .argtypes import integer, real, writable_dir
+from .bench_ros import run_ros_bench
 from .overrides import apply_overrides, parse_overrides
 
 
@@ -51,7 +57,6 @@ def add_robot_option(p) -> None:
 
 def robot_base(args) -> dict:
     """The run's parameter file (the robot's own with --robot) with the robot set."""
-    from ..resources import robot_params_file, robot_urdf
     robot = getattr(args, "robot", None)
     flat = load_params_file(args.params_file or (robot_params_file(robot) if robot else None))
     if robot:
@@ -73,7 +78,6 @@ def scenario_params(args, law: str) -> dict:
         flat["control_period"] = args.control_period
     flat = apply_overrides(flat, args.set)
     if getattr(args, "event", None):
-        from ..studies import event_texts
         flat["events"] = event_texts(args.event)
     return flat
 
@@ -83,7 +87,7 @@ def _run_one(flat: dict) -> SimResult:
 
 
 def run_many(param_sets: list[dict], jobs: int, label=lambda f: f["control_law"], client=None) -> list[SimResult]:
-    """Simulate each parameter set (:func:`ftc_ros.executor.execute_ordered`: here, ``jobs`` processes
+    """Simulate each parameter set (:func:`ftc_ros.run.executor.execute_ordered`: here, ``jobs`` processes
     or a Dask ``client``), reporting progress on stderr; results in the order given."""
     for flat in param_sets:  # fail fast, in this process, on a bad configuration
         Scenario.from_params(flat)
@@ -105,7 +109,7 @@ def resolve_laws(names: list[str]) -> list[str]:
 
 
 def add_ensembles(summaries: list[dict], param_sets: list[dict], runs: int, jobs: int) -> None:
-    """Attach ``ensemble`` (:func:`ftc_ros.ensemble.spread`) to each summary, from ``runs`` perturbed copies."""
+    """Attach ``ensemble`` (:func:`ftc_ros.results.ensemble.spread`) to each summary, from ``runs`` perturbed copies."""
     if runs < 2:
         if runs == 1:
             raise ValueError("--ensemble needs at least 2 runs to measure a spread")
@@ -128,10 +132,9 @@ def cmd_simulate(args) -> int:
     summaries = [r.summary("simulate") for r in results]
     add_ensembles(summaries, param_sets, args.ensemble, args.jobs)
     if args.plots:
-        from ..figures import write_figures
+        from ..results.figures import write_figures  # matplotlib: only when figures are drawn
         write_figures({r.law: r for r in results}, Path(args.plots))
     if args.json:
-        from ..resources import robot_urdf
         print(jsonio.dumps({"runs": summaries, "provenance": provenance.collect(
             sys.argv, parse_overrides(args.set), args.params_file, program="ftc-ros",
             urdf=robot_urdf(param_sets[0].get("robot_description_file")))}))
@@ -183,8 +186,6 @@ def cmd_study(args) -> int:
     """``sweep --study FILE`` or ``--grid``/``--random``: the tidy table, summary and plots in --out."""
     import time
 
-    from ..studies import load_study, parse_study, study_size
-    from ..study_runner import plot_study, run_study, summary_markdown, wall_summary
     study = load_study(args.study) if args.study else parse_study(study_from_flags(args))
     if args.study and args.laws:   # a study file's laws, narrowed from the command line
         bad = [law for law in args.laws if law not in LAWS]
@@ -232,7 +233,6 @@ def cmd_sweep(args) -> int:
     sets = [dict(base, **{name: v}) for v in values]
     client = None
     if args.scheduler:
-        from ..study_runner import dask_client
         client = dask_client(args.scheduler)
     try:
         results = run_many(sets, args.jobs, label=lambda f: f"{args.law} {name}={f[name]}", client=client)
@@ -259,11 +259,9 @@ def cmd_bench(args) -> int:
     print(f"`ftc-ros bench {' '.join(sys.argv[2:])}` on {platform.machine()}, {multiprocessing.cpu_count()} cores, "
           f"Python {platform.python_version()}\n")
     if args.what in ("core", "all"):
-        from ..bench import run_core_bench
         print(run_core_bench(duration=args.duration or 20.0, repeat=args.repeat))
         print()
     if args.what in ("ros", "all"):
-        from .bench_ros import run_ros_bench
         print(run_ros_bench(realtime_s=args.realtime, plot=Path(args.plot) if args.plot else None))
     return 0
 
@@ -289,7 +287,8 @@ def register(sub) -> None:
     p.add_argument("--law", choices=list(LAWS), help="one-parameter sweep: the law to run")
     p.add_argument("--param", help="one-parameter sweep: parameter name, e.g. nn_stsmc.eta")
     p.add_argument("--values", help="one-parameter sweep: comma-separated values, e.g. 0.001,0.01,0.1")
-    p.add_argument("--study", metavar="FILE", help="a study file (YAML; see ftc_ros/studies.py and docs/studies.md)")
+    p.add_argument("--study", metavar="FILE",
+                   help="a study file (YAML; see ftc_ros/studies/study.py and docs/studies.md)")
     p.add_argument("--grid", action="append", metavar="NAME=V1,V2", help="study: a grid axis (repeat for 2-D)")
     p.add_argument("--random", action="append", metavar="NAME=DIST:A,B",
                    help="study: a random draw, e.g. fault.onset=uniform:2,8 (uniform, loguniform, normal, "

@@ -17,14 +17,15 @@ from pathlib import Path
 
 import yaml
 
-from .. import jsonio, provenance
+from ..arm.resources import default_params_file, default_urdf, robot_params_file, robot_urdf
 from ..bag.reader import BagError, read_run
 from ..laws import LAWS
-from ..report import write_report
-from ..resources import default_params_file, default_urdf, robot_params_file, robot_urdf
-from ..scenario import Scenario, load_params_file
-from ..studies import event_texts
-from ..tables import table2_markdown
+from ..results import provenance
+from ..results.report import write_report
+from ..results.tables import table2_markdown
+from ..run.scenario import Scenario, load_params_file
+from ..studies.study import event_texts
+from ..wire import jsonio
 from .argtypes import integer, real, writable_dir
 from .core_commands import add_ensembles, add_event_option, add_robot_option
 from .graph import ChildFailed, DomainBusy, DomainLease, GraphRunner, requested_domain, tail

@@ -6,6 +6,8 @@ from typing import Any
 
 import yaml
 
+from ..params.schema import check_known
+
 
 def parse_override(text: str) -> tuple[str, Any]:
     """``"nn_stsmc.eta=0.02"`` -> ``("nn_stsmc.eta", 0.02)``; ``"fault.enabled=false"`` -> False."""
@@ -21,7 +23,6 @@ def parse_override(text: str) -> tuple[str, Any]:
 
 def parse_overrides(items: list[str] | None) -> dict[str, Any]:
     """Every ``--set``, checked: a name that no node declares is refused with the closest valid ones."""
-    from ..node_params import check_known
     parsed = dict(parse_override(item) for item in items or [])
     check_known(parsed, parsed)   # and each value of its parameter's type ('false' is not a bool)
     return parsed

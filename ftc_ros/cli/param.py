@@ -11,6 +11,7 @@ import sys
 
 import yaml
 
+from ..params.schema import node_params
 from .argtypes import real
 
 TYPE_NAMES = {1: "Boolean", 2: "Integer", 3: "Double", 4: "String", 5: "Byte array", 6: "Boolean array",
@@ -115,8 +116,7 @@ def _describe(rclpy, helper, client, args) -> int:
 
 
 def _describe_offline(args) -> int:
-    """The same description from :mod:`ftc_ros.node_params` (no running node needed), plus the default."""
-    from ..node_params import node_params
+    """The same description from :mod:`ftc_ros.params.schema` (no running node needed), plus the default."""
     if not args.name:
         print("param describe needs NAME", file=sys.stderr)
         return 2

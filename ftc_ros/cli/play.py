@@ -17,7 +17,7 @@ import yaml
 from mcap.reader import make_reader
 
 from ..bag.reader import check_bag, mcap_path
-from ..timebase import ns_to_seconds
+from ..wire.timebase import ns_to_seconds
 from .argtypes import integer, real
 
 

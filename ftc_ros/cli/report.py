@@ -5,10 +5,11 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
-from .. import jsonio, provenance
 from ..bag.reader import check_bag, read_run
-from ..report import write_report
-from ..tables import metrics_markdown, table2_markdown
+from ..results import provenance
+from ..results.report import write_report
+from ..results.tables import metrics_markdown, table2_markdown
+from ..wire import jsonio
 from .argtypes import writable_dir
 
 

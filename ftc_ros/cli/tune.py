@@ -7,17 +7,17 @@ import signal
 import sys
 from pathlib import Path
 
-from .. import provenance
+from ..arm.resources import default_params_file
 from ..laws import LAWS
-from ..resources import default_params_file
-from ..scenario import Scenario
-from ..studies import settings_id
+from ..results import provenance
+from ..run.scenario import Scenario
+from ..studies.study import settings_id
 from .argtypes import integer
 from .core_commands import add_scenario_options, scenario_params
 
 
 def cmd_tune(args) -> int:
-    from ..tuning import (
+    from ..studies.tuning import (
         default_params,
         gains_of,
         objective_factory,

@@ -19,7 +19,7 @@ import sys
 from importlib import metadata
 from typing import Any
 
-from ..model import RobotModel
+from ..arm.model import RobotModel
 from .aftc_stsmc import AftcStsmc
 from .base import ControlLaw, GainError, build_gains
 from .ftsmc import Ftsmc

@@ -7,10 +7,10 @@
                 + alpha^-1 Gamma sat(L|E|^(L-1) E_dot)) + H                 (Eq. 51, errata.md)
     tau_0  = M K1 sat(S),   tau_ob = -M phi_hat                             (Eq. 51)
 
-phi_hat comes from the extended state observer of Eq. 52 (:mod:`ftc_ros.eso`), fed with the
+phi_hat comes from the extended state observer of Eq. 52 (:mod:`ftc_ros.laws.eso`), fed with the
 commanded torque. The integral and the observer advance at the start of each step over the time
 since the previous sample (``dt``) with that sample's inputs held: explicit Euler for the integral,
-the observer's exact zero-order hold for the period (:mod:`ftc_ros.eso`).
+the observer's exact zero-order hold for the period (:mod:`ftc_ros.laws.eso`).
 """
 
 from __future__ import annotations
@@ -19,9 +19,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..eso import ExtendedStateObserver
-from ..sync import sync_matrix
 from .base import ControlLaw, RemarkGains, power_rate, scalar_field, sig_power, solve, switching, vector_field
+from .eso import ExtendedStateObserver
+from .sync import sync_matrix
 
 
 @dataclass(frozen=True)

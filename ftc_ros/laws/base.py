@@ -13,8 +13,8 @@ from typing import Any, ClassVar
 
 import numpy as np
 
-from ..model import RobotModel
-from ..trajectory import Reference
+from ..arm.model import RobotModel
+from ..arm.trajectory import Reference
 
 SAT_MODES = ("clip", "boundary_layer")
 

@@ -18,8 +18,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..chebyshev import ChebyshevNetwork
 from .base import scalar_field, solve
+from .chebyshev import ChebyshevNetwork
 from .synchronous import SynchronousLaw, SyncSurfaceGains
 
 

@@ -14,8 +14,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..sync import sync_matrix
 from .base import ControlLaw, RemarkGains, power_rate, sig_power, switching, vector_field
+from .sync import sync_matrix
 
 
 @dataclass(frozen=True)

@@ -2,7 +2,7 @@
 
 :class:`NativeIntegrator` takes a Pinocchio model (copied to C++ exactly: joint types, placements,
 inertias, armature, gravity) and advances a state over one control period given the delivered
-torques at the RK4 stage times. Its arithmetic is the one of :meth:`ftc_ros.plant.Plant.advance`
+torques at the RK4 stage times. Its arithmetic is the one of :meth:`ftc_ros.arm.plant.Plant.advance`
 in numpy, operation by operation, so both give the same numbers (a test pins it). The library is
 built by ``python -m ftc_ros.native`` (``scripts/setup-venv`` runs it; ``setup.py`` tries it on
 ``colcon build`` and wheels); without it, or with ``FTC_ROS_NATIVE=0``, the plant integrates in

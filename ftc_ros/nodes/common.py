@@ -24,7 +24,9 @@ from rclpy.parameter import Parameter
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 from rclpy.signals import SignalHandlerOptions
 
-from ..timebase import ns_to_seconds, ns_to_stamp, stamp_ns
+from ..params.schema import ROS_BUILTIN, check_type, known_parameters, unknown_message
+from ..run.events import Schedule, parse_events
+from ..wire.timebase import ns_to_seconds, ns_to_stamp, stamp_ns
 
 #: State, command and signal topics: reliable, with a queue deep enough that a recorder which
 #: pauses to write a chunk loses nothing.
@@ -98,7 +100,6 @@ def check_overrides(node: Node, defaults: dict[str, Any], overrides: dict[str, P
     with the closest valid names), and a value of the wrong type for one of this node's parameters
     (``fault.onset:=abc``, ``fault.enabled:=2``). A parameter file's names for other nodes (``/**``)
     are theirs, not refused here."""
-    from ..node_params import ROS_BUILTIN, check_type, known_parameters, unknown_message
     known = known_parameters() | set(defaults) | set(ROS_BUILTIN)
     given = command_line_params(sys.argv)
     for name, value in given.items():
@@ -239,12 +240,11 @@ def get_message(type_name: str):
 
 
 class EventPlayer:
-    """A node's share of the scheduled changes (its ``events`` parameter, :mod:`ftc_ros.events`),
+    """A node's share of the scheduled changes (its ``events`` parameter, :mod:`ftc_ros.run.events`),
     applied through the node's own parameter services when sim time reaches them: checked by its
     rules, recorded on /parameter_events, exactly as ``ros2 param set`` would."""
 
     def __init__(self, node: Node, texts: Iterable[str]):
-        from ..events import Schedule, parse_events
         self.node = node
         self.schedule = Schedule(parse_events([t for t in texts if t]), f"/{node.get_name()}")
 

@@ -20,16 +20,16 @@ from sensor_msgs.msg import JointState
 from std_msgs.msg import Header
 from trajectory_msgs.msg import JointTrajectory
 
-from ..cdr import CdrError, JointStateView, parse_joint_state, parse_joint_trajectory
-from ..controller_run import ControllerRun
+from ..arm.model import RobotModel
+from ..arm.resources import robot_urdf
 from ..laws import gains_for, law_class
-from ..messages import order_by_name
-from ..model import RobotModel
-from ..node_params import CONTROLLER_READ_ONLY, controller_defaults, node_params
-from ..params import CONTROLLER_RULES, check, check_controller
-from ..resources import robot_urdf
-from ..scenario import events_from_params
-from ..topics import SIGNAL_TOPICS
+from ..params.rules import CONTROLLER_RULES, check, check_controller
+from ..params.schema import CONTROLLER_READ_ONLY, controller_defaults, node_params
+from ..run.controller_run import ControllerRun
+from ..run.scenario import events_from_params
+from ..wire.cdr import CdrError, JointStateView, parse_joint_state, parse_joint_trajectory
+from ..wire.messages import order_by_name
+from ..wire.topics import SIGNAL_TOPICS
 from .common import (
     LATEST_QOS,
     REFERENCE_QOS,

@@ -1,5 +1,5 @@
 """/robot_description and, where tf2_msgs is installed, /tf and /tf_static: what robot_state_publisher
-would publish for the plant's arm, computed with Pinocchio (:mod:`ftc_ros.kinematics`)."""
+would publish for the plant's arm, computed with Pinocchio (:mod:`ftc_ros.arm.kinematics`)."""
 
 from __future__ import annotations
 
@@ -9,7 +9,7 @@ from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 from std_msgs.msg import String
 
-from ..kinematics import LinkPoses
+from ..arm.kinematics import LinkPoses
 from .common import to_stamp
 
 LATCHED = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST,

@@ -1,4 +1,4 @@
-"""link_node: a lossy link between plant and controller (:mod:`ftc_ros.link`).
+"""link_node: a lossy link between plant and controller (:mod:`ftc_ros.run.link`).
 
 Relays ``/joint_states`` -> ``/link/joint_states`` and ``/link/joint_commands`` -> ``/joint_commands``;
 start the controller with ``-r /joint_states:=/link/joint_states -r /joint_commands:=/link/joint_commands``
@@ -17,9 +17,9 @@ from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from sensor_msgs.msg import JointState
 
-from ..cdr import CdrError, parse_joint_state
-from ..link import LockstepLink, RealtimeLink, check_link
-from ..node_params import link_defaults, node_params
+from ..params.schema import link_defaults, node_params
+from ..run.link import LockstepLink, RealtimeLink, check_link
+from ..wire.cdr import CdrError, parse_joint_state
 from .common import COMMAND_QOS, STATE_QOS, accept, declare_all, merged_with, node_main, refuse, to_stamp
 
 
@@ -102,7 +102,7 @@ class LinkNode(Node):
 
     # ----- real time ----------------------------------------------------------------------------
     def schedule(self, kind: str, pub, msg, delay: float, drop: float) -> None:
-        """Into the realtime link (:class:`~ftc_ros.link.RealtimeLink`): lost, delayed, duplicated, reordered."""
+        """Into the realtime link (:class:`~ftc_ros.run.link.RealtimeLink`): lost, delayed, duplicated, reordered."""
         self.realtime.offer(kind, (pub, msg), delay, drop)
 
     def release(self) -> None:

@@ -2,7 +2,7 @@
 
 Publishes /clock, /joint_states (effort = torque the actuators deliver after the fault) and
 /fault_status; takes /joint_commands. The run itself (lockstep gate, realtime periods, brake,
-command rules, summary) is the core's :class:`~ftc_ros.plant_run.PlantRun`; this node wires it
+command rules, summary) is the core's :class:`~ftc_ros.run.plant_run.PlantRun`; this node wires it
 to messages, parameters and diagnostics. ``mode``: ``lockstep`` advances one control period per
 command that answers the current state (deterministic, the numbers of ``ftc-ros simulate``);
 ``realtime`` advances on the wall clock and holds the latest command.
@@ -24,15 +24,15 @@ from rosgraph_msgs.msg import Clock as ClockMsg
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Header
 
-from .. import jsonio
-from ..cdr import CdrError, parse_joint_state
-from ..messages import CommandError, command_from
-from ..node_params import PLANT_READ_ONLY, node_params, plant_defaults
-from ..params import PLANT_RULES, check, check_plant
-from ..plant_run import LockstepGate, Phase, PlantRun
-from ..scenario import Scenario, plant_change
-from ..timebase import seconds_to_ns
-from ..topics import RECORDER_PROGRESS
+from ..params.rules import PLANT_RULES, check, check_plant
+from ..params.schema import PLANT_READ_ONLY, node_params, plant_defaults
+from ..run.plant_run import LockstepGate, Phase, PlantRun
+from ..run.scenario import Scenario, plant_change
+from ..wire import jsonio
+from ..wire.cdr import CdrError, parse_joint_state
+from ..wire.messages import CommandError, command_from
+from ..wire.timebase import seconds_to_ns
+from ..wire.topics import RECORDER_PROGRESS
 from .common import (
     COMMAND_QOS,
     PROGRESS_QOS,

@@ -27,16 +27,16 @@ from rclpy.parameter_client import AsyncParameterClient
 from rclpy.serialization import deserialize_message
 from std_msgs.msg import Header
 
-from .. import jsonio
+from ..arm.trajectory import window_periods
 from ..bag.completeness import Tally, completeness, holes
 from ..bag.writer import BagWriter
-from ..cdr import header_stamp_ns, parse_joint_state
-from ..node_params import RECORDER_DEFAULTS, node_params
-from ..params import RECORDER_RULES, check
-from ..provenance import collect, sha256
-from ..tfmsg import TfDeriver, encode_tf, parse_string, tf_schema_text, tf_type_hash
-from ..topics import DERIVED_TOPICS, LATCHED_TOPICS, RECORDER_PROGRESS, RUN_TOPICS
-from ..trajectory import window_periods
+from ..params.rules import RECORDER_RULES, check
+from ..params.schema import RECORDER_DEFAULTS, node_params
+from ..results.provenance import collect, sha256
+from ..wire import jsonio
+from ..wire.cdr import header_stamp_ns, parse_joint_state
+from ..wire.tfmsg import TfDeriver, encode_tf, parse_string, tf_schema_text, tf_type_hash
+from ..wire.topics import DERIVED_TOPICS, LATCHED_TOPICS, RECORDER_PROGRESS, RUN_TOPICS
 from .common import PROGRESS_QOS, Inbox, declare_all, node_main, to_stamp
 
 DEFAULTS = RECORDER_DEFAULTS

@@ -16,13 +16,13 @@ from rclpy.node import Node
 from rosgraph_msgs.msg import Clock as ClockMsg
 from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 
-from ..model import RobotModel
-from ..node_params import node_params, trajectory_defaults
-from ..params import TRAJECTORY_RULES, check, check_trajectory
-from ..resources import robot_urdf
-from ..scenario import trajectory_from_params
-from ..timebase import ns_to_seconds, ns_to_stamp, seconds_to_ns
-from ..trajectory import window_periods
+from ..arm.model import RobotModel
+from ..arm.resources import robot_urdf
+from ..arm.trajectory import window_periods
+from ..params.rules import TRAJECTORY_RULES, check, check_trajectory
+from ..params.schema import node_params, trajectory_defaults
+from ..run.scenario import trajectory_from_params
+from ..wire.timebase import ns_to_seconds, ns_to_stamp, seconds_to_ns
 from .common import (
     CLOCK_QOS,
     REFERENCE_QOS,

@@ -14,8 +14,8 @@ import json
 import struct
 from collections.abc import Iterable
 
-from .bag.schema import SEPARATOR, _share_dirs, msg_text, schema_text
-from .kinematics import LinkPoses, Transform
+from ..arm.kinematics import LinkPoses, Transform
+from ..bag.schema import SEPARATOR, _share_dirs, msg_text, schema_text
 from .messages import order_by_name
 from .timebase import ns_to_stamp
 

@@ -24,7 +24,7 @@ def events_markdown(runs: dict) -> list[str]:
 def write_report(runs: dict, summaries: list[dict], out_dir: Path, title: str, record: dict | str) -> Path:
     """Figures 3-5 and ``report.md`` into ``out_dir``; returns the report's path.
 
-    ``record``: the provenance of the command that made the report (:func:`ftc_ros.provenance.collect`),
+    ``record``: the provenance of the command that made the report (:func:`ftc_ros.results.provenance.collect`),
     or just its command line.
     """
     from .figures import write_figures  # matplotlib: imported only when figures are drawn

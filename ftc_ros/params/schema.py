@@ -15,13 +15,15 @@ from collections.abc import Callable, Iterable
 from dataclasses import dataclass
 from typing import Any
 
-from .detection import DEFAULTS as DETECTION_DEFAULTS
-from .link import DEFAULTS as LINK_DEFAULTS
-from .params import CONTROLLER_RULES, FOXGLOVE_RULES, PLANT_RULES, RECORDER_RULES, TRAJECTORY_RULES, Rule
-from .plant_run import SafeRange
-from .scenario import load_params_file
-from .sensors import DEFAULTS as SENSOR_DEFAULTS
-from .topics import RUN_TOPICS
+from ..arm.sensors import DEFAULTS as SENSOR_DEFAULTS
+from ..laws import LAWS, law_class
+from ..laws.detection import DEFAULTS as DETECTION_DEFAULTS
+from ..run.events import EventError
+from ..run.link import DEFAULTS as LINK_DEFAULTS
+from ..run.plant_run import SafeRange
+from ..run.scenario import load_params_file
+from ..wire.topics import RUN_TOPICS
+from .rules import CONTROLLER_RULES, FOXGLOVE_RULES, PLANT_RULES, RECORDER_RULES, TRAJECTORY_RULES, Rule
 
 PLANT_EXTRA = {
     "mode": "lockstep",
@@ -78,7 +80,6 @@ def plant_defaults() -> dict[str, Any]:
 
 def law_defaults(name: str) -> dict[str, Any]:
     """``{law.gain: default}`` of a registered law, from its gains dataclass (vectors as lists)."""
-    from .laws import law_class
     out = {}
     for f in dataclasses.fields(law_class(name).Gains):
         value = f.default
@@ -87,7 +88,6 @@ def law_defaults(name: str) -> dict[str, Any]:
 
 
 def controller_defaults() -> dict[str, Any]:
-    from .laws import LAWS
     packaged = packaged_defaults(prefixes=tuple(LAWS), names=("control_law", "control_period"))
     gains = {}
     for law in LAWS:   # the packaged values (in the file's order), then the law's own defaults
@@ -197,7 +197,6 @@ def _type_name(value: Any) -> str:
 
 def _gain_rule(name: str) -> Rule | None:
     """A law's gain described from its dataclass field (meaning, per joint or scalar, rule)."""
-    from .laws import LAWS
     law, _, gain = name.partition(".")
     if law not in LAWS:
         return None
@@ -214,7 +213,6 @@ def _gain_rule(name: str) -> Rule | None:
 
 
 def _controller_rules() -> dict[str, Rule]:
-    from .laws import LAWS
     law = Rule("one of " + ", ".join(LAWS), _ANY, "the active control law (changeable at run time)")
     return {**CONTROLLER_RULES, "control_law": law}
 
@@ -328,8 +326,7 @@ def all_defaults() -> dict[str, Any]:
 
 def check_events(events) -> None:
     """Each scheduled event names a parameter its node declares, that may change while running,
-    with a value of its type (the values themselves: :func:`ftc_ros.scenario.check_event_values`)."""
-    from .events import EventError
+    with a value of its type (the values themselves: :func:`ftc_ros.run.scenario.check_event_values`)."""
     for e in events:
         params = node_params(e.node)
         defaults = params.defaults()

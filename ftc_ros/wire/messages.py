@@ -1,6 +1,6 @@
 """Message contents without ROS: joints matched by name, commands checked, /reference samples kept.
 
-Fed by the CDR decoders of :mod:`ftc_ros.cdr`, so that the nodes and the bag reader share one
+Fed by the CDR decoders of :mod:`ftc_ros.wire.cdr`, so that the nodes and the bag reader share one
 decoder of each message kind.
 """
 
@@ -10,6 +10,8 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
+
+from ..arm.trajectory import Reference
 
 
 class CommandError(ValueError):
@@ -55,7 +57,7 @@ def command_from(stamp: int, names: Sequence[str], effort, expected: Sequence[st
 class ReferenceBook:
     """Reference samples (q_d, q_d_dot, q_d_ddot of Eq. 45) by absolute time, from /reference windows.
 
-    A window (:class:`~ftc_ros.cdr.TrajectoryView`) holds the samples at t0 + time_from_start;
+    A window (:class:`~ftc_ros.wire.cdr.TrajectoryView`) holds the samples at t0 + time_from_start;
     they are reordered to ``joint_names`` once per window and looked up by the state's stamp.
     Samples older than ``keep_ns`` before a new window's start are dropped.
     """
@@ -84,8 +86,7 @@ class ReferenceBook:
                 del self._index[old]
 
     def at(self, ns: int):
-        """The :class:`~ftc_ros.trajectory.Reference` at ``ns``, or None if no window holds it."""
-        from .trajectory import Reference
+        """The :class:`~ftc_ros.arm.trajectory.Reference` at ``ns``, or None if no window holds it."""
         hit = self._index.get(ns)
         if hit is None:
             return None

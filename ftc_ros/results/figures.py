@@ -3,7 +3,7 @@
 Every function takes ``runs``: name -> an object with ``t`` (N,), ``e`` (N, n), ``law``,
 ``joint_names``, ``fault_onset``, ``signals`` (name -> (N, ...)) and optionally ``events``
 (parameter changes while running, ``{"t", "node", "name", "value"}``): a
-:class:`~ftc_ros.simulator.SimResult` or a run read back from a bag.
+:class:`~ftc_ros.run.simulator.SimResult` or a run read back from a bag.
 
 - Figure 3: |e_i| on a log axis, so that errors of 1e-5 rad and of 1 rad are read on one figure
   (the paper reads its panels at 1e-3..1e-4 rad), with a zoom on the onset.
@@ -25,7 +25,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 from matplotlib.lines import Line2D  # noqa: E402
 
-from .laws import LAW_TITLES  # noqa: E402
+from ..laws import LAW_TITLES  # noqa: E402
 
 ZOOM_BEFORE_S, ZOOM_AFTER_S = 0.2, 1.5
 DPI = 300

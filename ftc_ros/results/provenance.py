@@ -19,9 +19,9 @@ from importlib import metadata
 from pathlib import Path
 from typing import Any
 
-from .resources import default_params_file, default_urdf
+from ..arm.resources import default_params_file, default_urdf
 
-PACKAGE_DIR = Path(__file__).resolve().parent
+PACKAGE_DIR = Path(__file__).resolve().parents[1]
 
 
 def sha256(path: str | Path) -> str | None:

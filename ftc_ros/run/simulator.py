@@ -13,17 +13,17 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ..arm.trajectory import Reference
+from ..laws import ControlLaw, make_law
+from ..laws.detection import detector_for
+from ..params.schema import CONTROLLER_EXTRA
+from ..results.metrics import RunSeries
+from ..wire.messages import Command
+from ..wire.timebase import ns_to_seconds
 from .controller_run import ControllerRun
-from .detection import detector_for
 from .events import ParamEvent, Schedule
-from .laws import ControlLaw, make_law
-from .messages import Command
-from .metrics import RunSeries
-from .node_params import CONTROLLER_EXTRA
 from .plant_run import PlantRun
 from .scenario import Scenario, plant_change
-from .timebase import ns_to_seconds
-from .trajectory import Reference
 
 
 @dataclass
@@ -168,9 +168,9 @@ def simulate(scenario: Scenario, law: ControlLaw | None = None,
 
 def _apply_events(due: list[ParamEvent], t: float, flat: dict, scenario: Scenario, controller: ControllerRun,
                   plant, sensor, log: list[dict]):
-    """Scheduled changes of this period, as the nodes apply them (:mod:`ftc_ros.events`): the
+    """Scheduled changes of this period, as the nodes apply them (:mod:`ftc_ros.run.events`): the
     controller's through :meth:`ControllerRun.change`, the plant's through
-    :func:`~ftc_ros.scenario.plant_change`; returns the encoder model from now on."""
+    :func:`~ftc_ros.run.scenario.plant_change`; returns the encoder model from now on."""
     for node in ("/plant", "/controller"):
         names = {e.name for e in due if e.node == node}
         if not names:

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import math
 
-from .laws import LAW_TITLES
+from ..laws import LAW_TITLES
 from .paper import TABLE2
 
 

@@ -39,8 +39,13 @@ from typing import Any
 import numpy as np
 import yaml
 
-from .events import parse_events
-from .node_params import all_defaults, check_events, check_type, known_parameters, unknown_message
+from ..arm.model import RobotModel
+from ..arm.resources import robot_urdf
+from ..laws import LAWS
+from ..params.schema import all_defaults, check_events, check_type, known_parameters, unknown_message
+from ..run.events import parse_events
+from ..run.scenario import Scenario
+from ..run.simulator import simulate
 
 #: Study-only names: not node parameters, turned into them per run.
 SPECIAL = {"uncertainty.scale": "multiplies uncertainty.coulomb and uncertainty.viscous",
@@ -133,7 +138,6 @@ def load_study(path: str | Path) -> Study:
 
 def parse_study(doc: dict, fail=None) -> Study:
     """A :class:`Study` from a parsed document (``fail(key, why)`` raises with the key's location)."""
-    from .laws import LAWS
 
     def default_fail(key, why):
         raise StudyError(f"{key}: {why}")
@@ -270,8 +274,6 @@ def study_size(study: Study) -> int:
 
 def run_one(base: dict[str, Any], config: dict[str, Any]) -> dict[str, Any]:
     """Simulate one configuration; its row (a run that diverges is a row with diverged = true)."""
-    from .scenario import Scenario
-    from .simulator import simulate
     started = time.perf_counter()
     row: dict[str, Any] = {"id": run_id(config, base), "law": config["law"], "point": config["point"],
                            "k": config["k"], **settings_columns(base)}
@@ -313,8 +315,6 @@ _JOINTS_CACHE: dict[str, int] = {}
 
 
 def _joints(base: dict[str, Any]) -> int:
-    from .model import RobotModel
-    from .resources import robot_urdf
     urdf = str(robot_urdf(base.get("robot_description_file")))
     if urdf not in _JOINTS_CACHE:
         _JOINTS_CACHE[urdf] = RobotModel(urdf).n

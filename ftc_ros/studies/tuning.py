@@ -22,7 +22,10 @@ from typing import Any
 
 import yaml
 
-from .studies import parse_study, run_parameters
+from ..laws import law_class
+from ..run.scenario import Scenario, per_joint
+from ..run.simulator import simulate
+from .study import parse_study, run_parameters
 
 DIVERGED = 1.0e3          # rad^2: worse than any run that stays in the sane range
 EFFORT_PENALTY = 10.0
@@ -33,8 +36,6 @@ FAULT_DRAWS = {"fault.joint": {"choice": ["joint1", "joint2", "joint3"]}, "fault
 
 def search_space(law: str, base: dict[str, Any], n: int) -> dict[str, tuple[str, float, float, Any]]:
     """name -> (kind, lo, hi, default) of every tuned gain."""
-    from .laws import law_class
-    from .scenario import per_joint
     space = {}
     for f in dataclasses.fields(law_class(law).Gains):
         meta, key = f.metadata, f"{law}.{f.name}"
@@ -107,8 +108,6 @@ def scenarios(base: dict[str, Any], law: str, count: int, seed: int, n: int) -> 
 
 def cost(flat: dict[str, Any]) -> tuple[float, dict]:
     """The objective of one scenario and what it measured."""
-    from .scenario import Scenario
-    from .simulator import simulate
     sc = Scenario.from_params(flat)
     result = simulate(sc)
     verdict = result.verdict()

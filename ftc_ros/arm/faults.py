@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 
@@ -158,3 +159,12 @@ def paper_fault(joint: int = 1, onset: float = 5.0) -> ActuatorFault:
         rho=Signal("sine", amplitude=0.5, omega=math.pi, time_origin="absolute"),
         bias=Signal("sine", amplitude=80.0, omega=math.pi / 2.0, time_origin="onset"),
     )
+
+
+def joint_index(joint: Any, joint_names: list[str]) -> int:
+    """A joint given by URDF name (``joint2``) or 1-based number -> 0-based index."""
+    if isinstance(joint, str) and joint in joint_names:
+        return joint_names.index(joint)
+    if isinstance(joint, (int, np.integer)) and not isinstance(joint, bool) and 1 <= joint <= len(joint_names):
+        return int(joint) - 1
+    raise FaultError(f"unknown fault joint {joint!r}; valid: {', '.join(joint_names)} (or 1..{len(joint_names)})")

@@ -10,7 +10,7 @@ import time
 
 import numpy as np
 
-from .laws import LAWS, make_law
+from ..laws import LAWS, make_law
 from .scenario import Scenario
 from .simulator import simulate
 

@@ -18,6 +18,8 @@ from typing import Any
 
 import numpy as np
 
+from .faults import joint_index
+
 KEYS = ("enabled", "joint", "onset", "noise_sd", "velocity_noise_sd", "bias", "drift", "stuck", "dropout", "seed")
 DEFAULTS = {"sensor.enabled": False, "sensor.joint": "all", "sensor.onset": 0.0, "sensor.noise_sd": 0.0,
             "sensor.velocity_noise_sd": 0.0, "sensor.bias": 0.0, "sensor.drift": 0.0, "sensor.stuck": False,
@@ -72,7 +74,6 @@ class SensorModel:
 def sensor_from_params(flat: dict[str, Any], joint_names: list[str]) -> SensorModel | None:
     """The model of ``sensor.*`` (None when ``sensor.enabled`` is false); a bad value raises with a
     reason, switched on or not (so that a refused value never waits to be found)."""
-    from .scenario import joint_index
     p = {k: flat.get(f"sensor.{k}", DEFAULTS[f"sensor.{k}"]) for k in KEYS}
     for key in ("onset", "noise_sd", "velocity_noise_sd", "bias", "drift", "dropout"):
         v = p[key]

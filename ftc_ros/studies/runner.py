@@ -16,8 +16,8 @@ import time
 from pathlib import Path
 from typing import Any
 
-from .executor import execute
-from .studies import Study, run_id, run_one, settings_columns, study_size, summary_by_law
+from ..run.executor import execute
+from .study import Study, run_id, run_one, settings_columns, study_size, summary_by_law
 
 SCHEDULER_TIMEOUT_S = 5.0   # the connect; the whole handshake gets 5 s more
 
@@ -153,7 +153,7 @@ def run_study(study: Study, base: dict[str, Any], table: Path, jobs: int = 0,
 
 
 def _execute(todo, base, jobs, client):
-    """Each configuration's row as it finishes (:func:`ftc_ros.executor.execute`: here, a local pool or Dask)."""
+    """Each configuration's row as it finishes (:func:`ftc_ros.run.executor.execute`: here, a local pool or Dask)."""
     try:
         for _, row in execute(run_one, [(base, c) for c in todo], jobs, client):
             yield row

@@ -1,4 +1,4 @@
-"""The plant's run without ROS: a state machine around :class:`~ftc_ros.plant.Plant` (Eq. 3).
+"""The plant's run without ROS: a state machine around :class:`~ftc_ros.arm.plant.Plant` (Eq. 3).
 
 Phases: ``waiting`` (for the first command), ``running``, ``held`` (with a reason: the brake
 holds the arm still, velocity zero) and ``done`` (``duration`` of sim time reached). Two modes:
@@ -35,9 +35,9 @@ from enum import StrEnum
 
 import numpy as np
 
-from .messages import Command
-from .plant import Plant
-from .timebase import ns_to_seconds, seconds_to_ns
+from ..arm.plant import Plant
+from ..wire.messages import Command
+from ..wire.timebase import ns_to_seconds, seconds_to_ns
 
 MODES = ("lockstep", "realtime")
 POLICIES = ("slip", "catch_up")   # realtime: what a late plant does with the periods it missed

@@ -1,18 +1,18 @@
-"""The controller's run without ROS: the twin of :class:`~ftc_ros.plant_run.PlantRun`.
+"""The controller's run without ROS: the twin of :class:`~ftc_ros.run.plant_run.PlantRun`.
 
 :class:`ControllerRun` owns everything the controller decides, so that ``ftc-ros simulate`` and
 ``controller_node`` share it line for line:
 
 - the active law and the switch between laws (:class:`~ftc_ros.laws.switching.LawSwitcher`): a
   new ``control_law`` is blended in, a gain of the active law rebuilds it keeping its state;
-- the reference book (:class:`~ftc_ros.messages.ReferenceBook`) the node fills from
+- the reference book (:class:`~ftc_ros.wire.messages.ReferenceBook`) the node fills from
   ``/reference``; ``simulate`` hands the exact sample instead;
 - *deduplication*: a state the run has already answered (the plant re-sends an unanswered one)
   gets the same command again, and the law does not step twice;
 - *the ``max_effort`` guard*: the law's own torque, when non-finite or beyond ``max_effort``, is
   refused (no command; the plant's brake then holds the arm) and the law is reset, so that it
   starts over on the state when it comes again;
-- *fault detection* (:mod:`ftc_ros.detection`) on the active law's estimate, started over on a
+- *fault detection* (:mod:`ftc_ros.laws.detection`) on the active law's estimate, started over on a
   new law or new thresholds;
 - which steps publish the law's signals (every ``signal_decimation``-th);
 - *the period*: the time since the previous state, over which the law advances its integrators
@@ -33,11 +33,11 @@ from typing import Any, NamedTuple
 
 import numpy as np
 
-from .detection import FaultDetector, detector_for
-from .laws.base import ControlLaw
-from .laws.switching import LawSwitcher
-from .messages import ReferenceBook
-from .timebase import ns_to_seconds
+from ..laws.base import ControlLaw
+from ..laws.detection import FaultDetector, detector_for
+from ..laws.switching import LawSwitcher
+from ..wire.messages import ReferenceBook
+from ..wire.timebase import ns_to_seconds
 
 DEFAULT_MAX_EFFORT = 1.0e6   # Nm: the controller node's default (node_params.CONTROLLER_EXTRA)
 DEFAULT_BLEND_S = 0.1

@@ -13,10 +13,10 @@ from __future__ import annotations
 import numpy as np
 import pinocchio as pin
 
+from ..native import NativeIntegrator
+from ..wire.timebase import ns_to_seconds, seconds_to_ns
 from .faults import FaultSet
 from .model import RobotModel
-from .native import NativeIntegrator
-from .timebase import ns_to_seconds, seconds_to_ns
 from .uncertainty import Uncertainty
 
 

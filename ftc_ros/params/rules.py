@@ -2,7 +2,7 @@
 
 A rule says what is allowed in words (the text of the refusal) and checks a value. The fault,
 uncertainty, trajectory and gain parameters are checked by building the core objects they
-describe (:mod:`ftc_ros.scenario`, :mod:`ftc_ros.laws`), which raise with a reason; this module
+describe (:mod:`ftc_ros.run.scenario`, :mod:`ftc_ros.laws`), which raise with a reason; this module
 covers the rest and puts all of it behind :func:`check_plant`, :func:`check_controller` and
 :func:`check_trajectory`.
 """
@@ -14,6 +14,12 @@ from collections.abc import Callable, Iterable
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
+
+from ..arm.resources import EXAMPLE_ROBOTS
+from ..arm.sensors import sensor_from_params
+from ..laws import LAWS, GainError, gains_for
+from ..run.scenario import fault_from_params, trajectory_from_params, uncertainty_from_params
+from ..wire.topics import RUN_TOPICS
 
 
 class ParamError(ValueError):
@@ -63,7 +69,6 @@ def text(doc: str = "") -> Rule:
 
 
 def existing_file_or_empty(doc: str = "") -> Rule:
-    from .resources import EXAMPLE_ROBOTS
     return Rule(f"the path of an existing URDF, a robot name ({', '.join(EXAMPLE_ROBOTS)}: example-robot-data), "
                 "or empty: the packaged arm",
                 lambda x: isinstance(x, str) and (x == "" or x in EXAMPLE_ROBOTS or Path(x).is_file()), doc)
@@ -145,8 +150,7 @@ TRAJECTORY_RULES: dict[str, Rule] = {
 
 
 def topic_list(doc: str = "") -> Rule:
-    """A list of the run's topics (:data:`ftc_ros.topics.RUN_TOPICS`)."""
-    from .topics import RUN_TOPICS
+    """A list of the run's topics (:data:`ftc_ros.wire.topics.RUN_TOPICS`)."""
     return Rule(f"a list of the run's topics ({', '.join(RUN_TOPICS)})",
                 lambda x: isinstance(x, (list, tuple)) and all(t in RUN_TOPICS for t in x), doc)
 
@@ -195,8 +199,6 @@ FOXGLOVE_RULES: dict[str, Rule] = {
 def check_plant(flat: dict[str, Any], joint_names: list[str], names: Iterable[str] | None = None,
                 now: float = 0.0) -> tuple:
     """Every /plant value (or those in ``names``); returns the (faults, uncertainty) they describe."""
-    from .scenario import fault_from_params, uncertainty_from_params
-    from .sensors import sensor_from_params
     check(PLANT_RULES, flat, names)
     sensor_from_params(flat, joint_names)   # refused even while switched off
     if flat.get("integration_step", 0) > flat.get("control_period", math.inf):
@@ -208,7 +210,6 @@ def check_plant(flat: dict[str, Any], joint_names: list[str], names: Iterable[st
 
 def check_controller(flat: dict[str, Any], n: int, names: Iterable[str] | None = None) -> None:
     """Every /controller value: the rules above, the law's name and every law's gains."""
-    from .laws import LAWS, GainError, gains_for
     check(CONTROLLER_RULES, flat, names)
     law = flat.get("control_law")
     if law not in LAWS:
@@ -222,7 +223,6 @@ def check_controller(flat: dict[str, Any], n: int, names: Iterable[str] | None =
 
 def check_trajectory(flat: dict[str, Any], n: int) -> None:
     """Every /trajectory value: the rules above and the Eq. 45 shape they describe."""
-    from .scenario import trajectory_from_params
     check(TRAJECTORY_RULES, flat)
     if flat["horizon"] < 2 * flat["control_period"]:
         raise ParamError("horizon", flat["horizon"], f">= 2 control periods ({2 * flat['control_period']:g} s)")

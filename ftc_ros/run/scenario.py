@@ -16,16 +16,16 @@ from typing import Any
 import numpy as np
 import yaml
 
+from ..arm.faults import ActuatorFault, FaultError, FaultSet, Signal, joint_index
+from ..arm.model import RobotModel
+from ..arm.plant import Plant
+from ..arm.resources import default_params_file, robot_urdf
+from ..arm.sensors import SensorModel, sensor_from_params
+from ..arm.trajectory import CosineTrajectory
+from ..arm.uncertainty import Uncertainty
 from .events import EventError, ParamEvent, parse_events
-from .faults import ActuatorFault, FaultError, FaultSet, Signal
 from .link import LockstepLink, link_from_params
-from .model import RobotModel
-from .plant import Plant
 from .plant_run import SafeRange
-from .resources import default_params_file, robot_urdf
-from .sensors import SensorModel, sensor_from_params
-from .trajectory import CosineTrajectory
-from .uncertainty import Uncertainty
 
 SIGNAL_KEYS = ("form", "offset", "amplitude", "omega", "phase", "time_origin")
 
@@ -74,15 +74,6 @@ def signal_from_params(flat: dict[str, Any], prefix: str) -> Signal:
         return Signal(**kwargs)
     except FaultError as exc:
         raise FaultError(f"parameters {prefix}.*: {exc}") from None
-
-
-def joint_index(joint: Any, joint_names: list[str]) -> int:
-    """A joint given by URDF name (``joint2``) or 1-based number -> 0-based index."""
-    if isinstance(joint, str) and joint in joint_names:
-        return joint_names.index(joint)
-    if isinstance(joint, (int, np.integer)) and not isinstance(joint, bool) and 1 <= joint <= len(joint_names):
-        return int(joint) - 1
-    raise FaultError(f"unknown fault joint {joint!r}; valid: {', '.join(joint_names)} (or 1..{len(joint_names)})")
 
 
 def fault_from_params(flat: dict[str, Any], joint_names: list[str], now: float = 0.0) -> FaultSet:
@@ -255,7 +246,7 @@ def plant_change(flat: dict[str, Any], names: set[str], model: RobotModel, now: 
     """Check a change of /plant parameters (``flat``: every value after it; ``names``: what changed)
     and build what it describes, raising ValueError with the reason; the plant node and ``simulate``
     both apply it with :meth:`PlantChange.apply`."""
-    from .params import check_plant  # params builds core objects through this module
+    from ..params.rules import check_plant  # params builds core objects through this module
     faults, uncertainty = check_plant(flat, model.joint_names, names, now=now)
     return PlantChange(set(names), faults, uncertainty, saturation_from_params(flat, model),
                        sensor_from_params(flat, model.joint_names) if any(n.startswith("sensor.") for n in names)
@@ -266,8 +257,8 @@ def events_from_params(flat: dict[str, Any], model: RobotModel, node: str | None
     """The scheduled changes of ``events`` (``T:NODE:NAME=VALUE`` strings), checked before the run:
     names, types, and every value against its node's rules as it would be when applied (in time
     order, each on top of the ones before). ``node``: only that node's values (a node checks its own)."""
-    from .node_params import check_events
-    from .params import check_controller
+    from ..params.rules import check_controller
+    from ..params.schema import check_events
     events = parse_events([e for e in flat.get("events", []) or [] if e])
     check_events(events)
     merged = dict(flat)

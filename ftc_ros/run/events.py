@@ -24,7 +24,7 @@ from typing import Any
 
 import yaml
 
-from .timebase import seconds_to_ns
+from ..wire.timebase import seconds_to_ns
 
 EVENT_NODES = ("/plant", "/controller", "/trajectory")
 

@@ -10,6 +10,8 @@ from types import MappingProxyType
 
 import numpy as np
 
+from .paper import paper_differences
+
 PEAK_WINDOW_S = 0.5
 
 
@@ -43,7 +45,7 @@ def tracking_metrics(t: np.ndarray, e: np.ndarray, onset: float | None, joint_na
 class RunSeries:
     """What a run's time series offers, from ``t``, ``q``, ``q_ref``, ``tau_delivered``, ``joint_names``,
     ``law``, ``fault_onset``, ``events``, ``params`` and ``detections``: the names both a simulated run
-    (:class:`~ftc_ros.simulator.SimResult`) and a run read from a bag (:class:`~ftc_ros.bag.reader.BagRun`)
+    (:class:`~ftc_ros.run.simulator.SimResult`) and a run read from a bag (:class:`~ftc_ros.bag.reader.BagRun`)
     give the same quantities."""
 
     events: Sequence[dict] = ()
@@ -75,7 +77,6 @@ class RunSeries:
     def summary(self, source: str) -> dict:
         """One run in the contract's JSON shape, plus the metrics, what changed while it ran, and
         whether it is the paper's scenario (only then is it compared with the printed Table 2)."""
-        from .paper import paper_differences
         duration = float(self.t[-1] - self.t[0])
         events = list(self.events)
         differences = paper_differences(self.law, self.params or {}, duration, events)

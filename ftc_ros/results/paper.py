@@ -39,7 +39,7 @@ def paper_differences(law: str, params: dict, duration_s: float | None = None, e
     ``params``: the run's flat parameters; ``duration_s``: its sampled span; ``events``: changes made
     while it ran (``{"t", "node", "name", "value"}``), each of which makes it another experiment.
     """
-    from .scenario import load_params_file
+    from ..run.scenario import load_params_file
     ref = load_params_file()
     reasons = []
     if law not in TABLE2:

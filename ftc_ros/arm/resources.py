@@ -13,7 +13,7 @@ def share_dir() -> Path:
     Order: the source tree this module sits in (editable install or checkout), then
     ``<sys.prefix>/share/ftc_ros`` (pip), then every ``AMENT_PREFIX_PATH`` entry (colcon).
     """
-    source = Path(__file__).resolve().parent.parent
+    source = Path(__file__).resolve().parents[2]
     candidates = [source, Path(sys.prefix) / "share" / PACKAGE]
     for prefix in os.environ.get("AMENT_PREFIX_PATH", "").split(os.pathsep):
         if prefix:
