@@ -12,18 +12,43 @@ The plant's true state is kept apart: the metrics use the truth.
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
+from ..params.rules import (
+    Param,
+    ParamError,
+    Rule,
+    at_least,
+    boolean,
+    check,
+    integer_at_least,
+    number,
+    probability,
+    rules_of,
+)
 from .faults import joint_index
 
 KEYS = ("enabled", "joint", "onset", "noise_sd", "velocity_noise_sd", "bias", "drift", "stuck", "dropout", "seed")
-DEFAULTS = {"sensor.enabled": False, "sensor.joint": "all", "sensor.onset": 0.0, "sensor.noise_sd": 0.0,
-            "sensor.velocity_noise_sd": 0.0, "sensor.bias": 0.0, "sensor.drift": 0.0, "sensor.stuck": False,
-            "sensor.dropout": 0.0, "sensor.seed": 0}
+_JOINT = Rule("a joint name, its 1-based number, or all",
+              lambda x: isinstance(x, (str, int)) and not isinstance(x, bool), "the joints the encoder model acts on")
+#: ``sensor.*`` of /plant, declared here with the model they configure (folded into the plant's schema).
+PARAMS: dict[str, Param] = {
+    "sensor.enabled": Param(False, boolean("encoder faults and noise on /joint_states as the controller sees it (the "
+                                           "truth on /plant/true_joint_states)")),
+    "sensor.joint": Param("all", _JOINT),
+    "sensor.onset": Param(0.0, number("time from which bias, drift and stuck-at act (noise: always)", "s")),
+    "sensor.noise_sd": Param(0.0, at_least(0.0, "Gaussian noise on q", "rad")),
+    "sensor.velocity_noise_sd": Param(0.0, at_least(0.0, "Gaussian noise on q_dot", "rad/s")),
+    "sensor.bias": Param(0.0, number("constant offset of q", "rad")),
+    "sensor.drift": Param(0.0, number("offset of q growing from the onset", "rad/s")),
+    "sensor.stuck": Param(False, boolean("from the onset, q frozen at its value then (q_dot 0)")),
+    "sensor.dropout": Param(0.0, probability("a sample lost: the controller keeps the last one")),
+    "sensor.seed": Param(0, integer_at_least(0, "seed of the draws (sample k: generator (seed, k))")),
+}
+DEFAULTS = {name: p.default for name, p in PARAMS.items()}
 
 
 @dataclass
@@ -74,16 +99,9 @@ class SensorModel:
 def sensor_from_params(flat: dict[str, Any], joint_names: list[str]) -> SensorModel | None:
     """The model of ``sensor.*`` (None when ``sensor.enabled`` is false); a bad value raises with a
     reason, switched on or not (so that a refused value never waits to be found)."""
-    p = {k: flat.get(f"sensor.{k}", DEFAULTS[f"sensor.{k}"]) for k in KEYS}
-    for key in ("onset", "noise_sd", "velocity_noise_sd", "bias", "drift", "dropout"):
-        v = p[key]
-        if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
-            raise ValueError(f"parameter sensor.{key} = {v!r} is not allowed: it must be a finite number")
-    for key in ("noise_sd", "velocity_noise_sd"):
-        if p[key] < 0:
-            raise ValueError(f"parameter sensor.{key} = {p[key]!r} is not allowed: a standard deviation is >= 0")
-    if not 0.0 <= p["dropout"] <= 1.0:
-        raise ValueError(f"parameter sensor.dropout = {p['dropout']!r} is not allowed: a probability in [0, 1]")
+    given = {name: flat.get(name, p.default) for name, p in PARAMS.items()}
+    check(rules_of(PARAMS), given)
+    p = {name.removeprefix("sensor."): value for name, value in given.items()}
     mask = np.zeros(len(joint_names), bool)
     if p["joint"] == "all":
         mask[:] = True
@@ -91,10 +109,8 @@ def sensor_from_params(flat: dict[str, Any], joint_names: list[str]) -> SensorMo
         try:
             mask[joint_index(p["joint"], joint_names)] = True
         except ValueError:
-            raise ValueError(f"parameter sensor.joint = {p['joint']!r} is not allowed: a joint of {joint_names}, "
-                             "its 1-based number, or all") from None
-    if isinstance(p["seed"], bool) or not isinstance(p["seed"], int) or p["seed"] < 0:
-        raise ValueError(f"parameter sensor.seed = {p['seed']!r} is not allowed: an integer >= 0")
+            raise ParamError("sensor.joint", p["joint"],
+                             f"a joint of {joint_names}, its 1-based number, or all") from None
     if not p["enabled"]:
         return None
     return SensorModel(mask, float(p["onset"]), float(p["noise_sd"]), float(p["velocity_noise_sd"]),

@@ -17,9 +17,19 @@ from typing import Any
 
 import numpy as np
 
+from ..params.rules import Param, at_least, boolean
+
 SOURCES = {"d_hat": "observer", "zeta_hat": "nn"}
-DEFAULTS = {"detection.enabled": True, "detection.observer_threshold": 5.0, "detection.nn_threshold": 2.0,
-            "detection.hold_time": 0.01}
+#: ``detection.*`` of /controller, declared here with the detector (folded into its schema).
+PARAMS: dict[str, Param] = {
+    "detection.enabled": Param(True, boolean("fault detection from the law's estimate, on /controller/diagnostics")),
+    "detection.observer_threshold": Param(5.0, at_least(0.0, "AFTC: |M phi_hat| above this is a fault", "Nm",
+                                                        strict=True)),
+    "detection.nn_threshold": Param(2.0, at_least(0.0, "NN-S-TSMC: |zeta_hat| above this is a fault", "Nm",
+                                                  strict=True)),
+    "detection.hold_time": Param(0.01, at_least(0.0, "for at least this long", "s", hi=3600.0)),
+}
+DEFAULTS = {name: p.default for name, p in PARAMS.items()}
 
 
 class FaultDetector:

@@ -23,8 +23,8 @@ from trajectory_msgs.msg import JointTrajectory
 from ..arm.model import RobotModel
 from ..arm.resources import robot_urdf
 from ..laws import gains_for, law_class
-from ..params.rules import CONTROLLER_RULES, check, check_controller
-from ..params.schema import CONTROLLER_READ_ONLY, controller_defaults, node_params
+from ..params.rules import check
+from ..params.schema import CONTROLLER_READ_ONLY, CONTROLLER_RULES, check_controller, controller_defaults, node_params
 from ..run.controller_run import ControllerRun
 from ..run.scenario import events_from_params
 from ..wire.cdr import CdrError, JointStateView, parse_joint_state, parse_joint_trajectory

@@ -23,8 +23,8 @@ from rclpy.parameter import parameter_value_to_python
 from rclpy.parameter_client import AsyncParameterClient
 from rclpy.serialization import deserialize_message
 
-from ..params.rules import FOXGLOVE_RULES, check
-from ..params.schema import FOXGLOVE_DEFAULTS, node_params
+from ..params.rules import check
+from ..params.schema import FOXGLOVE_DEFAULTS, FOXGLOVE_RULES, node_params
 from ..wire.cdr import header_stamp_ns, parse_joint_state
 from ..wire.tfmsg import TfDeriver, encode_tf, parse_string, schema_for
 from ..wire.topics import DERIVED_TOPICS, LATCHED_TOPICS, RUN_TOPICS

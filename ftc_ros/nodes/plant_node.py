@@ -24,8 +24,8 @@ from rosgraph_msgs.msg import Clock as ClockMsg
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Header
 
-from ..params.rules import PLANT_RULES, check, check_plant
-from ..params.schema import PLANT_READ_ONLY, node_params, plant_defaults
+from ..params.rules import check
+from ..params.schema import PLANT_READ_ONLY, PLANT_RULES, check_plant, node_params, plant_defaults
 from ..run.plant_run import LockstepGate, Phase, PlantRun
 from ..run.scenario import Scenario, plant_change
 from ..wire import jsonio

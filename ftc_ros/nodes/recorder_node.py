@@ -30,8 +30,8 @@ from std_msgs.msg import Header
 from ..arm.trajectory import window_periods
 from ..bag.completeness import Tally, completeness, holes
 from ..bag.writer import BagWriter
-from ..params.rules import RECORDER_RULES, check
-from ..params.schema import RECORDER_DEFAULTS, node_params
+from ..params.rules import check
+from ..params.schema import RECORDER_DEFAULTS, RECORDER_RULES, node_params
 from ..results.provenance import collect, sha256
 from ..wire import jsonio
 from ..wire.cdr import header_stamp_ns, parse_joint_state

@@ -1,81 +1,223 @@
-"""Every node's parameters, without ROS: names, defaults, read-only flags and help text.
+"""Every node's parameters, declared once, without ROS: one table per node.
 
-The nodes declare exactly these; ``ftc-ros simulate``/``experiment`` refuse a ``--set`` of any
-other name (with the closest valid ones); ``<node> --help`` and ``ftc-ros param describe`` print
-them. Defaults come from the packaged ``config/paper.yaml`` (the paper's scenario); a law found
-through the ``ftc_ros.laws`` entry points that the file does not mention gets its gains' own
-defaults.
+Each row is a :class:`~ftc_ros.params.rules.Param`: the default (or :data:`FROM_FILE`, the packaged
+config/paper.yaml's value: the paper's scenario), the rule (meaning, unit, what is allowed) and
+whether it is read-only; whatever is not read-only may change while running, under the same rule.
+From these tables come: the nodes' declarations (type from the default, description, read-only),
+``<node> --help`` and ``ftc-ros param describe``, the checks at start-up and on ``ros2 param set``
+(:func:`check_plant`, :func:`check_controller`, :func:`check_trajectory`, and the rules of the
+recorder, the live view and the link), the names ``--set``, ``--event`` and study files may use,
+and their types. Parameters owned by a model are declared next to it and folded in here: the
+encoders' ``sensor.*`` (:mod:`ftc_ros.arm.sensors`), the link's ``link.*``
+(:mod:`ftc_ros.run.link`), ``detection.*`` (:mod:`ftc_ros.laws.detection`) and each law's gains
+(its dataclass, :mod:`ftc_ros.laws.base`; a law found through the ``ftc_ros.laws`` entry points
+that the file does not mention gets its gains' own defaults). Every refusal is one
+:class:`~ftc_ros.params.rules.ParamError`.
 """
 
 from __future__ import annotations
 
 import dataclasses
 import difflib
+import math
 from collections.abc import Callable, Iterable
 from dataclasses import dataclass
 from typing import Any
 
-from ..arm.sensors import DEFAULTS as SENSOR_DEFAULTS
-from ..laws import LAWS, law_class
-from ..laws.detection import DEFAULTS as DETECTION_DEFAULTS
+from ..arm.sensors import PARAMS as SENSOR_PARAMS
+from ..arm.sensors import sensor_from_params
+from ..laws import LAWS, GainError, gains_for, law_class
+from ..laws.detection import PARAMS as DETECTION_PARAMS
 from ..run.events import EventError
-from ..run.link import DEFAULTS as LINK_DEFAULTS
+from ..run.link import PARAMS as LINK_PARAMS
 from ..run.plant_run import SafeRange
-from ..run.scenario import load_params_file
+from ..run.scenario import fault_from_params, load_params_file, trajectory_from_params, uncertainty_from_params
 from ..wire.topics import RUN_TOPICS
-from .rules import CONTROLLER_RULES, FOXGLOVE_RULES, PLANT_RULES, RECORDER_RULES, TRAJECTORY_RULES, Rule
+from .rules import (
+    FROM_FILE,
+    Param,
+    ParamError,
+    Rule,
+    at_least,
+    boolean,
+    check,
+    choice,
+    described,
+    existing_file_or_empty,
+    finite_vector,
+    integer_at_least,
+    integer_in,
+    rules_of,
+    seconds_in,
+    strings,
+    text,
+    topic_list,
+)
 
-PLANT_EXTRA = {
-    "mode": "lockstep",
-    "robot_description_file": "",
-    "command_timeout": 0.05,
-    "wait_for_subscribers": 0,
-    "republish_period": 0.2,
-    "clock_period": 0.01,
-    "thread_priority": 50,
-    "realtime_policy": "slip",
-    "summary_file": "",
-    "safety.position_margin": SafeRange.POSITION_MARGIN,
-    "safety.velocity_factor": SafeRange.VELOCITY_FACTOR,
-    "wait_for_recorder": True,
-    "recorder_lead": 200,
-    "max_real_time_factor": 0.0,
-    "fault.onset_mode": "absolute",
-    "actuator.saturate": False,
-    "actuator.effort_limits": [0.0],
-    **SENSOR_DEFAULTS,
-    "events": [""],
+# ----- shared rows ---------------------------------------------------------------------------------
+PRIORITY = integer_in(0, 99, "SCHED_FIFO priority of the process in realtime runs (as ros2_control's); a lockstep run "
+                             "takes normal priority; 0 = normal scheduling")
+URDF = Param("", existing_file_or_empty("URDF of the arm"), read_only=True)
+EVENTS = Param([""], described("a list of T:NODE:NAME=VALUE strings",
+                               "changes scheduled at sim times (--event): the node applies its own at the first "
+                               "control period whose time is >= T"), read_only=True)
+
+_SIGNAL = {
+    "form": ("sine or constant", "value(t) = offset + amplitude sin(omega (t - t0) + phase), or offset", ""),
+    "offset": ("a finite number", "offset of the signal", ""),
+    "amplitude": ("a finite number", "amplitude of the signal", ""),
+    "omega": ("a finite number", "angular frequency of the signal", "rad/s"),
+    "phase": ("a finite number", "phase of the signal", "rad"),
+    "time_origin": ("absolute or onset", "t0 of the signal: 0 (absolute) or the fault's onset", ""),
 }
-PLANT_READ_ONLY = ("mode", "control_period", "integration_step", "initial_positions", "robot_description_file",
-                   "summary_file", "thread_priority", "realtime_policy", "wait_for_recorder", "recorder_lead",
-                   "events")
-CONTROLLER_EXTRA = {"robot_description_file": "", "switch_blend_time": 0.1, "publish_signals": True,
-                    "signal_decimation": 10, "max_effort": 1.0e6, "thread_priority": 50, **DETECTION_DEFAULTS,
-                    "events": [""]}
-CONTROLLER_READ_ONLY = ("control_period", "robot_description_file", "thread_priority", "events")
-TRAJECTORY_EXTRA = {"horizon": 0.2, "robot_description_file": "", "events": [""]}
-RECORDER_DEFAULTS = {"output": "", "topics": list(RUN_TOPICS), "metadata_file": "",
-                     "parameter_nodes": ["/plant", "/controller", "/trajectory"], "ready_file": "",
-                     "ready_topics": [""], "chunk_size": 128 * 1024, "batch_period": 0.05, "flush_period": 0.5,
-                     "queue_depth": 5000}
-FOXGLOVE_DEFAULTS = {"port": 8765, "host": "127.0.0.1", "topics": list(RUN_TOPICS),
-                     "parameter_nodes": ["/plant", "/controller"], "drain_period": 0.02, "queue_depth": 2000,
-                     "backlog": 1024}
+#: The actuator fault (Eq. 2, 55) and the uncertainty (Eq. 46): checked by building them.
+FAULT: dict[str, Param] = {
+    "fault.enabled": Param(FROM_FILE, described("true or false", "the actuator fault of Eq. 2 on or off")),
+    "fault.joint": Param(FROM_FILE, described("a joint name of the URDF (joint2) or its 1-based number",
+                                              "the faulty joint")),
+    "fault.onset": Param(FROM_FILE, described("a finite number", "time t_f from which the fault acts (Eq. 55)", "s")),
+    **{f"fault.{part}.{key}": Param(FROM_FILE, described(allowed, f"{what}: {doc}", unit))
+       for part, what in (("rho", "loss of effectiveness rho(t) of Eq. 2, < 1"), ("bias", "bias f(t) of Eq. 2 [Nm]"))
+       for key, (allowed, doc, unit) in _SIGNAL.items()},
+    "uncertainty.enabled": Param(FROM_FILE, described("true or false", "the uncertainty Xi of Eq. 46 on or off")),
+    "uncertainty.coulomb": Param(FROM_FILE, described("a list of finite numbers, one per joint",
+                                                      "Coulomb friction of Eq. 46: Xi_i += coulomb_i sgn(q_i)", "Nm")),
+    "uncertainty.viscous": Param(FROM_FILE, described("a list of finite numbers, one per joint",
+                                                      "viscous friction of Eq. 46: Xi_i += viscous_i q_dot_i",
+                                                      "Nm s/rad")),
+}
+
+# ----- /plant ---------------------------------------------------------------------------------------
+PLANT: dict[str, Param] = {
+    "control_period": Param(FROM_FILE, at_least(0.0, "control period: the command is held over it", "s", strict=True),
+                            read_only=True),
+    "integration_step": Param(FROM_FILE, at_least(0.0, "RK4 step", "s", strict=True), read_only=True),
+    "duration": Param(FROM_FILE, at_least(0.0, "sim time after which the node exits with code 0; 0 = run until "
+                                               "stopped", "s")),
+    "initial_positions": Param(FROM_FILE, finite_vector("q(0)", "rad"), read_only=True),
+    **FAULT,
+    "mode": Param("lockstep", choice(("lockstep", "realtime"), "lockstep: one period per answered state; realtime: "
+                                                               "wall clock"), read_only=True),
+    "robot_description_file": URDF,
+    "command_timeout": Param(0.05, at_least(0.0, "realtime: brake when no command arrived for this long", "s",
+                                            strict=True, hi=3600.0)),
+    "wait_for_subscribers": Param(0, integer_at_least(0, "start only when /joint_states has this many subscribers")),
+    "republish_period": Param(0.2, at_least(0.01, "lockstep: wall time after which an unanswered state is re-sent "
+                                                  "and the stall reported", "s", hi=3600.0)),
+    "clock_period": Param(0.01, at_least(0.0, "sim time between /clock messages; 0 = every control period", "s",
+                                         hi=3600.0)),
+    "thread_priority": Param(50, PRIORITY, read_only=True),
+    "realtime_policy": Param("slip", choice(("slip", "catch_up"),
+                                            "realtime, after a stall of the plant itself: slip = step one period and "
+                                            "let sim time fall behind the wall clock; catch_up = integrate every "
+                                            "missed period under the held command"), read_only=True),
+    "summary_file": Param("", text("write the run summary (JSON) here, every wall second and at the end; empty: "
+                                   "none"), read_only=True),
+    "safety.position_margin": Param(SafeRange.POSITION_MARGIN, at_least(
+        0.0, "brake when a joint passes its URDF limit by more than this", "rad", strict=True)),
+    "safety.velocity_factor": Param(SafeRange.VELOCITY_FACTOR, at_least(
+        1.0, "brake when a joint's speed exceeds this times its URDF limit")),
+    "wait_for_recorder": Param(True, boolean("lockstep: do not run more than recorder_lead periods ahead of a "
+                                             "recorder on the graph (/recorder/progress): every message of the run "
+                                             "is in the bag"), read_only=True),
+    "recorder_lead": Param(200, integer_in(1, 1000, "lockstep: periods the plant may run ahead of the recorder"),
+                           read_only=True),
+    "max_real_time_factor": Param(0.0, at_least(0.0, "lockstep: sim time advances at most this many times wall "
+                                                     "time (like Gazebo's real-time factor); 0 = as fast as possible",
+                                                hi=1e6)),
+    "fault.onset_mode": Param("absolute", choice(("absolute", "relative"),
+                                                 "absolute: onset = fault.onset; relative: onset = now + fault.onset, "
+                                                 "when set")),
+    "actuator.saturate": Param(False, boolean("saturate the delivered torque at actuator.effort_limits")),
+    "actuator.effort_limits": Param([0.0], Rule(
+        "a list of numbers in [0, 1e9] (one per joint, or one for all; 0: the URDF's limit)",
+        lambda x: isinstance(x, (list, tuple)) and len(x) > 0 and all(
+            isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v) and 0 <= v <= 1e9
+            for v in x), "effort limit per joint", "Nm")),
+    **SENSOR_PARAMS,
+    "events": EVENTS,
+}
+
+# ----- /controller (the laws' gains are added from their dataclasses: controller_table) -----------
+CONTROLLER: dict[str, Param] = {
+    "control_period": Param(FROM_FILE, at_least(0.0, "control period the law is designed for", "s", strict=True),
+                            read_only=True),
+    "robot_description_file": URDF,
+    "switch_blend_time": Param(0.1, at_least(0.0, "on a law switch, the torque is blended from the old to the new "
+                                                  "law over this time", "s", hi=3600.0)),
+    "publish_signals": Param(True, boolean("publish the law's internal signals on /controller/...")),
+    "signal_decimation": Param(10, integer_at_least(1, "publish the signals every N-th step (10: 100 Hz at 1 ms)")),
+    "max_effort": Param(1.0e6, at_least(0.0, "refuse the law's own output beyond this |torque| (and any non-finite "
+                                             "one): publish nothing, say so", "Nm", strict=True)),
+    "thread_priority": Param(50, PRIORITY, read_only=True),
+    **DETECTION_PARAMS,
+    "events": EVENTS,
+}
+
+# ----- /trajectory ----------------------------------------------------------------------------------
+TRAJECTORY: dict[str, Param] = {
+    "control_period": Param(FROM_FILE, at_least(0.0, "spacing of the reference samples", "s", strict=True),
+                            read_only=True),
+    "trajectory.amplitude": Param(FROM_FILE, described("a list of finite numbers, one per joint",
+                                                       "A of Eq. 45 per joint", "rad"), read_only=True),
+    "trajectory.omega": Param(FROM_FILE, described("a finite number", "omega of Eq. 45", "rad/s"), read_only=True),
+    "trajectory.offset": Param(FROM_FILE, described("a list of finite numbers, one per joint",
+                                                    "c of Eq. 45 per joint", "rad"), read_only=True),
+    "horizon": Param(0.2, at_least(0.0, "seconds of reference in each /reference message", "s", strict=True),
+                     read_only=True),
+    "robot_description_file": URDF,
+    "events": EVENTS,
+}
+
+# ----- /link, /recorder, /foxglove ------------------------------------------------------------------
+LINK: dict[str, Param] = {"control_period": Param(FROM_FILE, at_least(0.0, "control period", "s", strict=True),
+                                                  read_only=True), **LINK_PARAMS}
+
+RECORDER: dict[str, Param] = {
+    "output": Param("", text("bag directory (default bag_<date>_<time>)"), read_only=True),
+    "topics": Param(list(RUN_TOPICS), topic_list("topics to record"), read_only=True),
+    "metadata_file": Param("", text("YAML of extra run metadata to store (empty: none)"), read_only=True),
+    "parameter_nodes": Param(["/plant", "/controller", "/trajectory"],
+                             strings("nodes whose parameters are stored in the bag"), read_only=True),
+    "ready_file": Param("", text("written (a line per topic, then `node NAME` per node on the graph) once this "
+                                 "recorder has seen a publisher of every ready_topics topic for 1 s: a launcher "
+                                 "starts the plant after it, so that no sample is lost to discovery (empty: none)"),
+                        read_only=True),
+    "ready_topics": Param([""], strings("topics whose publishers must be seen before ready_file is written"),
+                          read_only=True),
+    "chunk_size": Param(128 * 1024, integer_at_least(1024, "bytes of messages per MCAP chunk"), read_only=True),
+    "batch_period": Param(0.05, seconds_in(0.0, 10.0, "wall s between drains of the queues"), read_only=True),
+    "flush_period": Param(0.5, seconds_in(0.0, 10.0, "wall s between writes of the chunk in progress to disk (what "
+                                                     "a kill may lose)"), read_only=True),
+    "queue_depth": Param(5000, integer_at_least(1, "messages each topic's reliable queue holds between drains"),
+                         read_only=True),
+}
+
+FOXGLOVE: dict[str, Param] = {
+    "port": Param(8765, integer_in(0, 65535, "WebSocket port (foxglove_bridge's default 8765; 0: any free port, "
+                                             "logged)"), read_only=True),
+    "host": Param("127.0.0.1", text("address to listen on (127.0.0.1: this machine only; 0.0.0.0: the network)"),
+                  read_only=True),
+    "topics": Param(list(RUN_TOPICS), topic_list("topics to serve (besides the derived /tf and /tf_static)"),
+                    read_only=True),
+    "parameter_nodes": Param(["/plant", "/controller"],
+                             strings("nodes whose parameters Foxglove's Parameters panel lists and sets"),
+                             read_only=True),
+    "drain_period": Param(0.02, seconds_in(0.0, 10.0, "wall s between drains of the subscriptions"), read_only=True),
+    "queue_depth": Param(2000, integer_at_least(1, "messages each subscription holds between drains"),
+                         read_only=True),
+    "backlog": Param(1024, integer_at_least(1, "messages buffered per client; a slow client loses its oldest, the "
+                                               "graph never waits"), read_only=True),
+}
+
 #: Parameters every rclpy node has; a ``--set`` of them is passed on, not refused.
 ROS_BUILTIN = ("use_sim_time",)
 
-
-def packaged_defaults(prefixes: Iterable[str] = (), names: Iterable[str] = ()) -> dict[str, Any]:
-    """Defaults from the packaged config/paper.yaml: keys under ``prefixes`` plus ``names``."""
-    flat = load_params_file()
-    prefixes, names = tuple(prefixes), set(names)
-    return {k: v for k, v in flat.items() if k in names or any(k.startswith(p + ".") for p in prefixes)}
-
-
-def plant_defaults() -> dict[str, Any]:
-    base = packaged_defaults(prefixes=("fault", "uncertainty"),
-                             names=("control_period", "integration_step", "duration", "initial_positions"))
-    return {**base, **PLANT_EXTRA}
+PLANT_RULES, TRAJECTORY_RULES, CONTROLLER_RULES = rules_of(PLANT), rules_of(TRAJECTORY), rules_of(CONTROLLER)
+RECORDER_RULES, FOXGLOVE_RULES = rules_of(RECORDER), rules_of(FOXGLOVE)
+RECORDER_DEFAULTS = {name: p.default for name, p in RECORDER.items()}
+FOXGLOVE_DEFAULTS = {name: p.default for name, p in FOXGLOVE.items()}
+CONTROLLER_EXTRA = {name: p.default for name, p in CONTROLLER.items() if p.default != FROM_FILE}
 
 
 def law_defaults(name: str) -> dict[str, Any]:
@@ -87,88 +229,67 @@ def law_defaults(name: str) -> dict[str, Any]:
     return out
 
 
-def controller_defaults() -> dict[str, Any]:
-    packaged = packaged_defaults(prefixes=tuple(LAWS), names=("control_law", "control_period"))
-    gains = {}
-    for law in LAWS:   # the packaged values (in the file's order), then the law's own defaults
-        own = law_defaults(law)
-        gains.update({k: v for k, v in packaged.items() if k in own})
-        gains.update({k: v for k, v in own.items() if k not in gains})
-    return {"control_law": packaged["control_law"], "control_period": packaged["control_period"], **gains,
-            **CONTROLLER_EXTRA}
 
 
-def trajectory_defaults() -> dict[str, Any]:
-    return {**packaged_defaults(prefixes=("trajectory",), names=("control_period",)), **TRAJECTORY_EXTRA}
+def controller_table() -> dict[str, Param]:
+    """/controller's table: ``control_law``, every registered law's gains (the packaged values, in
+    the file's order, then the law's own defaults), then :data:`CONTROLLER`."""
+    packaged = load_params_file()
+    law = Param(FROM_FILE, Rule("one of " + ", ".join(LAWS), lambda x: x in LAWS,
+                                "the active control law (changeable at run time)"))
+    gains: dict[str, Param] = {}
+    for name in LAWS:
+        own = law_defaults(name)
+        keys = [k for k in packaged if k in own] + [k for k in own if k not in packaged]
+        for key in keys:
+            rule = _gain_rule(key) or described("", "")
+            gains[key] = Param(packaged[key] if key in packaged else own[key], rule)
+    return {"control_law": law, "control_period": CONTROLLER["control_period"], **gains,
+            **{k: v for k, v in CONTROLLER.items() if k != "control_period"}}
 
 
-# What the fault, uncertainty and trajectory parameters mean. Their values are checked by building
-# the core objects they describe (scenario.py), so these rules only carry the words.
-_ANY = lambda _x: True  # noqa: E731
-_SIGNAL_DOCS = {
-    "form": ("sine or constant", "value(t) = offset + amplitude sin(omega (t - t0) + phase), or offset", ""),
-    "offset": ("a finite number", "offset of the signal", ""),
-    "amplitude": ("a finite number", "amplitude of the signal", ""),
-    "omega": ("a finite number", "angular frequency of the signal", "rad/s"),
-    "phase": ("a finite number", "phase of the signal", "rad"),
-    "time_origin": ("absolute or onset", "t0 of the signal: 0 (absolute) or the fault's onset", ""),
-}
-DESCRIBED: dict[str, Rule] = {
-    "duration": PLANT_RULES["duration"],
-    "fault.enabled": Rule("true or false", _ANY, "the actuator fault of Eq. 2 on or off"),
-    "fault.joint": Rule("a joint name of the URDF (joint2) or its 1-based number", _ANY, "the faulty joint"),
-    "fault.onset": Rule("a finite number", _ANY, "time t_f from which the fault acts (Eq. 55)", "s"),
-    "uncertainty.enabled": Rule("true or false", _ANY, "the uncertainty Xi of Eq. 46 on or off"),
-    "uncertainty.coulomb": Rule("a list of finite numbers, one per joint", _ANY,
-                                "Coulomb friction of Eq. 46: Xi_i += coulomb_i sgn(q_i)", "Nm"),
-    "uncertainty.viscous": Rule("a list of finite numbers, one per joint", _ANY,
-                                "viscous friction of Eq. 46: Xi_i += viscous_i q_dot_i", "Nm s/rad"),
-    "trajectory.amplitude": Rule("a list of finite numbers, one per joint", _ANY, "A of Eq. 45 per joint", "rad"),
-    "trajectory.omega": Rule("a finite number", _ANY, "omega of Eq. 45", "rad/s"),
-    "trajectory.offset": Rule("a list of finite numbers, one per joint", _ANY, "c of Eq. 45 per joint", "rad"),
-}
-DESCRIBED["events"] = Rule("a list of T:NODE:NAME=VALUE strings", _ANY,
-                           "changes scheduled at sim times (--event): the node applies its own at the first control "
-                           "period whose time is >= T")
-DESCRIBED.update({
-    "sensor.enabled": Rule("true or false", _ANY, "encoder faults and noise on /joint_states as the controller sees "
-                                                  "it (the truth on /plant/true_joint_states)"),
-    "sensor.joint": Rule("a joint name, its 1-based number, or all", _ANY, "the joints the encoder model acts on"),
-    "sensor.onset": Rule("a finite number", _ANY, "time from which bias, drift and stuck-at act (noise: always)", "s"),
-    "sensor.noise_sd": Rule("a finite number >= 0", _ANY, "Gaussian noise on q", "rad"),
-    "sensor.velocity_noise_sd": Rule("a finite number >= 0", _ANY, "Gaussian noise on q_dot", "rad/s"),
-    "sensor.bias": Rule("a finite number", _ANY, "constant offset of q", "rad"),
-    "sensor.drift": Rule("a finite number", _ANY, "offset of q growing from the onset", "rad/s"),
-    "sensor.stuck": Rule("true or false", _ANY, "from the onset, q frozen at its value then (q_dot 0)"),
-    "sensor.dropout": Rule("a probability in [0, 1]", _ANY, "a sample lost: the controller keeps the last one"),
-    "sensor.seed": Rule("an integer >= 0", _ANY, "seed of the draws (sample k: generator (seed, k))"),
-})
-for _part, _what in (("rho", "loss of effectiveness rho(t) of Eq. 2, < 1"), ("bias", "bias f(t) of Eq. 2 [Nm]")):
-    for _key, (_allowed, _doc, _unit) in _SIGNAL_DOCS.items():
-        DESCRIBED[f"fault.{_part}.{_key}"] = Rule(_allowed, _ANY, f"{_what}: {_doc}", _unit)
+def resolve_defaults(table: dict[str, Param]) -> dict[str, Any]:
+    """``{name: default}`` of a table, :data:`FROM_FILE` read from the packaged config/paper.yaml."""
+    packaged = None
+    out = {}
+    for name, p in table.items():
+        if p.default == FROM_FILE:
+            packaged = load_params_file() if packaged is None else packaged
+            out[name] = packaged[name]
+        else:
+            out[name] = p.default
+    return out
 
 
 @dataclass(frozen=True)
 class NodeParams:
-    """One node's parameters: ``defaults()``, the read-only names and the rules that describe them."""
+    """One node's declared parameters (``table()``): its defaults, read-only names, rules and help."""
 
     node: str
-    defaults: Callable[[], dict[str, Any]]
-    read_only: tuple[str, ...]
-    rules: dict[str, Rule]
+    table: Callable[[], dict[str, Param]]
+
+    def defaults(self) -> dict[str, Any]:
+        """Every parameter's default, in declaration order."""
+        return resolve_defaults(self.table())
+
+    @property
+    def read_only(self) -> tuple[str, ...]:
+        return tuple(name for name, p in self.table().items() if p.read_only)
+
+    @property
+    def rules(self) -> dict[str, Rule]:
+        return rules_of(self.table())
 
     def describe(self, name: str, defaults: dict[str, Any] | None = None) -> dict[str, Any]:
         """Like ``ros2 param describe``: type, default, read-only, meaning, unit and what is allowed
         (``defaults``: this node's, when the caller has them already)."""
-        defaults = self.defaults() if defaults is None else defaults
-        if name not in defaults:
-            raise ValueError(unknown_message(name, defaults, f"/{self.node}"))
-        rule = self.rules.get(name) or DESCRIBED.get(name) or _gain_rule(name)
-        value = defaults[name]
+        table = self.table()
+        defaults = resolve_defaults(table) if defaults is None else defaults
+        if name not in table:
+            raise ValueError(unknown_message(name, table, f"/{self.node}"))
+        p, value = table[name], defaults[name]
         return {"node": f"/{self.node}", "name": name, "type": _type_name(value), "default": value,
-                "read_only": name in self.read_only or self.read_only == ("*",),
-                "doc": rule.doc if rule else "", "unit": rule.unit if rule else "",
-                "allowed": rule.allowed if rule else ""}
+                "read_only": p.read_only, "doc": p.rule.doc, "unit": p.rule.unit, "allowed": p.rule.allowed}
 
     def docs(self) -> dict[str, str]:
         """One help line per parameter: meaning [unit]; allowed; read-only."""
@@ -179,6 +300,97 @@ class NodeParams:
             ro = "; read-only" if d["read_only"] else ""
             out[name] = f"{d['doc']}{unit}; {d['allowed']}{ro}".strip("; ")
         return out
+
+
+NODES: dict[str, NodeParams] = {
+    "plant": NodeParams("plant", lambda: PLANT),
+    "controller": NodeParams("controller", controller_table),
+    "trajectory": NodeParams("trajectory", lambda: TRAJECTORY),
+    "link": NodeParams("link", lambda: LINK),
+    "recorder": NodeParams("recorder", lambda: RECORDER),
+    "foxglove": NodeParams("foxglove", lambda: FOXGLOVE),
+}
+
+
+def node_params(node: str) -> NodeParams:
+    """The parameters of ``/plant``, ``/controller``, ``/trajectory``, ``/link``, ``/recorder`` or
+    ``/foxglove`` (with or without the slash)."""
+    name = node.strip("/")
+    if name not in NODES:
+        raise ValueError(f"no parameters known for node {node!r}; nodes: /plant, /controller, /trajectory, /link, "
+                         "/recorder, /foxglove")
+    return NODES[name]
+
+
+def plant_defaults() -> dict[str, Any]:
+    return NODES["plant"].defaults()
+
+
+def controller_defaults() -> dict[str, Any]:
+    return NODES["controller"].defaults()
+
+
+def trajectory_defaults() -> dict[str, Any]:
+    return NODES["trajectory"].defaults()
+
+
+def link_defaults() -> dict[str, Any]:
+    return NODES["link"].defaults()
+
+
+PLANT_READ_ONLY = NODES["plant"].read_only
+CONTROLLER_READ_ONLY = tuple(name for name, p in CONTROLLER.items() if p.read_only)
+
+
+# ----- the checks -----------------------------------------------------------------------------------
+def check_plant(flat: dict[str, Any], joint_names: list[str], names: Iterable[str] | None = None,
+                now: float = 0.0) -> tuple:
+    """Every /plant value (or those in ``names``); returns the (faults, uncertainty) they describe."""
+    check(PLANT_RULES, flat, names)
+    sensor_from_params(flat, joint_names)   # refused even while switched off
+    if flat.get("integration_step", 0) > flat.get("control_period", math.inf):
+        raise ParamError("integration_step", flat["integration_step"], "<= control_period")
+    if "initial_positions" in flat and len(flat["initial_positions"]) != len(joint_names):
+        raise ParamError("initial_positions", flat["initial_positions"], f"{len(joint_names)} values, one per joint")
+    return fault_from_params(flat, joint_names, now=now), uncertainty_from_params(flat, len(joint_names))
+
+
+def check_controller(flat: dict[str, Any], n: int, names: Iterable[str] | None = None) -> None:
+    """Every /controller value: the rules above, the law's name and every law's gains."""
+    check(CONTROLLER_RULES, flat, names)
+    law = flat.get("control_law")
+    if law not in LAWS:
+        raise ParamError("control_law", law, f"a known control law; valid laws: {', '.join(LAWS)}")
+    for name in LAWS:   # inactive laws too: a bad gain is refused when it is set, not when it is used
+        try:
+            gains_for(name, flat, n)
+        except GainError as exc:
+            raise ValueError(f"refused: {exc}") from None
+
+
+def check_trajectory(flat: dict[str, Any], n: int) -> None:
+    """Every /trajectory value: the rules above and the Eq. 45 shape they describe."""
+    check(TRAJECTORY_RULES, flat)
+    if flat["horizon"] < 2 * flat["control_period"]:
+        raise ParamError("horizon", flat["horizon"], f">= 2 control periods ({2 * flat['control_period']:g} s)")
+    trajectory_from_params(flat, n)
+
+
+# ----- names and types ------------------------------------------------------------------------------
+def known_parameters() -> set[str]:
+    """Every name a ``--set`` may give: the parameters of /plant, /controller, /trajectory and /link."""
+    names = set(ROS_BUILTIN)
+    for node in ("plant", "controller", "trajectory", "link"):
+        names.update(NODES[node].table())
+    return names
+
+
+def all_defaults() -> dict[str, Any]:
+    """Every node's defaults in one dict (a name two nodes share has one type)."""
+    out: dict[str, Any] = {}
+    for node in ("link", "trajectory", "controller", "plant"):
+        out.update(NODES[node].defaults())
+    return out
 
 
 def _type_name(value: Any) -> str:
@@ -208,62 +420,8 @@ def _gain_rule(name: str) -> Rule | None:
                      "unit_halfopen": "in [0, 1)", "order": "an integer in 1..12",
                      "choice": "one of " + ", ".join(meta.get("choices", ()))}.get(rule, rule)
             shape = "per joint (a list, or one value for every joint)" if meta.get("vector") else "a scalar"
-            return Rule(f"{shape}, {words}", _ANY, f"{law}: {meta.get('doc', '')}")
+            return described(f"{shape}, {words}", f"{law}: {meta.get('doc', '')}")
     return None
-
-
-def _controller_rules() -> dict[str, Rule]:
-    law = Rule("one of " + ", ".join(LAWS), _ANY, "the active control law (changeable at run time)")
-    return {**CONTROLLER_RULES, "control_law": law}
-
-
-def link_defaults() -> dict[str, Any]:
-    return {**packaged_defaults(names=("control_period",)), **LINK_DEFAULTS}
-
-
-DESCRIBED.update({
-    "link.mode": Rule("lockstep or realtime", _ANY, "lockstep: delays in control periods (deterministic); realtime: "
-                                                    "in seconds, with jitter, duplication and reordering"),
-    "link.state_delay_periods": Rule("an integer in 0..10000", _ANY, "lockstep: the controller sees state k - this"),
-    "link.command_delay_periods": Rule("an integer in 0..10000", _ANY, "lockstep: the plant applies command k - this"),
-    "link.state_drop": Rule("a probability in [0, 1]", _ANY, "a state lost (the controller keeps the last)"),
-    "link.command_drop": Rule("a probability in [0, 1]", _ANY, "a command lost (the plant keeps the last)"),
-    "link.seed": Rule("an integer in 0..10000", _ANY, "seed of the link's draws"),
-    "link.state_delay": Rule("a delay in [0, 10]", _ANY, "realtime: delay of /joint_states", "s"),
-    "link.command_delay": Rule("a delay in [0, 10]", _ANY, "realtime: delay of /joint_commands", "s"),
-    "link.jitter": Rule("a delay in [0, 10]", _ANY, "realtime: extra uniform delay in [0, jitter]", "s"),
-    "link.duplicate": Rule("a probability in [0, 1]", _ANY, "realtime: a message sent twice"),
-    "link.reorder": Rule("a probability in [0, 1]", _ANY, "realtime: a message swapped with the next"),
-})
-
-NODES: dict[str, NodeParams] = {
-    "plant": NodeParams("plant", plant_defaults, PLANT_READ_ONLY, PLANT_RULES),
-    "trajectory": NodeParams("trajectory", trajectory_defaults, ("*",), TRAJECTORY_RULES),
-    "link": NodeParams("link", link_defaults, ("control_period", "link.mode"), {}),
-    "recorder": NodeParams("recorder", lambda: dict(RECORDER_DEFAULTS), ("*",), RECORDER_RULES),
-    "foxglove": NodeParams("foxglove", lambda: dict(FOXGLOVE_DEFAULTS), ("*",), FOXGLOVE_RULES),
-}
-
-
-def node_params(node: str) -> NodeParams:
-    """The parameters of ``/plant``, ``/controller``, ``/trajectory``, ``/link``, ``/recorder`` or
-    ``/foxglove`` (with or without the slash): one table per node, from which the nodes declare, check
-    and describe them."""
-    name = node.strip("/")
-    if name == "controller":
-        return NodeParams("controller", controller_defaults, CONTROLLER_READ_ONLY, _controller_rules())
-    if name not in NODES:
-        raise ValueError(f"no parameters known for node {node!r}; nodes: /plant, /controller, /trajectory, /link, "
-                         "/recorder, /foxglove")
-    return NODES[name]
-
-
-def known_parameters() -> set[str]:
-    """Every name a ``--set`` may give: the parameters of /plant, /controller and /trajectory."""
-    names = set(ROS_BUILTIN)
-    for node in ("plant", "controller", "trajectory", "link"):
-        names.update(node_params(node).defaults())
-    return names
 
 
 def unknown_message(name: str, known: Iterable[str], where: str = "ftc_ros") -> str:
@@ -313,15 +471,7 @@ def check_type(name: str, value: Any, default: Any) -> None:
         kind = _type_name(default)
         words = _KIND_WORDS.get(kind, f"a list of {kind.removesuffix(' array')} values" if kind.endswith(" array")
                                 else kind)
-        raise ValueError(f"parameter {name} = {value!r} is not allowed: {name} must be {words}")
-
-
-def all_defaults() -> dict[str, Any]:
-    """Every node's defaults in one dict (a name two nodes share has one type)."""
-    out: dict[str, Any] = {}
-    for node in ("link", "trajectory", "controller", "plant"):
-        out.update(node_params(node).defaults())
-    return out
+        raise ParamError(name, value, words)
 
 
 def check_events(events) -> None:

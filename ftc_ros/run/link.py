@@ -20,39 +20,38 @@ from __future__ import annotations
 
 import heapq
 import itertools
-import math
 import time
 from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
-DEFAULTS = {"link.mode": "lockstep", "link.state_delay_periods": 0, "link.command_delay_periods": 0,
-            "link.state_drop": 0.0, "link.command_drop": 0.0, "link.seed": 0,
-            "link.state_delay": 0.0, "link.command_delay": 0.0, "link.jitter": 0.0, "link.duplicate": 0.0,
-            "link.reorder": 0.0}
-PROBABILITIES = ("link.state_drop", "link.command_drop", "link.duplicate", "link.reorder")
-SECONDS = ("link.state_delay", "link.command_delay", "link.jitter")
-PERIODS = ("link.state_delay_periods", "link.command_delay_periods")
+from ..params.rules import Param, check, choice, integer_in, number_in, probability, rules_of
+
+_PERIODS = "an integer in 0..10000"
+#: The /link node's ``link.*``, declared here with the link they configure (folded into its schema).
+PARAMS: dict[str, Param] = {
+    "link.mode": Param("lockstep", choice(("lockstep", "realtime"), "lockstep: delays in control periods "
+                                          "(deterministic); realtime: in seconds, with jitter, duplication and "
+                                          "reordering"), read_only=True),
+    "link.state_delay_periods": Param(0, integer_in(0, 10_000, "lockstep: the controller sees state k - this")),
+    "link.command_delay_periods": Param(0, integer_in(0, 10_000, "lockstep: the plant applies command k - this")),
+    "link.state_drop": Param(0.0, probability("a state lost (the controller keeps the last)")),
+    "link.command_drop": Param(0.0, probability("a command lost (the plant keeps the last)")),
+    "link.seed": Param(0, integer_in(0, 10_000, "seed of the link's draws")),
+    "link.state_delay": Param(0.0, number_in(0.0, 10.0, "realtime: delay of /joint_states", "s", "a delay")),
+    "link.command_delay": Param(0.0, number_in(0.0, 10.0, "realtime: delay of /joint_commands", "s", "a delay")),
+    "link.jitter": Param(0.0, number_in(0.0, 10.0, "realtime: extra uniform delay in [0, jitter]", "s", "a delay")),
+    "link.duplicate": Param(0.0, probability("realtime: a message sent twice")),
+    "link.reorder": Param(0.0, probability("realtime: a message swapped with the next")),
+}
+DEFAULTS = {name: p.default for name, p in PARAMS.items()}
 
 
 def check_link(flat: dict[str, Any]) -> dict[str, Any]:
-    """The ``link.*`` values, or ValueError naming the one that is not allowed and why."""
+    """The ``link.*`` values (defaults where not given), or a :class:`ParamError`."""
     p = {k: flat.get(k, v) for k, v in DEFAULTS.items()}
-    if p["link.mode"] not in ("lockstep", "realtime"):
-        raise ValueError(f"parameter link.mode = {p['link.mode']!r} is not allowed: lockstep or realtime")
-    for name in PERIODS + ("link.seed",):
-        v = p[name]
-        if isinstance(v, bool) or not isinstance(v, int) or not 0 <= v <= 10_000:
-            raise ValueError(f"parameter {name} = {v!r} is not allowed: an integer in 0..10000")
-    for name in PROBABILITIES:
-        v = p[name]
-        if isinstance(v, bool) or not isinstance(v, (int, float)) or not (math.isfinite(v) and 0.0 <= v <= 1.0):
-            raise ValueError(f"parameter {name} = {v!r} is not allowed: a probability in [0, 1]")
-    for name in SECONDS:
-        v = p[name]
-        if isinstance(v, bool) or not isinstance(v, (int, float)) or not (math.isfinite(v) and 0.0 <= v <= 10.0):
-            raise ValueError(f"parameter {name} = {v!r} is not allowed: a delay in [0, 10] s (not negative)")
+    check(rules_of(PARAMS), p)
     return p
 
 

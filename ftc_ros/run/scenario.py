@@ -23,6 +23,7 @@ from ..arm.resources import default_params_file, robot_urdf
 from ..arm.sensors import SensorModel, sensor_from_params
 from ..arm.trajectory import CosineTrajectory
 from ..arm.uncertainty import Uncertainty
+from ..params.rules import ParamError
 from .events import EventError, ParamEvent, parse_events
 from .link import LockstepLink, link_from_params
 from .plant_run import SafeRange
@@ -68,7 +69,7 @@ def signal_from_params(flat: dict[str, Any], prefix: str) -> Signal:
     for k in ("offset", "amplitude", "omega", "phase"):
         if k in kwargs:
             if isinstance(kwargs[k], bool) or not isinstance(kwargs[k], (int, float)):
-                raise FaultError(f"parameter {prefix}.{k} = {kwargs[k]!r} is not allowed: it must be a number")
+                raise ParamError(f"{prefix}.{k}", kwargs[k], "a number")
             kwargs[k] = float(kwargs[k])
     try:
         return Signal(**kwargs)
@@ -84,10 +85,10 @@ def fault_from_params(flat: dict[str, Any], joint_names: list[str], now: float =
     """
     mode = flat.get("fault.onset_mode", "absolute")
     if mode not in ("absolute", "relative"):
-        raise FaultError(f"fault.onset_mode must be 'absolute' or 'relative', got {mode!r}")
+        raise ParamError("fault.onset_mode", mode, "one of absolute, relative")
     raw_onset = flat.get("fault.onset", 0.0)
     if isinstance(raw_onset, bool) or not isinstance(raw_onset, (int, float)):
-        raise FaultError(f"parameter fault.onset = {raw_onset!r} is not allowed: fault.onset must be a number")
+        raise ParamError("fault.onset", raw_onset, "a number")
     onset = float(raw_onset) + (now if mode == "relative" else 0.0)
     joint = joint_index(flat.get("fault.joint", joint_names[0]), joint_names)
     rho, bias = signal_from_params(flat, "fault.rho"), signal_from_params(flat, "fault.bias")
@@ -115,8 +116,7 @@ def saturation_from_params(flat: dict[str, Any], model: RobotModel) -> np.ndarra
     raw = flat.get("actuator.effort_limits") or [0.0]   # checked switched on or not
     given = per_joint({"actuator.effort_limits": raw}, "actuator.effort_limits", model.n)
     if np.any(given < 0):
-        raise ValueError(f"parameter actuator.effort_limits = {list(raw)!r} is not allowed: limits must be >= 0 Nm "
-                         "(0: the URDF's)")
+        raise ParamError("actuator.effort_limits", list(raw), ">= 0 Nm per joint (0: the URDF's)")
     if not flat.get("actuator.saturate", False):
         return None
     urdf = np.asarray(model.model.effortLimit, float)
@@ -133,12 +133,11 @@ def per_joint(flat: dict[str, Any], name: str, n: int, default: float | None = N
     try:
         arr = np.atleast_1d(np.asarray(raw, dtype=float))
     except (TypeError, ValueError):
-        raise ValueError(f"parameter {name} = {raw!r} is not allowed: {name} must be numbers") from None
+        raise ParamError(name, raw, "numbers") from None
     if arr.size == 1:
         arr = np.full(n, arr[0])
     if arr.shape != (n,) or not np.all(np.isfinite(arr)):
-        raise ValueError(f"parameter {name} = {raw!r} is not allowed: {name} must be {n} finite numbers "
-                         "(one per joint) or 1")
+        raise ParamError(name, raw, f"{n} finite numbers (one per joint) or 1")
     return arr
 
 
@@ -149,8 +148,7 @@ def trajectory_from_params(flat: dict[str, Any], n: int) -> CosineTrajectory:
     offset = None if flat.get("trajectory.offset") is None else per_joint(flat, "trajectory.offset", n)
     omega = flat.get("trajectory.omega", 0.5)
     if isinstance(omega, bool) or not isinstance(omega, (int, float)) or not math.isfinite(omega):
-        raise ValueError(f"parameter trajectory.omega = {omega!r} is not allowed: trajectory.omega must be "
-                         "a finite number")
+        raise ParamError("trajectory.omega", omega, "a finite number")
     return CosineTrajectory(amp, omega=float(omega), offset=offset)
 
 
@@ -246,7 +244,7 @@ def plant_change(flat: dict[str, Any], names: set[str], model: RobotModel, now: 
     """Check a change of /plant parameters (``flat``: every value after it; ``names``: what changed)
     and build what it describes, raising ValueError with the reason; the plant node and ``simulate``
     both apply it with :meth:`PlantChange.apply`."""
-    from ..params.rules import check_plant  # params builds core objects through this module
+    from ..params.schema import check_plant  # the schema builds core objects through this module
     faults, uncertainty = check_plant(flat, model.joint_names, names, now=now)
     return PlantChange(set(names), faults, uncertainty, saturation_from_params(flat, model),
                        sensor_from_params(flat, model.joint_names) if any(n.startswith("sensor.") for n in names)
@@ -257,8 +255,7 @@ def events_from_params(flat: dict[str, Any], model: RobotModel, node: str | None
     """The scheduled changes of ``events`` (``T:NODE:NAME=VALUE`` strings), checked before the run:
     names, types, and every value against its node's rules as it would be when applied (in time
     order, each on top of the ones before). ``node``: only that node's values (a node checks its own)."""
-    from ..params.rules import check_controller
-    from ..params.schema import check_events
+    from ..params.schema import check_controller, check_events
     events = parse_events([e for e in flat.get("events", []) or [] if e])
     check_events(events)
     merged = dict(flat)
