@@ -1,9 +1,12 @@
 """controller_node: one of the four control laws, chosen by ``control_law``, on sim time.
 
-Subscribes ``/joint_states`` and ``/reference``; publishes ``/joint_commands`` stamped with the
-stamp of the state it answers, and the law's internal signals on ``/controller/<signal>``
-(sensor_msgs/JointState, stamped like the command; see the README). Without a reference sample
-for a state's exact time the controller does not act: it waits (lockstep) and warns.
+Subscribes ``/joint_states`` (any joint order; joints it does not control are ignored, a state
+lacking one of its joints is refused and counted on ``/controller/diagnostics``) and
+``/reference``; publishes commands on ``command_interface``'s topic (``/joint_commands``, stamped
+with the stamp of the state it answers; or ros2_control's ``/effort_controller/commands``,
+``std_msgs/Float64MultiArray`` in the order of ``joints``) and the law's internal signals on
+``/controller/<signal>`` (sensor_msgs/JointState, stamped like the state; see the README). Without a
+reference sample for a state's exact time the controller does not act: it waits (lockstep) and warns.
 """
 
 from __future__ import annotations
@@ -17,7 +20,7 @@ from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from sensor_msgs.msg import JointState
-from std_msgs.msg import Header
+from std_msgs.msg import Float64MultiArray, Header
 from trajectory_msgs.msg import JointTrajectory
 
 from ..arm.model import RobotModel
@@ -28,7 +31,7 @@ from ..params.schema import CONTROLLER_READ_ONLY, CONTROLLER_RULES, check_contro
 from ..run.controller_run import ControllerRun
 from ..run.scenario import events_from_params
 from ..wire.cdr import CdrError, JointStateView, parse_joint_state, parse_joint_trajectory
-from ..wire.messages import order_by_name
+from ..wire.messages import CommandInterface, missing_joints, order_by_name
 from ..wire.topics import SIGNAL_TOPICS
 from .common import (
     LATEST_QOS,
@@ -62,7 +65,7 @@ class ControllerNode(Node):
         flat = merged_with(self, self.defaults, [])
         check(CONTROLLER_RULES, flat)
         self.model = RobotModel(robot_urdf(flat["robot_description_file"]))
-        check_controller(flat, self.model.n)
+        check_controller(flat, self.model.n, joint_names=self.model.joint_names)
         events_from_params(flat, self.model, "/controller")   # a bad schedule: refused at start
         self.events = EventPlayer(self, flat["events"])
         self.names = self.model.joint_names
@@ -71,7 +74,11 @@ class ControllerNode(Node):
         self.run = ControllerRun(self.names, flat, self.build_law)   # the law, its switch, guard, detection
         self.pending: JointStateView | None = None
         self.last_warn = 0.0
-        self.pub_cmd = self.create_publisher(JointState, "/joint_commands", STATE_QOS)
+        self.iface = CommandInterface.from_params(flat, self.names)
+        self.states_refused, self.state_problem = 0, ""
+        kind = JointState if self.iface.kind == "joint_state" else Float64MultiArray
+        self.pub_cmd = self.create_publisher(kind, self.iface.topic, STATE_QOS)
+        self.array_msg = Float64MultiArray()
         self.pub_diag = self.create_publisher(DiagnosticArray, "/controller/diagnostics", STATE_QOS)
         self.last_stamp = 0
         # diagnostics as diagnostic_updater publishes them: on a change, and at 1 Hz of wall time
@@ -87,7 +94,9 @@ class ControllerNode(Node):
         self.status_sub = self.create_subscription(DiagnosticArray, "/fault_status", self.on_plant_status, 10)
         self.add_on_set_parameters_callback(self.on_set_parameters)
         self.get_logger().info(f"control law {self.run.law.name} ({self.run.law.equations}), "
-                               f"joints {self.names}, Ts = {self.ts} s")
+                               f"joints {self.names}, Ts = {self.ts} s, commands: {self.iface.kind} on "
+                               f"{self.iface.topic}" + (f" in the order {list(self.iface.joints)}"
+                                                        if self.iface.kind == "ros2_control" else ""))
 
     def on_plant_status(self, msg: DiagnosticArray) -> None:
         """SCHED_FIFO (``thread_priority``) once the plant says it runs ``realtime``: a lockstep loop
@@ -139,8 +148,7 @@ class ControllerNode(Node):
         q = order_by_name(msg.name, msg.position, self.names)
         qd = order_by_name(msg.name, msg.velocity, self.names)
         if q is None or qd is None or not (np.all(np.isfinite(q)) and np.all(np.isfinite(qd))):
-            self.warn_throttled(f"ignored /joint_states: joints {msg.name} do not match {self.names} "
-                                "or position/velocity are missing or non-finite")
+            self.refuse_state(msg)
             return
         ref = self.run.reference.at(stamp)   # looked up once: the run takes it as given
         if ref is None:
@@ -163,11 +171,32 @@ class ControllerNode(Node):
         if out.signals_due:
             self.publish_law_signals(to_stamp(stamp))
 
+    def refuse_state(self, msg: JointStateView) -> None:
+        """A state the controller cannot use: no command for it; counted, said on
+        /controller/diagnostics (at once the first time, then at 1 Hz) and in the log."""
+        lacking = missing_joints(msg.name, self.names)
+        self.state_problem = (f"lacks joints {lacking} (it names {list(msg.name)})" if lacking else
+                              f"position/velocity missing, of another length than name, or non-finite "
+                              f"(joints {list(msg.name)})")
+        self.states_refused += 1
+        self.warn_throttled(f"refused /joint_states: {self.state_problem}; no command sent "
+                            f"({self.states_refused} refused so far)")
+        if self.states_refused == 1:
+            self.publish_diagnosis()
+
     def publish_diagnosis(self) -> None:
-        """/controller/diagnostics: the active law's detections (when it has a detector)."""
+        """/controller/diagnostics: the active law's detections (when it has a detector), and the
+        states refused (when there were any)."""
         diagnosis = self.run.diagnosis
         if diagnosis is not None and diagnosis.detector is not None:
             self.publish_detections(self.last_stamp, diagnosis.detector)
+        if self.states_refused:
+            status = DiagnosticStatus(name="controller: joint states", level=DiagnosticStatus.WARN,
+                                      hardware_id=self.run.law.name,
+                                      message=f"{self.states_refused} states refused: {self.state_problem}")
+            status.values = [KeyValue(key="refused", value=str(self.states_refused)),
+                             KeyValue(key="last_problem", value=self.state_problem)]
+            self.pub_diag.publish(DiagnosticArray(header=Header(stamp=to_stamp(self.last_stamp)), status=[status]))
 
     def publish_detections(self, stamp: int, detector) -> None:
         status = DiagnosticStatus(name="controller: fault detection", hardware_id=self.run.law.name,
@@ -180,6 +209,11 @@ class ControllerNode(Node):
         self.pub_diag.publish(DiagnosticArray(header=Header(stamp=to_stamp(stamp)), status=[status]))
 
     def send_command(self, stamp: int, tau: np.ndarray) -> None:
+        """The command for the state stamped ``stamp``, in the command interface's shape."""
+        if self.iface.kind == "ros2_control":
+            self.array_msg.data = self.iface.array(tau)
+            self.pub_cmd.publish(self.array_msg)
+            return
         self.cmd_msg.header.stamp = to_stamp(stamp)
         self.cmd_msg.effort = tau.tolist()
         self.pub_cmd.publish(self.cmd_msg)
@@ -206,7 +240,7 @@ class ControllerNode(Node):
         names = {p.name for p in params}
         flat = merged_with(self, self.defaults, params)
         try:
-            check_controller(flat, self.model.n, names)
+            check_controller(flat, self.model.n, names, self.names)
         except ValueError as exc:
             return refuse(str(exc))
         done = self.run.change(flat, names)

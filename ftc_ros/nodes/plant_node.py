@@ -22,7 +22,7 @@ from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from rosgraph_msgs.msg import Clock as ClockMsg
 from sensor_msgs.msg import JointState
-from std_msgs.msg import Header
+from std_msgs.msg import Float64MultiArray, Header
 
 from ..params.rules import check
 from ..params.schema import PLANT_READ_ONLY, PLANT_RULES, check_plant, node_params, plant_defaults
@@ -30,7 +30,7 @@ from ..run.plant_run import LockstepGate, Phase, PlantRun
 from ..run.scenario import Scenario, plant_change
 from ..wire import jsonio
 from ..wire.cdr import CdrError, parse_joint_state
-from ..wire.messages import CommandError, command_from
+from ..wire.messages import CommandError, CommandInterface, command_from, command_from_array
 from ..wire.timebase import seconds_to_ns
 from ..wire.topics import RECORDER_PROGRESS
 from .common import (
@@ -113,7 +113,11 @@ class PlantNode(Node):
         self.pub_true = self.create_publisher(JointState, "/plant/true_joint_states", STATE_QOS)
         self.sensor, self.measured = self.scenario.sensor, NOT_MEASURED
         self.pub_status = self.create_publisher(DiagnosticArray, "/fault_status", STATE_QOS)
-        self.create_subscription(JointState, "/joint_commands", self.on_command, COMMAND_QOS, raw=True)
+        self.iface = CommandInterface.from_params(flat, self.names)
+        if self.iface.kind == "ros2_control":   # as a JointGroupEffortController takes them: no stamp
+            self.create_subscription(Float64MultiArray, self.iface.topic, self.on_command_array, COMMAND_QOS)
+        else:
+            self.create_subscription(JointState, self.iface.topic, self.on_command, COMMAND_QOS, raw=True)
         self.gate = LockstepGate(flat["wait_for_recorder"], flat["recorder_lead"], flat["max_real_time_factor"],
                                  self.scenario.control_period) if self.mode == "lockstep" else None
         self.create_subscription(Header, RECORDER_PROGRESS, self.on_recorder_progress, PROGRESS_QOS)
@@ -256,7 +260,7 @@ class PlantNode(Node):
         if held:
             run.message = f"brake: holding the arm ({self.run.hold_reason})"
         elif several:
-            run.message = (f"{self.mode}: running; {len(self.command_publishers)} publishers of /joint_commands "
+            run.message = (f"{self.mode}: running; {len(self.command_publishers)} publishers of {self.iface.topic} "
                            f"({', '.join(self.command_publishers)}), following {self.run.source!r}")
         else:
             run.message = f"{self.mode}: {s['state']}"
@@ -283,7 +287,7 @@ class PlantNode(Node):
         gate = self.gate.summary() if self.gate is not None else {}
         return {**self.run.summary(), **gate, "published_states": self.published, "joint_names": self.names,
                 "command_publishers": self.command_publishers,
-                "command_publishers_seen": self.publishers_seen.get("/joint_commands", []),
+                "command_publishers_seen": self.publishers_seen.get(self.iface.topic, []),
                 "state_publishers_seen": self.publishers_seen.get("/joint_states", [])}
 
     def write_summary(self) -> None:
@@ -314,6 +318,20 @@ class PlantNode(Node):
             return
         if self.run.offer(cmd):
             self.after_step()
+
+    def on_command_array(self, msg: Float64MultiArray) -> None:
+        """A ros2_control command (``Float64MultiArray`` in the order of ``joints``): checked
+        (``command_from_array``: length, finite values), then offered to the run as the answer to the
+        newest state (realtime only: it carries no stamp)."""
+        if self.run.done:
+            return
+        try:
+            cmd = command_from_array(msg.data, self.iface.joints, self.names)
+        except CommandError as exc:
+            self.run.refuse()
+            self.warn_throttled(f"refused {self.iface.topic}: {exc}")
+            return
+        self.run.offer(cmd)
 
     def after_step(self) -> None:
         if self.gate is not None and not self.run.done and self.gate.holds(self.plant.k, time.monotonic()):
@@ -388,8 +406,8 @@ class PlantNode(Node):
     def who_is_missing(self) -> str:
         """Why nobody answers, from the graph. A killed node stays in the graph until its DDS lease
         runs out (seconds), so the reason is refined while the stall lasts."""
-        if self.count_publishers("/joint_commands") == 0:
-            return "no publisher of /joint_commands: controller gone?"
+        if self.count_publishers(self.iface.topic) == 0:
+            return f"no publisher of {self.iface.topic}: controller gone?"
         if self.count_publishers("/reference") == 0:
             return "/reference has no publisher: trajectory gone? The controller waits for its reference"
         return "the controller is on the graph but has not answered: a busy machine, or it waits for its reference"
@@ -405,8 +423,8 @@ class PlantNode(Node):
     def note_publishers(self) -> None:
         """The publishers of commands and states now, and the most seen at once during the run (more
         than one is another graph's, or an intruder: the run's summary says so)."""
-        self.command_publishers = self.publishers_of("/joint_commands")   # a killed one stays a few s (DDS lease)
-        for topic, now in (("/joint_commands", self.command_publishers),
+        self.command_publishers = self.publishers_of(self.iface.topic)   # a killed one stays a few s (DDS lease)
+        for topic, now in ((self.iface.topic, self.command_publishers),
                            ("/joint_states", self.publishers_of("/joint_states"))):
             if len(now) > len(self.publishers_seen.get(topic, ())):
                 self.publishers_seen[topic] = now

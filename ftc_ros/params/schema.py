@@ -32,6 +32,7 @@ from ..run.events import EventError
 from ..run.link import PARAMS as LINK_PARAMS
 from ..run.plant_run import SafeRange
 from ..run.scenario import fault_from_params, load_params_file, trajectory_from_params, uncertainty_from_params
+from ..wire.messages import INTERFACES, CommandInterface
 from ..wire.topics import RUN_TOPICS
 from .rules import (
     FROM_FILE,
@@ -61,6 +62,21 @@ URDF = Param("", existing_file_or_empty("URDF of the arm"), read_only=True)
 EVENTS = Param([""], described("a list of T:NODE:NAME=VALUE strings",
                                "changes scheduled at sim times (--event): the node applies its own at the first "
                                "control period whose time is >= T"), read_only=True)
+
+#: How commands travel, on /controller and /plant alike (:class:`~ftc_ros.wire.messages.CommandInterface`).
+COMMAND_INTERFACE: dict[str, Param] = {
+    "command_interface": Param("joint_state", choice(INTERFACES, "joint_state: sensor_msgs/JointState on "
+                                                     "/joint_commands, effort by name, stamped with the state it "
+                                                     "answers (lockstep needs it); ros2_control: "
+                                                     "std_msgs/Float64MultiArray in the order of joints, no stamp, as "
+                                                     "effort_controllers/JointGroupEffortController takes it "
+                                                     "(realtime)"), read_only=True),
+    "command_topic": Param("", text("topic of the commands; empty: /joint_commands (joint_state) or "
+                                    "/effort_controller/commands (ros2_control)"), read_only=True),
+    "joints": Param([""], strings("order of the values of a ros2_control command (the effort controller's joints "
+                                  "parameter): the robot's controlled joints, each once; empty: the model's order"),
+                    read_only=True),
+}
 
 _SIGNAL = {
     "form": ("sine or constant", "value(t) = offset + amplitude sin(omega (t - t0) + phase), or offset", ""),
@@ -135,6 +151,7 @@ PLANT: dict[str, Param] = {
             isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v) and 0 <= v <= 1e9
             for v in x), "effort limit per joint", "Nm")),
     **SENSOR_PARAMS,
+    **COMMAND_INTERFACE,
     "events": EVENTS,
 }
 
@@ -151,6 +168,7 @@ CONTROLLER: dict[str, Param] = {
                                              "one): publish nothing, say so", "Nm", strict=True)),
     "thread_priority": Param(50, PRIORITY, read_only=True),
     **DETECTION_PARAMS,
+    **COMMAND_INTERFACE,
     "events": EVENTS,
 }
 
@@ -350,14 +368,23 @@ def check_plant(flat: dict[str, Any], joint_names: list[str], names: Iterable[st
     sensor_from_params(flat, joint_names)   # refused even while switched off
     if flat.get("integration_step", 0) > flat.get("control_period", math.inf):
         raise ParamError("integration_step", flat["integration_step"], "<= control_period")
+    if flat.get("command_interface") == "ros2_control" and flat.get("mode", "lockstep") == "lockstep":
+        raise ParamError("command_interface", "ros2_control", "joint_state when mode is lockstep (a ros2_control "
+                         "command carries no stamp to pair with its state: use mode realtime)")
+    if "joints" in flat:
+        CommandInterface.from_params(flat, joint_names)
     if "initial_positions" in flat and len(flat["initial_positions"]) != len(joint_names):
         raise ParamError("initial_positions", flat["initial_positions"], f"{len(joint_names)} values, one per joint")
     return fault_from_params(flat, joint_names, now=now), uncertainty_from_params(flat, len(joint_names))
 
 
-def check_controller(flat: dict[str, Any], n: int, names: Iterable[str] | None = None) -> None:
-    """Every /controller value: the rules above, the law's name and every law's gains."""
+def check_controller(flat: dict[str, Any], n: int, names: Iterable[str] | None = None,
+                     joint_names: list[str] | None = None) -> None:
+    """Every /controller value: the rules above, the law's name, every law's gains and (given the
+    robot's ``joint_names``) the command interface's joints."""
     check(CONTROLLER_RULES, flat, names)
+    if joint_names is not None and "joints" in flat:
+        CommandInterface.from_params(flat, joint_names)
     law = flat.get("control_law")
     if law not in LAWS:
         raise ParamError("control_law", law, f"a known control law; valid laws: {', '.join(LAWS)}")

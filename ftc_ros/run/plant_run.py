@@ -98,7 +98,7 @@ class PlantRun:
     """Drives ``plant`` under commands; see the module docstring for the rules."""
 
     COUNTERS = ("refused", "stale", "future", "duplicate", "foreign", "brake_steps", "deadline_misses",
-                "answered_in_period")
+                "answered_in_period", "unstamped_repeat")
 
     def __init__(self, plant: Plant, mode: str = "lockstep", duration: float = 0.0, command_timeout: float = 0.05,
                  safe: SafeRange | None = None, source_timeout: float = 0.2, on_event: Event | None = None,
@@ -215,14 +215,23 @@ class PlantRun:
         return True
 
     def _offer_realtime(self, cmd: Command, now: float) -> None:
-        sent = self.sent_wall.get(cmd.stamp_ns)
-        if cmd.stamp_ns <= self.answered_ns or sent is None:
-            self._stamp_rejected(cmd.stamp_ns, self.plant.time_ns)
+        stamp = cmd.stamp_ns
+        if stamp is None:   # ros2_control: no stamp, the command answers the newest state sent
+            stamp = next(reversed(self.sent_wall), None) if self.sent_wall else None
+            if stamp is None:
+                return
+            if stamp <= self.answered_ns:   # a second command for that state: the newest wins, as in ros2_control
+                self.tau, self.last_command_wall = cmd.tau, now
+                self.counts["unstamped_repeat"] += 1
+                return
+        sent = self.sent_wall.get(stamp)
+        if stamp <= self.answered_ns or sent is None:
+            self._stamp_rejected(stamp, self.plant.time_ns)
             return
         self.latencies.append(now - sent)
         if now - sent < ns_to_seconds(self.plant.period_ns):
             self.counts["answered_in_period"] += 1
-        self.tau, self.answered_ns, self.last_command_wall = cmd.tau, cmd.stamp_ns, now
+        self.tau, self.answered_ns, self.last_command_wall = cmd.tau, stamp, now
         if self.phase is Phase.WAITING:
             self.rt_origin, self.wall_start = (now, self.plant.k), now
             self._release()

@@ -18,14 +18,76 @@ class CommandError(ValueError):
     """A /joint_commands message that cannot be applied, with the reason."""
 
 
+#: ``command_interface`` values: today's stamped JointState, or ros2_control's effort controller.
+INTERFACES = ("joint_state", "ros2_control")
+DEFAULT_TOPICS = {"joint_state": "/joint_commands", "ros2_control": "/effort_controller/commands"}
+
+
+@dataclass(frozen=True)
+class CommandInterface:
+    """How torque commands travel (``command_interface``, ``command_topic``, ``joints``).
+
+    ``joint_state``: ``sensor_msgs/JointState`` on ``/joint_commands``, ``effort`` by name, stamped
+    with the state it answers (lockstep needs the stamp). ``ros2_control``:
+    ``std_msgs/Float64MultiArray`` on ``/effort_controller/commands`` (a
+    ``effort_controllers/JointGroupEffortController``), one value per joint in the order of
+    ``joints``, no stamp. ``order`` maps the model's order to ``joints``' (``tau[order]``)."""
+
+    kind: str
+    topic: str
+    joints: tuple[str, ...]
+    order: tuple[int, ...]
+
+    @classmethod
+    def from_params(cls, flat: dict, controlled: Sequence[str]) -> CommandInterface:
+        """From the parameters; ``controlled``: the robot's controlled joints, in the model's order.
+        Raises ValueError (in the parameters' words) for joints that are not those."""
+        kind = flat.get("command_interface", "joint_state")
+        topic = flat.get("command_topic") or DEFAULT_TOPICS.get(kind, "/joint_commands")
+        joints = tuple(j for j in flat.get("joints", []) or [] if j) or tuple(controlled)
+        if sorted(joints) != sorted(controlled):
+            raise ValueError(f"parameter joints = {list(joints)!r} is not allowed: joints must be the robot's "
+                             f"controlled joints {list(controlled)}, each once, in any order")
+        return cls(kind, topic, joints, tuple(list(controlled).index(j) for j in joints))
+
+    def array(self, tau: np.ndarray) -> list[float]:
+        """The values of a ros2_control command: ``tau`` (model order) in the order of ``joints``."""
+        return tau[list(self.order)].tolist()
+
+
 def order_by_name(names: Sequence[str], values, expected: Sequence[str]) -> np.ndarray | None:
-    """``values`` (paired with ``names``) reordered to ``expected``; None if the names differ."""
-    if len(names) != len(expected) or len(values) != len(expected) or set(names) != set(expected):
+    """``values`` (paired with ``names``) picked and ordered as ``expected``: joints not in
+    ``expected`` (a gripper's) are ignored, as joint_state_broadcaster publishes every joint of the
+    hardware in its own order; None when one of ``expected`` is missing or ``values`` does not pair
+    with ``names`` (:func:`missing_joints` says which)."""
+    if len(values) != len(names):
         return None
-    if list(names) == list(expected):
+    if len(names) == len(expected) and list(names) == list(expected):
         return np.asarray(values, dtype=float)
-    index = {n: i for i, n in enumerate(names)}
-    return np.asarray([values[index[n]] for n in expected], dtype=float)
+    index = _index(tuple(names))
+    try:
+        return np.asarray([values[index[n]] for n in expected], dtype=float)
+    except KeyError:
+        return None
+
+
+_INDEX_CACHE: dict[tuple[str, ...], dict[str, int]] = {}
+
+
+def _index(names: tuple[str, ...]) -> dict[str, int]:
+    """Name -> position of a message's joint list (cached: a publisher's list does not change)."""
+    index = _INDEX_CACHE.get(names)
+    if index is None:
+        if len(_INDEX_CACHE) > 64:
+            _INDEX_CACHE.clear()
+        index = _INDEX_CACHE[names] = {n: i for i, n in enumerate(names)}
+    return index
+
+
+def missing_joints(names: Sequence[str], expected: Sequence[str]) -> list[str]:
+    """The joints of ``expected`` that a message naming ``names`` lacks."""
+    have = set(names)
+    return [n for n in expected if n not in have]
 
 
 @dataclass(frozen=True)
@@ -33,12 +95,26 @@ class Command:
     """A torque command answering the state stamped ``stamp_ns``; ``source`` names its sender.
 
     ``source`` is the command's ``header.frame_id``: the controller node writes its own
-    identity there, so the plant can follow one controller when several publish.
+    identity there, so the plant can follow one controller when several publish. A ros2_control
+    command (``std_msgs/Float64MultiArray``) has neither: ``stamp_ns`` None, it answers the newest
+    state.
     """
 
-    stamp_ns: int
+    stamp_ns: int | None
     tau: np.ndarray
     source: str = ""
+
+
+def command_from_array(data, joints: Sequence[str], expected: Sequence[str]) -> Command:
+    """A checked ros2_control command (``Float64MultiArray.data`` in the order of ``joints``) in
+    ``expected`` order; raises :class:`CommandError` (forward_command_controller drops a command of
+    the wrong length; so does the plant, and says so)."""
+    if len(data) != len(joints):
+        raise CommandError(f"{len(data)} values; expected one for each of {list(joints)}")
+    tau = order_by_name(joints, data, expected)
+    if tau is None or not np.all(np.isfinite(tau)):
+        raise CommandError(f"non-finite effort {list(data)}")
+    return Command(None, tau, "")
 
 
 def command_from(stamp: int, names: Sequence[str], effort, expected: Sequence[str], source: str = "") -> Command:
