@@ -57,6 +57,8 @@ setup(
         "studies": ["dask[distributed]", "optuna", "pyarrow", "example-robot-data", "tqdm"],
         # Eigen's headers for the compiled plant step (ftc_ros/native); pin brings Pinocchio's
         "native": ["cmeel-eigen"],
+        # the plant's second engine (plant_node -p engine:=mujoco, --engine mujoco)
+        "mujoco": ["mujoco"],
     },
     zip_safe=False,
     cmdclass={"build_py": BuildPyWithNativeStep},

@@ -87,8 +87,37 @@ def urdf() -> str:
             f'    <origin xyz="0 0 {joint_z[k]}" rpy="0 0 0"/>\n    <axis xyz="{axes[k]}"/>\n'
             f'    <limit lower="-3.14" upper="3.14" effort="1000" velocity="10"/>\n  </joint>\n'
         )
+    parts.append(ros2_control_xml([f"joint{k + 1}" for k in range(len(LINKS))], effort=1000.0))
     parts.append("</robot>\n")
     return "".join(parts)
+
+
+def ros2_control_xml(joints: list[str], effort: float) -> str:
+    """The ``<ros2_control>`` block a ros2_control user needs: an effort command interface and
+    position/velocity/effort state interfaces per joint, ros2_control's mock hardware by default
+    (Pinocchio and MuJoCo's URDF compiler ignore the block)."""
+    out = [
+        '  <ros2_control name="tx60l_3dof" type="system">\n'
+        "    <hardware>\n"
+        "      <!-- mock_components echoes commands to states (no dynamics): enough to check the wiring.\n"
+        "           Gazebo (gz_ros2_control): gz_ros2_control/GazeboSimSystem; MuJoCo (ros-controls'\n"
+        "           mujoco_ros2_control): mujoco_ros2_control/MujocoSystem; a real arm: its vendor's plugin.\n"
+        "           See docs/real-robot.md. -->\n"
+        "      <plugin>mock_components/GenericSystem</plugin>\n"
+        "    </hardware>\n"
+    ]
+    for name in joints:
+        out.append(
+            f'    <joint name="{name}">\n'
+            f'      <command_interface name="effort">\n'
+            f'        <param name="min">{-effort:g}</param>\n        <param name="max">{effort:g}</param>\n'
+            f"      </command_interface>\n"
+            f'      <state_interface name="position"/>\n      <state_interface name="velocity"/>\n'
+            f'      <state_interface name="effort"/>\n'
+            f"    </joint>\n"
+        )
+    out.append("  </ros2_control>\n")
+    return "".join(out)
 
 
 if __name__ == "__main__":

@@ -45,11 +45,11 @@ def run_lockstep(graph, law: str, duration: float, *plant_args: str):
     return [by_stamp[k] for k in sorted(by_stamp)]
 
 
-@pytest.mark.parametrize("law", ["ftsmc", "nn_stsmc"])
-def test_lockstep_over_ros_equals_simulate(graph, law):
+@pytest.mark.parametrize("law,engine", [("ftsmc", "pinocchio"), ("nn_stsmc", "pinocchio"), ("nn_stsmc", "mujoco")])
+def test_lockstep_over_ros_equals_simulate(graph, law, engine):
     duration, onset = 1.5, 0.5   # the fault (Eq. 55 forms) moved to 0.5 s so that it acts within the run
-    states = run_lockstep(graph, law, duration, "-p", f"fault.onset:={onset}")
-    sim = simulate(Scenario.paper(law, duration=duration, **{"fault.onset": onset}))
+    states = run_lockstep(graph, law, duration, "-p", f"fault.onset:={onset}", "-p", f"engine:={engine}")
+    sim = simulate(Scenario.paper(law, duration=duration, **{"fault.onset": onset, "engine": engine}))
     assert len(states) == sim.samples == 1501
     q = np.array([m.position for m in states])
     assert np.array_equal(q, sim.q)  # bit-identical trajectory

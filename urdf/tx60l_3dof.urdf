@@ -51,4 +51,40 @@
     <axis xyz="0 1 0"/>
     <limit lower="-3.14" upper="3.14" effort="1000" velocity="10"/>
   </joint>
+  <ros2_control name="tx60l_3dof" type="system">
+    <hardware>
+      <!-- mock_components echoes commands to states (no dynamics): enough to check the wiring.
+           Gazebo (gz_ros2_control): gz_ros2_control/GazeboSimSystem; MuJoCo (ros-controls'
+           mujoco_ros2_control): mujoco_ros2_control/MujocoSystem; a real arm: its vendor's plugin.
+           See docs/real-robot.md. -->
+      <plugin>mock_components/GenericSystem</plugin>
+    </hardware>
+    <joint name="joint1">
+      <command_interface name="effort">
+        <param name="min">-1000</param>
+        <param name="max">1000</param>
+      </command_interface>
+      <state_interface name="position"/>
+      <state_interface name="velocity"/>
+      <state_interface name="effort"/>
+    </joint>
+    <joint name="joint2">
+      <command_interface name="effort">
+        <param name="min">-1000</param>
+        <param name="max">1000</param>
+      </command_interface>
+      <state_interface name="position"/>
+      <state_interface name="velocity"/>
+      <state_interface name="effort"/>
+    </joint>
+    <joint name="joint3">
+      <command_interface name="effort">
+        <param name="min">-1000</param>
+        <param name="max">1000</param>
+      </command_interface>
+      <state_interface name="position"/>
+      <state_interface name="velocity"/>
+      <state_interface name="effort"/>
+    </joint>
+  </ros2_control>
 </robot>

@@ -5,7 +5,9 @@
 Fixed-step RK4 (default 0.1 ms) under a zero-order hold of the commanded torque over one
 control period (default 1 ms). Faults are evaluated at the integrator's stage times. The RK4
 loop runs compiled (:mod:`ftc_ros.native`, Pinocchio's C++ ABA) when that library is built, else
-in numpy; both do the same arithmetic in the same order.
+in numpy; both do the same arithmetic in the same order. With ``engine="mujoco"`` the same RK4,
+faults, uncertainty and saturation run around MuJoCo's forward dynamics instead of Pinocchio's
+(:mod:`ftc_ros.arm.engines`).
 """
 
 from __future__ import annotations
@@ -15,6 +17,7 @@ import pinocchio as pin
 
 from ..native import NativeIntegrator
 from ..wire.timebase import ns_to_seconds, seconds_to_ns
+from .engines import ENGINES, MujocoDynamics
 from .faults import FaultSet
 from .model import RobotModel
 from .uncertainty import Uncertainty
@@ -25,7 +28,8 @@ class Plant:
 
     def __init__(self, model: RobotModel, faults: FaultSet | None = None, uncertainty: Uncertainty | None = None,
                  control_period: float = 1e-3, integration_step: float = 1e-4,
-                 q0: np.ndarray | None = None, qd0: np.ndarray | None = None):
+                 q0: np.ndarray | None = None, qd0: np.ndarray | None = None, engine: str = "pinocchio",
+                 mjcf_path: str | None = None):
         self.model, self.n = model, model.n
         self.faults = faults or FaultSet()
         self.period_ns = seconds_to_ns(control_period)
@@ -38,7 +42,11 @@ class Plant:
         self._stage_offsets = (0.5 * self.h) * np.arange(2 * self.substeps + 1)   # RK4 stage times in a period
         self.set_uncertainty(uncertainty)
         self._pin_model, self._pin_data = model.model, model.model.createData()
-        self._native = NativeIntegrator.create(model.model)
+        if engine not in ENGINES:
+            raise ValueError(f"engine must be one of {', '.join(ENGINES)}, got {engine!r}")
+        self.engine = engine
+        self._mujoco = MujocoDynamics(model.urdf_path, model.joint_names, mjcf_path) if engine == "mujoco" else None
+        self._native = NativeIntegrator.create(model.model) if engine == "pinocchio" else None
         self.q0 = np.zeros(self.n) if q0 is None else np.asarray(q0, float).copy()
         self.qd0 = np.zeros(self.n) if qd0 is None else np.asarray(qd0, float).copy()
         self.saturation: np.ndarray | None = None   # effort limits (n,), or None: no saturation
@@ -87,6 +95,8 @@ class Plant:
         n = self.n
         q, qd = x[:n], x[n:]
         xi = self._coulomb * np.sign(q) + self._viscous * qd
+        if self._mujoco is not None:
+            return np.concatenate((qd, self._mujoco.qdd(q, qd, load - xi)))
         return np.concatenate((qd, pin.aba(self._pin_model, self._pin_data, q, qd, load - xi)))
 
     def advance(self, tau: np.ndarray) -> None:
@@ -118,7 +128,9 @@ class Plant:
 
     @property
     def backend(self) -> str:
-        """``native`` (compiled RK4 step) or ``numpy``."""
+        """``native`` (compiled RK4 step around Pinocchio), ``numpy`` (Pinocchio) or ``mujoco``."""
+        if self._mujoco is not None:
+            return "mujoco"
         return "numpy" if self._native is None else "native"
 
     def hold(self) -> None:

@@ -8,6 +8,7 @@ from pathlib import Path
 
 import yaml
 
+from ..arm.engines import ENGINES
 from ..arm.resources import robot_params_file, robot_urdf
 from ..laws import LAWS
 from ..params.schema import check_known
@@ -32,6 +33,7 @@ def add_scenario_options(p) -> None:
     p.add_argument("--params-file", help="ROS 2 parameter file (default: the packaged config/paper.yaml, or the "
                                          "robot's config/<robot>.yaml with --robot)")
     add_robot_option(p)
+    add_engine_option(p)
     p.add_argument("--set", action="append", metavar="NAME=VALUE",
                    help="override one parameter, e.g. --set nn_stsmc.eta=0.02 --set fault.enabled=false")
     add_event_option(p)
@@ -47,6 +49,12 @@ def add_event_option(p) -> None:
     p.add_argument("--event", action="append", metavar="T:NODE:NAME=VALUE",
                    help="set NODE's parameter NAME to VALUE at the first control period whose time is >= T s "
                         "(repeatable), e.g. --event 12.0:/controller:control_law=aftc_stsmc")
+
+
+def add_engine_option(p) -> None:
+    p.add_argument("--engine", choices=ENGINES, help="the plant's forward dynamics: pinocchio (default) or mujoco "
+                                                    "(the same RK4, faults, uncertainty and saturation around "
+                                                    "MuJoCo's mj_forward)")
 
 
 def add_robot_option(p) -> None:
@@ -76,6 +84,8 @@ def scenario_params(args, law: str) -> dict:
         flat["duration"] = args.duration
     if args.control_period is not None:
         flat["control_period"] = args.control_period
+    if getattr(args, "engine", None):
+        flat["engine"] = args.engine
     flat = apply_overrides(flat, args.set)
     if getattr(args, "event", None):
         flat["events"] = event_texts(args.event)

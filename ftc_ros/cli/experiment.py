@@ -27,7 +27,7 @@ from ..run.scenario import Scenario, load_params_file
 from ..studies.study import event_texts
 from ..wire import jsonio
 from .argtypes import integer, real, writable_dir
-from .core_commands import add_ensembles, add_event_option, add_robot_option
+from .core_commands import add_engine_option, add_ensembles, add_event_option, add_robot_option
 from .graph import ChildFailed, DomainBusy, DomainLease, GraphRunner, requested_domain, tail
 from .overrides import parse_overrides
 
@@ -103,6 +103,8 @@ def cmd_experiment(args) -> int:
     writable_dir(args.out, "--out")
     if not args.timeout > 0:
         raise ValueError(f"--timeout must be > 0 s, got {args.timeout:g}")
+    if args.engine:   # the plant's forward dynamics
+        args.set = [*(args.set or []), f"engine={args.engine}"]
     if args.robot:   # every node on the robot, with its parameter file unless one is given
         robot_urdf(args.robot)
         args.set = [*(args.set or []), f"robot_description_file={args.robot}"]
@@ -206,6 +208,7 @@ def register(sub) -> None:
     p.add_argument("--set", action="append", metavar="NAME=VALUE",
                    help="a parameter for every node (-p NAME:=VALUE), e.g. --set fault.onset=2.0")
     add_robot_option(p)
+    add_engine_option(p)
     add_event_option(p)
     p.add_argument("--live", action="store_true", help="also serve the running graph to Foxglove (foxglove_node) "
                                                         "at ws://localhost:PORT while the laws run")

@@ -22,8 +22,10 @@ import difflib
 import math
 from collections.abc import Callable, Iterable
 from dataclasses import dataclass
+from pathlib import Path
 from typing import Any
 
+from ..arm.engines import ENGINES, mujoco_available
 from ..arm.sensors import PARAMS as SENSOR_PARAMS
 from ..arm.sensors import sensor_from_params
 from ..laws import LAWS, GainError, gains_for, law_class
@@ -114,6 +116,12 @@ PLANT: dict[str, Param] = {
     **FAULT,
     "mode": Param("lockstep", choice(("lockstep", "realtime"), "lockstep: one period per answered state; realtime: "
                                                                "wall clock"), read_only=True),
+    "engine": Param("pinocchio", choice(ENGINES, "the forward dynamics the plant integrates (the same RK4, faults, "
+                                                 "uncertainty, saturation and encoders around either): pinocchio "
+                                                 "(ABA, compiled) or mujoco (mj_forward; the mujoco extra)"),
+                    read_only=True),
+    "mjcf_file": Param("", text("engine mujoco: an MJCF of the arm whose joints carry the URDF's names; empty: "
+                                "MuJoCo compiles the URDF (visual and collision geometry removed)"), read_only=True),
     "robot_description_file": URDF,
     "command_timeout": Param(0.05, at_least(0.0, "realtime: brake when no command arrived for this long", "s",
                                             strict=True, hi=3600.0)),
@@ -368,6 +376,11 @@ def check_plant(flat: dict[str, Any], joint_names: list[str], names: Iterable[st
     sensor_from_params(flat, joint_names)   # refused even while switched off
     if flat.get("integration_step", 0) > flat.get("control_period", math.inf):
         raise ParamError("integration_step", flat["integration_step"], "<= control_period")
+    if flat.get("engine") == "mujoco" and not mujoco_available():
+        raise ParamError("engine", "mujoco", "pinocchio here: the mujoco package is not installed (pip install "
+                         "mujoco; ./scripts/setup-venv installs it)")
+    if flat.get("mjcf_file") and not Path(flat["mjcf_file"]).is_file():
+        raise ParamError("mjcf_file", flat["mjcf_file"], "the path of an existing MJCF file, or empty")
     if flat.get("command_interface") == "ros2_control" and flat.get("mode", "lockstep") == "lockstep":
         raise ParamError("command_interface", "ros2_control", "joint_state when mode is lockstep (a ros2_control "
                          "command carries no stamp to pair with its state: use mode realtime)")

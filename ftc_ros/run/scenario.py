@@ -213,7 +213,8 @@ class Scenario:
 
     def make_plant(self) -> Plant:
         plant = Plant(self.model, self.faults, self.uncertainty, self.control_period, self.integration_step,
-                      q0=self.q0)
+                      q0=self.q0, engine=str(self.params.get("engine", "pinocchio")),
+                      mjcf_path=self.params.get("mjcf_file") or None)
         plant.set_saturation(saturation_from_params(self.params, self.model))
         return plant
 

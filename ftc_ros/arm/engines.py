@@ -1,0 +1,79 @@
+"""The forward dynamics a plant integrates: Pinocchio's or MuJoCo's (``engine``).
+
+Both give q_ddot = M(q)^-1 (tau - H(q, q_dot)) for the arm of a URDF; everything around them (the
+RK4 of :class:`~ftc_ros.arm.plant.Plant`, the faults of Eq. 2, the uncertainty of Eq. 46, the
+saturation, the encoders) is one implementation for both. MuJoCo's own integrators hold
+``qfrc_applied`` over their stages while Eq. 46 depends on the state at each stage, so the plant
+runs its RK4 around MuJoCo's forward dynamics (``mj_forward``'s ``qacc``) as it does around
+Pinocchio's ABA.
+
+MuJoCo compiles the URDF itself, or an MJCF (``mjcf_file``) whose joints carry the URDF's names.
+Before compiling a URDF its visual and collision geometry is removed: MuJoCo cannot load ``.dae``
+meshes (the Panda's visuals) nor resolve ``package://`` paths, and the plant needs neither (the
+paper's arm touches nothing). MuJoCo keeps a URDF joint's limits as constraints (``jnt_range``):
+within them nothing changes; beyond them MuJoCo pushes back where Pinocchio does not, which the
+plant's safety brake (``safety.position_margin`` past the limit) stops soon after either way.
+"""
+
+from __future__ import annotations
+
+import xml.etree.ElementTree as ET
+from pathlib import Path
+
+import numpy as np
+
+ENGINES = ("pinocchio", "mujoco")
+
+
+def mujoco_available() -> bool:
+    """Whether the ``mujoco`` package is installed (the ``mujoco`` extra)."""
+    try:
+        import mujoco  # noqa: F401 - optional dependency
+    except ImportError:
+        return False
+    return True
+
+
+def urdf_for_mujoco(urdf_path: str | Path) -> str:
+    """The URDF's XML without visual and collision elements (MuJoCo compiles the rest)."""
+    root = ET.parse(urdf_path).getroot()
+    for link in root.iter("link"):
+        for tag in ("visual", "collision"):
+            for element in link.findall(tag):
+                link.remove(element)
+    return ET.tostring(root, encoding="unicode")
+
+
+class MujocoDynamics:
+    """q_ddot from MuJoCo's ``mj_forward`` for the joints ``joint_names`` (in that order)."""
+
+    def __init__(self, urdf_path: str | Path, joint_names: list[str], mjcf_path: str | Path | None = None):
+        import mujoco  # optional: the mujoco extra
+        self._mujoco = mujoco
+        if mjcf_path:
+            self.model = mujoco.MjModel.from_xml_path(str(mjcf_path))
+        else:
+            self.model = mujoco.MjModel.from_xml_string(urdf_for_mujoco(urdf_path))
+        self.data = mujoco.MjData(self.model)
+        names = [self.model.joint(i).name for i in range(self.model.njnt)]
+        missing = [j for j in joint_names if j not in names]
+        if missing:
+            raise ValueError(f"the MuJoCo model has no joints {missing} (it has {names})")
+        if self.model.nv != len(joint_names):
+            raise ValueError(f"the MuJoCo model has {self.model.nv} degrees of freedom, the arm {len(joint_names)}: "
+                             f"its joints {names} must be the arm's {joint_names}")
+        self.qadr = np.array([self.model.joint(j).qposadr[0] for j in joint_names])
+        self.vadr = np.array([self.model.joint(j).dofadr[0] for j in joint_names])
+        self.in_order = bool(np.array_equal(self.vadr, np.arange(len(joint_names)))
+                             and np.array_equal(self.qadr, self.vadr))
+
+    def qdd(self, q: np.ndarray, qd: np.ndarray, tau: np.ndarray) -> np.ndarray:
+        """q_ddot for generalised forces ``tau`` (the delivered torque less Xi)."""
+        d = self.data
+        if self.in_order:
+            d.qpos[:], d.qvel[:], d.qfrc_applied[:] = q, qd, tau
+            self._mujoco.mj_forward(self.model, d)
+            return d.qacc.copy()
+        d.qpos[self.qadr], d.qvel[self.vadr], d.qfrc_applied[self.vadr] = q, qd, tau
+        self._mujoco.mj_forward(self.model, d)
+        return d.qacc[self.vadr].copy()
