@@ -130,3 +130,25 @@ def test_the_whole_graph_runs_in_ros2_control_shape_realtime(graph, tmp_path):
     run = json.loads(summary.read_text())
     assert run["refused"] == 0 and run["answered_in_period"] + run["unstamped_repeat"] > 0, run
     assert commands and all(len(c.data) == 3 and np.all(np.isfinite(c.data)) for c in commands)
+
+
+def test_the_shipped_ros2_control_files_name_the_urdf_joints():
+    """config/ros2_controllers.yaml and the URDF's <ros2_control> block: what a user copies onto their arm."""
+    import xml.etree.ElementTree as ET
+
+    import yaml
+
+    from ftc_ros.arm.resources import default_urdf, share_dir
+    config = yaml.safe_load((share_dir() / "config" / "ros2_controllers.yaml").read_text())
+    manager = config["controller_manager"]["ros__parameters"]
+    assert manager["update_rate"] == 1000
+    assert manager["joint_state_broadcaster"]["type"] == "joint_state_broadcaster/JointStateBroadcaster"
+    assert manager["effort_controller"]["type"] == "effort_controllers/JointGroupEffortController"
+    assert config["effort_controller"]["ros__parameters"]["joints"] == NAMES
+    block = ET.parse(default_urdf()).getroot().find("ros2_control")
+    assert block.find("hardware/plugin").text == "mock_components/GenericSystem"
+    joints = block.findall("joint")
+    assert [j.get("name") for j in joints] == NAMES
+    for j in joints:
+        assert [c.get("name") for c in j.findall("command_interface")] == ["effort"]
+        assert [s.get("name") for s in j.findall("state_interface")] == ["position", "velocity", "effort"]
