@@ -70,6 +70,11 @@ def number(doc: str = "", unit: str = "") -> Rule:
     return Rule("a finite number", _number, doc, unit)
 
 
+def nonnegative(doc: str = "", unit: str = "") -> Rule:
+    """A finite number >= 0 (no upper bound)."""
+    return Rule("a finite number >= 0", lambda x: _number(x) and x >= 0, doc, unit)
+
+
 def number_in(lo: float, hi: float, doc: str = "", unit: str = "", words: str = "a finite number") -> Rule:
     """A finite number in [lo, hi]."""
     return Rule(f"{words} in [{lo:g}, {hi:g}]", lambda x: _number(x) and lo <= x <= hi, doc, unit)
