@@ -10,9 +10,11 @@ Pinocchio's ABA.
 MuJoCo compiles the URDF itself, or an MJCF (``mjcf_file``) whose joints carry the URDF's names.
 Before compiling a URDF its visual and collision geometry is removed: MuJoCo cannot load ``.dae``
 meshes (the Panda's visuals) nor resolve ``package://`` paths, and the plant needs neither (the
-paper's arm touches nothing). MuJoCo keeps a URDF joint's limits as constraints (``jnt_range``):
-within them nothing changes; beyond them MuJoCo pushes back where Pinocchio does not, which the
-plant's safety brake (``safety.position_margin`` past the limit) stops soon after either way.
+paper's arm touches nothing), and so are the joints' ``<dynamics>`` (damping and friction: MuJoCo
+would apply them, Pinocchio's ABA does not; friction is Eq. 46's on both). MuJoCo keeps a URDF
+joint's limits as constraints (``jnt_range``): within them nothing changes; beyond them MuJoCo
+pushes back where Pinocchio does not, which the plant's safety brake (``safety.position_margin``
+past the limit) stops soon after either way.
 """
 
 from __future__ import annotations
@@ -34,26 +36,39 @@ def mujoco_available() -> bool:
     return True
 
 
-def urdf_for_mujoco(urdf_path: str | Path) -> str:
-    """The URDF's XML without visual and collision elements (MuJoCo compiles the rest)."""
+def urdf_for_mujoco(urdf_path: str | Path, locked: tuple[str, ...] | list[str] = ()) -> str:
+    """The URDF's XML without visual and collision elements, without joint ``<dynamics>`` (MuJoCo
+    would apply their damping and friction, Pinocchio's ABA does not: friction is the uncertainty
+    of Eq. 46 on either engine), the ``locked`` joints made fixed (at zero, as
+    :class:`~ftc_ros.arm.model.RobotModel` locks them) and no ``<mimic>`` left: MuJoCo compiles the
+    rest."""
     root = ET.parse(urdf_path).getroot()
     for link in root.iter("link"):
         for tag in ("visual", "collision"):
             for element in link.findall(tag):
                 link.remove(element)
+    for joint in root.findall("joint"):
+        for element in joint.findall("dynamics"):   # friction is Eq. 46's, for both engines
+            joint.remove(element)
+        if joint.get("name") in locked:
+            joint.set("type", "fixed")
+            for tag in ("mimic", "limit", "axis", "dynamics"):
+                for element in joint.findall(tag):
+                    joint.remove(element)
     return ET.tostring(root, encoding="unicode")
 
 
 class MujocoDynamics:
     """q_ddot from MuJoCo's ``mj_forward`` for the joints ``joint_names`` (in that order)."""
 
-    def __init__(self, urdf_path: str | Path, joint_names: list[str], mjcf_path: str | Path | None = None):
+    def __init__(self, urdf_path: str | Path, joint_names: list[str], mjcf_path: str | Path | None = None,
+                 locked: tuple[str, ...] | list[str] = ()):
         import mujoco  # optional: the mujoco extra
         self._mujoco = mujoco
         if mjcf_path:
             self.model = mujoco.MjModel.from_xml_path(str(mjcf_path))
         else:
-            self.model = mujoco.MjModel.from_xml_string(urdf_for_mujoco(urdf_path))
+            self.model = mujoco.MjModel.from_xml_string(urdf_for_mujoco(urdf_path, locked))
         self.data = mujoco.MjData(self.model)
         names = [self.model.joint(i).name for i in range(self.model.njnt)]
         missing = [j for j in joint_names if j not in names]

@@ -3,11 +3,19 @@
     M(q) q_ddot + C(q, q_dot) q_dot + G(q) = tau,    H(q, q_dot) = C(q, q_dot) q_dot + G(q)
 
 Arrays: q, q_dot, tau have shape (n,); M has shape (n, n).
+
+The controlled joints of a URDF (the rule for a robot with joints the laws cannot use): its
+revolute joints, one angle each, that no ``<mimic>`` ties to another joint. Every other movable
+joint (a prismatic finger, a mimic joint, a continuous joint with its two-number angle) is locked
+at its neutral position (zero): the model is reduced to the controlled joints
+(``pinocchio.buildReducedModel``), so that the laws, the plant and the commands all see the same
+n joints; ``locked_joints`` names the others. The Franka Panda's two fingers are locked this way.
 """
 
 from __future__ import annotations
 
 import hashlib
+import xml.etree.ElementTree as ET
 from pathlib import Path
 
 import numpy as np
@@ -23,9 +31,14 @@ class RobotModel:
             raise FileNotFoundError(f"URDF not found: {path}")
         self.urdf_path = path
         self.urdf_digest = hashlib.sha256(path.read_bytes()).hexdigest()
-        self.model = pin.buildModelFromUrdf(str(path))
-        if self.model.nq != self.model.nv:
-            raise ValueError(f"{path}: only 1-DOF joints are supported (nq={self.model.nq}, nv={self.model.nv})")
+        full = pin.buildModelFromUrdf(str(path))
+        self.locked_joints = locked_joints(full, path)
+        if self.locked_joints:
+            ids = [full.getJointId(name) for name in self.locked_joints]
+            full = pin.buildReducedModel(full, ids, pin.neutral(full))
+        if full.nv == 0:
+            raise ValueError(f"{path}: no revolute joint to control (locked: {self.locked_joints})")
+        self.model = full
         self.data = self.model.createData()
         self.joint_names: list[str] = [str(n) for n in self.model.names[1:]]
         self.n = self.model.nv
@@ -52,3 +65,14 @@ class RobotModel:
     def gravity(self, q: np.ndarray) -> np.ndarray:
         """G(q), shape (n,)."""
         return pin.computeGeneralizedGravity(self.model, self.data, q)
+
+
+REVOLUTE = ("JointModelRX", "JointModelRY", "JointModelRZ", "JointModelRevoluteUnaligned")
+
+
+def locked_joints(model: pin.Model, urdf_path: Path) -> list[str]:
+    """The movable joints the laws cannot use (see the module docstring), in the model's order."""
+    mimic = {joint.get("name") for joint in ET.parse(urdf_path).getroot().iter("joint")
+             if joint.find("mimic") is not None}
+    return [str(model.names[i]) for i in range(1, model.njoints)
+            if model.joints[i].shortname() not in REVOLUTE or str(model.names[i]) in mimic]

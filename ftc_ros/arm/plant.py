@@ -45,7 +45,8 @@ class Plant:
         if engine not in ENGINES:
             raise ValueError(f"engine must be one of {', '.join(ENGINES)}, got {engine!r}")
         self.engine = engine
-        self._mujoco = MujocoDynamics(model.urdf_path, model.joint_names, mjcf_path) if engine == "mujoco" else None
+        self._mujoco = (MujocoDynamics(model.urdf_path, model.joint_names, mjcf_path, model.locked_joints)
+                        if engine == "mujoco" else None)
         self._native = NativeIntegrator.create(model.model) if engine == "pinocchio" else None
         self.q0 = np.zeros(self.n) if q0 is None else np.asarray(q0, float).copy()
         self.qd0 = np.zeros(self.n) if qd0 is None else np.asarray(qd0, float).copy()

@@ -39,6 +39,8 @@ EXAMPLE_ROBOTS = {
     "ur3": "ur_description/urdf/ur3_robot.urdf",
     "ur5": "ur_description/urdf/ur5_robot.urdf",
     "ur10": "ur_description/urdf/ur10_robot.urdf",
+    "panda": "panda_description/urdf/panda.urdf",   # 7 joints; the two fingers locked (arm/model.py)
+    "xarm7": "xarm_description/urdf/xarm7.urdf",
 }
 
 
