@@ -219,3 +219,48 @@ def test_every_law_meets_the_same_draws(tmp_path):
     for c in study.configurations():
         by_law.setdefault(c["law"], []).append(c["values"])
     assert by_law["ftsmc"] == by_law["pftc_stsmc"]   # common random numbers: paired comparisons
+
+
+def test_a_panda_with_its_fingers_locked_runs_over_ros_bit_identical_to_simulate(graph):
+    """The Franka Panda of example-robot-data by name: 7 revolute joints controlled, the two prismatic
+    fingers (one a <mimic>) locked by the stated rule (arm/model.py), on the real graph in lockstep."""
+    from sensor_msgs.msg import JointState
+
+    from ftc_ros.arm.model import RobotModel
+    from ftc_ros.arm.resources import example_robots_dir, robot_urdf, share_dir
+    from ftc_ros.run.scenario import Scenario, load_params_file
+    from ftc_ros.run.simulator import simulate
+    if example_robots_dir() is None:
+        pytest.skip("example-robot-data is not installed")
+    model = RobotModel(robot_urdf("panda"))
+    assert model.n == 7 and model.locked_joints == ["panda_finger_joint1", "panda_finger_joint2"]
+    params = share_dir() / "config" / "panda.yaml"
+    common = ("--params-file", str(params), "-p", "use_sim_time:=true")
+    states = graph.watch("/joint_states", JointState)
+    graph.start("trajectory_node", *common)
+    graph.start("controller_node", *common, "-p", "control_law:=nn_stsmc")
+    plant = graph.start("plant_node", "--params-file", str(params), "-p", "duration:=1.0", "-p",
+                        "wait_for_subscribers:=2", "-p", "fault.onset:=0.3")
+    assert plant.wait(timeout=120) == 0, graph.logs()
+    graph.wait_for(lambda: len({(m.header.stamp.sec, m.header.stamp.nanosec) for m in states}) >= 1001, 10)
+    by_stamp = {m.header.stamp.sec * 10**9 + m.header.stamp.nanosec: m for m in states}
+    assert list(by_stamp[0].name) == model.joint_names
+    flat = {**load_params_file(params), "control_law": "nn_stsmc", "duration": 1.0, "fault.onset": 0.3}
+    sim = simulate(Scenario.from_params(flat))
+    import numpy as np
+    assert np.array_equal(np.array([by_stamp[k].position for k in sorted(by_stamp)]), sim.q)
+    assert np.all(np.isfinite(sim.q))
+
+
+@pytest.mark.parametrize("robot", ["panda", "z1"])
+def test_every_law_stays_finite_on_the_panda_and_the_z1_with_their_tuned_gains(robot):
+    """The shipped parameter files (the tuner's gains): no law diverges over 8 s with the fault at 5 s."""
+    from ftc_ros.arm.resources import example_robots_dir, robot_params_file
+    from ftc_ros.run.scenario import Scenario, load_params_file
+    from ftc_ros.run.simulator import simulate
+    if example_robots_dir() is None:
+        pytest.skip("example-robot-data is not installed")
+    base = load_params_file(robot_params_file(robot))
+    for law in ("ftsmc", "aftc_stsmc", "pftc_stsmc", "nn_stsmc"):
+        verdict = simulate(Scenario.from_params({**base, "control_law": law, "duration": 8.0})).verdict()
+        assert not verdict["diverged"], (robot, law, verdict)

@@ -5,8 +5,9 @@
 Arrays: q, q_dot, tau have shape (n,); M has shape (n, n).
 
 The controlled joints of a URDF (the rule for a robot with joints the laws cannot use): its
-revolute joints, one angle each, that no ``<mimic>`` ties to another joint. Every other movable
-joint (a prismatic finger, a mimic joint, a continuous joint with its two-number angle) is locked
+revolute joints, one angle each, that no ``<mimic>`` ties to another joint and whose name does not
+say "finger" or "gripper". Every other movable joint (a prismatic finger, a mimic joint, a
+continuous joint with its two-number angle, a revolute gripper) is locked
 at its neutral position (zero): the model is reduced to the controlled joints
 (``pinocchio.buildReducedModel``), so that the laws, the plant and the commands all see the same
 n joints; ``locked_joints`` names the others. The Franka Panda's two fingers are locked this way.
@@ -67,6 +68,8 @@ class RobotModel:
         return pin.computeGeneralizedGravity(self.model, self.data, q)
 
 
+#: A joint whose name holds one of these is an end effector's, not the arm's (Unitree Z1's jointGripper).
+END_EFFECTOR_WORDS = ("finger", "gripper")
 REVOLUTE = ("JointModelRX", "JointModelRY", "JointModelRZ", "JointModelRevoluteUnaligned")
 
 
@@ -75,4 +78,5 @@ def locked_joints(model: pin.Model, urdf_path: Path) -> list[str]:
     mimic = {joint.get("name") for joint in ET.parse(urdf_path).getroot().iter("joint")
              if joint.find("mimic") is not None}
     return [str(model.names[i]) for i in range(1, model.njoints)
-            if model.joints[i].shortname() not in REVOLUTE or str(model.names[i]) in mimic]
+            if model.joints[i].shortname() not in REVOLUTE or str(model.names[i]) in mimic
+            or any(word in str(model.names[i]).lower() for word in END_EFFECTOR_WORDS)]

@@ -40,7 +40,7 @@ EXAMPLE_ROBOTS = {
     "ur5": "ur_description/urdf/ur5_robot.urdf",
     "ur10": "ur_description/urdf/ur10_robot.urdf",
     "panda": "panda_description/urdf/panda.urdf",   # 7 joints; the two fingers locked (arm/model.py)
-    "xarm7": "xarm_description/urdf/xarm7.urdf",
+    "z1": "z1_description/urdf/z1.urdf",   # 6 joints; its revolute gripper locked (arm/model.py)
 }
 
 

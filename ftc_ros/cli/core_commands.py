@@ -58,9 +58,9 @@ def add_engine_option(p) -> None:
 
 
 def add_robot_option(p) -> None:
-    p.add_argument("--robot", metavar="NAME|PATH", help="another robot: a name from example-robot-data (ur3, ur5, "
-                                                        "ur10) or a URDF path; its parameter file is config/<NAME>"
-                                                        ".yaml, or give --params-file")
+    p.add_argument("--robot", metavar="NAME|PATH",
+                   help="another robot: a name from example-robot-data (ur3, ur5, ur10, panda, z1) or a URDF path; "
+                        "its parameter file is config/<NAME>.yaml, or give --params-file")
 
 
 def robot_base(args) -> dict:
