@@ -149,10 +149,9 @@ def test_a_scheduler_address_where_something_else_answers_is_a_clear_error(tmp_p
     assert "Traceback" not in res.stderr and len(res.stderr.strip().splitlines()) <= 2
 
 
-def test_a_six_joint_ur5_runs_over_ros_in_lockstep_bit_identical_to_simulate(graph):
-    """Another robot through the same code: the UR5 of example-robot-data, by name, with its own
-    parameter file, on the real graph."""
-    pytest.importorskip("pinocchio")
+def run_robot_over_ros(graph, robot: str, law: str):
+    """A named robot with its parameter file, 1 s in lockstep on the real graph (fault at 0.3 s):
+    the states by stamp, and ``simulate``'s run of the same configuration."""
     from sensor_msgs.msg import JointState
 
     from ftc_ros.arm.resources import example_robots_dir, share_dir
@@ -160,25 +159,32 @@ def test_a_six_joint_ur5_runs_over_ros_in_lockstep_bit_identical_to_simulate(gra
     from ftc_ros.run.simulator import simulate
     if example_robots_dir() is None:
         pytest.skip("example-robot-data is not installed")
-    params = share_dir() / "config" / "ur5.yaml"
+    params = share_dir() / "config" / f"{robot}.yaml"
     common = ("--params-file", str(params), "-p", "use_sim_time:=true")
     states = graph.watch("/joint_states", JointState)
     graph.start("trajectory_node", *common)
-    graph.start("controller_node", *common, "-p", "control_law:=pftc_stsmc")
+    graph.start("controller_node", *common, "-p", f"control_law:={law}")
     plant = graph.start("plant_node", "--params-file", str(params), "-p", "duration:=1.0", "-p",
                         "wait_for_subscribers:=2", "-p", "fault.onset:=0.3")   # the controller and this observer
     assert plant.wait(timeout=120) == 0, graph.logs()
     graph.wait_for(lambda: len({(m.header.stamp.sec, m.header.stamp.nanosec) for m in states}) >= 1001, 10)
     by_stamp = {m.header.stamp.sec * 10**9 + m.header.stamp.nanosec: m for m in states}
+    flat = {**load_params_file(params), "control_law": law, "duration": 1.0, "fault.onset": 0.3}
+    return by_stamp, simulate(Scenario.from_params(flat))
+
+
+def test_a_six_joint_ur5_runs_over_ros_in_lockstep_bit_identical_to_simulate(graph):
+    """Another robot through the same code: the UR5 of example-robot-data, by name, with its own
+    parameter file, on the real graph."""
+    import numpy as np
+
+    from ftc_ros.results.tables import table2_markdown
+    by_stamp, sim = run_robot_over_ros(graph, "ur5", "pftc_stsmc")
     assert list(by_stamp[0].name) == ["shoulder_pan_joint", "shoulder_lift_joint", "elbow_joint", "wrist_1_joint",
                                       "wrist_2_joint", "wrist_3_joint"]
-    flat = {**load_params_file(params), "control_law": "pftc_stsmc", "duration": 1.0, "fault.onset": 0.3}
-    sim = simulate(Scenario.from_params(flat))
-    import numpy as np
     assert np.array_equal(np.array([by_stamp[k].position for k in sorted(by_stamp)]), sim.q)
     summary = sim.summary("simulate")
     assert len(summary["mse"]) == 6 and not summary["comparable_to_paper"]
-    from ftc_ros.results.tables import table2_markdown
     assert table2_markdown([summary]).count("| wrist_") == 3
 
 
@@ -224,30 +230,16 @@ def test_every_law_meets_the_same_draws(tmp_path):
 def test_a_panda_with_its_fingers_locked_runs_over_ros_bit_identical_to_simulate(graph):
     """The Franka Panda of example-robot-data by name: 7 revolute joints controlled, the two prismatic
     fingers (one a <mimic>) locked by the stated rule (arm/model.py), on the real graph in lockstep."""
-    from sensor_msgs.msg import JointState
+    import numpy as np
 
     from ftc_ros.arm.model import RobotModel
-    from ftc_ros.arm.resources import example_robots_dir, robot_urdf, share_dir
-    from ftc_ros.run.scenario import Scenario, load_params_file
-    from ftc_ros.run.simulator import simulate
+    from ftc_ros.arm.resources import example_robots_dir, robot_urdf
     if example_robots_dir() is None:
         pytest.skip("example-robot-data is not installed")
     model = RobotModel(robot_urdf("panda"))
     assert model.n == 7 and model.locked_joints == ["panda_finger_joint1", "panda_finger_joint2"]
-    params = share_dir() / "config" / "panda.yaml"
-    common = ("--params-file", str(params), "-p", "use_sim_time:=true")
-    states = graph.watch("/joint_states", JointState)
-    graph.start("trajectory_node", *common)
-    graph.start("controller_node", *common, "-p", "control_law:=nn_stsmc")
-    plant = graph.start("plant_node", "--params-file", str(params), "-p", "duration:=1.0", "-p",
-                        "wait_for_subscribers:=2", "-p", "fault.onset:=0.3")
-    assert plant.wait(timeout=120) == 0, graph.logs()
-    graph.wait_for(lambda: len({(m.header.stamp.sec, m.header.stamp.nanosec) for m in states}) >= 1001, 10)
-    by_stamp = {m.header.stamp.sec * 10**9 + m.header.stamp.nanosec: m for m in states}
+    by_stamp, sim = run_robot_over_ros(graph, "panda", "nn_stsmc")
     assert list(by_stamp[0].name) == model.joint_names
-    flat = {**load_params_file(params), "control_law": "nn_stsmc", "duration": 1.0, "fault.onset": 0.3}
-    sim = simulate(Scenario.from_params(flat))
-    import numpy as np
     assert np.array_equal(np.array([by_stamp[k].position for k in sorted(by_stamp)]), sim.q)
     assert np.all(np.isfinite(sim.q))
 
