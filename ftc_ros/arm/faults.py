@@ -87,6 +87,7 @@ class ActuatorFault:
             )
 
     def active(self, t: float) -> bool:
+        """Whether the fault acts at time t (t >= onset, Eq. 55)."""
         return t >= self.onset
 
     def apply(self, t: float, tau: np.ndarray, out: np.ndarray) -> None:

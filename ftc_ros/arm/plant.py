@@ -74,16 +74,19 @@ class Plant:
         self._coulomb, self._viscous = unc.coulomb, unc.viscous
 
     def reset(self) -> None:
+        """Back to q0, q_dot0 at sample 0; the saturation's counters cleared."""
         self.k = 0
         self.q, self.qd = self.q0.copy(), self.qd0.copy()
         self.saturated_periods, self.peak_demand = 0, np.zeros(self.n)
 
     @property
     def time_ns(self) -> int:
+        """Sim time of sample k in integer nanoseconds (k periods)."""
         return self.k * self.period_ns
 
     @property
     def time(self) -> float:
+        """Sim time of sample k in seconds."""
         return ns_to_seconds(self.time_ns)
 
     def delivered(self, t: float, tau: np.ndarray) -> np.ndarray:

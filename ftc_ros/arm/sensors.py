@@ -69,6 +69,7 @@ class SensorModel:
         self.reset()
 
     def reset(self) -> None:
+        """Nothing frozen, no last sample: a new run."""
         self.frozen: tuple[np.ndarray, np.ndarray] | None = None
         self.last: tuple[np.ndarray, np.ndarray] | None = None
 

@@ -42,4 +42,5 @@ class Uncertainty:
 
     @classmethod
     def none(cls, n: int) -> Uncertainty:
+        """Xi = 0 for n joints."""
         return cls(np.zeros(n), np.zeros(n))

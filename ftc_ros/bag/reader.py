@@ -160,6 +160,8 @@ class BagRun(RunSeries):
         return json.loads(text) if text else None
 
     def summary(self, source: str | None = None) -> dict:
+        """The run as JSON (the contract's shape): Table 2's MSE and errors, events, detections, completeness and
+        whether it compares with the paper."""
         out = super().summary(source or self.source)
         out["completeness"] = self.completeness
         return out

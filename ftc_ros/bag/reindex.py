@@ -91,6 +91,7 @@ def _rewrite(source: Path, bag_dir: Path, target: Path) -> ReindexResult:
 
 
 def cmd_reindex(args) -> int:
+    """``ftc-ros reindex BAG``: a killed recording made whole (``ros2 bag reindex``)."""
     result = reindex(args.bag)
     span = f", up to log time {ns_to_seconds(result.end_ns):.3f} s" if result.end_ns else ""
     print(f"reindexed {result.path}: {result.messages} messages on {len(result.topics)} topics{span}; "

@@ -105,6 +105,8 @@ class BagWriter:
         return cid
 
     def write(self, topic: str, data: bytes, log_ns: int, publish_ns: int) -> None:
+        """One serialized message at ``log_ns`` (receive time) on ``topic``; the chunk is flushed to disk every
+        ``flush_period``."""
         t = self.topics[topic]
         t.count += 1
         self.writer.add_message(t.channel_id, log_time=log_ns, data=data, publish_time=publish_ns, sequence=t.count)
@@ -128,6 +130,7 @@ class BagWriter:
         self.run_metadata_written = True
 
     def bag_metadata(self) -> dict:
+        """rosbag2's metadata (``metadata.yaml``'s ``rosbag2_bagfile_information``) of what was written."""
         start = self.first_ns or 0
         total = sum(t.count for t in self.topics.values())
         return {"rosbag2_bagfile_information": {
@@ -160,4 +163,6 @@ class BagWriter:
         self.write_metadata_yaml(info)
 
     def write_metadata_yaml(self, info: dict | None = None) -> None:
+        """``metadata.yaml`` beside the MCAP file, as ``ros2 bag record`` writes it (completeness in
+        ``custom_data``)."""
         (self.dir / "metadata.yaml").write_text(yaml.safe_dump(info or self.bag_metadata(), sort_keys=False))

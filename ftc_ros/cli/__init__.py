@@ -20,6 +20,7 @@ ROS_COMMANDS = {
 
 
 def build_parser() -> OneLineParser:
+    """The ``ftc-ros`` parser with every subcommand registered."""
     parser = OneLineParser(prog="ftc-ros", description=__doc__.splitlines()[0])
     sub = parser.add_subparsers(dest="command", required=True)
     core_commands.register(sub)
@@ -41,6 +42,7 @@ def _unavailable(exc: Exception) -> int:
 
 
 def main(argv: list[str] | None = None) -> int:
+    """``ftc-ros``: parse, run the subcommand; a bad value, file or bag is one line on stderr and exit code 2."""
     parser = build_parser()
     args, extra = parser.parse_known_args(argv)
     if extra and not getattr(args, "unavailable", False):   # an unavailable command says why, not this

@@ -13,6 +13,7 @@ class OneLineParser(argparse.ArgumentParser):
     ``--help`` has it)."""
 
     def error(self, message: str):
+        """A usage error as one line on stderr, exit code 2 (no usage dump)."""
         print(f"{self.prog}: error: {message} (see {self.prog} --help)", file=sys.stderr)
         sys.exit(2)
 

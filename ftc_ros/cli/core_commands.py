@@ -74,6 +74,8 @@ def robot_base(args) -> dict:
 
 
 def scenario_params(args, law: str) -> dict:
+    """The flat parameters of one run: the robot's file, ``--duration``, ``--control-period``, ``--engine``,
+    ``--set`` and ``--event``, checked."""
     flat = robot_base(args)
     flat["control_law"] = law
     for option in ("duration", "control_period"):
@@ -110,6 +112,7 @@ def run_many(param_sets: list[dict], jobs: int, label=lambda f: f["control_law"]
 
 
 def resolve_laws(names: list[str]) -> list[str]:
+    """The laws to run: the names given (each checked) or all registered ones."""
     if not names or names == ["all"]:
         return list(LAWS)
     bad = [n for n in names if n not in LAWS]
@@ -134,6 +137,7 @@ def add_ensembles(summaries: list[dict], param_sets: list[dict], runs: int, jobs
 
 
 def cmd_simulate(args) -> int:
+    """``ftc-ros simulate``: the scenario in one process, no ROS graph; Table 2, JSON, figures, ensembles."""
     if args.plots:
         writable_dir(args.plots, "--plots")
     laws = resolve_laws(args.law)
@@ -230,6 +234,7 @@ def cmd_study(args) -> int:
 
 
 def cmd_sweep(args) -> int:
+    """``ftc-ros sweep``: a one-parameter sweep or a study (grids, seeded draws), locally or on Dask, resumable."""
     if args.study or args.grid or args.random:
         return cmd_study(args)
     if not (args.law and args.param and args.values):
@@ -265,6 +270,7 @@ def cmd_sweep(args) -> int:
 
 
 def cmd_bench(args) -> int:
+    """``ftc-ros bench core|ros|all``: the benchmarks, ratios measured side by side in one run."""
     import platform
     print(f"`ftc-ros bench {' '.join(sys.argv[2:])}` on {platform.machine()}, {multiprocessing.cpu_count()} cores, "
           f"Python {platform.python_version()}\n")

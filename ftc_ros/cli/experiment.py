@@ -94,6 +94,8 @@ def foreign_in_summary(summary: dict) -> str:
 
 
 def cmd_experiment(args) -> int:
+    """``ftc-ros experiment``: each law over a real ROS graph in lockstep (an isolated domain), a bag each, Table
+    2 and Figures 3-5."""
     laws = args.laws or list(LAWS)
     bad = [n for n in laws if n not in LAWS]
     if bad:

@@ -105,6 +105,7 @@ class DomainLease:
         return cls(domain, None, True)
 
     def release(self) -> None:
+        """Give the domain back (the lock file is unlocked; the process exiting does it too)."""
         if self.fd is not None:
             os.close(self.fd)   # closing the descriptor drops the flock
             self.fd = None
@@ -241,6 +242,7 @@ class GraphRunner:
         return self.procs[role]
 
     def tail(self, role: str, lines: int = 15) -> str:
+        """The last lines of a child's log (for the error that names it)."""
         return tail(self.logs[role], lines)
 
     def check_children(self, may_finish: Iterable[str] = ()) -> None:

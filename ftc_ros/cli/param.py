@@ -43,6 +43,8 @@ def _wait(rclpy, helper, future, timeout: float):
 
 
 def cmd_param(args) -> int:
+    """``ftc-ros param get|set|list|describe``: ``ros2 param``'s services and output (``--offline`` describe: no
+    node)."""
     if args.action == "describe" and args.offline:
         return _describe_offline(args)
     try:

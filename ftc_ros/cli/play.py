@@ -110,6 +110,8 @@ def _play_once(path, pubs, rate, progress) -> int:
 
 
 def cmd_play(args) -> int:
+    """``ftc-ros play BAG``: republish a bag with its timing (``ros2 bag play``); a type not installed is skipped
+    and said."""
     play(args.bag, args.rate, args.topics, args.loop, wait_for_subscribers=args.wait_for_subscribers,
          report=args.report)
     return 0

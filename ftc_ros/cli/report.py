@@ -14,6 +14,8 @@ from .argtypes import writable_dir
 
 
 def cmd_report(args) -> int:
+    """``ftc-ros report BAG...``: Table 2, figures and JSON from recorded bags; a lockstep bag with a hole
+    refused unless ``--allow-gaps``."""
     if args.plots:
         writable_dir(args.plots, "--plots")
     for bag in args.bags:   # every file checked before any work: a bad one is one line, rc 2

@@ -17,6 +17,7 @@ from .core_commands import add_scenario_options, scenario_params
 
 
 def cmd_tune(args) -> int:
+    """``ftc-ros tune``: Optuna over the law's gains; the best as a complete parameter file."""
     from ..studies.tuning import (
         default_params,
         gains_of,

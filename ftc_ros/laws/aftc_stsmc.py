@@ -62,12 +62,15 @@ class AftcStsmc(ControlLaw):
         self.held: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None   # (eps_pow, q, f_hat) of the last step
 
     def reset(self):
+        """The observer uninitialised (it starts from the next state), the integral and the held inputs cleared."""
         super().reset()
         self.observer.reset()
         self.integral = np.zeros(self.n)
         self.held = None
 
     def step(self, t, q, qd, ref):
+        """The integral of Eq. 49 and the observer of Eq. 52 over ``dt`` with the last sample's inputs, then tau
+        of Eq. 51 with phi_hat."""
         g = self.gains
         if not self.observer.initialised:
             self.observer.start(q, qd)
@@ -94,9 +97,11 @@ class AftcStsmc(ControlLaw):
         return tau
 
     def state_arrays(self):
+        """The integral and the observer's state (kept across a gain change)."""
         return {"integral": self.integral, "observer": self.observer.z}
 
     def take_state_from(self, other):
+        """Continue the observer, the integral and the held inputs of ``other`` (a gain change)."""
         super().take_state_from(other)
         self.observer.initialised = getattr(getattr(other, "observer", None), "initialised", False)
         self.held = getattr(other, "held", None)

@@ -40,6 +40,7 @@ class ChebyshevNetwork:
         self.weights = np.zeros((n, (order + 1) ** 2))
 
     def reset(self) -> None:
+        """W = 0."""
         self.weights[:] = 0.0
 
     def basis(self, eps: np.ndarray, eps_dot: np.ndarray) -> np.ndarray:

@@ -40,6 +40,7 @@ class FaultDetector:
         self.reset()
 
     def reset(self) -> None:
+        """No detection, no residual above the threshold yet."""
         self.since = [None] * len(self.names)
         self.raised = [False] * len(self.names)
         self.detections: list[dict[str, Any]] = []

@@ -58,6 +58,7 @@ class ExtendedStateObserver:
         self.initialised = False
 
     def reset(self) -> None:
+        """State zero, uninitialised: the next :meth:`start` sets it from the arm's state."""
         self.z[:] = 0.0
         self.initialised = False
 
@@ -68,10 +69,12 @@ class ExtendedStateObserver:
 
     @property
     def x2_hat(self) -> np.ndarray:
+        """The estimate of q_dot."""
         return self.z[1]
 
     @property
     def phi_hat(self) -> np.ndarray:
+        """The estimate of phi = -M^-1 zeta (Eq. 52)."""
         return self.z[2]
 
     def update(self, q: np.ndarray, f_hat: np.ndarray, period: float | None = None) -> None:

@@ -35,6 +35,8 @@ class Ftsmc(ControlLaw):
     Gains = FtsmcGains
 
     def step(self, t, q, qd, ref):
+        """Eq. 47-48: S = e_dot + D e + C [e]^lambda; tau = M (q_d_ddot + D e_dot + C sat(lambda |e|^(lambda-1)
+        e_dot) + K1 sat(S)) + H."""
         g = self.gains
         m, h = self.model.inertia_and_bias(q, qd)
         e, ed = ref.q - q, ref.qd - qd

@@ -46,11 +46,13 @@ class NnStsmc(SynchronousLaw):
         self.held: tuple[np.ndarray, np.ndarray] | None = None   # (M^-1 S, Psi) of the last step
 
     def reset(self):
+        """W = 0 (Eq. 33's initial weights), no held update."""
         super().reset()
         self.network.reset()
         self.held = None
 
     def step(self, t, q, qd, ref):
+        """Eq. 33 over ``dt`` with the last sample's rate, then tau = tau0 + tau1 + W^T Psi (Eq. 34-37)."""
         if self.held is not None:   # Eq. 33 over the time since the last sample
             m_inv_s, basis_held = self.held
             self.network.weights += (self.dt / self.gains.eta) * m_inv_s[:, None] * basis_held
@@ -63,9 +65,11 @@ class NnStsmc(SynchronousLaw):
         return st.tau0 + st.tau1 + zeta_hat
 
     def state_arrays(self):
+        """The weights (kept across a gain change)."""
         return {"weights": self.network.weights}
 
     def take_state_from(self, other):
+        """Continue the weights and the held update of ``other`` (a gain change) when the network's shape is kept."""
         super().take_state_from(other)
         held = getattr(other, "held", None)
         if held is not None and held[1].shape == self.network.weights.shape:

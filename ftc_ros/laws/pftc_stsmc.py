@@ -36,6 +36,8 @@ class PftcStsmc(SynchronousLaw):
     Gains = PftcStsmcGains
 
     def step(self, t, q, qd, ref):
+        """Eq. 16-19: tau = tau0 + tau1 + tau2, tau2 = S w / ||S|| with w = (a0 + a1 ||q|| + a2 ||q_dot||^2 +
+        gamma ||tau0 + tau1||) / (1 - gamma) (0 at S = 0)."""
         g = self.gains
         st = self.surface(q, qd, ref)
         nominal = st.tau0 + st.tau1

@@ -51,6 +51,8 @@ class SynchronousLaw(ControlLaw):
         self.t_matrix = sync_matrix(gains.psi)
 
     def surface(self, q: np.ndarray, qd: np.ndarray, ref) -> SurfaceTerms:
+        """The terms the two proposed laws share: eps = T e (Eq. 12), S (Eq. 15), tau0 = M q_d_ddot + H and tau1
+        = M (alpha sat(lambda |eps|^(lambda-1) eps_dot) + beta e_dot + K sat(S)) (Eq. 17-18, errata.md)."""
         g = self.gains
         m, h = self.model.inertia_and_bias(q, qd)
         e, ed = ref.q - q, ref.qd - qd

@@ -126,14 +126,18 @@ def merged_with(node: Node, names: Iterable[str], changes: list[Parameter]) -> d
 
 
 def accept() -> SetParametersResult:
+    """An accepted parameter change (SetParametersResult successful)."""
     return SetParametersResult(successful=True)
 
 
 def refuse(reason: str) -> SetParametersResult:
+    """A refused parameter change with its reason (logged and returned to the caller, as ``ros2 param set`` shows
+    it)."""
     return SetParametersResult(successful=False, reason=reason)
 
 
 def to_stamp(ns: int) -> Time:
+    """Integer nanoseconds -> builtin_interfaces/Time."""
     sec, nanosec = ns_to_stamp(ns)
     return Time(sec=sec, nanosec=nanosec)
 
@@ -152,6 +156,7 @@ def node_main(node_name: str, doc: str, defaults: Callable[[], dict], factory: C
 
 
 def print_help(node_name: str, summary: str, defaults: dict[str, Any], docs: dict[str, str]) -> None:
+    """``<node> --help``: every parameter with its meaning, unit, what is allowed, read-only and default."""
     summary = summary.split(":", 1)[1].strip() if summary.startswith(node_name + ":") else summary
     summary = re.sub(r":(?:mod|class|func|meth|data|attr):`~?([^`]+)`", r"\1", summary).replace("``", "")
     print(f"{node_name}: {summary}\n\nusage: ros2 run ftc_ros {node_name} [--ros-args "

@@ -110,9 +110,12 @@ class ControllerNode(Node):
                 return
 
     def build_law(self, name: str, flat: dict):
+        """A law from the parameters (``ControllerRun``'s factory): its gains checked, designed for
+        ``control_period``."""
         return law_class(name)(self.model, gains_for(name, flat, self.model.n), self.ts)
 
     def warn_throttled(self, text: str) -> None:
+        """A warning at most every 2 s of wall time (a 1 kHz loop must not flood the log)."""
         now = time.monotonic()
         if now - self.last_warn >= WARN_EVERY_S:
             self.last_warn = now
@@ -133,6 +136,8 @@ class ControllerNode(Node):
 
     # ----- control ------------------------------------------------------------------------------
     def on_state_bytes(self, data: bytes) -> None:
+        """A /joint_states message as raw CDR (decoded without rclpy's message objects); a malformed one is said
+        and ignored."""
         try:
             self.on_state(parse_joint_state(data))
         except CdrError as exc:
@@ -199,6 +204,7 @@ class ControllerNode(Node):
             self.pub_diag.publish(DiagnosticArray(header=Header(stamp=to_stamp(self.last_stamp)), status=[status]))
 
     def publish_detections(self, stamp: int, detector) -> None:
+        """/controller/diagnostics: one status, WARN with every detection (joint, time, source, residual), or OK."""
         status = DiagnosticStatus(name="controller: fault detection", hardware_id=self.run.law.name,
                                   level=DiagnosticStatus.WARN if detector.detections else DiagnosticStatus.OK)
         status.message = "; ".join(f"fault on {d['joint']} at t={d['t']:.3f} s ({d['source']})"
@@ -219,6 +225,8 @@ class ControllerNode(Node):
         self.pub_cmd.publish(self.cmd_msg)
 
     def publish_law_signals(self, stamp) -> None:
+        """The law's internal signals on /controller/<topic>, stamped with the state's stamp (names
+        ``<joint>.w<k>`` for the NN weights)."""
         for key, value in self.run.law.signals().items():
             topic = SIGNAL_TOPICS.get(key)
             if topic is None:

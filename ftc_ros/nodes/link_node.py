@@ -52,6 +52,7 @@ class LinkNode(Node):
                             float(p["link.command_drop"]), p["link.seed"])
 
     def describe(self) -> str:
+        """One line on the link's settings for the log."""
         if self.lockstep:
             p = self.p
             return (f"states {p['link.state_delay_periods']} periods late, {p['link.state_drop']:g} lost; "
@@ -106,6 +107,7 @@ class LinkNode(Node):
         self.realtime.offer(kind, (pub, msg), delay, drop)
 
     def release(self) -> None:
+        """Realtime: publish every held message whose delay has passed (the link's draws decided it when it came in)."""
         for pub, msg in self.realtime.due():
             pub.publish(msg)
 

@@ -170,10 +170,13 @@ class PlantNode(Node):
             self.publish_status_now()
 
     def warn_throttled(self, text: str) -> None:
+        """A refused command, said as a run warning with the count of refusals so far."""
         self.on_run_event("warning", f"{text} (refused so far: {self.run.counts['refused']})")
 
     # ----- publishing -------------------------------------------------------------------------
     def try_first_publish(self) -> None:
+        """Start the run: the first state goes out once /joint_states has ``wait_for_subscribers`` subscribers
+        (the lockstep gate starts waiting for a recorder there is)."""
         if self.published_first or self.pub_state.get_subscription_count() < self.wait_for:
             return
         self.published_first = True
@@ -212,11 +215,13 @@ class PlantNode(Node):
         self.maybe_publish_status()
 
     def status_key(self):
+        """What makes /fault_status change: the fault's state and the run's phase (a change publishes at once)."""
         t = self.plant.time   # evaluated every step: only the onsets, not the fault signals
         return (tuple(f.active(t) for f in self.plant.faults.faults), self.run.phase, self.run.hold_reason,
                 id(self.plant.faults), self.plant.uncertainty is None)
 
     def maybe_publish_status(self, force: bool = False) -> None:
+        """/fault_status on a change of the fault or the run, and every 0.1 s of sim time."""
         key = self.status_key()
         if force or self.status_dirty or key != self.last_status_key or self.plant.k % self.status_every == 0:
             self.last_status_key = key
@@ -233,6 +238,7 @@ class PlantNode(Node):
         return arr
 
     def fault_status(self) -> DiagnosticStatus:
+        """Status ``plant: actuator fault``: joint, active, onset, rho, bias, uncertainty."""
         fault = DiagnosticStatus(name="plant: actuator fault", hardware_id=self.scenario.model.urdf_path.stem)
         rows = self.plant.faults.status(self.plant.time)
         if not rows:
@@ -252,6 +258,8 @@ class PlantNode(Node):
         return fault
 
     def run_status(self) -> DiagnosticStatus:
+        """Status ``plant: run``: mode, brake, time, steps, refused commands, deadline misses, latencies (the
+        contract's keys)."""
         s = self.summary()
         run = DiagnosticStatus(name="plant: run", hardware_id=self.scenario.model.urdf_path.stem)
         held = self.run.holding
@@ -284,6 +292,8 @@ class PlantNode(Node):
         return run
 
     def summary(self) -> dict:
+        """The run summary (``summary_file``): the run's counters and timing, the publishers seen, the gate and
+        the saturation."""
         gate = self.gate.summary() if self.gate is not None else {}
         return {**self.run.summary(), **gate, "published_states": self.published, "joint_names": self.names,
                 "command_publishers": self.command_publishers,
@@ -334,6 +344,8 @@ class PlantNode(Node):
         self.run.offer(cmd)
 
     def after_step(self) -> None:
+        """After a lockstep step: publish the new state, or hold it back while the recorder is behind or the pace
+        says wait (:class:`LockstepGate`)."""
         if self.gate is not None and not self.run.done and self.gate.holds(self.plant.k, time.monotonic()):
             self.deferred = True   # published by release_deferred() once the recorder and the pace allow
             return
@@ -361,6 +373,7 @@ class PlantNode(Node):
         return self.gate.wait_s(self.plant.k, time.monotonic()) if self.deferred else 0.0
 
     def finish_if_done(self) -> None:
+        """At ``duration``: the run summary in the log, the final /fault_status and ``summary_file``."""
         if self.run.done:
             self.note_publishers()
             s = self.summary()

@@ -186,6 +186,7 @@ class RecorderNode(Node):
                 self.write_tf(data, log_ns, sent)
 
     def write_tf(self, state: bytes, log_ns: int, sent: int) -> None:
+        """/tf derived from a /joint_states message (the URDF's poses), written beside it."""
         tf = self.tf.encode(parse_joint_state(state))
         if tf is not None:
             self.bag.write("/tf", tf, log_ns, sent)
@@ -238,6 +239,8 @@ class RecorderNode(Node):
                 self.fail(exc)
 
     def run_metadata(self) -> dict[str, str]:
+        """What the bag's ``ftc_ros`` record says about the run: the launcher's metadata, provenance (what
+        the recorder knows, when started by hand) and the parameters of the graph's nodes."""
         meta = dict(self.extra)
         if "provenance" not in meta:   # recorded by hand: what the recorder can know of the run
             urdf = self.params.get("/plant", {}).get("robot_description_file")

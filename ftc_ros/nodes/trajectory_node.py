@@ -70,6 +70,8 @@ class TrajectoryNode(Node):
             self.publish_window()
 
     def publish_window(self) -> None:
+        """One /reference window: ``horizon`` of exact Eq. 45 samples at the control instants, sent ahead of sim
+        time."""
         k0 = self.next_k
         base_ns = k0 * self.period_ns
         msg = JointTrajectory()

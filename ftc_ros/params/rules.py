@@ -81,10 +81,12 @@ def number_in(lo: float, hi: float, doc: str = "", unit: str = "", words: str = 
 
 
 def probability(doc: str = "") -> Rule:
+    """A finite number in [0, 1]."""
     return number_in(0.0, 1.0, doc, words="a probability")
 
 
 def integer_in(lo: int, hi: int, doc: str = "") -> Rule:
+    """An integer in lo..hi (a bool is not one)."""
     return Rule(f"an integer in {lo}..{hi}", lambda x: isinstance(x, int) and not isinstance(x, bool)
                 and lo <= x <= hi, doc)
 
@@ -96,29 +98,35 @@ def described(allowed: str, doc: str, unit: str = "") -> Rule:
 
 
 def integer_at_least(lo: int, doc: str = "") -> Rule:
+    """An integer >= lo (a bool is not one)."""
     return Rule(f"an integer >= {lo}", lambda x: isinstance(x, int) and not isinstance(x, bool) and x >= lo, doc)
 
 
 def choice(options: Iterable[str], doc: str = "") -> Rule:
+    """One of ``options``."""
     options = tuple(options)
     return Rule(f"one of {', '.join(options)}", lambda x: x in options, doc)
 
 
 def boolean(doc: str = "") -> Rule:
+    """true or false (a YAML boolean, not a string)."""
     return Rule("true or false", lambda x: isinstance(x, bool), doc)
 
 
 def text(doc: str = "") -> Rule:
+    """Any string."""
     return Rule("a string", lambda x: isinstance(x, str), doc)
 
 
 def existing_file_or_empty(doc: str = "") -> Rule:
+    """A URDF path that exists, a robot name of example-robot-data, or empty (the packaged arm)."""
     return Rule(f"the path of an existing URDF, a robot name ({', '.join(EXAMPLE_ROBOTS)}: example-robot-data), "
                 "or empty: the packaged arm",
                 lambda x: isinstance(x, str) and (x == "" or x in EXAMPLE_ROBOTS or Path(x).is_file()), doc)
 
 
 def finite_vector(doc: str = "", unit: str = "") -> Rule:
+    """A non-empty list of finite numbers (its length is checked against the joints where they are known)."""
     return Rule("a list of finite numbers, one per joint",
                 lambda x: isinstance(x, (list, tuple)) and len(x) > 0 and all(_number(v) for v in x), doc, unit)
 
@@ -148,6 +156,7 @@ def seconds_in(lo: float, hi: float, doc: str) -> Rule:
 
 
 def strings(doc: str = "") -> Rule:
+    """A list of strings."""
     return Rule("a list of strings", lambda x: isinstance(x, (list, tuple)) and all(isinstance(v, str) for v in x),
                 doc)
 

@@ -300,10 +300,12 @@ class NodeParams:
 
     @property
     def read_only(self) -> tuple[str, ...]:
+        """The parameters fixed once the node runs."""
         return tuple(name for name, p in self.table().items() if p.read_only)
 
     @property
     def rules(self) -> dict[str, Rule]:
+        """Every parameter's rule."""
         return rules_of(self.table())
 
     def describe(self, name: str, defaults: dict[str, Any] | None = None) -> dict[str, Any]:
@@ -349,18 +351,22 @@ def node_params(node: str) -> NodeParams:
 
 
 def plant_defaults() -> dict[str, Any]:
+    """/plant's defaults."""
     return NODES["plant"].defaults()
 
 
 def controller_defaults() -> dict[str, Any]:
+    """/controller's defaults (every registered law's gains among them)."""
     return NODES["controller"].defaults()
 
 
 def trajectory_defaults() -> dict[str, Any]:
+    """/trajectory's defaults."""
     return NODES["trajectory"].defaults()
 
 
 def link_defaults() -> dict[str, Any]:
+    """/link's defaults."""
     return NODES["link"].defaults()
 
 
@@ -465,6 +471,7 @@ def _gain_rule(name: str) -> Rule | None:
 
 
 def unknown_message(name: str, known: Iterable[str], where: str = "ftc_ros") -> str:
+    """The refusal of a name no node declares, with the closest valid ones."""
     close = difflib.get_close_matches(name, list(known), n=3, cutoff=0.6)
     hint = f"; did you mean {' or '.join(close)}?" if close else ""
     return f"unknown parameter {name!r} (not a parameter of {where}){hint}"

@@ -59,9 +59,11 @@ class RunSeries:
 
     @property
     def samples(self) -> int:
+        """Number of samples in the run."""
         return self.t.size
 
     def metrics(self) -> dict:
+        """Table 2's metrics of the run: MSE per joint, max errors before and after the fault, peak error."""
         return tracking_metrics(self.t, self.e, self.fault_onset, self.joint_names)
 
     @property

@@ -63,6 +63,7 @@ def plant_period_us(repeat: int) -> dict[str, float]:
 
 
 def run_core_bench(duration: float = 20.0, repeat: int = 2000) -> str:
+    """``ftc-ros bench core``: per-step costs of the plant and each law, whole runs, ratios measured side by side."""
     sc = Scenario.paper("nn_stsmc")
     plant = sc.make_plant()
     q, qd = np.array([-0.1, -0.05, -0.02]), np.array([0.05, 0.02, 0.01])

@@ -107,6 +107,7 @@ class ControllerRun:
 
     @property
     def law(self) -> ControlLaw:
+        """The active law."""
         return self.switcher.active
 
     # ----- one state ------------------------------------------------------------------------------

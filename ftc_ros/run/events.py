@@ -44,6 +44,7 @@ class ParamEvent:
 
     @property
     def t_ns(self) -> int:
+        """The event's time in integer nanoseconds (the stamps' unit): the first state with a stamp >= it applies it."""
         return seconds_to_ns(self.t)
 
     def text(self) -> str:

@@ -69,6 +69,7 @@ class LockstepLink:
         self.reset()
 
     def reset(self) -> None:
+        """Forget what was seen and applied: a new run."""
         self.states: dict[int, tuple[np.ndarray, np.ndarray]] = {}   # sample -> (q, q_dot) as sent
         self.seen: dict[int, tuple[np.ndarray, np.ndarray]] = {}     # sample -> what the controller got
         self.commands: dict[int, np.ndarray] = {}
@@ -76,6 +77,7 @@ class LockstepLink:
 
     @property
     def active(self) -> bool:
+        """Whether the link delays or loses anything (else it is not in the loop)."""
         return bool(self.state_delay or self.command_delay or self.state_drop or self.command_drop)
 
     def _lost(self, direction: int, k: int, p: float) -> bool:

@@ -132,6 +132,7 @@ class PlantRun:
     # ----- state ----------------------------------------------------------------------------
     @property
     def done(self) -> bool:
+        """Whether the run reached ``duration``."""
         return self.phase is Phase.DONE
 
     @property
@@ -160,6 +161,7 @@ class PlantRun:
             self.phase, self.hold_reason = Phase.RUNNING, ""
 
     def set_duration(self, duration: float) -> None:
+        """Stop at sim time ``duration`` (0: never); changeable while running."""
         self.duration_ns = seconds_to_ns(duration)
 
     # ----- commands -------------------------------------------------------------------------
@@ -378,6 +380,7 @@ class LockstepGate:
         self.waits_for_recorder = self.enabled or self.waits_for_recorder
 
     def recorder_gone(self) -> None:
+        """The recorder left the graph: the loop no longer waits for its acknowledgements."""
         self.waits_for_recorder = False
 
     def set_pace(self, factor: float, k: int, wall: float) -> None:
@@ -403,5 +406,7 @@ class LockstepGate:
         return max(0.0, self.wall0 + (k - self.k0) * self.period / self.factor - wall)
 
     def summary(self) -> dict:
+        """The gate in the run summary: whether it waits for a recorder, the last acknowledged period, the pace,
+        its counters."""
         return {"wait_for_recorder": self.waits_for_recorder, "recorder_acknowledged_k": self.acked_k,
                 "max_real_time_factor": self.factor, **self.counts}

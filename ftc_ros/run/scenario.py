@@ -212,6 +212,7 @@ class Scenario:
                                      float(self.params.get("safety.velocity_factor", SafeRange.VELOCITY_FACTOR)))
 
     def make_plant(self) -> Plant:
+        """The plant of this scenario (its engine, faults, uncertainty, q(0) and saturation)."""
         plant = Plant(self.model, self.faults, self.uncertainty, self.control_period, self.integration_step,
                       q0=self.q0, engine=str(self.params.get("engine", "pinocchio")),
                       mjcf_path=self.params.get("mjcf_file") or None)

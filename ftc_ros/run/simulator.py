@@ -62,6 +62,8 @@ class SimResult(RunSeries):
                 "effort_excess": excess, "over_effort_limit": bool(np.any(tau > limits))}
 
     def summary(self, source: str = "simulate") -> dict:
+        """The run as JSON (the contract's shape: ``control_law``, ``source``, ``duration_s``, ``samples``,
+        ``mse``...), its verdict and whether it compares with the paper."""
         return {**super().summary(source), "wall_time_s": self.wall_time_s, "integrator": self.run.get("integrator"),
                 "brake_steps": self.run.get("brake_steps", 0), "diverged": self.verdict()["diverged"],
                 **{k: self.run[k] for k in ("saturated_time_s", "peak_demand_nm") if k in self.run}}

@@ -70,6 +70,7 @@ class Study:
     params_file: str | None = None
 
     def grid_points(self) -> list[dict[str, Any]]:
+        """Every combination of the grid axes (one empty point without a grid)."""
         names = list(self.grid)
         return [dict(zip(names, combo)) for combo in itertools.product(*(self.grid[n] for n in names))] or [{}]
 

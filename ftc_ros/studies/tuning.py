@@ -119,6 +119,8 @@ def cost(flat: dict[str, Any]) -> tuple[float, dict]:
 
 
 def objective_factory(law: str, base: dict[str, Any], space, scenario_set: list[dict[str, Any]]):
+    """Optuna's objective: a trial's gains -> the mean over the scenarios of Table 2's MSE summed over joints,
+    plus the effort penalty; a divergence costs DIVERGED; pruned on the partial mean."""
     import optuna
 
     def objective(trial) -> float:
