@@ -129,6 +129,8 @@ def test_the_whole_graph_runs_in_ros2_control_shape_realtime(graph, tmp_path):
     assert plant.returncode == 0, graph.logs()
     run = json.loads(summary.read_text())
     assert run["refused"] == 0 and run["answered_in_period"] + run["unstamped_repeat"] > 0, run
+    assert run["machine"]["verdict"] in ("feasible", "marginal", "not feasible") and "on_time_vs_ceiling" in run
+    assert "realtime period is" in graph.logs()   # the one line before the run
     assert commands and all(len(c.data) == 3 and np.all(np.isfinite(c.data)) for c in commands)
 
 

@@ -27,7 +27,7 @@ import yaml
 
 from ..bag.reader import mcap_path, read_run
 from ..laws import LAWS
-from ..run.bench import machine_availability
+from ..run.machine import MachineCeiling, machine_availability
 from ..run.scenario import Scenario
 from ..run.simulator import simulate
 from ..wire.live_client import LiveClient
@@ -196,6 +196,9 @@ def _ros_bench(tmp: Path, domain: int, duration: float, realtime_s: float, plot:
              "5 ms): the ceiling of any 1 kHz loop on this machine.", ""]
     rows += ["| measurement | steps (round trips) / s | ratio to round trip |", "| --- | --- | --- |"]
     rt = echo_rate(domain)
+    ceiling = MachineCeiling(1e-3, avail["late_fraction"], avail["max_gap_ms"], 1e3 / rt, None,
+                             "a bare round trip between processes (mean)")
+    rows[1:1] = ["", f"Feasibility (run/machine.py's rule): {ceiling.line()}."]
     rows.append(f"| bare rclpy round trip (JointState ping-pong, 2 processes) | {rt:,.0f} | 1.00 |")
     for i, law in enumerate(("ftsmc", "nn_stsmc")):
         r = run_loop(domain, tmp / f"lock{i}", law, duration)

@@ -26,6 +26,7 @@ from std_msgs.msg import Float64MultiArray, Header
 
 from ..params.rules import check
 from ..params.schema import PLANT_READ_ONLY, PLANT_RULES, check_plant, node_params, plant_defaults
+from ..run.machine import measure_ceiling
 from ..run.plant_run import LockstepGate, Phase, PlantRun
 from ..run.scenario import Scenario, plant_change
 from ..wire import jsonio
@@ -39,6 +40,7 @@ from .common import (
     STATE_QOS,
     EventPlayer,
     accept,
+    dds_hop_ms,
     declare_all,
     from_stamp,
     merged_with,
@@ -128,6 +130,7 @@ class PlantNode(Node):
         self.poll = self.realtime_poll if self.mode == "realtime" else self.lockstep_poll
         if self.mode == "realtime":   # lockstep runs free: real-time priority there only starves the rest
             set_thread_priority(self, flat["thread_priority"])
+        self.ceiling = self.check_machine() if self.mode == "realtime" and flat["machine_check"] else None
         self.misses_at_second = (0, 0)
         self.get_logger().info(
             f"{self.mode} plant, joints {self.names}, Ts = {self.scenario.control_period} s, "
@@ -168,6 +171,14 @@ class PlantNode(Node):
         self.status_dirty = True
         if now - self.last_status_wall >= STATUS_PERIOD_S:
             self.publish_status_now()
+
+    def check_machine(self):
+        """Realtime: what this machine allows at the control period (:mod:`ftc_ros.run.machine`: a busy
+        thread's lost periods, two DDS hops), said in one line before the run; the summary compares."""
+        ceiling = measure_ceiling(self.scenario.control_period, lambda: dds_hop_ms(self.context.get_domain_id()))
+        log = self.get_logger().info if ceiling.verdict() == "feasible" else self.get_logger().warning
+        log(ceiling.line())
+        return ceiling
 
     def warn_throttled(self, text: str) -> None:
         """A refused command, said as a run warning with the count of refusals so far."""
@@ -285,9 +296,13 @@ class PlantNode(Node):
         if self.mode == "realtime":
             values["deadline_misses"] = s["deadline_misses"]
             values["answered_in_period"] = s["answered_in_period"]
-            for key in ("late_fraction", "real_time_factor", "latency_p50_ms", "latency_p99_ms", "latency_max_ms"):
+            for key in ("late_fraction", "real_time_factor", "latency_p50_ms", "latency_p99_ms", "latency_max_ms",
+                        "on_time_vs_ceiling"):
                 if s.get(key) is not None:
                     values[key] = f"{s[key]:.6g}"
+            if "machine" in s:
+                values["machine_verdict"] = s["machine"]["verdict"]
+                values["on_time_ceiling"] = f"{s['machine']['on_time_ceiling']:.6g}"
         run.values = [KeyValue(key=k, value=str(v)) for k, v in values.items()]
         return run
 
@@ -295,10 +310,16 @@ class PlantNode(Node):
         """The run summary (``summary_file``): the run's counters and timing, the publishers seen, the gate and
         the saturation."""
         gate = self.gate.summary() if self.gate is not None else {}
-        return {**self.run.summary(), **gate, "published_states": self.published, "joint_names": self.names,
-                "command_publishers": self.command_publishers,
-                "command_publishers_seen": self.publishers_seen.get(self.iface.topic, []),
-                "state_publishers_seen": self.publishers_seen.get("/joint_states", [])}
+        out = {**self.run.summary(), **gate, "published_states": self.published, "joint_names": self.names,
+               "command_publishers": self.command_publishers,
+               "command_publishers_seen": self.publishers_seen.get(self.iface.topic, []),
+               "state_publishers_seen": self.publishers_seen.get("/joint_states", [])}
+        if getattr(self, "ceiling", None) is not None:   # the loop against what the machine allowed at start
+            out["machine"] = self.ceiling.as_dict()
+            late = out.get("late_fraction")
+            out["on_time_vs_ceiling"] = (None if late is None or not self.ceiling.on_time_ceiling
+                                         else (1.0 - late) / self.ceiling.on_time_ceiling)
+        return out
 
     def write_summary(self) -> None:
         """The run summary as JSON (atomically replaced): what tools read instead of log text."""

@@ -131,6 +131,10 @@ PLANT: dict[str, Param] = {
     "clock_period": Param(0.01, at_least(0.0, "sim time between /clock messages; 0 = every control period", "s",
                                          hi=3600.0)),
     "thread_priority": Param(50, PRIORITY, read_only=True),
+    "machine_check": Param(True, boolean("realtime: before the run, measure what this machine allows at the "
+                                         "control period (a busy thread's lost periods, two DDS hops: 0.7 s) and say "
+                                         "in one line whether it is feasible; the summary compares the loop with it"),
+                           read_only=True),
     "realtime_policy": Param("slip", choice(("slip", "catch_up"),
                                             "realtime, after a stall of the plant itself: slip = step one period and "
                                             "let sim time fall behind the wall clock; catch_up = integrate every "

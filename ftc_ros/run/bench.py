@@ -26,26 +26,6 @@ def _per_call_us(fn, repeat: int) -> float:
     return best * 1e6
 
 
-def machine_availability(seconds: float = 5.0, period: float = 1e-3) -> dict:
-    """How often this machine lets a busy thread run: the gaps a tight loop sees between clock reads.
-
-    On a virtual machine whose virtual CPUs the host deschedules, a thread that never sleeps still
-    misses whole periods; that fraction bounds what any 1 kHz loop here can achieve.
-    """
-    end = time.perf_counter() + seconds
-    last, gaps = time.perf_counter(), []
-    while True:
-        now = time.perf_counter()
-        if now - last > period / 2:
-            gaps.append(now - last)
-        last = now
-        if now > end:
-            break
-    lost = sum(int(g / period) for g in gaps if g > period)
-    return {"seconds": seconds, "late_fraction": lost / (seconds / period), "max_gap_ms": max(gaps, default=0) * 1e3,
-            "gaps_over_5ms": sum(g > 5e-3 for g in gaps)}
-
-
 def plant_period_us(repeat: int) -> dict[str, float]:
     """One control period (10 RK4 steps, fault active) with the compiled step and with numpy."""
     sc = Scenario.paper("nn_stsmc")
