@@ -226,11 +226,11 @@ class ControllerNode(Node):
 
     def publish_law_signals(self, stamp) -> None:
         """The law's internal signals on /controller/<topic>, stamped with the state's stamp (names
-        ``<joint>.w<k>`` for the NN weights)."""
+        ``<joint>.w<k>`` for the NN weights); only to the topics someone subscribes to."""
         for key, value in self.run.law.signals().items():
             topic = SIGNAL_TOPICS.get(key)
-            if topic is None:
-                continue
+            if topic is None or self.signal_pubs[topic].get_subscription_count() == 0:
+                continue   # nobody listens (no recorder, no live view): the message is not even built
             msg = self.signal_msgs.get(topic)
             if msg is None or len(msg.name) != np.size(value):
                 names = ([f"{j}.w{k}" for j in self.names for k in range(value.shape[1])] if np.ndim(value) == 2
