@@ -42,6 +42,32 @@ def plant_period_us(repeat: int) -> dict[str, float]:
     return out
 
 
+def plant_period_parts_us(repeat: int) -> dict[str, float] | None:
+    """Where the compiled period goes: the fault table (numpy, Eq. 2 at the 21 stage times), the
+    call into C++ without a step, the 40 stage evaluations (ABA + Xi) of 10 RK4 steps, and one
+    Pinocchio ABA called from Python (its own cost plus the call). None without the compiled step."""
+    import pinocchio as pin
+    sc = Scenario.paper("nn_stsmc")
+    plant = sc.make_plant()
+    if plant.backend != "native":
+        return None
+    plant.k = 6000
+    tau = np.array([1.0, 20.0, 3.0])
+    stages = plant.time + plant._stage_offsets
+    loads = plant.faults.delivered_table(stages, tau)
+    native, args = plant._native, (plant._coulomb, plant._viscous, plant.h)
+    call = _per_call_us(lambda: native.advance(plant.q, plant.qd, loads, *args, 0), repeat)
+    steps = _per_call_us(lambda: native.advance(plant.q, plant.qd, loads, *args, plant.substeps), repeat)
+    model, data = sc.model.model, sc.model.model.createData()
+    q, qd = np.array([0.1, 0.2, 0.3]), np.array([0.3, -0.2, 0.1])
+    evaluations = 4 * plant.substeps
+    return {"fault table": _per_call_us(lambda: plant.faults.delivered_table(stages, tau), repeat),
+            "call into C++, no step": call,
+            f"{evaluations} stage evaluations in C++": steps - call,
+            "per stage evaluation in C++": (steps - call) / evaluations,
+            "pinocchio.aba from Python, per call": _per_call_us(lambda: pin.aba(model, data, q, qd, tau), repeat)}
+
+
 def run_core_bench(duration: float = 20.0, repeat: int = 2000) -> str:
     """``ftc-ros bench core``: per-step costs of the plant and each law, whole runs, ratios measured side by side."""
     sc = Scenario.paper("nn_stsmc")
@@ -51,6 +77,8 @@ def run_core_bench(duration: float = 20.0, repeat: int = 2000) -> str:
     rows = ["| item | us per call |", "| --- | --- |"]
     for backend, us in plant_period_us(repeat // 4).items():
         rows.append(f"| plant period (1 ms = {plant.substeps} RK4 steps), `{backend}` integrator | {us:.1f} |")
+    for part, us in (plant_period_parts_us(repeat // 4) or {}).items():
+        rows.append(f"| of the compiled period: {part} | {us:.2f} |")
     for name in LAWS:
         law = make_law(name, sc.model, sc.params, sc.control_period)
         us = _per_call_us(lambda law=law: law.step(6.0, q, qd, ref), repeat)
