@@ -128,9 +128,11 @@ class PlantNode(Node):
         self.idle_timer = self.create_timer(flat["republish_period"], self.on_idle, clock=steady)
         self.create_timer(STATUS_WALL_S, self.on_wall_second, clock=steady)
         self.poll = self.realtime_poll if self.mode == "realtime" else self.lockstep_poll
+        # the machine's ceiling at normal priority, before real-time priority is taken (a busy loop under
+        # SCHED_FIFO would starve the rest of this machine for its 0.5 s)
+        self.ceiling = self.check_machine() if self.mode == "realtime" and flat["machine_check"] else None
         if self.mode == "realtime":   # lockstep runs free: real-time priority there only starves the rest
             set_thread_priority(self, flat["thread_priority"])
-        self.ceiling = self.check_machine() if self.mode == "realtime" and flat["machine_check"] else None
         self.misses_at_second = (0, 0)
         self.get_logger().info(
             f"{self.mode} plant, joints {self.names}, Ts = {self.scenario.control_period} s, "
