@@ -76,6 +76,10 @@ setup(
             "aftc_stsmc = ftc_ros.laws.aftc_stsmc:AftcStsmc",
             "pftc_stsmc = ftc_ros.laws.pftc_stsmc:PftcStsmc",
             "nn_stsmc = ftc_ros.laws.nn_stsmc:NnStsmc",
+            "computed_torque = ftc_ros.laws.computed_torque:ComputedTorque",
+            "pd_gravity = ftc_ros.laws.pd_gravity:PdGravity",
+            "super_twisting = ftc_ros.laws.super_twisting:SuperTwisting",
+            "ndob_ct = ftc_ros.laws.ndob_ct:NdobComputedTorque",
         ],
     },
 )

@@ -3,7 +3,7 @@
 # Recreated from docs/studies.md's description on 2026-12-16: the file of that page was never
 # committed (the .gitignore line `studies/` also matched config/studies/), so the draws here
 # follow the page's distributions but are not guaranteed to be the page's draws.
-laws: all
+laws: [ftsmc, aftc_stsmc, pftc_stsmc, nn_stsmc]   # the paper's four (all: the baselines too)
 runs: 200
 seed: 1
 duration: 10.0

@@ -26,7 +26,7 @@ from pathlib import Path
 import yaml
 
 from ..bag.reader import mcap_path, read_run
-from ..laws import LAWS
+from ..laws import PAPER_LAWS
 from ..run.machine import MachineCeiling, machine_availability
 from ..run.scenario import Scenario
 from ..run.simulator import simulate
@@ -279,7 +279,7 @@ def live_rows(domain: int, tmp: Path, duration: float, cpu_rows: list[str], pair
 def realtime_mse_rows(domain: int, tmp: Path, figures: dict) -> list[str]:
     """Each law 20 s in realtime with the recorder; its bag's MSE against the lockstep numbers."""
     rows = []
-    for law in LAWS:
+    for law in PAPER_LAWS:
         r = run_loop(domain, tmp / f"rt_{law}", law, 20.0, ["-p", "mode:=realtime"], record=True)
         ours = read_run(r["bag"]).metrics()["mse"]
         lock = simulate(Scenario.paper(law)).metrics()["mse"]   # bit-identical to lockstep over ROS (tested)

@@ -10,7 +10,7 @@ import yaml
 
 from ..arm.engines import ENGINES
 from ..arm.resources import robot_params_file, robot_urdf
-from ..laws import LAWS
+from ..laws import LAWS, PAPER_LAWS
 from ..params.schema import check_known
 from ..results import provenance
 from ..results.ensemble import perturbed_params, spread
@@ -112,8 +112,11 @@ def run_many(param_sets: list[dict], jobs: int, label=lambda f: f["control_law"]
 
 
 def resolve_laws(names: list[str]) -> list[str]:
-    """The laws to run: the names given (each checked) or all registered ones."""
-    if not names or names == ["all"]:
+    """The laws to run: the names given (each checked); none: the paper's four; ``all``: every
+    registered law (the baselines and any plugin too)."""
+    if not names:
+        return list(PAPER_LAWS)
+    if names == ["all"]:
         return list(LAWS)
     bad = [n for n in names if n not in LAWS]
     if bad:
@@ -287,7 +290,8 @@ def register(sub) -> None:
                        description="Run the scenario of the parameter file (default: the paper's) in one process, "
                                    "with the same plant, laws and run rules as the ROS nodes (lockstep over ROS "
                                    "gives the same numbers bit for bit), and print Table 2.")
-    p.add_argument("--law", nargs="+", default=["all"], help=f"{' | '.join(LAWS)} | all (default all)")
+    p.add_argument("--law", nargs="+", default=[], help=f"{' | '.join(LAWS)} | all (default: the paper's four, "
+                                                        f"{', '.join(PAPER_LAWS)}; all: every registered law)")
     p.add_argument("--json", action="store_true", help="one JSON object, as in the interface contract, with the "
                                                          "run's provenance")
     p.add_argument("--plots", metavar="DIR", help="also write Figures 3-5 (PNG 300 dpi, PDF, SVG) into DIR")
@@ -309,7 +313,7 @@ def register(sub) -> None:
     p.add_argument("--random", action="append", metavar="NAME=DIST:A,B",
                    help="study: a random draw, e.g. fault.onset=uniform:2,8 (uniform, loguniform, normal, "
                         "integer, choice)")
-    p.add_argument("--laws", nargs="+", help="study: the laws (default all)")
+    p.add_argument("--laws", nargs="+", help="study: the laws (default: the paper's four; all: every registered law)")
     p.add_argument("--yes", action="store_true", help=f"run a study of more than {STUDY_SIZE_GUARD:,} runs")
     p.add_argument("--runs", type=integer(1), default=1, help="study: draws per law and grid point (default 1)")
     p.add_argument("--seed", type=integer(0), default=0, help="study: the seed of the draws (default 0)")

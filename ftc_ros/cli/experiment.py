@@ -19,7 +19,7 @@ import yaml
 
 from ..arm.resources import default_params_file, default_urdf, robot_params_file, robot_urdf
 from ..bag.reader import BagError, read_run
-from ..laws import LAWS
+from ..laws import LAWS, PAPER_LAWS
 from ..results import provenance
 from ..results.report import write_report
 from ..results.tables import table2_markdown
@@ -27,7 +27,7 @@ from ..run.scenario import Scenario, load_params_file
 from ..studies.study import event_texts
 from ..wire import jsonio
 from .argtypes import integer, real, writable_dir
-from .core_commands import add_engine_option, add_ensembles, add_event_option, add_robot_option
+from .core_commands import add_engine_option, add_ensembles, add_event_option, add_robot_option, resolve_laws
 from .graph import ChildFailed, DomainBusy, DomainLease, GraphRunner, requested_domain, tail
 from .overrides import parse_overrides
 
@@ -96,10 +96,7 @@ def foreign_in_summary(summary: dict) -> str:
 def cmd_experiment(args) -> int:
     """``ftc-ros experiment``: each law over a real ROS graph in lockstep (an isolated domain), a bag each, Table
     2 and Figures 3-5."""
-    laws = args.laws or list(LAWS)
-    bad = [n for n in laws if n not in LAWS]
-    if bad:
-        raise ValueError(f"unknown control law(s) {bad}; valid laws: {', '.join(LAWS)}")
+    laws = resolve_laws(args.laws)
     if args.duration is not None and not (args.duration > 0 and args.duration < 1e6):
         raise ValueError(f"--duration must be > 0 s of sim time, got {args.duration:g}")
     writable_dir(args.out, "--out")
@@ -199,7 +196,8 @@ def register(sub) -> None:
                                    "processes (lockstep, on their own ROS_DOMAIN_ID), record one MCAP bag, stop "
                                    "them cleanly; then Table 2, Figures 3-5 and report.md from the bags, with "
                                    "each law's MSE spread from an in-process ensemble and the run's provenance.")
-    p.add_argument("--laws", nargs="+", help=f"default: all ({', '.join(LAWS)})")
+    p.add_argument("--laws", nargs="+", help=f"default: the paper's four ({', '.join(PAPER_LAWS)}); all: every "
+                                             f"registered law ({', '.join(LAWS)})")
     p.add_argument("--out", default="runs", help="output directory (default runs/)")
     p.add_argument("--duration", type=real(), help="seconds of sim time (default: the params file's, 20)")
     p.add_argument("--params-file", help="ROS 2 parameter file for all nodes (default config/paper.yaml)")

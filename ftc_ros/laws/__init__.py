@@ -22,17 +22,27 @@ from typing import Any
 from ..arm.model import RobotModel
 from .aftc_stsmc import AftcStsmc
 from .base import ControlLaw, GainError, build_gains
+from .computed_torque import ComputedTorque
 from .ftsmc import Ftsmc
+from .ndob_ct import NdobComputedTorque
 from .nn_stsmc import NnStsmc
+from .pd_gravity import PdGravity
 from .pftc_stsmc import PftcStsmc
+from .super_twisting import SuperTwisting
 
 ENTRY_POINT_GROUP = "ftc_ros.laws"
-BUILTIN: tuple[type[ControlLaw], ...] = (Ftsmc, AftcStsmc, PftcStsmc, NnStsmc)
+#: The paper's four laws: what commands run when no law is named.
+PAPER: tuple[type[ControlLaw], ...] = (Ftsmc, AftcStsmc, PftcStsmc, NnStsmc)
+#: Baselines from outside the paper (each module cites its source); run when named, or with "all".
+BASELINES: tuple[type[ControlLaw], ...] = (ComputedTorque, PdGravity, SuperTwisting, NdobComputedTorque)
+BUILTIN: tuple[type[ControlLaw], ...] = PAPER + BASELINES
+PAPER_LAWS: tuple[str, ...] = tuple(cls.name for cls in PAPER)
 LAW_TITLES = {
     "ftsmc": "Conventional TSMC",
     "aftc_stsmc": "AFTC S-TSMC",
     "pftc_stsmc": "PFTC S-TSMC",
     "nn_stsmc": "PFTC NN-S-TSMC",
+    **{cls.name: cls.title for cls in BASELINES},
 }
 
 

@@ -10,7 +10,7 @@ import time
 
 import numpy as np
 
-from ..laws import LAWS, make_law
+from ..laws import LAWS, PAPER_LAWS, make_law
 from .scenario import Scenario
 from .simulator import simulate
 
@@ -85,7 +85,7 @@ def run_core_bench(duration: float = 20.0, repeat: int = 2000) -> str:
         rows.append(f"| control step `{name}` | {us:.1f} |")
     rows += ["", f"| scenario ({duration:g} s, 1 ms) | wall s | control steps / s |", "| --- | --- | --- |"]
     total = 0.0
-    for name in LAWS:
+    for name in PAPER_LAWS:
         res = simulate(Scenario.paper(name, duration=duration))
         total += res.wall_time_s
         rows.append(f"| `{name}` | {res.wall_time_s:.2f} | {res.samples / res.wall_time_s:,.0f} |")

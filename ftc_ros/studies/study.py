@@ -41,7 +41,7 @@ import yaml
 
 from ..arm.model import RobotModel
 from ..arm.resources import robot_urdf
-from ..laws import LAWS
+from ..laws import LAWS, PAPER_LAWS
 from ..params.schema import all_defaults, check_events, check_type, known_parameters, unknown_message
 from ..run.events import parse_events
 from ..run.scenario import Scenario
@@ -147,8 +147,8 @@ def parse_study(doc: dict, fail=None) -> Study:
     for key in doc:
         if key not in allowed:
             fail(key, f"unknown key {key!r}; a study has {', '.join(sorted(allowed))}")
-    laws = doc.get("laws", "all")
-    laws = list(LAWS) if laws in ("all", ["all"]) else laws
+    laws = doc.get("laws")   # none: the paper's four; all: every registered law
+    laws = list(PAPER_LAWS) if laws is None else list(LAWS) if laws in ("all", ["all"]) else laws
     if not isinstance(laws, list) or not laws or any(law not in LAWS for law in laws):
         fail("laws", f"laws must be a list of {', '.join(LAWS)} (or all), got {doc.get('laws')!r}")
     runs, seed = doc.get("runs", 1), doc.get("seed", 0)
