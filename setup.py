@@ -58,7 +58,7 @@ setup(
         # Eigen's headers for the compiled plant step (ftc_ros/native); pin brings Pinocchio's
         "native": ["cmeel-eigen"],
         # the plant's second engine (plant_node -p engine:=mujoco, --engine mujoco)
-        "mujoco": ["mujoco"],
+        "mujoco": ["mujoco>=4"],
     },
     zip_safe=False,
     cmdclass={"build_py": BuildPyWithNativeStep},

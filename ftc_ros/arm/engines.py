@@ -82,6 +82,15 @@ class MujocoDynamics:
         self.in_order = bool(np.array_equal(self.vadr, np.arange(len(joint_names)))
                              and np.array_equal(self.qadr, self.vadr))
 
+    def terms(self, q: np.ndarray, qd: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(M(q), H(q, q_dot)) from MuJoCo (``mj_fullM`` and ``qfrc_bias``), in the arm's joint order."""
+        d = self.data
+        d.qpos[self.qadr], d.qvel[self.vadr], d.qfrc_applied[:] = q, qd, 0.0
+        self._mujoco.mj_forward(self.model, d)
+        full = np.zeros((self.model.nv, self.model.nv))
+        self._mujoco.mj_fullM(self.model, d, full)   # the signature of the mujoco>=4 the extra asks for
+        return full[np.ix_(self.vadr, self.vadr)], d.qfrc_bias[self.vadr].copy()
+
     def qdd(self, q: np.ndarray, qd: np.ndarray, tau: np.ndarray) -> np.ndarray:
         """q_ddot for generalised forces ``tau`` (the delivered torque less Xi)."""
         d = self.data

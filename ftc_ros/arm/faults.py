@@ -6,6 +6,13 @@ rho(t) is the loss of effectiveness, f(t) the bias. Both are described by data (
 and numbers, :class:`Signal`), never by evaluated strings. rho >= 1 (lock-in-place, which the
 paper excludes, Section 2.2) is refused. Following errata.md, the lower bound 0 <= rho is not
 enforced: Eq. 55's rho_2 = 0.5 sin(pi t) is negative half of the time.
+
+A *locked joint* (:class:`JointLock`, ``fault.kind: locked``; not in the paper) is the other kind: a
+brake that holds the joint at its position from the onset. It is not rho = 1 (by Eq. 2 a joint
+with no torque, which moves freely under gravity and may stay refused): the joint's velocity is
+zero from the first control period that starts at or after the onset, the arm moves on with the
+other joints, and the motor's torque on the locked joint goes into the brake
+(:meth:`ftc_ros.arm.plant.Plant.advance`).
 """
 
 from __future__ import annotations
@@ -17,6 +24,7 @@ from typing import Any
 import numpy as np
 
 SIGNAL_FORMS = ("constant", "sine")
+FAULT_KINDS = ("actuator", "locked")   # fault.kind: Eq. 2's actuator fault, or a brake holding the joint
 TIME_ORIGINS = ("absolute", "onset")
 
 
@@ -97,11 +105,29 @@ class ActuatorFault:
             out[j] = (1.0 - self.rho(t, self.onset)) * tau[j] + self.bias(t, self.onset)
 
 
-class FaultSet:
-    """Faults on several joints (at most one per joint); delivered torque tau_t of Eq. 2."""
+@dataclass(frozen=True)
+class JointLock:
+    """A brake holding joint ``joint`` (0-based) at its position from ``onset`` (s) on."""
 
-    def __init__(self, faults: list[ActuatorFault] | tuple = (), n: int | None = None):
-        joints = [f.joint for f in faults]
+    joint: int
+    onset: float
+
+    def __post_init__(self):
+        if not math.isfinite(self.onset):
+            raise FaultError(f"lock onset must be finite, got {self.onset}")
+
+    def active(self, t: float) -> bool:
+        """Whether the brake holds at time t."""
+        return t >= self.onset
+
+
+class FaultSet:
+    """Faults on several joints (at most one per joint): actuator faults (delivered torque tau_t of
+    Eq. 2) and locked joints (:class:`JointLock`)."""
+
+    def __init__(self, faults: list[ActuatorFault] | tuple = (), n: int | None = None,
+                 locks: list[JointLock] | tuple = ()):
+        joints = [f.joint for f in faults] + [lock.joint for lock in locks]
         if len(set(joints)) != len(joints):
             raise FaultError(f"at most one fault per joint, got joints {joints}")
         if n is not None:
@@ -109,6 +135,11 @@ class FaultSet:
             if bad:
                 raise FaultError(f"fault joint index {bad} outside 0..{n - 1}")
         self.faults = tuple(faults)
+        self.locks = tuple(locks)
+
+    def locked_at(self, t: float) -> list[int]:
+        """The joints the brakes hold at time t (0-based, ascending)."""
+        return sorted(lock.joint for lock in self.locks if lock.active(t))
 
     def delivered_table(self, times: np.ndarray, tau: np.ndarray) -> np.ndarray:
         """tau_t at each of ``times`` (shape (m,), ascending) for a held command ``tau``: shape (m, n)."""
@@ -143,10 +174,16 @@ class FaultSet:
                 "joint": f.joint, "active": on, "onset": f.onset,
                 "rho": f.rho(t, f.onset) if on else 0.0, "bias": f.bias(t, f.onset) if on else 0.0,
             })
+        for lock in self.locks:
+            rows.append({"joint": lock.joint, "active": lock.active(t), "onset": lock.onset, "kind": "locked"})
         return rows
 
+    def onsets(self) -> list[float]:
+        """Every fault's onset, actuator faults and locks alike."""
+        return [f.onset for f in self.faults] + [lock.onset for lock in self.locks]
+
     def __bool__(self) -> bool:
-        return bool(self.faults)
+        return bool(self.faults or self.locks)
 
 
 def paper_fault(joint: int = 1, onset: float = 5.0) -> ActuatorFault:

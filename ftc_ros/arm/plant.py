@@ -114,6 +114,10 @@ class Plant:
         loads = self.faults.delivered_table(stages, np.asarray(tau, float))
         if self.saturation is not None:
             loads = self._saturate(loads)
+        locked = self.faults.locked_at(self.time) if self.faults.locks else ()
+        if locked:
+            self._advance_locked(loads, locked)
+            return
         if self._native is not None:
             self.q, self.qd = self._native.advance(self.q, self.qd, loads, self._coulomb, self._viscous, h, m)
             self.k += 1
@@ -128,6 +132,35 @@ class Plant:
             k4 = f(x + h * k3, loads[2 * j + 2])
             x = x + sixth * (k1 + 2.0 * (k2 + k3) + k4)
         self.q, self.qd = x[: self.n].copy(), x[self.n:].copy()
+        self.k += 1
+
+    def _advance_locked(self, loads: np.ndarray, locked: list[int]) -> None:
+        """One period with the joints ``locked`` held by their brakes (``fault.kind: locked``): their
+        velocity is zero and stays zero, their position stays, and the free joints r move by
+        M_rr(q) q_ddot_r = tau_r - Xi_r - H_r(q, q_dot) (the constraint forces on the locked joints
+        are the brakes'). The same RK4 as :meth:`advance`, in numpy (the compiled step has no brake)."""
+        n, h, m = self.n, self.h, self.substeps
+        free = np.array([i for i in range(n) if i not in locked])
+        self.qd = self.qd.copy()
+        self.qd[locked] = 0.0
+
+        def f(x: np.ndarray, load: np.ndarray) -> np.ndarray:
+            q, qd = x[:n], x[n:]
+            mass, bias = (self._mujoco.terms(q, qd) if self._mujoco is not None
+                          else self.model.inertia_and_bias(q, qd))
+            xi = self._coulomb * np.sign(q) + self._viscous * qd
+            qdd = np.zeros(n)
+            qdd[free] = np.linalg.solve(mass[np.ix_(free, free)], (load - xi - bias)[free])
+            return np.concatenate((qd, qdd))
+        x, half, sixth = np.concatenate((self.q, self.qd)), 0.5 * h, h / 6.0
+        for j in range(m):
+            mid = loads[2 * j + 1]
+            k1 = f(x, loads[2 * j])
+            k2 = f(x + half * k1, mid)
+            k3 = f(x + half * k2, mid)
+            k4 = f(x + h * k3, loads[2 * j + 2])
+            x = x + sixth * (k1 + 2.0 * (k2 + k3) + k4)
+        self.q, self.qd = x[:n].copy(), x[n:].copy()
         self.k += 1
 
     @property

@@ -230,7 +230,8 @@ class PlantNode(Node):
     def status_key(self):
         """What makes /fault_status change: the fault's state and the run's phase (a change publishes at once)."""
         t = self.plant.time   # evaluated every step: only the onsets, not the fault signals
-        return (tuple(f.active(t) for f in self.plant.faults.faults), self.run.phase, self.run.hold_reason,
+        faults = self.plant.faults
+        return (tuple(f.active(t) for f in (*faults.faults, *faults.locks)), self.run.phase, self.run.hold_reason,
                 id(self.plant.faults), self.plant.uncertainty is None)
 
     def maybe_publish_status(self, force: bool = False) -> None:
@@ -258,15 +259,18 @@ class PlantNode(Node):
             fault.level, fault.message = DiagnosticStatus.OK, "no fault configured"
         for r in rows:
             joint = self.names[r["joint"]]
+            locked = r.get("kind") == "locked"
             if r["active"]:
                 fault.level = DiagnosticStatus.WARN
-                fault.message = f"fault active on {joint}: rho={r['rho']:.4g}, bias={r['bias']:.4g} Nm"
+                fault.message = (f"{joint} locked by its brake" if locked else
+                                 f"fault active on {joint}: rho={r['rho']:.4g}, bias={r['bias']:.4g} Nm")
             else:
                 fault.level = DiagnosticStatus.OK
-                fault.message = f"fault armed on {joint}, onset at t={r['onset']:g} s"
+                fault.message = f"{'lock' if locked else 'fault'} armed on {joint}, onset at t={r['onset']:g} s"
             fault.values += [KeyValue(key=k, value=v) for k, v in (
                 ("joint", joint), ("active", str(r["active"]).lower()), ("onset", f"{r['onset']:.9g}"),
-                ("rho", f"{r['rho']:.9g}"), ("bias", f"{r['bias']:.9g}"))]
+                ("kind", "locked" if locked else "actuator"),
+                ("rho", f"{r.get('rho', 0.0):.9g}"), ("bias", f"{r.get('bias', 0.0):.9g}"))]
         fault.values.append(KeyValue(key="uncertainty", value="on" if self.plant.uncertainty is not None else "off"))
         return fault
 

@@ -26,6 +26,7 @@ from pathlib import Path
 from typing import Any
 
 from ..arm.engines import ENGINES, mujoco_available
+from ..arm.faults import FAULT_KINDS
 from ..arm.sensors import PARAMS as SENSOR_PARAMS
 from ..arm.sensors import sensor_from_params
 from ..laws import LAWS, GainError, gains_for, law_class
@@ -94,6 +95,10 @@ FAULT: dict[str, Param] = {
     "fault.joint": Param(FROM_FILE, described("a joint name of the URDF (joint2) or its 1-based number",
                                               "the faulty joint")),
     "fault.onset": Param(FROM_FILE, described("a finite number", "time t_f from which the fault acts (Eq. 55)", "s")),
+    "fault.kind": Param("actuator", choice(FAULT_KINDS, "actuator: the loss of effectiveness and bias of Eq. 2 "
+                                                        "(fault.rho, fault.bias); locked (not in the paper): a brake "
+                                                        "holds the joint at its position from the first control "
+                                                        "period at or after the onset, the others move on")),
     **{f"fault.{part}.{key}": Param(FROM_FILE, described(allowed, f"{what}: {doc}", unit))
        for part, what in (("rho", "loss of effectiveness rho(t) of Eq. 2, < 1"), ("bias", "bias f(t) of Eq. 2 [Nm]"))
        for key, (allowed, doc, unit) in _SIGNAL.items()},

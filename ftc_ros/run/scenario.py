@@ -16,7 +16,7 @@ from typing import Any
 import numpy as np
 import yaml
 
-from ..arm.faults import ActuatorFault, FaultError, FaultSet, Signal, joint_index
+from ..arm.faults import FAULT_KINDS, ActuatorFault, FaultError, FaultSet, JointLock, Signal, joint_index
 from ..arm.model import RobotModel
 from ..arm.plant import Plant
 from ..arm.resources import default_params_file, robot_urdf
@@ -91,13 +91,20 @@ def fault_from_params(flat: dict[str, Any], joint_names: list[str], now: float =
         raise ParamError("fault.onset", raw_onset, "a number")
     onset = float(raw_onset) + (now if mode == "relative" else 0.0)
     joint = joint_index(flat.get("fault.joint", joint_names[0]), joint_names)
+    kind = flat.get("fault.kind", "actuator")
+    if kind not in FAULT_KINDS:
+        raise ParamError("fault.kind", kind, "one of " + ", ".join(FAULT_KINDS))
     rho, bias = signal_from_params(flat, "fault.rho"), signal_from_params(flat, "fault.bias")
     try:
         fault = ActuatorFault(joint=joint, onset=onset, rho=rho, bias=bias)
     except FaultError as exc:
         raise FaultError(f"fault.rho (form {rho.form}, offset {rho.offset:g}, amplitude {rho.amplitude:g}) "
                          f"is not allowed: {exc}") from None
-    return FaultSet([fault], n=len(joint_names)) if flat.get("fault.enabled", False) else FaultSet()
+    if not flat.get("fault.enabled", False):
+        return FaultSet()
+    if kind == "locked":   # a brake holds the joint from the onset; rho and bias do not apply
+        return FaultSet([], n=len(joint_names), locks=[JointLock(joint, onset)])
+    return FaultSet([fault], n=len(joint_names))
 
 
 def uncertainty_from_params(flat: dict[str, Any], n: int) -> Uncertainty | None:

@@ -156,7 +156,7 @@ def simulate(scenario: Scenario, law: ControlLaw | None = None,
     if total < len(t_arr):   # the controller refused its own output twice: the run ended at that state
         t_arr, arrays = t_arr[:total], {key: a[:total] for key, a in arrays.items()}
         signals = {key: a[:total] for key, a in signals.items()}
-    onset = min((f.onset for f in scenario.faults.faults), default=None)
+    onset = min(scenario.faults.onsets(), default=None)
     found = detector_for(signals, scenario.model.joint_names, scenario.params)
     detections = found[1].run(t_arr, signals[found[0]]) if found else []
     summary = {**run.summary(), "controller_refused": controller.refused_outputs,
