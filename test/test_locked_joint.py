@@ -51,11 +51,13 @@ def test_the_free_joints_move_as_the_arm_with_that_joint_fixed(arm):
 
 def test_the_lock_is_the_same_on_mujoco():
     pytest.importorskip("mujoco")
-    runs = [simulate(Scenario.paper("ftsmc", duration=1.0, engine=engine, **LOCK)) for engine in ("pinocchio", "mujoco")]
+    runs = [simulate(Scenario.paper("ftsmc", duration=1.0, engine=engine, **LOCK))
+            for engine in ("pinocchio", "mujoco")]
     assert np.allclose(runs[0].q, runs[1].q, rtol=0, atol=1e-9)
 
 
 def test_a_fault_kind_is_checked():
-    assert fault_from_params({"fault.enabled": True, **LOCK}, ["joint1", "joint2", "joint3"]).locks == (JointLock(1, 0.5),)
+    names = ["joint1", "joint2", "joint3"]
+    assert fault_from_params({"fault.enabled": True, **LOCK}, names).locks == (JointLock(1, 0.5),)
     with pytest.raises(ParamError, match="fault.kind must be one of actuator, locked"):
-        fault_from_params({"fault.enabled": True, "fault.kind": "frozen"}, ["joint1", "joint2", "joint3"])
+        fault_from_params({"fault.enabled": True, "fault.kind": "frozen"}, names)
