@@ -1,10 +1,12 @@
 """The four laws: helpers, gain validation, closed-loop behaviour and the NN's Lyapunov function."""
 
+import dataclasses
+
 import numpy as np
 import pytest
 
 from ftc_ros.arm.trajectory import Reference
-from ftc_ros.laws import LAWS, GainError, make_law
+from ftc_ros.laws import BASELINES, LAWS, PAPER_LAWS, GainError, make_law
 from ftc_ros.laws.base import power_rate, sig_power, switching
 from ftc_ros.run.scenario import Scenario
 from ftc_ros.run.simulator import simulate
@@ -26,7 +28,7 @@ def test_remark2_modes():
     assert np.allclose(switching(s, 0.8, "boundary_layer"), [-1.0, 0.5, 1.0])
 
 
-@pytest.mark.parametrize("name", LAWS)
+@pytest.mark.parametrize("name", PAPER_LAWS)
 def test_gain_validation_refuses_with_reason(arm, name):
     with pytest.raises(GainError, match="3 values"):
         make_law(name, arm, {f"{name}.lam": [0.6, 0.6]})
@@ -36,6 +38,17 @@ def test_gain_validation_refuses_with_reason(arm, name):
         make_law(name, arm, {f"{name}.delta": float("nan")})
     with pytest.raises(GainError, match="unknown gain"):
         make_law(name, arm, {f"{name}.kp": 1.0})
+
+
+@pytest.mark.parametrize("name", [cls.name for cls in BASELINES])
+def test_a_baseline_refuses_bad_gains_with_reason(arm, name):
+    vector = next(f.name for f in dataclasses.fields(LAWS[name].Gains) if f.metadata.get("vector"))
+    with pytest.raises(GainError, match="3 values"):
+        make_law(name, arm, {f"{name}.{vector}": [1.0, 2.0]})
+    with pytest.raises(GainError, match="> 0|positive"):
+        make_law(name, arm, {f"{name}.{vector}": -1.0})
+    with pytest.raises(GainError, match="unknown gain"):
+        make_law(name, arm, {f"{name}.lam": 0.5})
 
 
 def test_unknown_law_lists_valid_ones(arm):

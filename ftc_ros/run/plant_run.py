@@ -400,10 +400,18 @@ class LockstepGate:
         return reason is not None
 
     def wait_s(self, k: int, wall: float) -> float:
-        """Wall seconds until the pace lets state ``k`` out (0 when it may go now)."""
+        """Wall seconds until the pace lets state ``k`` out (0 when it may go now). A loop that fell
+        behind the pace (a slow answer, a wait for the recorder) is re-anchored at this state: it
+        goes on at the pace from here instead of bursting to catch up, so that sim time never
+        advances faster than ``factor`` times wall time over any stretch."""
         if self.factor <= 0 or self.wall0 is None:
             return 0.0
-        return max(0.0, self.wall0 + (k - self.k0) * self.period / self.factor - wall)
+        step = self.period / self.factor
+        due = self.wall0 + (k - self.k0) * step
+        if wall - due > step:   # more than a paced period late: no catching up
+            self.k0, self.wall0 = k, wall
+            return 0.0
+        return max(0.0, due - wall)
 
     def summary(self) -> dict:
         """The gate in the run summary: whether it waits for a recorder, the last acknowledged period, the pace,
