@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import sys
 
-from . import core_commands, tune
+from . import benchmark, core_commands, tune
 from .argtypes import OneLineParser
 
 ROS_COMMANDS = {
@@ -25,6 +25,7 @@ def build_parser() -> OneLineParser:
     sub = parser.add_subparsers(dest="command", required=True)
     core_commands.register(sub)
     tune.register(sub)
+    benchmark.register(sub)
     for name, module in ROS_COMMANDS.items():
         try:
             mod = __import__(module, fromlist=["register"])

@@ -1,0 +1,248 @@
+"""The FTC benchmark: a versioned suite of scenarios, every law on the same seeded draws, metrics per
+run and per cell with bootstrap intervals, and one ranking (``ftc-ros benchmark``).
+
+A suite is a directory of scenario files (``benchmark/suite-v1/`` in the package). Each is YAML::
+
+    name: encoder_noise_1e-3
+    description: the paper's fault with 1e-3 rad of encoder noise on every joint
+    robot: ur5                      # optional: a robot by name, with its parameter file
+    score_exclude: [joint2]         # optional: joints not scored (a locked joint)
+    study: {seed: 11, set: {...}, random: {...}}   # a study (docs/studies.md) without laws and runs
+
+Every law meets draw k of a scenario with the same values (the study's common random numbers:
+seeded by the scenario's seed and k). Per run (:func:`run_metrics`): Table 2's MSE summed over the
+scored joints, the peak error after the onset, the settling time to 1e-3 rad after the onset, the
+RMS torque, the torque's total variation per second (chatter), the time saturated, the detection
+delay and whether the detector named the faulty joint, and divergence (the run's verdict). Per
+cell (law x scenario, :func:`cell`): over the runs that did not diverge, the mean with a 95 %
+bootstrap interval (2000 resamples, seeded) and the median; the diverged share is a metric of its
+own, never a number in the mean. The ranking (:func:`ranking`): per scenario the laws by mean MSE
+(a law that diverged in every run last), marked where the next law's interval overlaps; overall,
+the mean of the per-scenario ranks.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import yaml
+
+from ..arm.resources import robot_params_file, robot_urdf, share_dir
+from ..run.executor import execute
+from ..run.scenario import Scenario, load_params_file
+from ..run.simulator import simulate
+from ..wire import jsonio
+from .study import Study, parse_study, run_parameters
+
+SUITE = "suite-v1"
+SETTLE_RAD = 1e-3
+BOOTSTRAP = 2000
+METRICS = ("mse", "peak_after", "settling_s", "rms_torque", "tv_per_s", "saturated_s", "detect_delay_s")
+
+
+class BenchmarkError(ValueError):
+    """A suite or scenario file that cannot run, with the reason."""
+
+
+@dataclass
+class BenchScenario:
+    """One scenario of a suite: its study (draws), base parameters and the joints it scores."""
+
+    name: str
+    description: str
+    study: Study
+    base: dict[str, Any]
+    scored: list[str]
+
+
+def default_suite() -> Path:
+    """The packaged suite (``share/ftc_ros/benchmark/suite-v1``)."""
+    return share_dir() / "benchmark" / SUITE
+
+
+def load_scenario(path: Path, draws: int, duration: float | None) -> BenchScenario:
+    """A scenario file with ``draws`` runs per law (``duration`` overrides the file's)."""
+    try:
+        doc = yaml.safe_load(path.read_text())
+    except (OSError, yaml.YAMLError) as exc:
+        raise BenchmarkError(f"{path}: {exc}") from None
+    unknown = set(doc or {}) - {"name", "description", "robot", "score_exclude", "study"}
+    if not isinstance(doc, dict) or "name" not in doc or "study" not in doc or unknown:
+        raise BenchmarkError(f"{path}: a scenario has name, description, study (and robot, score_exclude); "
+                             f"unknown: {sorted(unknown)}")
+    study_doc = {**doc["study"], "runs": draws}
+    if duration is not None:
+        study_doc["duration"] = duration
+    try:
+        study = parse_study(study_doc)
+    except ValueError as exc:
+        raise BenchmarkError(f"{path}: {exc}") from None
+    robot = doc.get("robot")
+    base = load_params_file(robot_params_file(robot) if robot else None)
+    if robot:
+        robot_urdf(robot)
+        base["robot_description_file"] = str(robot)
+    base.update(study.settings)
+    names = Scenario.from_params({**base, "control_law": "ftsmc"}).model.joint_names
+    excluded = list(doc.get("score_exclude") or [])
+    if any(j not in names for j in excluded):
+        raise BenchmarkError(f"{path}: score_exclude {excluded} names joints the robot does not have ({names})")
+    return BenchScenario(str(doc["name"]), str(doc.get("description", "")), study, base,
+                         [j for j in names if j not in excluded])
+
+
+def load_suite(directory: Path, draws: int, duration: float | None) -> list[BenchScenario]:
+    """Every ``*.yaml`` of ``directory``, in name order."""
+    files = sorted(Path(directory).glob("*.yaml"))
+    if not files:
+        raise BenchmarkError(f"no scenario files (*.yaml) in {directory}")
+    return [load_scenario(f, draws, duration) for f in files]
+
+
+def run_metrics(base: dict[str, Any], config: dict[str, Any], scored: list[str]) -> dict[str, Any]:
+    """One run's metrics (the module docstring); a refused or failed run is ``diverged``."""
+    row = {"law": config["law"], "k": config["k"], "values": config["values"]}
+    try:
+        flat = run_parameters(base, config, len(Scenario.from_params({**base, "control_law": "ftsmc"}).q0))
+        result = simulate(Scenario.from_params(flat))
+    except (ValueError, FloatingPointError, np.linalg.LinAlgError) as exc:
+        return {**row, "diverged": True, "error": str(exc)[:200]}
+    idx = [result.joint_names.index(j) for j in scored]
+    e, t = result.e[:, idx], result.t
+    onset = result.fault_onset
+    after = t >= onset if onset is not None else np.zeros(t.size, bool)
+    worst = np.max(np.abs(e), axis=1)
+    settling = None
+    if after.any():
+        outside = np.nonzero(after & (worst >= SETTLE_RAD))[0]
+        settling = 0.0 if outside.size == 0 else (float(t[outside[-1]] - onset) if outside[-1] < t.size - 1 else None)
+    tau = result.tau_cmd
+    duration = float(t[-1] - t[0]) if t.size > 1 else 0.0
+    first = result.detections[0] if result.detections else None
+    fault_joint = result.params.get("fault.joint")
+    verdict = result.verdict()
+    return {**row, "diverged": bool(verdict["diverged"]),
+            "mse": float(np.mean(e**2, axis=0).sum()),
+            "peak_after": float(worst[after].max()) if after.any() else None,
+            "settling_s": settling,
+            "rms_torque": float(np.sqrt(np.mean(tau**2))),
+            "tv_per_s": float(np.abs(np.diff(tau, axis=0)).sum() / duration) if duration > 0 else None,
+            "saturated_s": float(result.run.get("saturated_time_s", 0.0)),
+            "detect_delay_s": (first["t"] - onset) if first and onset is not None else None,
+            "isolated": bool(first and fault_joint is not None and str(first["joint"]) == str(fault_joint))}
+
+
+def bootstrap_ci(values: np.ndarray, seed: int = 0) -> tuple[float, float]:
+    """The 95 % percentile interval of the mean over ``BOOTSTRAP`` resamples (seeded)."""
+    if values.size < 2:
+        return float(values.mean()), float(values.mean())
+    rng = np.random.default_rng(seed)
+    means = values[rng.integers(0, values.size, (BOOTSTRAP, values.size))].mean(axis=1)
+    return float(np.percentile(means, 2.5)), float(np.percentile(means, 97.5))
+
+
+def cell(rows: list[dict[str, Any]], seed: int = 0) -> dict[str, Any]:
+    """A law x scenario cell: per metric the mean, 95 % interval and median over the runs that did not
+    diverge, and the diverged share."""
+    kept = [r for r in rows if not r.get("diverged")]
+    out: dict[str, Any] = {"n": len(rows), "diverged_rate": 1.0 - len(kept) / len(rows) if rows else None}
+    for name in METRICS:
+        values = np.array([r[name] for r in kept if r.get(name) is not None and math.isfinite(r[name])], float)
+        if values.size == 0:
+            out[name] = {"mean": None, "ci95": [None, None], "median": None, "n": 0}
+            continue
+        lo, hi = bootstrap_ci(values, seed)
+        out[name] = {"mean": float(values.mean()), "ci95": [lo, hi], "median": float(np.median(values)),
+                     "n": int(values.size)}
+    return out
+
+
+def ranking(cells: list[dict[str, Any]]) -> dict[str, Any]:
+    """Per scenario the laws by mean MSE (diverged in every run: last), each marked ``overlaps_next``
+    when the next law's 95 % interval overlaps its own; overall the mean of the per-scenario ranks."""
+    per: dict[str, list] = {}
+    for scenario in dict.fromkeys(c["scenario"] for c in cells):
+        mine = [c for c in cells if c["scenario"] == scenario]
+        mine.sort(key=lambda c: (c["metrics"]["mse"]["mean"] is None, c["metrics"]["mse"]["mean"] or 0.0))
+        order = []
+        for i, c in enumerate(mine):
+            nxt = mine[i + 1]["metrics"]["mse"]["ci95"] if i + 1 < len(mine) else [None, None]
+            own = c["metrics"]["mse"]["ci95"]
+            overlap = None not in (own[1], nxt[0]) and nxt[0] <= own[1]
+            order.append({"law": c["law"], "rank": i + 1, "mse": c["metrics"]["mse"]["mean"],
+                          "overlaps_next": bool(overlap)})
+        per[scenario] = order
+    laws = dict.fromkeys(c["law"] for c in cells)
+    overall = sorted(({"law": law, "mean_rank": float(np.mean([next(o["rank"] for o in order if o["law"] == law)
+                                                                for order in per.values()]))} for law in laws),
+                     key=lambda r: r["mean_rank"])
+    return {"per_scenario": per, "overall": overall}
+
+
+def run_benchmark(suite: list[BenchScenario], laws: list[str], jobs: int = 0, client=None,
+                  on_done=None, suite_name: str = SUITE) -> dict[str, Any]:
+    """Every law on every scenario's draws; the contract's JSON: ``{"suite", "cells", "ranking"}``."""
+    items, where = [], []
+    for s in suite:
+        s.study.laws = list(laws)
+        for config in s.study.configurations():
+            items.append((s.base, config, s.scored))
+            where.append(s.name)
+    rows: list[dict[str, Any]] = [None] * len(items)   # type: ignore[list-item]
+    for i, row in execute(run_metrics, items, jobs, client):
+        rows[i] = {**row, "scenario": where[i]}
+        if on_done is not None:
+            on_done(sum(r is not None for r in rows), len(rows))
+    cells = []
+    for s in suite:
+        for law in laws:
+            mine = [r for r in rows if r["scenario"] == s.name and r["law"] == law]
+            cells.append({"law": law, "scenario": s.name, "n": len(mine), "metrics": cell(mine)})
+    return {"suite": suite_name, "scenarios": [{"name": s.name, "description": s.description, "scored": s.scored}
+                                               for s in suite],
+            "cells": cells, "ranking": ranking(cells), "runs": rows}
+
+
+def _fmt(stat: dict) -> str:
+    if stat["mean"] is None:
+        return "n/a"
+    lo, hi = stat["ci95"]
+    return f"{stat['mean']:.3g} [{lo:.3g}, {hi:.3g}]"
+
+
+def leaderboard_markdown(result: dict[str, Any], command: str) -> str:
+    """The leaderboard: the overall ranking, then per scenario the laws in order with MSE (mean and
+    95 % interval), peak error after the onset, settling time, RMS torque, chatter and divergence."""
+    lines = [f"# FTC benchmark, {result['suite']}", "", f"Made by `{command}`.", "",
+             "## Overall (mean of the per-scenario ranks by MSE)", "", "| rank | law | mean rank |",
+             "| --- | --- | --- |"]
+    for i, r in enumerate(result["ranking"]["overall"], 1):
+        lines.append(f"| {i} | `{r['law']}` | {r['mean_rank']:.2f} |")
+    by = {(c["scenario"], c["law"]): c for c in result["cells"]}
+    for s in result["scenarios"]:
+        lines += ["", f"## {s['name']}", "", s["description"], "",
+                  "| rank | law | MSE [rad²] mean [95 % CI] | median MSE | peak \\|e\\| after onset [rad] | "
+                  "settling to 1e-3 rad [s] | RMS torque [Nm] | TV/s [Nm/s] | diverged |",
+                  "| --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
+        for o in result["ranking"]["per_scenario"][s["name"]]:
+            m = by[(s["name"], o["law"])]["metrics"]
+            mark = " ~" if o["overlaps_next"] else ""
+            med = "n/a" if m["mse"]["median"] is None else f"{m['mse']['median']:.3g}"
+            lines.append(f"| {o['rank']}{mark} | `{o['law']}` | {_fmt(m['mse'])} | {med} | {_fmt(m['peak_after'])} | "
+                         f"{_fmt(m['settling_s'])} | {_fmt(m['rms_torque'])} | {_fmt(m['tv_per_s'])} | "
+                         f"{m['diverged_rate']:.0%} |")
+    lines += ["", "`~`: the next law's 95 % interval of the MSE overlaps this one's (the order between them is not "
+              "resolved by these draws). Means and intervals are over the runs that did not diverge."]
+    return "\n".join(lines) + "\n"
+
+
+def write_outputs(result: dict[str, Any], out: Path, command: str) -> None:
+    """``leaderboard.md`` and ``benchmark.json`` in ``out``."""
+    out.mkdir(parents=True, exist_ok=True)
+    (out / "leaderboard.md").write_text(leaderboard_markdown(result, command))
+    (out / "benchmark.json").write_text(jsonio.dumps(result))
+

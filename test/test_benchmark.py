@@ -1,0 +1,109 @@
+"""The FTC benchmark (studies/benchmark.py, ``ftc-ros benchmark``): the suite loads and is checked,
+every law meets the same draws, cells carry bootstrap intervals, the ranking follows its rule."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+
+import numpy as np
+
+from ftc_ros.studies.benchmark import bootstrap_ci, default_suite, load_suite, ranking, run_benchmark
+
+SCENARIOS = {
+    "a_fault.yaml": """name: fault
+description: the paper's fault early
+study:
+  seed: 7
+  duration: 0.6
+  set: {fault.onset: 0.2}
+  random:
+    fault.bias.amplitude: {uniform: [60.0, 100.0]}
+""",
+    "b_locked.yaml": """name: locked
+description: joint 3 locked early
+score_exclude: [joint3]
+study:
+  seed: 8
+  duration: 0.6
+  set: {fault.kind: locked, fault.joint: joint3}
+  random:
+    fault.onset: {uniform: [0.1, 0.3]}
+""",
+}
+
+
+def write_suite(tmp_path):
+    for name, text in SCENARIOS.items():
+        (tmp_path / name).write_text(text)
+    return tmp_path
+
+
+def test_the_packaged_suite_has_its_scenarios_and_every_file_checks():
+    suite = load_suite(default_suite(), draws=2, duration=None)
+    names = [s.name for s in suite]
+    assert len(names) >= 10 and len(set(names)) == len(names)
+    assert {"paper", "tx60l_limits", "encoder_noise_1e-4", "encoder_noise_1e-3", "state_delay_2ms", "locked_joint",
+            "ur5", "panda"} <= set(names)
+    locked = next(s for s in suite if s.name == "locked_joint")
+    assert locked.scored == ["joint1", "joint2"]
+
+
+def test_every_law_meets_the_same_draws_and_the_cells_have_the_contract_shape(tmp_path):
+    suite = load_suite(write_suite(tmp_path), draws=3, duration=None)
+    result = run_benchmark(suite, ["ftsmc", "computed_torque"], jobs=1)
+    by = {}
+    for r in result["runs"]:
+        by.setdefault((r["scenario"], r["k"]), []).append(r["values"])
+    assert all(v[0] == v[1] for v in by.values()) and len(by) == 6   # common random numbers, 3 draws x 2
+    assert {(c["law"], c["scenario"]) for c in result["cells"]} == {(law, s) for law in ("ftsmc", "computed_torque")
+                                                                   for s in ("fault", "locked")}
+    for c in result["cells"]:
+        mse = c["metrics"]["mse"]
+        assert c["n"] == 3 and mse["ci95"][0] <= mse["mean"] <= mse["ci95"][1]
+        assert c["metrics"]["diverged_rate"] == 0.0
+    locked = [r for r in result["runs"] if r["scenario"] == "locked"]
+    assert all(r["mse"] > 0 for r in locked)
+    assert set(result["ranking"]["per_scenario"]) == {"fault", "locked"}
+    json.dumps(result)   # strict JSON-able
+
+
+def test_the_ranking_marks_overlaps_and_averages_the_ranks():
+    def c(law, scenario, mean, lo, hi):
+        return {"law": law, "scenario": scenario, "metrics": {"mse": {"mean": mean, "ci95": [lo, hi]}}}
+    cells = [c("a", "s1", 1.0, 0.9, 1.1), c("b", "s1", 1.05, 1.0, 1.2), c("c", "s1", 5.0, 4.0, 6.0),
+             c("a", "s2", 3.0, 2.0, 4.0), c("b", "s2", 1.0, 0.5, 1.5), c("c", "s2", None, None, None)]
+    r = ranking(cells)
+    s1 = r["per_scenario"]["s1"]
+    assert [o["law"] for o in s1] == ["a", "b", "c"] and s1[0]["overlaps_next"] and not s1[1]["overlaps_next"]
+    assert [o["law"] for o in r["per_scenario"]["s2"]] == ["b", "a", "c"]   # all diverged: last
+    assert r["overall"] == [{"law": "a", "mean_rank": 1.5}, {"law": "b", "mean_rank": 1.5},
+                            {"law": "c", "mean_rank": 3.0}]
+
+
+def test_the_bootstrap_interval_holds_the_mean_and_narrows_with_more_runs():
+    rng = np.random.default_rng(0)
+    small, large = rng.normal(1.0, 0.2, 10), rng.normal(1.0, 0.2, 400)
+    lo, hi = bootstrap_ci(small)
+    assert lo < small.mean() < hi
+    lo2, hi2 = bootstrap_ci(large)
+    assert hi2 - lo2 < (hi - lo) / 3
+
+
+def test_the_command_writes_a_leaderboard_and_refuses_a_bad_suite(tmp_path):
+    (tmp_path / "suite").mkdir()
+    suite = write_suite(tmp_path / "suite")
+    out = tmp_path / "out"
+    res = subprocess.run([sys.executable, "-m", "ftc_ros.cli", "benchmark", "--suite", str(suite), "--laws", "ftsmc",
+                          "--draws", "2", "--out", str(out), "--json", "--jobs", "1"], capture_output=True, text=True,
+                         timeout=300)
+    assert res.returncode == 0, res.stderr
+    data = json.loads(res.stdout)
+    assert data["suite"] == "suite" and len(data["cells"]) == 2 and "runs" not in data
+    board = (out / "leaderboard.md").read_text()
+    assert "## fault" in board and "## locked" in board and "| 1 | `ftsmc` |" in board
+    (suite / "c_bad.yaml").write_text("name: bad\nstudy: {set: {fault.onsett: 1.0}}\n")
+    res = subprocess.run([sys.executable, "-m", "ftc_ros.cli", "benchmark", "--suite", str(suite), "--draws", "1",
+                          "--out", str(out)], capture_output=True, text=True, timeout=120)
+    assert res.returncode == 2 and "c_bad.yaml" in res.stderr and "did you mean fault.onset" in res.stderr
