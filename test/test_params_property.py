@@ -134,7 +134,7 @@ def plant_allows(name, value, current) -> bool:
         "safety.position_margin": lambda: 0 < v <= 1e9,
         "safety.velocity_factor": lambda: 1 <= v <= 1e9, "fault.onset_mode": lambda: v in ("absolute", "relative"),
         "fault.enabled": lambda: True, "uncertainty.enabled": lambda: True, "fault.joint": lambda: v in JOINTS,
-        "fault.onset": lambda: fin(v),
+        "fault.onset": lambda: fin(v), "fault.kind": lambda: v in ("actuator", "locked"),
         "uncertainty.coulomb": lambda: len(v) in (1, 3) and all(fin(x) for x in v),
         "actuator.saturate": lambda: True,
         "actuator.effort_limits": lambda: len(v) in (1, 3) and all(fin(x) and 0 <= x <= 1e9 for x in v),
