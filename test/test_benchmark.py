@@ -50,12 +50,12 @@ def test_the_packaged_suite_has_its_scenarios_and_every_file_checks():
     assert locked.scored == ["joint1", "joint2"]
 
 
-def test_every_law_meets_the_same_draws_and_the_cells_have_the_contract_shape(tmp_path):
+def test_every_law_meets_the_same_draws_and_the_cells_have_the_contract_shape(tmp_path, capsys):
     suite = load_suite(write_suite(tmp_path), draws=3, duration=None)
-    result = run_benchmark(suite, ["ftsmc", "computed_torque"], jobs=1)
+    result = run_benchmark(suite, ["ftsmc", "computed_torque"], jobs=1, table=tmp_path / "runs.csv")
     by = {}
     for r in result["runs"]:
-        by.setdefault((r["scenario"], r["k"]), []).append(r["values"])
+        by.setdefault((r["scenario"], r["k"]), []).append({k: v for k, v in r.items() if k.startswith("p.")})
     assert all(v[0] == v[1] for v in by.values()) and len(by) == 6   # common random numbers, 3 draws x 2
     assert {(c["law"], c["scenario"]) for c in result["cells"]} == {(law, s) for law in ("ftsmc", "computed_torque")
                                                                    for s in ("fault", "locked")}
@@ -67,6 +67,11 @@ def test_every_law_meets_the_same_draws_and_the_cells_have_the_contract_shape(tm
     assert all(r["mse"] > 0 for r in locked)
     assert set(result["ranking"]["per_scenario"]) == {"fault", "locked"}
     json.dumps(result)   # strict JSON-able
+    again = run_benchmark(load_suite(tmp_path, draws=3, duration=None), ["ftsmc", "computed_torque"], jobs=1,
+                          table=tmp_path / "runs.csv")   # resumed from the table: nothing runs again
+    assert [c["metrics"]["mse"]["mean"] for c in again["cells"]] == [c["metrics"]["mse"]["mean"]
+                                                                    for c in result["cells"]]
+    assert "resuming: 12 of 12 runs already in" in capsys.readouterr().err
 
 
 def test_the_ranking_marks_overlaps_and_averages_the_ranks():
@@ -103,6 +108,7 @@ def test_the_command_writes_a_leaderboard_and_refuses_a_bad_suite(tmp_path):
     assert data["suite"] == "suite" and len(data["cells"]) == 2 and "runs" not in data
     board = (out / "leaderboard.md").read_text()
     assert "## fault" in board and "## locked" in board and "| 1 | `ftsmc` |" in board
+    assert (out / "runs.csv").is_file() and (out / "ranks.png").is_file() and (out / "mse.png").is_file()
     (suite / "c_bad.yaml").write_text("name: bad\nstudy: {set: {fault.onsett: 1.0}}\n")
     res = subprocess.run([sys.executable, "-m", "ftc_ros.cli", "benchmark", "--suite", str(suite), "--draws", "1",
                           "--out", str(out)], capture_output=True, text=True, timeout=120)

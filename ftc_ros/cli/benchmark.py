@@ -24,14 +24,12 @@ def cmd_benchmark(args) -> int:
     total = len(suite) * len(laws) * args.draws
     print(f"benchmark {suite_dir.name}: {len(suite)} scenarios x {len(laws)} laws x {args.draws} draws = {total} "
           "runs", file=sys.stderr, flush=True)
-
-    def done(finished: int, of: int) -> None:
-        if finished == of or finished % max(1, of // 20) == 0:
-            print(f"\r  {finished}/{of} runs", end="" if finished < of else "\n", file=sys.stderr, flush=True)
-    result = run_benchmark(suite, laws, args.jobs, client, on_done=done, suite_name=suite_dir.name)
+    out = Path(args.out)
+    result = run_benchmark(suite, laws, args.jobs, client, table=out / "runs.csv", suite_name=suite_dir.name)
     command = "ftc-ros " + " ".join(shlex.quote(a) for a in sys.argv[1:]) if sys.argv[1:] else "ftc-ros benchmark"
-    write_outputs(result, Path(args.out), command)
-    print(f"leaderboard: {Path(args.out) / 'leaderboard.md'}", file=sys.stderr)
+    write_outputs(result, out, command)
+    print(f"leaderboard: {out / 'leaderboard.md'} (runs: {out / 'runs.csv'}, plots: ranks.png, mse.png)",
+          file=sys.stderr)
     if args.json:
         print(jsonio.dumps({k: v for k, v in result.items() if k != "runs"}))
     return 0
@@ -43,7 +41,8 @@ def register(sub) -> None:
                        description="Run every law on every scenario of a suite, on the same seeded draws; per cell "
                                    "the mean MSE with a 95 %% bootstrap interval, peak error, settling time, RMS "
                                    "torque, chatter and divergence; a ranking per scenario and overall. Writes "
-                                   "leaderboard.md and benchmark.json in --out.")
+                                   "leaderboard.md, benchmark.json, runs.csv (every run; a rerun resumes from it) "
+                                   "and plots in --out.")
     p.add_argument("--suite", metavar="DIR", help="a directory of scenario files (default: the packaged suite-v1)")
     p.add_argument("--laws", nargs="+", help="laws to rank (default all registered: the paper's four and the "
                                              "baselines)")

@@ -24,6 +24,7 @@ the mean of the per-scenario ranks.
 from __future__ import annotations
 
 import math
+import sys
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -36,7 +37,8 @@ from ..run.executor import execute
 from ..run.scenario import Scenario, load_params_file
 from ..run.simulator import simulate
 from ..wire import jsonio
-from .study import Study, parse_study, run_parameters
+from .runner import Progress, read_table, write_table
+from .study import Study, parse_study, run_id, run_parameters
 
 SUITE = "suite-v1"
 SETTLE_RAD = 1e-3
@@ -103,9 +105,12 @@ def load_suite(directory: Path, draws: int, duration: float | None) -> list[Benc
     return [load_scenario(f, draws, duration) for f in files]
 
 
-def run_metrics(base: dict[str, Any], config: dict[str, Any], scored: list[str]) -> dict[str, Any]:
-    """One run's metrics (the module docstring); a refused or failed run is ``diverged``."""
-    row = {"law": config["law"], "k": config["k"], "values": config["values"]}
+def run_metrics(base: dict[str, Any], config: dict[str, Any], scored: list[str], scenario: str = "") -> dict[str, Any]:
+    """One run's metrics (the module docstring), a row of the tidy table (``p.<name>``: the drawn
+    values); a refused or failed run is ``diverged``."""
+    row = {"id": run_id(config, base), "scenario": scenario, "law": config["law"], "k": config["k"],
+           **{f"p.{k}": (jsonio.dumps(v) if isinstance(v, list) else v) for k, v in config["values"].items()},
+           "error": ""}
     try:
         flat = run_parameters(base, config, len(Scenario.from_params({**base, "control_law": "ftsmc"}).q0))
         result = simulate(Scenario.from_params(flat))
@@ -151,7 +156,8 @@ def cell(rows: list[dict[str, Any]], seed: int = 0) -> dict[str, Any]:
     kept = [r for r in rows if not r.get("diverged")]
     out: dict[str, Any] = {"n": len(rows), "diverged_rate": 1.0 - len(kept) / len(rows) if rows else None}
     for name in METRICS:
-        values = np.array([r[name] for r in kept if r.get(name) is not None and math.isfinite(r[name])], float)
+        values = np.array([r[name] for r in kept if isinstance(r.get(name), (int, float)) and math.isfinite(r[name])],
+                          float)
         if values.size == 0:
             out[name] = {"mean": None, "ci95": [None, None], "median": None, "n": 0}
             continue
@@ -184,19 +190,35 @@ def ranking(cells: list[dict[str, Any]]) -> dict[str, Any]:
 
 
 def run_benchmark(suite: list[BenchScenario], laws: list[str], jobs: int = 0, client=None,
-                  on_done=None, suite_name: str = SUITE) -> dict[str, Any]:
-    """Every law on every scenario's draws; the contract's JSON: ``{"suite", "cells", "ranking"}``."""
-    items, where = [], []
+                  table: Path | None = None, suite_name: str = SUITE) -> dict[str, Any]:
+    """Every law on every scenario's draws; the contract's JSON: ``{"suite", "cells", "ranking"}``
+    (and ``runs``, the rows). With ``table`` (CSV or Parquet) the runs already there are not run again
+    (resume: a row's id digests its scenario's settings, law and drawn values), and what finishes is
+    written as it comes."""
+    items, ids = [], []
     for s in suite:
         s.study.laws = list(laws)
         for config in s.study.configurations():
-            items.append((s.base, config, s.scored))
-            where.append(s.name)
-    rows: list[dict[str, Any]] = [None] * len(items)   # type: ignore[list-item]
-    for i, row in execute(run_metrics, items, jobs, client):
-        rows[i] = {**row, "scenario": where[i]}
-        if on_done is not None:
-            on_done(sum(r is not None for r in rows), len(rows))
+            items.append((s.base, config, s.scored, s.name))
+            ids.append(run_id(config, s.base))
+    have = {r["id"]: r for r in (read_table(table) if table is not None else [])}
+    rows = [r for r in have.values()]
+    todo = [item for item, i in zip(items, ids) if i not in have]
+    if len(todo) < len(items):
+        print(f"resuming: {len(items) - len(todo)} of {len(items)} runs already in {table}", file=sys.stderr)
+    progress = Progress(len(todo), "benchmark")
+    try:
+        for _, row in execute(run_metrics, todo, jobs, client):
+            rows.append(row)
+            progress.step()
+            if table is not None and len(rows) % 20 == 0:
+                write_table(table, rows)
+    finally:
+        progress.close()
+        if table is not None:
+            write_table(table, rows)
+    wanted = set(ids)
+    rows = [r for r in rows if r["id"] in wanted]   # the table may hold other laws or more draws
     cells = []
     for s in suite:
         for law in laws:
@@ -205,6 +227,52 @@ def run_benchmark(suite: list[BenchScenario], laws: list[str], jobs: int = 0, cl
     return {"suite": suite_name, "scenarios": [{"name": s.name, "description": s.description, "scored": s.scored}
                                                for s in suite],
             "cells": cells, "ranking": ranking(cells), "runs": rows}
+
+
+def plot_benchmark(result: dict[str, Any], out: Path) -> list[Path]:
+    """``ranks.png``: a heat map of each law's rank per scenario (values written in); ``mse.png``: box
+    plots of the MSE per scenario and law (log scale, display names)."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from ..laws import LAW_TITLES
+    scenarios = [s["name"] for s in result["scenarios"]]
+    laws = [r["law"] for r in result["ranking"]["overall"]]
+    names = [LAW_TITLES.get(law, law) for law in laws]
+    ranks = np.array([[next(o["rank"] for o in result["ranking"]["per_scenario"][s] if o["law"] == law)
+                       for s in scenarios] for law in laws], float)
+    fig, ax = plt.subplots(figsize=(1.0 + 0.9 * len(scenarios), 1.0 + 0.45 * len(laws)))
+    im = ax.imshow(ranks, cmap="viridis_r", aspect="auto")
+    for i in range(len(laws)):
+        for j in range(len(scenarios)):
+            ax.text(j, i, f"{ranks[i, j]:.0f}", ha="center", va="center", color="white", fontsize=9)
+    ax.set_xticks(range(len(scenarios)), scenarios, rotation=40, ha="right")
+    ax.set_yticks(range(len(laws)), names)
+    ax.set_title(f"{result['suite']}: rank by mean MSE (1 = best)")
+    fig.colorbar(im, ax=ax, label="rank")
+    fig.tight_layout()
+    paths = [out / "ranks.png"]
+    fig.savefig(paths[0], dpi=150)
+    plt.close(fig)
+    cols = min(4, len(scenarios))
+    rows_n = -(-len(scenarios) // cols)
+    fig, axes = plt.subplots(rows_n, cols, figsize=(4.2 * cols, 3.2 * rows_n), squeeze=False)
+    for ax, s in zip(axes.flat, scenarios):
+        data = [[r["mse"] for r in result["runs"] if r["scenario"] == s and r["law"] == law
+                 and not r.get("diverged") and isinstance(r.get("mse"), float) and r["mse"] > 0] for law in laws]
+        ax.boxplot([d if d else [np.nan] for d in data])
+        ax.set_yscale("log")
+        ax.set_xticks(range(1, len(laws) + 1), names, rotation=60, ha="right", fontsize=7)
+        ax.set_title(s, fontsize=9)
+        ax.set_ylabel("MSE [rad²]", fontsize=8)
+    for ax in list(axes.flat)[len(scenarios):]:
+        ax.axis("off")
+    fig.tight_layout()
+    paths.append(out / "mse.png")
+    fig.savefig(paths[1], dpi=150)
+    plt.close(fig)
+    return paths
 
 
 def _fmt(stat: dict) -> str:
@@ -240,9 +308,12 @@ def leaderboard_markdown(result: dict[str, Any], command: str) -> str:
     return "\n".join(lines) + "\n"
 
 
-def write_outputs(result: dict[str, Any], out: Path, command: str) -> None:
-    """``leaderboard.md`` and ``benchmark.json`` in ``out``."""
+def write_outputs(result: dict[str, Any], out: Path, command: str, plots: bool = True) -> None:
+    """``leaderboard.md``, ``benchmark.json`` and (with ``plots``) ``ranks.png`` and ``mse.png`` in
+    ``out``; the tidy table ``runs.csv`` is written as the runs finish (:func:`run_benchmark`)."""
     out.mkdir(parents=True, exist_ok=True)
     (out / "leaderboard.md").write_text(leaderboard_markdown(result, command))
-    (out / "benchmark.json").write_text(jsonio.dumps(result))
+    (out / "benchmark.json").write_text(jsonio.dumps({k: v for k, v in result.items() if k != "runs"}))
+    if plots:
+        plot_benchmark(result, out)
 

@@ -33,7 +33,7 @@ def read_table(path: Path) -> list[dict[str, Any]]:
         return [_typed(r) for r in csv.DictReader(f)]
 
 
-TEXT_COLUMNS = ("id", "law", "worker", "error", "settings", "robot", "events")
+TEXT_COLUMNS = ("id", "law", "worker", "error", "settings", "robot", "events", "scenario")
 
 
 def _typed(row: dict[str, str]) -> dict[str, Any]:
