@@ -81,6 +81,8 @@ setup(
             "pd_gravity = ftc_ros.laws.pd_gravity:PdGravity",
             "super_twisting = ftc_ros.laws.super_twisting:SuperTwisting",
             "ndob_ct = ftc_ros.laws.ndob_ct:NdobComputedTorque",
+            "aftc_stsmc_aw = ftc_ros.laws.aftc_stsmc:AftcStsmcAntiWindup",
+            "nn_stsmc_robust = ftc_ros.laws.nn_stsmc:NnStsmcRobust",
         ],
     },
 )

@@ -20,12 +20,12 @@ from importlib import metadata
 from typing import Any
 
 from ..arm.model import RobotModel
-from .aftc_stsmc import AftcStsmc
+from .aftc_stsmc import AftcStsmc, AftcStsmcAntiWindup
 from .base import ControlLaw, GainError, build_gains
 from .computed_torque import ComputedTorque
 from .ftsmc import Ftsmc
 from .ndob_ct import NdobComputedTorque
-from .nn_stsmc import NnStsmc
+from .nn_stsmc import NnStsmc, NnStsmcRobust
 from .pd_gravity import PdGravity
 from .pftc_stsmc import PftcStsmc
 from .super_twisting import SuperTwisting
@@ -35,14 +35,16 @@ ENTRY_POINT_GROUP = "ftc_ros.laws"
 PAPER: tuple[type[ControlLaw], ...] = (Ftsmc, AftcStsmc, PftcStsmc, NnStsmc)
 #: Baselines from outside the paper (each module cites its source); run when named, or with "all".
 BASELINES: tuple[type[ControlLaw], ...] = (ComputedTorque, PdGravity, SuperTwisting, NdobComputedTorque)
-BUILTIN: tuple[type[ControlLaw], ...] = PAPER + BASELINES
+#: Robustified variants of the paper's laws, named apart (the paper's stay as printed).
+VARIANTS: tuple[type[ControlLaw], ...] = (AftcStsmcAntiWindup, NnStsmcRobust)
+BUILTIN: tuple[type[ControlLaw], ...] = PAPER + BASELINES + VARIANTS
 PAPER_LAWS: tuple[str, ...] = tuple(cls.name for cls in PAPER)
 LAW_TITLES = {
     "ftsmc": "Conventional TSMC",
     "aftc_stsmc": "AFTC S-TSMC",
     "pftc_stsmc": "PFTC S-TSMC",
     "nn_stsmc": "PFTC NN-S-TSMC",
-    **{cls.name: cls.title for cls in BASELINES},
+    **{cls.name: cls.title for cls in BASELINES + VARIANTS},
 }
 
 

@@ -89,12 +89,17 @@ class AftcStsmc(ControlLaw):
         accel = (ref.qdd + g.beta / g.alpha * power_rate(eps, eps_dot, g.lam, g.u_s, g.eps_floor)
                  + g.gamma / g.alpha * power_rate(big_e, big_e_dot, g.lam, g.u_s, g.e_floor)
                  + g.k1 * switching(s, g.delta, g.sat_mode) - phi_hat)
-        tau = m @ accel + h
+        tau, integrate = self.limited(m @ accel + h)
         self._signals = {"e": e, "eps": eps, "E": big_e, "S": s, "phi_hat": phi_hat,
                          "d_hat": m @ phi_hat}   # the disturbance in torque: the residual of fault detection
         f_hat = solve(m, tau - self.model.bias(q, self.observer.x2_hat))
-        self.held = (eps_pow, q.copy(), f_hat)
+        self.held = (eps_pow if integrate else np.zeros(self.n), q.copy(), f_hat)
         return tau
+
+    def limited(self, tau: np.ndarray) -> tuple[np.ndarray, bool]:
+        """The torque sent and fed to the observer, and whether Eq. 49's integral runs on: the paper's
+        law sends what it computes and always integrates (a variant limits it: AftcStsmcAntiWindup)."""
+        return tau, True
 
     def state_arrays(self):
         """The integral and the observer's state (kept across a gain change)."""
@@ -105,3 +110,37 @@ class AftcStsmc(ControlLaw):
         super().take_state_from(other)
         self.observer.initialised = getattr(getattr(other, "observer", None), "initialised", False)
         self.held = getattr(other, "held", None)
+
+
+@dataclass(frozen=True)
+class AftcAntiWindupGains(AftcStsmcGains):
+    """AFTC S-TSMC's gains and the actuator limits the controller is told."""
+
+    torque_limit: np.ndarray = vector_field([1.0e9], doc="the actuators' limit per joint [Nm]: the command is "
+                                                         "clipped to it and the observer fed the clipped torque; "
+                                                         "1e9: no limit (the paper's law)")
+
+
+class AftcStsmcAntiWindup(AftcStsmc):
+    """AFTC S-TSMC with anti-windup (not the paper's law; robustified for the ``tx60l_limits``
+    scenario of the benchmark, where the actuators saturate).
+
+    Eq. 52's observer is fed f_hat = M^-1 (tau - H) with the torque the law computed; when the
+    actuators deliver less, the observer reads the shortfall as a disturbance, phi_hat grows, the law
+    asks for still more torque: windup. This variant (1) clips its command at ``torque_limit`` and
+    feeds the observer the clipped torque (what the actuators deliver, as far as the controller can
+    know it), and (2) holds Eq. 49's integral while any joint is clipped (conditional integration,
+    K. J. Astrom and L. Rundqwist, "Integrator windup and how to avoid it", ACC 1989). With the
+    default limit (1e9 Nm) it is the paper's law, bit for bit.
+    """
+
+    name = "aftc_stsmc_aw"
+    title = "AFTC S-TSMC, anti-windup"
+    equations = "Eq. 49-52 + conditional integration (Astrom and Rundqwist 1989)"
+    Gains = AftcAntiWindupGains
+
+    def limited(self, tau):
+        """tau clipped at ``torque_limit``; the integral held while any joint is clipped."""
+        limit = self.gains.torque_limit
+        clipped = np.minimum(np.maximum(tau, -limit), limit)
+        return clipped, not bool(np.any(clipped != tau))
