@@ -113,3 +113,11 @@ def test_the_command_writes_a_leaderboard_and_refuses_a_bad_suite(tmp_path):
     res = subprocess.run([sys.executable, "-m", "ftc_ros.cli", "benchmark", "--suite", str(suite), "--draws", "1",
                           "--out", str(out)], capture_output=True, text=True, timeout=120)
     assert res.returncode == 2 and "c_bad.yaml" in res.stderr and "did you mean fault.onset" in res.stderr
+
+
+def test_a_law_that_cannot_be_configured_is_refused_not_diverged():
+    from ftc_ros.studies.benchmark import cell
+    rows = [{"refused": True, "diverged": False, "mse": None}] * 2 + [
+        {"refused": False, "diverged": False, "mse": 1.0}, {"refused": False, "diverged": True, "mse": 5.0}]
+    c = cell(rows)
+    assert c["n"] == 2 and c["refused"] == 2 and c["diverged_rate"] == 0.5 and c["mse"]["mean"] == 1.0

@@ -18,7 +18,9 @@ cell (law x scenario, :func:`cell`): over the runs that did not diverge, the mea
 bootstrap interval (2000 resamples, seeded) and the median; the diverged share is a metric of its
 own, never a number in the mean. The ranking (:func:`ranking`): per scenario the laws by mean MSE
 (a law that diverged in every run last), marked where the next law's interval overlaps; overall,
-the mean of the per-scenario ranks.
+the mean of the per-scenario ranks. A run the law cannot even be configured for (no gains for
+that robot in its parameter file) is *refused*: counted apart, neither diverged nor in the mean;
+a law refused in every run of a scenario ranks last there.
 """
 
 from __future__ import annotations
@@ -113,9 +115,13 @@ def run_metrics(base: dict[str, Any], config: dict[str, Any], scored: list[str],
            "error": ""}
     try:
         flat = run_parameters(base, config, len(Scenario.from_params({**base, "control_law": "ftsmc"}).q0))
-        result = simulate(Scenario.from_params(flat))
-    except (ValueError, FloatingPointError, np.linalg.LinAlgError) as exc:
-        return {**row, "diverged": True, "error": str(exc)[:200]}
+        scenario = Scenario.from_params(flat)
+    except ValueError as exc:   # the law cannot be configured for this scenario (no gains for this robot)
+        return {**row, "refused": True, "diverged": False, "error": str(exc)[:200]}
+    try:
+        result = simulate(scenario)
+    except (ValueError, FloatingPointError, np.linalg.LinAlgError) as exc:   # the numerics gave out
+        return {**row, "refused": False, "diverged": True, "error": str(exc)[:200]}
     idx = [result.joint_names.index(j) for j in scored]
     e, t = result.e[:, idx], result.t
     onset = result.fault_onset
@@ -130,7 +136,7 @@ def run_metrics(base: dict[str, Any], config: dict[str, Any], scored: list[str],
     first = result.detections[0] if result.detections else None
     fault_joint = result.params.get("fault.joint")
     verdict = result.verdict()
-    return {**row, "diverged": bool(verdict["diverged"]),
+    return {**row, "refused": False, "diverged": bool(verdict["diverged"]),
             "mse": float(np.mean(e**2, axis=0).sum()),
             "peak_after": float(worst[after].max()) if after.any() else None,
             "settling_s": settling,
@@ -153,8 +159,11 @@ def bootstrap_ci(values: np.ndarray, seed: int = 0) -> tuple[float, float]:
 def cell(rows: list[dict[str, Any]], seed: int = 0) -> dict[str, Any]:
     """A law x scenario cell: per metric the mean, 95 % interval and median over the runs that did not
     diverge, and the diverged share."""
-    kept = [r for r in rows if not r.get("diverged")]
-    out: dict[str, Any] = {"n": len(rows), "diverged_rate": 1.0 - len(kept) / len(rows) if rows else None}
+    refused = [r for r in rows if r.get("refused") is True]
+    ran = [r for r in rows if r.get("refused") is not True]
+    kept = [r for r in ran if not r.get("diverged")]
+    out: dict[str, Any] = {"n": len(ran), "refused": len(refused),
+                           "diverged_rate": 1.0 - len(kept) / len(ran) if ran else None}
     for name in METRICS:
         values = np.array([r[name] for r in kept if isinstance(r.get(name), (int, float)) and math.isfinite(r[name])],
                           float)
@@ -300,9 +309,11 @@ def leaderboard_markdown(result: dict[str, Any], command: str) -> str:
             m = by[(s["name"], o["law"])]["metrics"]
             mark = " ~" if o["overlaps_next"] else ""
             med = "n/a" if m["mse"]["median"] is None else f"{m['mse']['median']:.3g}"
+            div = "n/a" if m["diverged_rate"] is None else f"{m['diverged_rate']:.0%}"
+            if m.get("refused"):
+                div += f" ({m['refused']} refused: not configurable)"
             lines.append(f"| {o['rank']}{mark} | `{o['law']}` | {_fmt(m['mse'])} | {med} | {_fmt(m['peak_after'])} | "
-                         f"{_fmt(m['settling_s'])} | {_fmt(m['rms_torque'])} | {_fmt(m['tv_per_s'])} | "
-                         f"{m['diverged_rate']:.0%} |")
+                         f"{_fmt(m['settling_s'])} | {_fmt(m['rms_torque'])} | {_fmt(m['tv_per_s'])} | {div} |")
     lines += ["", "`~`: the next law's 95 % interval of the MSE overlaps this one's (the order between them is not "
               "resolved by these draws). Means and intervals are over the runs that did not diverge."]
     return "\n".join(lines) + "\n"
