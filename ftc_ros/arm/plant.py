@@ -122,8 +122,13 @@ class Plant:
             self.q, self.qd = self._native.advance(self.q, self.qd, loads, self._coulomb, self._viscous, h, m)
             self.k += 1
             return
-        f, x = self.derivative, np.concatenate((self.q, self.qd))
-        half, sixth = 0.5 * h, h / 6.0
+        self._rk4(self.derivative, loads)
+
+    def _rk4(self, f, loads: np.ndarray) -> None:
+        """``substeps`` RK4 steps of ``h`` of x' = f(x, load) from [q, q_dot], the load at the stage
+        times from ``loads`` (the numpy integrator: the same arithmetic as the compiled step)."""
+        h, m = self.h, self.substeps
+        x, half, sixth = np.concatenate((self.q, self.qd)), 0.5 * h, h / 6.0
         for j in range(m):
             mid = loads[2 * j + 1]
             k1 = f(x, loads[2 * j])
@@ -139,7 +144,7 @@ class Plant:
         velocity is zero and stays zero, their position stays, and the free joints r move by
         M_rr(q) q_ddot_r = tau_r - Xi_r - H_r(q, q_dot) (the constraint forces on the locked joints
         are the brakes'). The same RK4 as :meth:`advance`, in numpy (the compiled step has no brake)."""
-        n, h, m = self.n, self.h, self.substeps
+        n = self.n
         free = np.array([i for i in range(n) if i not in locked])
         self.qd = self.qd.copy()
         self.qd[locked] = 0.0
@@ -152,16 +157,7 @@ class Plant:
             qdd = np.zeros(n)
             qdd[free] = np.linalg.solve(mass[np.ix_(free, free)], (load - xi - bias)[free])
             return np.concatenate((qd, qdd))
-        x, half, sixth = np.concatenate((self.q, self.qd)), 0.5 * h, h / 6.0
-        for j in range(m):
-            mid = loads[2 * j + 1]
-            k1 = f(x, loads[2 * j])
-            k2 = f(x + half * k1, mid)
-            k3 = f(x + half * k2, mid)
-            k4 = f(x + h * k3, loads[2 * j + 2])
-            x = x + sixth * (k1 + 2.0 * (k2 + k3) + k4)
-        self.q, self.qd = x[:n].copy(), x[n:].copy()
-        self.k += 1
+        self._rk4(f, loads)
 
     @property
     def backend(self) -> str:
