@@ -79,4 +79,32 @@
       u_s: 0.21672962825350034
       delta: 0.22648843329314958
       sat_mode: clip
+    # the robustified variants start from their base law's gains here (their own settings: defaults)
+    aftc_stsmc_aw:
+      psi: [2.0]
+      alpha: [1.0]
+      beta: [0.5]
+      lam: [0.6]
+      gamma: [7.0]
+      k1: [80.0]
+      eso_a1: 3.0
+      eso_a2: 3.0
+      eso_a3: 1.0
+      eso_eps: 0.01
+      u_s: 0.3
+      delta: 0.8
+      sat_mode: clip
+    nn_stsmc_robust:
+      psi: [2.8045431861213133]
+      alpha: [3.8436747922092316]
+      beta: [0.26980354574896065]
+      lam: [0.8147243243631104]
+      k: [26.29221485574974]
+      eta: 19.720770908445107
+      order: 3
+      bound_eps: 1.8704057206264175
+      bound_eps_dot: 13.330560947757299
+      u_s: 0.21672962825350034
+      delta: 0.22648843329314958
+      sat_mode: clip
     robot_description_file: z1

@@ -256,3 +256,17 @@ def test_every_law_stays_finite_on_the_panda_and_the_z1_with_their_tuned_gains(r
     for law in ("ftsmc", "aftc_stsmc", "pftc_stsmc", "nn_stsmc"):
         verdict = simulate(Scenario.from_params({**base, "control_law": law, "duration": 8.0})).verdict()
         assert not verdict["diverged"], (robot, law, verdict)
+
+
+@pytest.mark.parametrize("robot", ["ur5", "panda", "z1"])
+def test_every_law_can_be_configured_from_a_robots_parameter_file(robot):
+    """The controller checks every registered law's gains at start-up: a robot's file must carry gains
+    of its joint count for each law whose defaults do not fit (a variant took the paper's 3-joint k)."""
+    from ftc_ros.arm.model import RobotModel
+    from ftc_ros.arm.resources import example_robots_dir, robot_params_file, robot_urdf
+    from ftc_ros.params.schema import check_controller, controller_defaults
+    from ftc_ros.run.scenario import load_params_file
+    if example_robots_dir() is None:
+        pytest.skip("example-robot-data is not installed")
+    check_controller({**controller_defaults(), **load_params_file(robot_params_file(robot))},
+                     RobotModel(robot_urdf(robot)).n)
