@@ -128,7 +128,9 @@ def test_a_foreign_plant_on_the_domain_stops_the_experiment_before_it_runs(tmp_p
         res = run_cli("experiment", "--laws", "ftsmc", "--duration", "1", "--ensemble", "0", "--domain-id",
                       str(domain), "--out", str(tmp_path / "exp"))
     assert res.returncode == 1, res.stderr
-    assert f"ROS_DOMAIN_ID {domain} has another graph on it" in res.stderr and "/plant" in res.stderr
+    assert f"ROS_DOMAIN_ID {domain} has another graph on it" in res.stderr
+    # it names what discovery showed first: the node /plant, or its publishers of /joint_states or /clock
+    assert any(found in res.stderr for found in ("/plant", "/joint_states", "/clock")), res.stderr
     assert not (tmp_path / "exp" / "ftsmc" / "plant_summary.json").exists()
 
 
