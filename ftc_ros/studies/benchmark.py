@@ -40,7 +40,7 @@ from ..run.scenario import Scenario, load_params_file
 from ..run.simulator import simulate
 from ..wire import jsonio
 from .runner import Progress, read_table, write_table
-from .study import Study, parse_study, run_id, run_parameters
+from .study import Study, joint_count, parse_study, run_id, run_parameters
 
 SUITE = "suite-v1"
 SETTLE_RAD = 1e-3
@@ -114,7 +114,7 @@ def run_metrics(base: dict[str, Any], config: dict[str, Any], scored: list[str],
            **{f"p.{k}": (jsonio.dumps(v) if isinstance(v, list) else v) for k, v in config["values"].items()},
            "error": ""}
     try:
-        flat = run_parameters(base, config, len(Scenario.from_params({**base, "control_law": "ftsmc"}).q0))
+        flat = run_parameters(base, config, joint_count(base))
         scenario = Scenario.from_params(flat)
     except ValueError as exc:   # the law cannot be configured for this scenario (no gains for this robot)
         return {**row, "refused": True, "diverged": False, "error": str(exc)[:200]}

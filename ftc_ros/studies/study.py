@@ -281,7 +281,7 @@ def run_one(base: dict[str, Any], config: dict[str, Any]) -> dict[str, Any]:
     row.update({f"p.{k}": (json.dumps(v) if isinstance(v, list) else v) for k, v in config["values"].items()})
     worker = f"{socket.gethostname()}:{os.getpid()}"
     try:
-        scenario = Scenario.from_params(run_parameters(base, config, _joints(base)))
+        scenario = Scenario.from_params(run_parameters(base, config, joint_count(base)))
     except ValueError as exc:   # a drawn combination the core refuses (e.g. rho reaching 1): said, not run
         return {**row, "diverged": False, "error": str(exc)[:300], "wall_time_s": 0.0, "worker": worker}
     try:
@@ -315,7 +315,8 @@ def run_one(base: dict[str, Any], config: dict[str, Any]) -> dict[str, Any]:
 _JOINTS_CACHE: dict[str, int] = {}
 
 
-def _joints(base: dict[str, Any]) -> int:
+def joint_count(base: dict[str, Any]) -> int:
+    """The joint count of the run's robot (cached per URDF: building the model costs milliseconds)."""
     urdf = str(robot_urdf(base.get("robot_description_file")))
     if urdf not in _JOINTS_CACHE:
         _JOINTS_CACHE[urdf] = RobotModel(urdf).n
