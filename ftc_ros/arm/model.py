@@ -46,17 +46,21 @@ class RobotModel:
         self._lower = np.tril_indices(self.n, -1)
 
     def inertia(self, q: np.ndarray) -> np.ndarray:
-        """M(q), symmetric positive definite, shape (n, n)."""
+        """M(q), symmetric positive definite, shape (n, n); for a batch q (..., n): (..., n, n)."""
+        if q.ndim > 1:
+            return _rows(self.inertia, q)
         m = pin.crba(self.model, self.data, q).copy()  # Pinocchio fills the upper triangle
         m[self._lower] = m.T[self._lower]
         return m
 
     def bias(self, q: np.ndarray, qd: np.ndarray) -> np.ndarray:
-        """H(q, q_dot) = C(q, q_dot) q_dot + G(q), shape (n,)."""
+        """H(q, q_dot) = C(q, q_dot) q_dot + G(q), shape (n,) (a batch: (..., n))."""
+        if q.ndim > 1:
+            return _rows(self.bias, q, qd)
         return pin.nonLinearEffects(self.model, self.data, q, qd).copy()
 
     def inertia_and_bias(self, q: np.ndarray, qd: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """(M(q), H(q, q_dot)) in one pass."""
+        """(M(q), H(q, q_dot)) in one pass (a batch: row by row)."""
         return self.inertia(q), self.bias(q, qd)
 
     def forward_dynamics(self, q: np.ndarray, qd: np.ndarray, tau: np.ndarray) -> np.ndarray:
@@ -64,8 +68,19 @@ class RobotModel:
         return pin.aba(self.model, self.data, q, qd, tau).copy()
 
     def gravity(self, q: np.ndarray) -> np.ndarray:
-        """G(q), shape (n,)."""
-        return pin.computeGeneralizedGravity(self.model, self.data, q)
+        """G(q), shape (n,) (a batch: (..., n))."""
+        if q.ndim > 1:
+            return _rows(self.gravity, q)
+        return pin.computeGeneralizedGravity(self.model, self.data, q).copy()
+
+
+def _rows(fn, *arrays: np.ndarray) -> np.ndarray:
+    """``fn`` of one run applied to each row of a batch (leading axes flattened and restored): the
+    single run's Pinocchio call, so every row has its bits."""
+    lead = arrays[0].shape[:-1]
+    flat = [a.reshape(-1, a.shape[-1]) for a in arrays]
+    out = np.stack([fn(*row) for row in zip(*flat)])
+    return out.reshape(*lead, *out.shape[1:])
 
 
 #: A joint whose name holds one of these is an end effector's, not the arm's (Unitree Z1's jointGripper).

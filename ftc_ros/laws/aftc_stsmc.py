@@ -19,7 +19,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .base import ControlLaw, RemarkGains, power_rate, scalar_field, sig_power, solve, switching, vector_field
+from .base import ControlLaw, RemarkGains, matvec, power_rate, scalar_field, sig_power, solve, switching, vector_field
 from .eso import ExtendedStateObserver
 from .sync import sync_matrix
 
@@ -58,14 +58,14 @@ class AftcStsmc(ControlLaw):
         super().__init__(model, gains, ts)
         self.t_matrix = sync_matrix(gains.psi)
         self.observer = ExtendedStateObserver(self.n, ts, gains.eso_a1, gains.eso_a2, gains.eso_a3, gains.eso_eps)
-        self.integral = np.zeros(self.n)
+        self.integral = self.zeros(self.n)
         self.held: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None   # (eps_pow, q, f_hat) of the last step
 
     def reset(self):
         """The observer uninitialised (it starts from the next state), the integral and the held inputs cleared."""
         super().reset()
-        self.observer.reset()
-        self.integral = np.zeros(self.n)
+        self.observer.reset(self.batch)
+        self.integral = self.zeros(self.n)
         self.held = None
 
     def step(self, t, q, qd, ref):
@@ -80,7 +80,7 @@ class AftcStsmc(ControlLaw):
             self.observer.update(q_held, f_hat_held, self.dt)
         m, h = self.model.inertia_and_bias(q, qd)
         e, ed = ref.q - q, ref.qd - qd
-        eps, eps_dot = self.t_matrix @ e, self.t_matrix @ ed
+        eps, eps_dot = matvec(self.t_matrix, e), matvec(self.t_matrix, ed)
         eps_pow = sig_power(eps, g.lam)
         big_e = g.alpha * e + g.beta * self.integral
         big_e_dot = g.alpha * ed + g.beta * eps_pow
@@ -89,16 +89,17 @@ class AftcStsmc(ControlLaw):
         accel = (ref.qdd + g.beta / g.alpha * power_rate(eps, eps_dot, g.lam, g.u_s, g.eps_floor)
                  + g.gamma / g.alpha * power_rate(big_e, big_e_dot, g.lam, g.u_s, g.e_floor)
                  + g.k1 * switching(s, g.delta, g.sat_mode) - phi_hat)
-        tau, integrate = self.limited(m @ accel + h)
+        tau, integrate = self.limited(matvec(m, accel) + h)
         self._signals = {"e": e, "eps": eps, "E": big_e, "S": s, "phi_hat": phi_hat,
-                         "d_hat": m @ phi_hat}   # the disturbance in torque: the residual of fault detection
+                         "d_hat": matvec(m, phi_hat)}   # the disturbance in torque: the residual of fault detection
         f_hat = solve(m, tau - self.model.bias(q, self.observer.x2_hat))
-        self.held = (eps_pow if integrate else np.zeros(self.n), q.copy(), f_hat)
+        self.held = (np.where(integrate, eps_pow, 0.0), q.copy(), f_hat)
         return tau
 
-    def limited(self, tau: np.ndarray) -> tuple[np.ndarray, bool]:
-        """The torque sent and fed to the observer, and whether Eq. 49's integral runs on: the paper's
-        law sends what it computes and always integrates (a variant limits it: AftcStsmcAntiWindup)."""
+    def limited(self, tau: np.ndarray) -> tuple[np.ndarray, np.ndarray | bool]:
+        """The torque sent and fed to the observer, and whether Eq. 49's integral runs on (per run of a
+        batch: shape (..., 1)): the paper's law sends what it computes and always integrates (a variant
+        limits it: AftcStsmcAntiWindup)."""
         return tau, True
 
     def state_arrays(self):
@@ -143,4 +144,4 @@ class AftcStsmcAntiWindup(AftcStsmc):
         """tau clipped at ``torque_limit``; the integral held while any joint is clipped."""
         limit = self.gains.torque_limit
         clipped = np.minimum(np.maximum(tau, -limit), limit)
-        return clipped, not bool(np.any(clipped != tau))
+        return clipped, ~np.any(clipped != tau, axis=-1, keepdims=True)

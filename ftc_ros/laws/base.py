@@ -63,6 +63,25 @@ def solve(m: np.ndarray, b: np.ndarray) -> np.ndarray:
     return np.linalg.solve(m, b)
 
 
+def matvec(m: np.ndarray, x: np.ndarray) -> np.ndarray:
+    """m x for one (n, n) matrix and (n,) vector, or row by row for stacks (..., n, n) and (..., n).
+
+    The same BLAS call per row as ``m @ x`` on one matrix (numpy's matmul loops gemv over the
+    stack), so a row of a batched run has the bits of the single run (a test pins it).
+    """
+    return np.matmul(m, x[..., None])[..., 0]
+
+
+def dot(x: np.ndarray, y: np.ndarray) -> np.ndarray:
+    """x . y over the last axis, shape (...,); the bits of ``x @ y`` for one pair of vectors."""
+    return np.matmul(x[..., None, :], y[..., :, None])[..., 0, 0]
+
+
+def norm(x: np.ndarray) -> np.ndarray:
+    """The Euclidean norm over the last axis, shape (...,); the bits of ``np.linalg.norm`` of one vector."""
+    return np.sqrt(dot(x, x))
+
+
 def clip(x: np.ndarray, limit: float) -> np.ndarray:
     """np.clip(x, -limit, limit) at a third of its cost on small arrays (NaN stays NaN)."""
     return np.minimum(np.maximum(x, -limit), limit)
@@ -164,6 +183,11 @@ class ControlLaw(ABC):
     state it sees); ``signals()`` reads out the internal signals of the last step (for Figures 4
     and 5).
 
+    Batches: every law is written on arrays of shape (..., n), so that one instance steps B runs at
+    once (:meth:`batched`: q, q_dot, the reference and the torque of shape (B, n), M of shape (B, n, n),
+    each row its own run); a single run is the law with ``batch = ()``. Rows never mix (no reduction
+    over the leading axis), and each row has the bits of the single run of the same inputs.
+
     Time: ``ts`` is the control period the law is designed for; ``dt`` is the time since the
     previous sample, over which a law with integrators (observer, weights, integrals) advances
     them at the start of a step (:meth:`step_over` sets it; ``ts`` in lockstep, where every sample
@@ -173,6 +197,7 @@ class ControlLaw(ABC):
     name: ClassVar[str]
     equations: ClassVar[str]
     Gains: ClassVar[type]
+    batch: tuple[int, ...] = ()
 
     def __init__(self, model: RobotModel, gains, ts: float):
         if not (math.isfinite(ts) and ts > 0):
@@ -191,8 +216,18 @@ class ControlLaw(ABC):
         """Torque tau(t), shape (n,)."""
 
     def reset(self) -> None:
-        """Back to the initial state."""
+        """Back to the initial state (arrays of the batch's shape: see :meth:`batched`)."""
         self._signals = {}
+
+    def batched(self, size: int) -> ControlLaw:
+        """This law stepping ``size`` runs at once (inputs of shape (size, n)); reset. Returns self."""
+        self.batch = (int(size),)
+        self.reset()
+        return self
+
+    def zeros(self, *shape: int) -> np.ndarray:
+        """A state array of the batch's leading shape: zeros of shape (*batch, *shape)."""
+        return np.zeros((*self.batch, *shape))
 
     def signals(self) -> dict[str, np.ndarray]:
         """Internal signals of the last step: name -> array (shape given per law)."""

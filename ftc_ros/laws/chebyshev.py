@@ -12,14 +12,14 @@ import numpy as np
 
 
 def chebyshev(x: np.ndarray, order: int) -> np.ndarray:
-    """T_0(x)..T_order(x) by the recurrence of Eq. 31; x shape (k,) -> (k, order + 1)."""
+    """T_0(x)..T_order(x) by the recurrence of Eq. 31; x shape (..., k) -> (..., k, order + 1)."""
     x = np.asarray(x, dtype=float)
-    out = np.empty((x.size, order + 1))
-    out[:, 0] = 1.0
+    out = np.empty((*x.shape, order + 1))
+    out[..., 0] = 1.0
     if order >= 1:
-        out[:, 1] = x
+        out[..., 1] = x
     for m in range(1, order):
-        out[:, m + 1] = 2.0 * x * out[:, m] - out[:, m - 1]
+        out[..., m + 1] = 2.0 * x * out[..., m] - out[..., m - 1]
     return out
 
 
@@ -29,7 +29,7 @@ def normalise(x: np.ndarray, lower: np.ndarray, upper: np.ndarray) -> np.ndarray
 
 
 class ChebyshevNetwork:
-    """n independent two-input ONNs; weights W of shape (n, (order + 1)^2), W(0) = 0."""
+    """n independent two-input ONNs; weights W of shape (..., n, (order + 1)^2), W(0) = 0."""
 
     def __init__(self, n: int, order: int, bound_eps: float, bound_eps_dot: float):
         if order < 1:
@@ -37,19 +37,20 @@ class ChebyshevNetwork:
         self.n, self.order = n, order
         self.upper = np.array([bound_eps, bound_eps_dot], dtype=float)
         self._bounds = (float(bound_eps), float(bound_eps_dot))
-        self.weights = np.zeros((n, (order + 1) ** 2))
+        self.reset()
 
-    def reset(self) -> None:
-        """W = 0."""
-        self.weights[:] = 0.0
+    def reset(self, batch: tuple[int, ...] = ()) -> None:
+        """W = 0, of shape (*batch, n, (order + 1)^2) (``batch``: the leading shape of a batch of runs)."""
+        self.weights = np.zeros((*batch, self.n, (self.order + 1) ** 2))
 
     def basis(self, eps: np.ndarray, eps_dot: np.ndarray) -> np.ndarray:
-        """Psi_i(X_i) for every joint, shape (n, (order + 1)^2)."""
+        """Psi_i(X_i) for every joint, shape (..., n, (order + 1)^2)."""
         b_eps, b_dot = self._bounds
-        x = np.concatenate((normalise(eps, -b_eps, b_eps), normalise(eps_dot, -b_dot, b_dot)))
+        x = np.concatenate((normalise(eps, -b_eps, b_eps), normalise(eps_dot, -b_dot, b_dot)), axis=-1)
         t = chebyshev(x, self.order)   # rows 0..n-1: eps, n..2n-1: eps_dot
-        return (t[: self.n, :, None] * t[self.n:, None, :]).reshape(self.n, -1)
+        n = self.n
+        return (t[..., :n, :, None] * t[..., n:, None, :]).reshape(*t.shape[:-2], n, -1)
 
     def output(self, psi: np.ndarray) -> np.ndarray:
-        """zeta_hat_i = W_i^T Psi_i, shape (n,)."""
-        return np.einsum("ij,ij->i", self.weights, psi)
+        """zeta_hat_i = W_i^T Psi_i, shape (..., n)."""
+        return np.einsum("...ij,...ij->...i", self.weights, psi)

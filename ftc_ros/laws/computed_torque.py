@@ -15,7 +15,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .base import ControlLaw, vector_field
+from .base import ControlLaw, matvec, vector_field
 
 
 #: Defaults: the tuner's on the paper's scenario (`ftc-ros tune --law computed_torque --trials 12 --duration 8`,
@@ -43,4 +43,4 @@ class ComputedTorque(ControlLaw):
         m, h = self.model.inertia_and_bias(q, qd)
         e, ed = ref.q - q, ref.qd - qd
         self._signals = {"e": e}
-        return m @ (ref.qdd + g.kd * ed + g.kp * e) + h
+        return matvec(m, ref.qdd + g.kd * ed + g.kp * e) + h

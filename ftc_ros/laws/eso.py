@@ -43,7 +43,7 @@ def zoh_discretise(a: np.ndarray, b: np.ndarray, ts: float) -> tuple[np.ndarray,
 
 
 class ExtendedStateObserver:
-    """Eq. 52 for n joints, state arrays x1_hat, x2_hat, phi_hat of shape (n,)."""
+    """Eq. 52 for n joints, state arrays x1_hat, x2_hat, phi_hat of shape (..., n)."""
 
     def __init__(self, n: int, ts: float, a1: float, a2: float, a3: float, eps: float):
         l1, l2, l3 = a1 / eps, a2 / eps**2, a3 / eps**3
@@ -53,33 +53,33 @@ class ExtendedStateObserver:
         self.ad, self.bd = zoh_discretise(a, b, ts)
         self._other: dict[float, tuple[np.ndarray, np.ndarray]] = {}   # (Ad, Bd) of other periods
         self.n = n
-        self.z = np.zeros((3, n))
-        self._inputs = np.zeros((2, n))   # [q, f_hat], reused each period
-        self.initialised = False
+        self.reset()
 
-    def reset(self) -> None:
-        """State zero, uninitialised: the next :meth:`start` sets it from the arm's state."""
-        self.z[:] = 0.0
+    def reset(self, batch: tuple[int, ...] = ()) -> None:
+        """State zero, uninitialised: the next :meth:`start` sets it from the arm's state. ``batch``:
+        the leading shape of a batch of runs (the state is then (*batch, 3, n))."""
+        self.z = np.zeros((*batch, 3, self.n))
+        self._inputs = np.zeros((*batch, 2, self.n))   # [q, f_hat], reused each period
         self.initialised = False
 
     def start(self, q: np.ndarray, qd: np.ndarray) -> None:
         """x1_hat = q(0), x2_hat = q_dot(0), phi_hat = 0."""
-        self.z[0], self.z[1], self.z[2] = q, qd, 0.0
+        self.z[..., 0, :], self.z[..., 1, :], self.z[..., 2, :] = q, qd, 0.0
         self.initialised = True
 
     @property
     def x2_hat(self) -> np.ndarray:
         """The estimate of q_dot."""
-        return self.z[1]
+        return self.z[..., 1, :]
 
     @property
     def phi_hat(self) -> np.ndarray:
         """The estimate of phi = -M^-1 zeta (Eq. 52)."""
-        return self.z[2]
+        return self.z[..., 2, :]
 
     def update(self, q: np.ndarray, f_hat: np.ndarray, period: float | None = None) -> None:
         """Advance over ``period`` (default: the control period) with q and f_hat held."""
-        self._inputs[0], self._inputs[1] = q, f_hat
+        self._inputs[..., 0, :], self._inputs[..., 1, :] = q, f_hat
         ad, bd = self.ad, self.bd
         if period is not None and period != self.ts:
             ad, bd = self.discretised(period)

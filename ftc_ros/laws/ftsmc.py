@@ -14,7 +14,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .base import ControlLaw, RemarkGains, power_rate, sig_power, switching, vector_field
+from .base import ControlLaw, RemarkGains, matvec, power_rate, sig_power, switching, vector_field
 
 
 @dataclass(frozen=True)
@@ -43,4 +43,4 @@ class Ftsmc(ControlLaw):
         s = ed + g.d * e + g.c * sig_power(e, g.lam)
         accel = ref.qdd + g.d * ed + g.c * power_rate(e, ed, g.lam, g.u_s) + g.k1 * switching(s, g.delta, g.sat_mode)
         self._signals = {"e": e, "S": s}
-        return m @ accel + h
+        return matvec(m, accel) + h

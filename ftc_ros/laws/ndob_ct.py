@@ -23,7 +23,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .base import ControlLaw, scalar_field, vector_field
+from .base import ControlLaw, matvec, scalar_field, vector_field
 
 
 #: Defaults: the tuner's on the paper's scenario (`ftc-ros tune --law ndob_ct --trials 12 --duration 8`,
@@ -60,14 +60,14 @@ class NdobComputedTorque(ControlLaw):
         """z over ``dt``, d_hat = z + c M q_dot, then tau = M (q_d_ddot + Kd e_dot + Kp e) + H - d_hat."""
         g = self.gains
         m, h = self.model.inertia_and_bias(q, qd)
-        p = g.c * (m @ qd)
+        p = g.c * matvec(m, qd)
         if self.z is None:
             self.z = -p   # d_hat(0) = 0
         elif self.held is not None:
             self.z = self.z + self.dt * (-g.c * self.z + g.c * self.held)
         d_hat = self.z + p
         e, ed = ref.q - q, ref.qd - qd
-        tau = m @ (ref.qdd + g.kd * ed + g.kp * e) + h - d_hat
+        tau = matvec(m, ref.qdd + g.kd * ed + g.kp * e) + h - d_hat
         self.held = h - tau - p
         self._signals = {"e": e, "d_hat": d_hat}
         return tau

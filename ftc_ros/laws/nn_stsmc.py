@@ -48,7 +48,7 @@ class NnStsmc(SynchronousLaw):
     def reset(self):
         """W = 0 (Eq. 33's initial weights), no held update."""
         super().reset()
-        self.network.reset()
+        self.network.reset(self.batch)
         self.held = None
 
     def step(self, t, q, qd, ref):
@@ -65,7 +65,7 @@ class NnStsmc(SynchronousLaw):
 
     def learn(self, m_inv_s: np.ndarray, basis: np.ndarray) -> None:
         """Eq. 33 over ``dt``: W += dt / eta (M^-1 S) Psi (the corrected sign and gain of errata.md)."""
-        self.network.weights += (self.dt / self.gains.eta) * m_inv_s[:, None] * basis
+        self.network.weights += (self.dt / self.gains.eta) * m_inv_s[..., None] * basis
 
     def network_rate(self, eps_dot: np.ndarray) -> np.ndarray:
         """The network's second input (Eq. 28): eps_dot itself in the paper's law."""
@@ -117,20 +117,21 @@ class NnStsmcRobust(NnStsmc):
     def __init__(self, model, gains, ts):
         super().__init__(model, gains, ts)
         self.filtered: np.ndarray | None = None
-        self._held_s = np.zeros(self.n)   # S of the last sample (the dead zone's test)
+        self._held_s = self.zeros(self.n)   # S of the last sample (the dead zone's test)
 
     def reset(self):
         """The paper's reset, and the filter empty."""
         super().reset()
         self.filtered = None
-        self._held_s = np.zeros(self.n)
+        self._held_s = self.zeros(self.n)
 
     def learn(self, m_inv_s, basis):
         """Eq. 33 with leakage, nothing inside the dead zone (``max |S|`` there: ``|M^-1 S|`` scaled by
         M is S itself, so the held S decides)."""
         g = self.gains
-        if np.max(np.abs(self._held_s)) >= g.dead_zone:   # with dead_zone 0: always, as the paper's
-            self.network.weights += (self.dt / g.eta) * m_inv_s[:, None] * basis
+        learning = np.max(np.abs(self._held_s), axis=-1)[..., None, None] >= g.dead_zone   # dead_zone 0: always
+        np.add(self.network.weights, (self.dt / g.eta) * m_inv_s[..., None] * basis, out=self.network.weights,
+               where=learning)
         if g.leakage > 0.0:
             self.network.weights -= (self.dt / g.eta) * g.leakage * self.network.weights
 

@@ -14,7 +14,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .base import scalar_field
+from .base import dot, norm, scalar_field
 from .synchronous import SynchronousLaw, SyncSurfaceGains
 
 
@@ -41,9 +41,11 @@ class PftcStsmc(SynchronousLaw):
         g = self.gains
         st = self.surface(q, qd, ref)
         nominal = st.tau0 + st.tau1
-        norm_s = float(np.linalg.norm(st.s))
-        bound = g.a0 + g.a1 * np.linalg.norm(q) + g.a2 * float(qd @ qd) + g.gamma * np.linalg.norm(nominal)
-        w = bound / (1.0 - g.gamma)
-        tau2 = st.s * (w / norm_s) if norm_s > 0.0 else np.zeros(self.n)
+        norm_s = norm(st.s)[..., None]   # per run of a batch: shape (..., 1)
+        bound = g.a0 + g.a1 * norm(q) + g.a2 * dot(qd, qd) + g.gamma * norm(nominal)
+        w = (bound / (1.0 - g.gamma))[..., None]
+        moving = norm_s > 0.0
+        with np.errstate(divide="ignore", invalid="ignore"):
+            tau2 = np.where(moving, st.s * (w / np.where(moving, norm_s, 1.0)), 0.0)
         self._signals = {"e": st.e, "eps": st.eps, "S": st.s, "tau2": tau2}
         return nominal + tau2

@@ -19,7 +19,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .base import ControlLaw, vector_field
+from .base import ControlLaw, matvec, vector_field
 
 
 #: Defaults: the tuner's on the paper's scenario (`ftc-ros tune --law super_twisting --trials 12 --duration 8`,
@@ -44,13 +44,13 @@ class SuperTwisting(ControlLaw):
 
     def __init__(self, model, gains, ts):
         super().__init__(model, gains, ts)
-        self.v = np.zeros(self.n)
+        self.v = self.zeros(self.n)
         self.held: np.ndarray | None = None   # sgn(s) of the last sample
 
     def reset(self):
         """v = 0, nothing held."""
         super().reset()
-        self.v = np.zeros(self.n)
+        self.v = self.zeros(self.n)
         self.held = None
 
     def step(self, t, q, qd, ref):
@@ -64,7 +64,7 @@ class SuperTwisting(ControlLaw):
         sign = np.sign(s)
         self.held = sign
         self._signals = {"e": e, "S": s}
-        return m @ (ref.qdd + g.c * ed + g.k1 * np.sqrt(np.abs(s)) * sign + self.v) + h
+        return matvec(m, ref.qdd + g.c * ed + g.k1 * np.sqrt(np.abs(s)) * sign + self.v) + h
 
     def state_arrays(self):
         """The twisting integral v (kept across a gain change)."""

@@ -14,7 +14,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .base import ControlLaw, RemarkGains, power_rate, sig_power, switching, vector_field
+from .base import ControlLaw, RemarkGains, matvec, power_rate, sig_power, switching, vector_field
 from .sync import sync_matrix
 
 
@@ -31,7 +31,7 @@ class SyncSurfaceGains(RemarkGains):
 
 @dataclass(frozen=True)
 class SurfaceTerms:
-    """One evaluation of the surface; arrays shape (n,), m shape (n, n)."""
+    """One evaluation of the surface; arrays shape (..., n), m shape (..., n, n)."""
 
     e: np.ndarray
     e_dot: np.ndarray
@@ -56,8 +56,8 @@ class SynchronousLaw(ControlLaw):
         g = self.gains
         m, h = self.model.inertia_and_bias(q, qd)
         e, ed = ref.q - q, ref.qd - qd
-        eps, eps_dot = self.t_matrix @ e, self.t_matrix @ ed
+        eps, eps_dot = matvec(self.t_matrix, e), matvec(self.t_matrix, ed)
         s = ed + g.beta * e + g.alpha * sig_power(eps, g.lam)
-        tau0 = m @ ref.qdd + h
+        tau0 = matvec(m, ref.qdd) + h
         accel = g.alpha * power_rate(eps, eps_dot, g.lam, g.u_s) + g.beta * ed + g.k * switching(s, g.delta, g.sat_mode)
-        return SurfaceTerms(e, ed, eps, eps_dot, s, m, tau0, m @ accel)
+        return SurfaceTerms(e, ed, eps, eps_dot, s, m, tau0, matvec(m, accel))
