@@ -38,3 +38,85 @@ def test_batched_law_rows_equal_single_runs_bit_for_bit(arm, name):
             assert np.array_equal(tau, tau_b[i]), (name, k, i, tau - tau_b[i])
             for key, value in law.signals().items():
                 assert np.array_equal(value, sig_b[key][i]), (name, key, k, i)
+
+
+# ----- whole runs: simulate_batch's rows against simulate ------------------------------------------
+from ftc_ros.run.batch import batch_problem, simulate_batch  # noqa: E402
+from ftc_ros.run.scenario import Scenario  # noqa: E402
+from ftc_ros.run.simulator import simulate  # noqa: E402
+
+#: Draws of one configuration, each row something of its own: fault onset, joint and size, encoder
+#: noise, a state delay and a lost command, torque limits, friction, a locked joint, q(0).
+ROWS = [
+    {"fault.onset": 0.3},
+    {"fault.onset": 0.55, "fault.joint": "joint1", "fault.bias.amplitude": 30.0, "initial_positions": [0.002, 0, 0]},
+    {"fault.onset": 0.4, "sensor.enabled": True, "sensor.noise_sd": 1e-4, "sensor.velocity_noise_sd": 1e-3,
+     "sensor.seed": 7},
+    {"fault.onset": 0.35, "link.state_delay_periods": 2, "link.command_drop": 0.05, "link.seed": 3},
+    {"fault.onset": 0.5, "actuator.saturate": True, "actuator.effort_limits": [126.0, 47.0, 32.0]},
+    {"fault.onset": 0.45, "uncertainty.scale": 3.0},
+    {"fault.onset": 0.6, "fault.kind": "locked", "fault.joint": "joint3"},
+    {"fault.enabled": False},
+]
+
+
+def _scenarios(law: str, rows=ROWS, duration: float = 1.0) -> list[Scenario]:
+    out = []
+    for extra in rows:
+        extra = dict(extra)
+        scale = extra.pop("uncertainty.scale", None)
+        s = Scenario.paper(law, duration=duration, **extra)
+        if scale is not None:
+            s = Scenario.paper(law, duration=duration, **extra, **{
+                k: [v * scale for v in s.params[k]] for k in ("uncertainty.coulomb", "uncertainty.viscous")})
+        out.append(s)
+    return out
+
+
+def _assert_same(batched, single):
+    for key in ("t", "q", "qd", "q_ref", "tau_cmd", "tau_delivered"):
+        assert np.array_equal(getattr(batched, key), getattr(single, key), equal_nan=True), key
+    assert (batched.q_measured is None) == (single.q_measured is None)
+    if single.q_measured is not None:
+        assert np.array_equal(batched.q_measured, single.q_measured)
+    assert batched.signals.keys() == single.signals.keys()
+    for key, value in single.signals.items():
+        assert np.array_equal(batched.signals[key], value), key
+    assert batched.detections == single.detections
+    assert repr(batched.metrics()) == repr(single.metrics())   # NaN (a run ended at t = 0) equals itself here
+    assert repr(batched.verdict()) == repr(single.verdict())
+    for key in ("brake_steps", "saturated_time_s", "peak_demand_nm", "state", "steps", "integrator"):
+        assert batched.run.get(key) == single.run.get(key), key
+
+
+@pytest.mark.parametrize("law", ["ftsmc", "aftc_stsmc", "pftc_stsmc", "nn_stsmc"])
+def test_every_row_of_a_batch_is_its_single_run_bit_for_bit(law):
+    scenarios = _scenarios(law)
+    assert batch_problem(scenarios) is None
+    for batched, scenario in zip(simulate_batch(scenarios), scenarios):
+        _assert_same(batched, simulate(scenario))
+
+
+def test_a_row_the_controller_refuses_is_its_single_run_too():
+    """A law whose output leaves max_effort on one row: that row is the single run (reset, retried,
+    ended), the others are untouched by it."""
+    rows = [{"fault.onset": 0.1, "max_effort": 150.0},
+            {"fault.onset": 0.1, "max_effort": 150.0, "initial_positions": [1.0, 0.5, 0.0]}]
+    scenarios = _scenarios("ftsmc", rows, duration=0.3)
+    results = simulate_batch(scenarios)
+    singles = [simulate(s) for s in scenarios]
+    assert [r.run["controller_refused"] > 0 for r in singles] == [False, True]
+    for batched, single in zip(results, singles):
+        _assert_same(batched, single)
+        assert batched.run["controller_refused"] == single.run["controller_refused"]
+
+
+def test_what_a_batch_cannot_hold_is_said():
+    a, b = _scenarios("ftsmc", ROWS[:1]) + _scenarios("nn_stsmc", ROWS[:1])
+    assert "two laws" in batch_problem([a, b])
+    c = Scenario.paper("ftsmc", duration=1.0, **{"ftsmc.k1": [1.0, 2.0, 3.0]})
+    assert "gains" in batch_problem([a, c])
+    d = Scenario.paper("ftsmc", duration=2.0)
+    assert "duration" in batch_problem([a, d])
+    with pytest.raises(ValueError, match="cannot run as one batch"):
+        simulate_batch([a, b])

@@ -206,3 +206,49 @@ def joint_index(joint: Any, joint_names: list[str]) -> int:
     if isinstance(joint, (int, np.integer)) and not isinstance(joint, bool) and 1 <= joint <= len(joint_names):
         return int(joint) - 1
     raise FaultError(f"unknown fault joint {joint!r}; valid: {', '.join(joint_names)} (or 1..{len(joint_names)})")
+
+
+class BatchFaults:
+    """The actuator faults of B runs (one :class:`FaultSet` each) evaluated together: Eq. 2 at the RK4
+    stage times for every run in one array expression, with the arithmetic of
+    :meth:`FaultSet.delivered_table` (so each run's table has its bits)."""
+
+    def __init__(self, sets: list[FaultSet]):
+        entries = [(r, f) for r, fs in enumerate(sets) for f in fs.faults]
+        self.rows = np.array([r for r, _ in entries], int)
+        self.joints = np.array([f.joint for _, f in entries], int)
+        self.onset = np.array([f.onset for _, f in entries], float)
+        self.rho = _SignalArrays([f.rho for _, f in entries], self.onset)
+        self.bias = _SignalArrays([f.bias for _, f in entries], self.onset)
+
+    def tables(self, times: np.ndarray, tau: np.ndarray) -> np.ndarray:
+        """tau_t at ``times`` (m,) for the held commands ``tau`` (B, n): shape (B, m, n)."""
+        out = np.repeat(tau[:, None, :], times.size, axis=1)
+        if self.rows.size == 0:
+            return out
+        live = times[-1] >= self.onset   # faults already on at some stage of this period
+        if not live.any():
+            return out
+        rows, joints, onset = self.rows[live], self.joints[live], self.onset[live]
+        commanded = tau[rows, joints][:, None]
+        value = (1.0 - self.rho.values(times, live)) * commanded + self.bias.values(times, live)
+        out[rows, :, joints] = np.where(times[None, :] >= onset[:, None], value, commanded)
+        return out
+
+
+class _SignalArrays:
+    """Many :class:`Signal` values side by side (one per fault), evaluated as ``Signal.values`` does."""
+
+    def __init__(self, signals: list[Signal], onset: np.ndarray):
+        self.constant = np.array([s.form == "constant" for s in signals], bool)
+        self.offset = np.array([s.offset for s in signals], float)
+        self.amplitude = np.array([s.amplitude for s in signals], float)
+        self.omega = np.array([s.omega for s in signals], float)
+        self.phase = np.array([s.phase for s in signals], float)
+        self.t0 = np.where([s.time_origin == "onset" for s in signals], onset, 0.0)
+
+    def values(self, times: np.ndarray, which: np.ndarray) -> np.ndarray:
+        """Each selected signal at ``times``: shape (selected, m)."""
+        c = (self.offset[which, None], self.amplitude[which, None], self.omega[which, None], self.phase[which, None])
+        sine = c[0] + c[1] * np.sin(c[2] * (times[None, :] - self.t0[which, None]) + c[3])
+        return np.where(self.constant[which, None], c[0], sine)

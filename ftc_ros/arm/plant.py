@@ -18,7 +18,7 @@ import pinocchio as pin
 from ..native import NativeIntegrator
 from ..wire.timebase import ns_to_seconds, seconds_to_ns
 from .engines import ENGINES, MujocoDynamics
-from .faults import FaultSet
+from .faults import BatchFaults, FaultSet
 from .model import RobotModel
 from .uncertainty import Uncertainty
 
@@ -170,3 +170,115 @@ class Plant:
         """Brake: one control period passes with the arm held still."""
         self.qd = np.zeros(self.n)
         self.k += 1
+
+
+class PlantBatch:
+    """B plants of one arm, one control period and one integration step (each with its own faults,
+    uncertainty, saturation and q(0)) advanced together: Eq. 2 for all of them in one array
+    expression (:class:`~ftc_ros.arm.faults.BatchFaults`), the saturation over the batch, and the
+    compiled RK4 step over all rows in one call. Each row has the bits of its own
+    :meth:`Plant.advance` (a test pins it); a row whose joint a brake holds (``fault.kind: locked``)
+    takes its plant's own step for that period, and without the compiled step every row does.
+
+    The state is ``q``, ``qd`` (B, n); :meth:`finish` writes it, the sample count and the saturation's
+    counters back into the plants, whose summaries then read as after single runs.
+    """
+
+    def __init__(self, plants: list[Plant]):
+        first = plants[0]
+        if any(p.model is not first.model and p.model.urdf_digest != first.model.urdf_digest for p in plants):
+            raise ValueError("a batch of plants needs one robot")
+        if any((p.period_ns, p.substeps, p.engine) != (first.period_ns, first.substeps, first.engine) for p in plants):
+            raise ValueError("a batch of plants needs one control period, integration step and engine")
+        self.plants, self.n, self.rows = plants, first.n, len(plants)
+        self.period_ns, self.substeps, self.h = first.period_ns, first.substeps, first.h
+        self._offsets = first._stage_offsets
+        self.k = 0
+        self.x = np.ascontiguousarray(np.stack([np.concatenate((p.q, p.qd)) for p in plants]))
+        self.faults = BatchFaults([p.faults for p in plants])
+        self.locking = [r for r, p in enumerate(plants) if p.faults.locks]
+        self.coulomb = np.ascontiguousarray(np.stack([np.broadcast_to(p._coulomb, (self.n,)) for p in plants]), float)
+        self.viscous = np.ascontiguousarray(np.stack([np.broadcast_to(p._viscous, (self.n,)) for p in plants]), float)
+        self.limited = np.array([p.saturation is not None for p in plants])
+        self.limits = np.stack([p.saturation if p.saturation is not None else np.full(self.n, np.inf) for p in plants])
+        self.peak_demand = np.zeros((self.rows, self.n))
+        self.saturated_periods = np.zeros(self.rows, int)
+        self._native = first._native
+
+    @property
+    def q(self) -> np.ndarray:
+        """Joint positions, (B, n) (a view of the state)."""
+        return self.x[:, : self.n]
+
+    @property
+    def qd(self) -> np.ndarray:
+        """Joint velocities, (B, n) (a view of the state)."""
+        return self.x[:, self.n:]
+
+    @property
+    def time_ns(self) -> int:
+        """Sim time of sample k in integer nanoseconds (every row's)."""
+        return self.k * self.period_ns
+
+    def advance(self, tau: np.ndarray) -> np.ndarray:
+        """Every row over one control period with its torque (B, n) held; returns the torque the
+        actuators deliver at the start of the period (Eq. 2, saturated), (B, n)."""
+        stages = ns_to_seconds(self.time_ns) + self._offsets
+        loads = self.faults.tables(stages, np.asarray(tau, float))
+        if self.limited.any():
+            loads = self._saturate(loads)
+        own = self._own_steps(stages[0])
+        if self._native is not None and own:
+            self._native_except(loads, own)
+        elif self._native is not None:
+            self._native.advance_batch(self.x, loads, self.coulomb, self.viscous, self.h, self.substeps)
+        for r in (own if self._native is not None else range(self.rows)):
+            self._own_step(r, loads[r])
+        self.k += 1
+        return loads[:, 0]
+
+    def _own_steps(self, t: float) -> list[int]:
+        """The rows that take their plant's own step this period (a brake holds one of their joints)."""
+        return [r for r in self.locking if self.plants[r].faults.locked_at(t)]
+
+    def _native_except(self, loads: np.ndarray, own: list[int]) -> None:
+        keep = np.setdiff1d(np.arange(self.rows), own)
+        x = np.ascontiguousarray(self.x[keep])
+        self._native.advance_batch(x, np.ascontiguousarray(loads[keep]), np.ascontiguousarray(self.coulomb[keep]),
+                                   np.ascontiguousarray(self.viscous[keep]), self.h, self.substeps)
+        self.x[keep] = x
+
+    def _own_step(self, r: int, loads: np.ndarray) -> None:
+        """Row r by its plant's own step (the brake's, or the numpy integrator's), from the batch's state."""
+        plant, n = self.plants[r], self.n
+        plant.q, plant.qd, plant.k = self.x[r, :n].copy(), self.x[r, n:].copy(), self.k
+        locked = plant.faults.locked_at(plant.time) if plant.faults.locks else ()
+        if locked:
+            plant._advance_locked(loads, locked)
+        else:
+            plant._rk4(plant.derivative, loads)
+        self.x[r, :n], self.x[r, n:] = plant.q, plant.qd
+
+    def _saturate(self, loads: np.ndarray) -> np.ndarray:
+        """:meth:`Plant._saturate` for every row with effort limits (the others are left as they are)."""
+        demand = np.abs(loads).max(axis=1)
+        np.maximum(self.peak_demand, demand, out=self.peak_demand, where=self.limited[:, None])
+        over = self.limited & np.any(demand > self.limits, axis=1)
+        if over.any():
+            self.saturated_periods += over
+            loads[over] = np.clip(loads[over], -self.limits[over, None, :], self.limits[over, None, :])
+        return loads
+
+    def brake(self, rows: np.ndarray, q: np.ndarray) -> None:
+        """The safety brake on ``rows`` (mask): back to positions ``q`` (B, n), velocity zero."""
+        self.x[rows, : self.n] = q[rows]
+        self.x[rows, self.n:] = 0.0
+
+    def finish(self) -> None:
+        """The batch's state, sample count and saturation counters into each plant."""
+        n = self.n
+        for r, plant in enumerate(self.plants):
+            plant.q, plant.qd, plant.k = self.x[r, :n].copy(), self.x[r, n:].copy(), self.k
+            if plant.saturation is not None:
+                plant.peak_demand = self.peak_demand[r].copy()
+                plant.saturated_periods = int(self.saturated_periods[r])

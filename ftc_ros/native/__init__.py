@@ -47,6 +47,11 @@ def _load():
     lib.ftc_plant_advance.argtypes = [ctypes.c_void_p, ctypes.c_void_p, ctypes.c_void_p, ctypes.c_void_p,
                                       ctypes.c_void_p, ctypes.c_double, ctypes.c_int, ctypes.c_void_p]
     lib.ftc_plant_advance.restype = None
+    if hasattr(lib, "ftc_plant_advance_batch"):   # a library built before batches lacks it: rows one by one
+        lib.ftc_plant_advance_batch.argtypes = [ctypes.c_void_p, ctypes.c_int, ctypes.c_void_p, ctypes.c_void_p,
+                                                ctypes.c_void_p, ctypes.c_void_p, ctypes.c_double, ctypes.c_int,
+                                                ctypes.c_void_p]
+        lib.ftc_plant_advance_batch.restype = None
     _lib = lib
     return lib
 
@@ -118,6 +123,22 @@ class NativeIntegrator:
         self._lib.ftc_plant_advance(self._handle, self._x_ptr, self._loads_ptr, c_ptr, v_ptr, h, substeps,
                                     self._work_ptr)
         return x[:n].copy(), x[n:].copy()
+
+    def advance_batch(self, x: np.ndarray, loads: np.ndarray, coulomb: np.ndarray, viscous: np.ndarray,
+                      h: float, substeps: int) -> None:
+        """Advance B states in place, each as :meth:`advance` would: ``x`` (B, 2n) [q, q_dot] rows,
+        ``loads`` (B, 2 substeps + 1, n), ``coulomb`` and ``viscous`` (B, n); all float64, C-contiguous."""
+        for a in (x, loads, coulomb, viscous):
+            if a.dtype != np.float64 or not a.flags.c_contiguous:
+                raise ValueError("advance_batch needs C-contiguous float64 arrays")
+        rows = x.shape[0]
+        if hasattr(self._lib, "ftc_plant_advance_batch"):
+            self._lib.ftc_plant_advance_batch(self._handle, rows, x.ctypes.data, loads.ctypes.data, coulomb.ctypes.data,
+                                              viscous.ctypes.data, h, substeps, self._work_ptr)
+            return
+        for r in range(rows):
+            q, qd = self.advance(x[r, :self.n], x[r, self.n:], loads[r], coulomb[r], viscous[r], h, substeps)
+            x[r, :self.n], x[r, self.n:] = q, qd
 
     def __del__(self):
         if getattr(self, "_handle", None):

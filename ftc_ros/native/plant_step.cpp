@@ -118,4 +118,14 @@ void ftc_plant_advance(void* plant, double* x, const double* loads, const double
   }
 }
 
+// B states x (B, 2n) row-major, each advanced as by ftc_plant_advance with its own loads (B, 2m + 1, n),
+// coulomb (B, n) and viscous (B, n): the runs of a batch, one call.
+void ftc_plant_advance_batch(void* plant, int rows, double* x, const double* loads, const double* coulomb,
+                             const double* viscous, double h, int m, double* work) {
+  const int n = static_cast<NativePlant*>(plant)->n;
+  for (int r = 0; r < rows; ++r) {
+    ftc_plant_advance(plant, x + 2 * n * r, loads + (2 * m + 1) * n * r, coulomb + n * r, viscous + n * r, h, m, work);
+  }
+}
+
 }  // extern "C"

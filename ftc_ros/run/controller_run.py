@@ -132,6 +132,16 @@ class ControllerRun:
         return Outcome(stamp_ns, tau, detections=detections,
                        signals_due=self.publish_signals and self.steps % self.decimation == 0)
 
+    def update_batch(self, stamp_ns: int, q: np.ndarray, qd: np.ndarray, ref) -> tuple[np.ndarray, np.ndarray]:
+        """A batch of runs' states sampled at ``stamp_ns`` (rows of (B, n), the law :meth:`batched`): the
+        torques (B, n) and which rows pass the ``max_effort`` guard (B,). A row that fails it is the
+        caller's to finish alone (:func:`ftc_ros.run.batch.simulate_batch` re-runs it singly): nothing is
+        reset here, as one row's reset would be every row's."""
+        tau = self.switcher.step(ns_to_seconds(stamp_ns), q, qd, ref, self.period(stamp_ns))
+        limit = self.max_effort
+        self.steps += 1
+        return tau, np.all((tau >= -limit) & (tau <= limit), axis=-1)   # NaN fails it, as in update
+
     def period(self, stamp_ns: int) -> float:
         """The time since the newest state stepped on, clamped to [0, MAX_GAP_PERIODS periods]; the
         control period itself for the first state and whenever the stamps are one period apart."""

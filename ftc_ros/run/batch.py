@@ -1,0 +1,213 @@
+"""Batched runs: B scenarios of one law, robot and timing simulated at once.
+
+Every run of a study pays the interpreter's price per control period, for arrays of three
+numbers; a batch pays it once for B runs. :func:`simulate_batch` steps one law instance on (B, n)
+arrays (:meth:`ControlLaw.batched`), the plants together (:class:`~ftc_ros.arm.plant.PlantBatch`:
+Eq. 2 in one expression, the compiled RK4 over all rows in one call), and each row's encoders,
+link and safety brake as :func:`~ftc_ros.run.simulator.simulate` does them. Each row is the
+single run of its scenario, bit for bit (a test pins it for every law with faults, noise, the
+link, torque limits and a locked joint): the laws' row-wise arithmetic keeps the single run's
+BLAS calls per row, and the plant's rows go through the same compiled step.
+
+What a batch holds in common (:func:`batch_problem` says what differs): the law and its gains,
+the robot, the duration, the control period and integration step, the Pinocchio engine, no
+scheduled events. What each row has of its own: faults, uncertainty, torque limits, q(0), the
+reference, the encoder model and the link. A row whose law output the controller would refuse
+(non-finite, beyond ``max_effort``) is run again alone by :func:`simulate`, which resets the law
+as the controller node does; the other rows are not touched by it.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import time
+from collections.abc import Callable, Sequence
+
+import numpy as np
+
+from ..arm.plant import PlantBatch
+from ..arm.trajectory import Reference
+from ..laws import ControlLaw, gains_for, make_law
+from ..laws.detection import detector_for
+from ..wire.messages import Command
+from ..wire.timebase import ns_to_seconds
+from .controller_run import ControllerRun
+from .plant_run import PlantRun
+from .scenario import Scenario
+from .simulator import SimResult, sample_count, simulate
+
+#: Runs per batch in studies: past 32 the per-row work (Pinocchio's M and H, the RK4) dominates
+#: and a bigger batch buys little (docs/performance.md, "Batched runs").
+BATCH_SIZE = 32
+_COMMON = ("duration", "control_period", "integration_step")
+
+
+def batch_problem(scenarios: Sequence[Scenario]) -> str | None:
+    """Why ``scenarios`` cannot run as one batch (None: they can)."""
+    if not scenarios:
+        return "no scenarios"
+    first = scenarios[0]
+    for s in scenarios:
+        if s.law_name != first.law_name:
+            return f"two laws ({first.law_name}, {s.law_name})"
+        if s.model.urdf_digest != first.model.urdf_digest:
+            return "two robots"
+        if any(getattr(s, k) != getattr(first, k) for k in _COMMON):
+            return "different duration, control period or integration step"
+        if str(s.params.get("engine", "pinocchio")) != "pinocchio":
+            return "the MuJoCo engine (batches run on Pinocchio)"
+        if s.events:
+            return "scheduled events (a batch runs one configuration from start to end)"
+        if s.trajectory is None:
+            return "no reference for the robot's joints"
+        if float(s.params.get("max_effort", 1e6)) != float(first.params.get("max_effort", 1e6)):
+            return "different max_effort"
+    gains = [gains_for(first.law_name, s.params, first.model.n) for s in scenarios]
+    if any(not _same_gains(gains[0], g) for g in gains[1:]):
+        return f"different gains of {first.law_name}"
+    return None
+
+
+def _same_gains(a, b) -> bool:
+    return all(np.array_equal(np.asarray(getattr(a, f.name)), np.asarray(getattr(b, f.name)))
+               if not isinstance(getattr(a, f.name), str) else getattr(a, f.name) == getattr(b, f.name)
+               for f in dataclasses.fields(a))
+
+
+def simulate_batch(scenarios: Sequence[Scenario], progress: Callable[[float], None] | None = None) -> list[SimResult]:
+    """Run ``scenarios`` as one batch; one :class:`SimResult` per scenario, in order, each equal to
+    ``simulate(scenario)``. Raises ValueError when they cannot share a batch (:func:`batch_problem`)."""
+    problem = batch_problem(scenarios)
+    if problem:
+        raise ValueError(f"these scenarios cannot run as one batch: {problem}")
+    started = time.perf_counter()
+    run = _BatchRun(list(scenarios))
+    run.loop(progress)
+    results = run.results(time.perf_counter() - started)
+    for r in np.flatnonzero(run.refused):   # the controller would have reset the law: the single run does
+        results[r] = simulate(scenarios[r])
+    return results
+
+
+class _BatchRun:
+    """The state of one batch: law, controller, plants, per-row encoders and links, the arrays."""
+
+    def __init__(self, scenarios: list[Scenario]):
+        first = scenarios[0]
+        self.scenarios, self.rows, self.model = scenarios, len(scenarios), first.model
+        n = self.model.n
+
+        def build(name: str, params: dict) -> ControlLaw:
+            return make_law(name, first.model, params, first.control_period)
+        law = build(first.law_name, first.params).batched(self.rows)
+        self.controller = ControllerRun(self.model.joint_names, {**first.params, "control_law": law.name}, build,
+                                        law=law, blend_time=0.0, detect=False)
+        plants = [s.make_plant() for s in scenarios]
+        self.runs = [PlantRun(p, "lockstep", safe=s.safe_range()) for p, s in zip(plants, scenarios)]
+        self.plants = PlantBatch(plants)
+        safe = [r.safe for r in self.runs]
+        self.lower, self.upper = np.stack([s.lower for s in safe]), np.stack([s.upper for s in safe])
+        self.velocity = np.stack([s.velocity for s in safe])
+        self.total = sample_count(first.duration, first.control_period)
+        self.t = np.array([ns_to_seconds(k * self.plants.period_ns) for k in range(self.total)])
+        refs = [s.trajectory.samples(self.t) for s in scenarios]
+        self.ref = [np.stack([r[i] for r in refs]) for i in range(3)]   # q_d, q_d_dot, q_d_ddot: (B, N, n)
+        self.sensors = {r: s.sensor for r, s in enumerate(scenarios) if s.sensor is not None}
+        self.links = {r: s.link for r, s in enumerate(scenarios) if s.link is not None}
+        for device in (*self.sensors.values(), *self.links.values()):
+            device.reset()
+        shape = (self.rows, self.total, n)
+        self.arrays = {k: np.empty(shape) for k in ("q", "qd", "q_ref", "tau_cmd", "tau_delivered")}
+        if self.sensors:
+            self.arrays["q_measured"] = np.empty(shape)
+        self.signals: dict[str, np.ndarray] = {}
+        self.refused = np.zeros(self.rows, bool)
+        self.held = np.zeros(self.rows, bool)
+
+    def loop(self, progress: Callable[[float], None] | None) -> None:
+        """Every sample, as :func:`~ftc_ros.run.simulator.simulate`'s loop does it, for all rows."""
+        wall = time.perf_counter()
+        for run in self.runs:
+            run.wall_start, run.source = wall, Command(0, np.zeros(0)).source
+        a, every = self.arrays, max(1, self.total // 20)
+        with np.errstate(invalid="ignore", over="ignore", divide="ignore"):   # a refused row is re-run alone
+            for k in range(self.total):
+                t = ns_to_seconds(self.plants.time_ns)
+                q, qd = self.plants.q.copy(), self.plants.qd.copy()
+                q_seen, qd_seen = self._seen(k, t, q, qd)
+                ref = Reference(self.ref[0][:, k], self.ref[1][:, k], self.ref[2][:, k])
+                tau, ok = self.controller.update_batch(self.plants.time_ns, q_seen, qd_seen, ref)
+                self.refused |= ~ok
+                a["q"][:, k], a["qd"][:, k], a["q_ref"][:, k], a["tau_cmd"][:, k] = q, qd, ref.q, tau
+                self._record_signals(k)
+                sent = self._commands(k, np.where(self.refused[:, None], 0.0, tau))
+                if k < self.total - 1:
+                    a["tau_delivered"][:, k] = self.plants.advance(sent)
+                    self._brake(q, t, sent)
+                else:
+                    a["tau_delivered"][:, k] = [p.delivered(t, s) for p, s in zip(self.plants.plants, sent)]
+                if progress and k % every == 0:
+                    progress(k / (self.total - 1))
+        self.plants.finish()
+
+    def _seen(self, k: int, t: float, q: np.ndarray, qd: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """The state the law sees: each row's encoders, then its link (the truth where neither is on)."""
+        if not self.sensors and not self.links:
+            return q, qd
+        q_seen, qd_seen = q.copy(), qd.copy()
+        for r, sensor in self.sensors.items():
+            q_seen[r], qd_seen[r] = sensor.measure(k, t, q[r], qd[r])
+        if self.sensors:
+            self.arrays["q_measured"][:, k] = q_seen
+        for r, link in self.links.items():
+            q_seen[r], qd_seen[r] = link.state(k, q_seen[r], qd_seen[r])
+        return q_seen, qd_seen
+
+    def _commands(self, k: int, tau: np.ndarray) -> np.ndarray:
+        """The torque each plant gets, as its link delivers it."""
+        if not self.links:
+            return tau
+        sent = tau.copy()
+        for r, link in self.links.items():
+            sent[r] = link.command(k, tau[r])
+        return sent
+
+    def _record_signals(self, k: int) -> None:
+        for name, value in self.controller.law.signals().items():
+            if name not in self.signals:
+                self.signals[name] = np.zeros((self.rows, self.total, *np.shape(value)[1:]))
+            self.signals[name][:, k] = value
+
+    def _brake(self, q_before: np.ndarray, t: float, sent: np.ndarray) -> None:
+        """The safety brake of :class:`PlantRun` on every row whose period left the sane range."""
+        q, qd = self.plants.q, self.plants.qd
+        sane = ((q >= self.lower) & (q <= self.upper) & (np.abs(qd) <= self.velocity)).all(axis=1)
+        if sane.all() and not self.held.any() and t > 0.0:
+            return
+        for r in np.flatnonzero(~sane):
+            run = self.runs[r]
+            problem = run.safe.violation(q[r], qd[r])
+            run.counts["brake_steps"] += 1
+            run.plant.k = self.plants.k
+            run.hold(f"{problem} under command {np.round(sent[r], 6).tolist()}; the arm is held")
+        for r in np.flatnonzero(sane & (self.held | (t == 0.0))):
+            self.runs[r].plant.k = self.plants.k
+            self.runs[r]._release()
+        self.plants.brake(~sane, q_before)
+        self.held = ~sane
+
+    def results(self, wall: float) -> list[SimResult]:
+        """One :class:`SimResult` per row (wall time: the batch's, shared out)."""
+        out = []
+        for r, s in enumerate(self.scenarios):
+            arrays = {k: v[r] for k, v in self.arrays.items() if k != "q_measured" or r in self.sensors}
+            signals = {k: v[r] for k, v in self.signals.items()}
+            onset = min(s.faults.onsets(), default=None)
+            found = detector_for(signals, s.model.joint_names, s.params)
+            detections = found[1].run(self.t, signals[found[0]]) if found else []
+            summary = {**self.runs[r].summary(), "controller_refused": 0, "ended_early": False, "batch": self.rows}
+            out.append(SimResult(s.law_name, s.model.joint_names, self.t.copy(), signals=signals, fault_onset=onset,
+                                 params=dict(s.params), events=[], detections=detections,
+                                 wall_time_s=wall / self.rows, run=summary,
+                                 effort_limits=np.asarray(s.model.model.effortLimit, float), **arrays))
+        return out
