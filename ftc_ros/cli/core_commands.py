@@ -15,10 +15,11 @@ from ..params.schema import check_known
 from ..results import provenance
 from ..results.ensemble import perturbed_params, spread
 from ..results.tables import metrics_markdown, number, table2_markdown
+from ..run.batch import BATCH_SIZE, groups, simulate_many
 from ..run.bench import run_core_bench
-from ..run.executor import execute_ordered
+from ..run.executor import execute
 from ..run.scenario import Scenario, load_params_file
-from ..run.simulator import SimResult, simulate
+from ..run.simulator import SimResult
 from ..studies.runner import dask_client, plot_study, run_study, summary_markdown, wall_summary
 from ..studies.study import event_texts, load_study, parse_study, study_size
 from ..wire import jsonio
@@ -94,21 +95,32 @@ def scenario_params(args, law: str) -> dict:
     return flat
 
 
-def _run_one(flat: dict) -> SimResult:
-    return simulate(Scenario.from_params(flat))
+def _run_batch(param_sets: list[dict]) -> list[SimResult]:
+    """Simulate parameter sets, in batches where they can share one (each row equals its single run)."""
+    results = simulate_many([Scenario.from_params(flat) for flat in param_sets])
+    for result in results:
+        if isinstance(result, Exception):
+            raise result
+    return results
 
 
 def run_many(param_sets: list[dict], jobs: int, label=lambda f: f["control_law"], client=None) -> list[SimResult]:
-    """Simulate each parameter set (:func:`ftc_ros.run.executor.execute_ordered`: here, ``jobs`` processes
-    or a Dask ``client``), reporting progress on stderr; results in the order given."""
+    """Simulate each parameter set (:func:`ftc_ros.run.executor.execute`: here, ``jobs`` processes or a
+    Dask ``client``; a task is a batch of runs of one law), reporting progress on stderr; results in
+    the order given."""
     for flat in param_sets:  # fail fast, in this process, on a bad configuration
         Scenario.from_params(flat)
-    count = [0]
-
-    def done(i: int) -> None:
-        count[0] += 1
-        print(f"[{count[0]}/{len(param_sets)}] {label(param_sets[i])} done", file=sys.stderr, flush=True)
-    return execute_ordered(_run_one, [(flat,) for flat in param_sets], jobs, client, on_done=done)
+    workers = jobs or multiprocessing.cpu_count()
+    size = max(1, min(BATCH_SIZE, -(-len(param_sets) // max(1, workers))))
+    tasks = groups([flat.get("control_law") for flat in param_sets], size)
+    out: list[SimResult] = [None] * len(param_sets)   # type: ignore[list-item]
+    count = 0
+    for t, results in execute(_run_batch, [([param_sets[i] for i in task],) for task in tasks], jobs, client):
+        for i, result in zip(tasks[t], results):
+            out[i] = result
+            count += 1
+            print(f"[{count}/{len(param_sets)}] {label(param_sets[i])} done", file=sys.stderr, flush=True)
+    return out
 
 
 def resolve_laws(names: list[str]) -> list[str]:

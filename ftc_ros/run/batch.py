@@ -74,6 +74,63 @@ def _same_gains(a, b) -> bool:
                for f in dataclasses.fields(a))
 
 
+def batch_key(scenario: Scenario) -> tuple | None:
+    """What a scenario shares with the others of its batch (scenarios with equal keys can be one
+    batch, :func:`batch_problem`); None: it runs alone (MuJoCo, events, no reference, gains that do
+    not build)."""
+    s = scenario
+    if str(s.params.get("engine", "pinocchio")) != "pinocchio" or s.events or s.trajectory is None:
+        return None
+    try:
+        gains = gains_for(s.law_name, s.params, s.model.n)
+    except ValueError:
+        return None
+    values = tuple((f.name, repr(np.asarray(getattr(gains, f.name)).tolist())) for f in dataclasses.fields(gains))
+    return (s.law_name, s.model.urdf_digest, s.duration, s.control_period, s.integration_step,
+            float(s.params.get("max_effort", 1e6)), values)
+
+
+def groups(keys: Sequence, size: int = BATCH_SIZE) -> list[list[int]]:
+    """Indices grouped by equal key (None: alone), in first-seen order, each group split into
+    near-equal parts of at most ``size`` (50 runs: 25 + 25, not 32 + 18, so parallel workers end together)."""
+    by_key: dict = {}
+    out: list[list[int]] = []
+    for i, key in enumerate(keys):
+        if key is None:
+            out.append([i])
+        else:
+            by_key.setdefault(key, []).append(i)
+    for members in by_key.values():
+        parts = -(-len(members) // max(1, size))
+        out += [list(chunk) for chunk in np.array_split(members, parts)]
+    return sorted(out, key=lambda g: g[0])
+
+
+RUN_ERRORS = (ValueError, FloatingPointError, np.linalg.LinAlgError)
+
+
+def simulate_many(scenarios: Sequence[Scenario], size: int = BATCH_SIZE) -> list[SimResult | Exception]:
+    """Each scenario's run, those that can share a batch in batches of at most ``size`` (1: every run
+    alone), in order; a run whose numerics give out (ValueError, FloatingPointError, LinAlgError) has
+    the exception as its entry. A batch that raises is run again row by row, so that only the row
+    that raises carries it."""
+    out: list[SimResult | Exception] = [None] * len(scenarios)   # type: ignore[list-item]
+    for group in groups([batch_key(s) for s in scenarios], size):
+        if len(group) > 1:
+            try:
+                for i, result in zip(group, simulate_batch([scenarios[i] for i in group])):
+                    out[i] = result
+                continue
+            except RUN_ERRORS:
+                pass
+        for i in group:
+            try:
+                out[i] = simulate(scenarios[i])
+            except RUN_ERRORS as exc:
+                out[i] = exc
+    return out
+
+
 def simulate_batch(scenarios: Sequence[Scenario], progress: Callable[[float], None] | None = None) -> list[SimResult]:
     """Run ``scenarios`` as one batch; one :class:`SimResult` per scenario, in order, each equal to
     ``simulate(scenario)``. Raises ValueError when they cannot share a batch (:func:`batch_problem`)."""

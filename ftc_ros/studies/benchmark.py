@@ -37,10 +37,9 @@ import yaml
 from ..arm.resources import robot_params_file, robot_urdf, share_dir
 from ..run.executor import execute
 from ..run.scenario import Scenario, load_params_file
-from ..run.simulator import simulate
 from ..wire import jsonio
-from .runner import Progress, read_table, write_table
-from .study import Study, joint_count, parse_study, run_id, run_parameters
+from .runner import Progress, batches, read_table, write_table
+from .study import Refused, Study, parse_study, run_id, simulate_configurations
 
 SUITE = "suite-v1"
 SETTLE_RAD = 1e-3
@@ -110,18 +109,25 @@ def load_suite(directory: Path, draws: int, duration: float | None) -> list[Benc
 def run_metrics(base: dict[str, Any], config: dict[str, Any], scored: list[str], scenario: str = "") -> dict[str, Any]:
     """One run's metrics (the module docstring), a row of the tidy table (``p.<name>``: the drawn
     values); a refused or failed run is ``diverged``."""
+    return batch_metrics(base, [config], scored, scenario)[0]
+
+
+def batch_metrics(base: dict[str, Any], configs: list[dict[str, Any]], scored: list[str],
+                  scenario: str = "") -> list[dict[str, Any]]:
+    """:func:`run_metrics` of several draws of one scenario, simulated in batches where they can be
+    (each row equals its single run)."""
+    results = simulate_configurations(base, configs)
+    return [_metrics(base, config, result, scored, scenario) for config, result in zip(configs, results)]
+
+
+def _metrics(base, config, result, scored: list[str], scenario: str) -> dict[str, Any]:
     row = {"id": run_id(config, base), "scenario": scenario, "law": config["law"], "k": config["k"],
            **{f"p.{k}": (jsonio.dumps(v) if isinstance(v, list) else v) for k, v in config["values"].items()},
            "error": ""}
-    try:
-        flat = run_parameters(base, config, joint_count(base))
-        scenario = Scenario.from_params(flat)
-    except ValueError as exc:   # the law cannot be configured for this scenario (no gains for this robot)
-        return {**row, "refused": True, "diverged": False, "error": str(exc)[:200]}
-    try:
-        result = simulate(scenario)
-    except (ValueError, FloatingPointError, np.linalg.LinAlgError) as exc:   # the numerics gave out
-        return {**row, "refused": False, "diverged": True, "error": str(exc)[:200]}
+    if isinstance(result, Refused):   # the law cannot be configured for this scenario (no gains for this robot)
+        return {**row, "refused": True, "diverged": False, "error": str(result)[:200]}
+    if isinstance(result, Exception):   # the numerics gave out
+        return {**row, "refused": False, "diverged": True, "error": str(result)[:200]}
     idx = [result.joint_names.index(j) for j in scored]
     e, t = result.e[:, idx], result.t
     onset = result.fault_onset
@@ -204,23 +210,25 @@ def run_benchmark(suite: list[BenchScenario], laws: list[str], jobs: int = 0, cl
     (and ``runs``, the rows). With ``table`` (CSV or Parquet) the runs already there are not run again
     (resume: a row's id digests its scenario's settings, law and drawn values), and what finishes is
     written as it comes."""
-    items, ids = [], []
+    ids, todo, count = [], [], 0
+    have = {r["id"]: r for r in (read_table(table) if table is not None else [])}
     for s in suite:
         s.study.laws = list(laws)
-        for config in s.study.configurations():
-            items.append((s.base, config, s.scored, s.name))
-            ids.append(run_id(config, s.base))
-    have = {r["id"]: r for r in (read_table(table) if table is not None else [])}
+        configs = s.study.configurations()
+        ids += [run_id(c, s.base) for c in configs]
+        missing = [c for c in configs if run_id(c, s.base) not in have]
+        count += len(missing)
+        todo += [(s.base, chunk, s.scored, s.name) for chunk in batches(missing, jobs)]
     rows = [r for r in have.values()]
-    todo = [item for item, i in zip(items, ids) if i not in have]
-    if len(todo) < len(items):
-        print(f"resuming: {len(items) - len(todo)} of {len(items)} runs already in {table}", file=sys.stderr)
-    progress = Progress(len(todo), "benchmark")
+    if count < len(ids):
+        print(f"resuming: {len(ids) - count} of {len(ids)} runs already in {table}", file=sys.stderr)
+    progress = Progress(count, "benchmark")
     try:
-        for _, row in execute(run_metrics, todo, jobs, client):
-            rows.append(row)
-            progress.step()
-            if table is not None and len(rows) % 20 == 0:
+        for _, done in execute(batch_metrics, todo, jobs, client):
+            for row in done:
+                rows.append(row)
+                progress.step()
+            if table is not None:
                 write_table(table, rows)
     finally:
         progress.close()

@@ -10,14 +10,16 @@ from __future__ import annotations
 import csv
 import json
 import math
+import multiprocessing
 import sys
 import threading
 import time
 from pathlib import Path
 from typing import Any
 
+from ..run.batch import BATCH_SIZE, groups
 from ..run.executor import execute
-from .study import Study, run_id, run_one, settings_columns, study_size, summary_by_law
+from .study import Study, run_id, run_many, settings_columns, study_size, summary_by_law
 
 SCHEDULER_TIMEOUT_S = 5.0   # the connect; the whole handshake gets 5 s more
 
@@ -153,13 +155,23 @@ def run_study(study: Study, base: dict[str, Any], table: Path, jobs: int = 0,
 
 
 def _execute(todo, base, jobs, client):
-    """Each configuration's row as it finishes (:func:`ftc_ros.run.executor.execute`: here, a local pool or Dask)."""
+    """Each configuration's row as its batch finishes (:func:`ftc_ros.run.executor.execute`: here, a local
+    pool or Dask; a task is a batch of configurations of one law, :func:`batches`)."""
     try:
-        for _, row in execute(run_one, [(base, c) for c in todo], jobs, client):
-            yield row
+        for _, rows in execute(run_many, [(base, chunk) for chunk in batches(todo, jobs)], jobs, client):
+            yield from rows
     finally:
         if client is not None:
             client.close()
+
+
+def batches(configs: list[dict[str, Any]], jobs: int = 0, size: int = BATCH_SIZE) -> list[list[dict[str, Any]]]:
+    """Configurations cut into tasks: the runs of one law together (a batch needs one law; the core
+    splits a task further where runs differ in more, :func:`ftc_ros.run.batch.batch_key`), at most
+    ``size`` per task, and small enough that ``jobs`` workers all have work."""
+    workers = jobs or multiprocessing.cpu_count()
+    size = max(1, min(size, -(-len(configs) // max(1, workers))))
+    return [[configs[i] for i in group] for group in groups([c["law"] for c in configs], size)]
 
 
 def summary_markdown(rows: list[dict[str, Any]]) -> str:

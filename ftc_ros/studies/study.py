@@ -43,9 +43,10 @@ from ..arm.model import RobotModel
 from ..arm.resources import robot_urdf
 from ..laws import LAWS, PAPER_LAWS
 from ..params.schema import all_defaults, check_events, check_type, known_parameters, unknown_message
+from ..run.batch import simulate_many
 from ..run.events import parse_events
 from ..run.scenario import Scenario
-from ..run.simulator import simulate
+from ..run.simulator import SimResult
 
 #: Study-only names: not node parameters, turned into them per run.
 SPECIAL = {"uncertainty.scale": "multiplies uncertainty.coulomb and uncertainty.viscous",
@@ -273,22 +274,50 @@ def study_size(study: Study) -> int:
     return len(study.laws) * math.prod(len(v) for v in study.grid.values()) * study.runs
 
 
-def run_one(base: dict[str, Any], config: dict[str, Any]) -> dict[str, Any]:
-    """Simulate one configuration; its row (a run that diverges is a row with diverged = true)."""
+class Refused(ValueError):
+    """A configuration the core refuses to build (e.g. rho reaching 1): said, not run."""
+
+
+def simulate_configurations(base: dict[str, Any], configs: list[dict[str, Any]]) -> list[SimResult | Exception]:
+    """Each configuration's run, in batches where runs can share one (:func:`ftc_ros.run.batch.simulate_many`;
+    every row equals its single run); a configuration the core refuses is a :class:`Refused` entry, a
+    run whose numerics gave out the exception it raised."""
+    out: list[SimResult | Exception] = []
+    scenarios: dict[int, Scenario] = {}
+    for i, config in enumerate(configs):
+        try:
+            scenarios[i] = Scenario.from_params(run_parameters(base, config, joint_count(base)), model_of(base))
+            out.append(None)   # type: ignore[arg-type]
+        except ValueError as exc:
+            out.append(Refused(str(exc)))
+    for i, result in zip(scenarios, simulate_many(list(scenarios.values()))):
+        out[i] = result
+    return out
+
+
+def run_many(base: dict[str, Any], configs: list[dict[str, Any]]) -> list[dict[str, Any]]:
+    """Simulate configurations (batched where they can be); their rows, in order (a run that diverges is
+    a row with diverged = true; a refused one says why). A row's wall time is its share of its batch's."""
     started = time.perf_counter()
+    results = simulate_configurations(base, configs)
+    wall = (time.perf_counter() - started) / max(1, len(configs))
+    return [_row(base, config, result, wall) for config, result in zip(configs, results)]
+
+
+def run_one(base: dict[str, Any], config: dict[str, Any]) -> dict[str, Any]:
+    """Simulate one configuration; its row (see :func:`run_many`)."""
+    return run_many(base, [config])[0]
+
+
+def _row(base: dict[str, Any], config: dict[str, Any], result: SimResult | Exception, wall: float) -> dict[str, Any]:
     row: dict[str, Any] = {"id": run_id(config, base), "law": config["law"], "point": config["point"],
                            "k": config["k"], **settings_columns(base)}
     row.update({f"p.{k}": (json.dumps(v) if isinstance(v, list) else v) for k, v in config["values"].items()})
     worker = f"{socket.gethostname()}:{os.getpid()}"
-    try:
-        scenario = Scenario.from_params(run_parameters(base, config, joint_count(base)))
-    except ValueError as exc:   # a drawn combination the core refuses (e.g. rho reaching 1): said, not run
-        return {**row, "diverged": False, "error": str(exc)[:300], "wall_time_s": 0.0, "worker": worker}
-    try:
-        result = simulate(scenario)
-    except (ValueError, FloatingPointError, np.linalg.LinAlgError) as exc:   # numerics gave out
-        return {**row, "diverged": True, "error": str(exc)[:300], "wall_time_s": time.perf_counter() - started,
-                "worker": worker}
+    if isinstance(result, Refused):
+        return {**row, "diverged": False, "error": str(result)[:300], "wall_time_s": 0.0, "worker": worker}
+    if isinstance(result, Exception):   # numerics gave out
+        return {**row, "diverged": True, "error": str(result)[:300], "wall_time_s": wall, "worker": worker}
     m = result.metrics()
     verdict = result.verdict()
     tau = np.abs(result.tau_cmd)
@@ -307,20 +336,26 @@ def run_one(base: dict[str, Any], config: dict[str, Any]) -> dict[str, Any]:
     row["over_effort_limit"] = verdict["over_effort_limit"]
     row["diverged"] = verdict["diverged"]
     row["error"] = ""
-    row["wall_time_s"] = time.perf_counter() - started
+    row["wall_time_s"] = wall
     row["worker"] = worker
     return row
 
 
-_JOINTS_CACHE: dict[str, int] = {}
+_MODELS: dict[str, RobotModel] = {}
+
+
+def model_of(base: dict[str, Any]) -> RobotModel:
+    """The run's robot model (one per URDF and process: building it costs milliseconds, and the runs of a
+    batch share it)."""
+    urdf = str(robot_urdf(base.get("robot_description_file")))
+    if urdf not in _MODELS:
+        _MODELS[urdf] = RobotModel(urdf)
+    return _MODELS[urdf]
 
 
 def joint_count(base: dict[str, Any]) -> int:
-    """The joint count of the run's robot (cached per URDF: building the model costs milliseconds)."""
-    urdf = str(robot_urdf(base.get("robot_description_file")))
-    if urdf not in _JOINTS_CACHE:
-        _JOINTS_CACHE[urdf] = RobotModel(urdf).n
-    return _JOINTS_CACHE[urdf]
+    """The joint count of the run's robot."""
+    return model_of(base).n
 
 
 def summary_by_law(rows: list[dict[str, Any]]) -> list[dict[str, Any]]:

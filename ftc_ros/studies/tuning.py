@@ -23,8 +23,8 @@ from typing import Any
 import yaml
 
 from ..laws import law_class
+from ..run.batch import simulate_many
 from ..run.scenario import Scenario, per_joint
-from ..run.simulator import simulate
 from .study import parse_study, run_parameters
 
 DIVERGED = 1.0e3          # rad^2: worse than any run that stays in the sane range
@@ -108,8 +108,19 @@ def scenarios(base: dict[str, Any], law: str, count: int, seed: int, n: int) -> 
 
 def cost(flat: dict[str, Any]) -> tuple[float, dict]:
     """The objective of one scenario and what it measured."""
-    sc = Scenario.from_params(flat)
-    result = simulate(sc)
+    return costs([flat])[0]
+
+
+def costs(flats: list[dict[str, Any]]) -> list[tuple[float, dict]]:
+    """The objective of each scenario (simulated as one batch where they can share it, each row equal to
+    its single run) and what it measured; a configuration the law refuses raises ValueError."""
+    scenarios = [Scenario.from_params(flat) for flat in flats]
+    return [_cost(result) for result in simulate_many(scenarios)]
+
+
+def _cost(result) -> tuple[float, dict]:
+    if isinstance(result, Exception):   # the numerics gave out
+        return DIVERGED, {"diverged": True, "error": str(result)[:200]}
     verdict = result.verdict()
     mse, excess = verdict["mse_sum"], verdict["effort_excess"]
     if verdict["diverged"]:
@@ -120,23 +131,22 @@ def cost(flat: dict[str, Any]) -> tuple[float, dict]:
 
 def objective_factory(law: str, base: dict[str, Any], space, scenario_set: list[dict[str, Any]]):
     """Optuna's objective: a trial's gains -> the mean over the scenarios of Table 2's MSE summed over joints,
-    plus the effort penalty; a divergence costs DIVERGED; pruned on the partial mean."""
+    plus the effort penalty; a divergence costs DIVERGED. The scenarios of a trial run as one batch; the
+    partial means are reported scenario by scenario as before (Optuna's record of the trial)."""
     import optuna
 
     def objective(trial) -> float:
         gains = suggest(trial, space)
+        try:
+            measured = costs([{**flat, **gains} for flat in scenario_set])
+        except ValueError as exc:   # gains the law refuses (a rule the space did not know): infeasible
+            trial.set_user_attr("refused", str(exc))
+            raise optuna.TrialPruned(f"refused: {exc}") from None
         total = 0.0
-        for i, flat in enumerate(scenario_set):
-            try:
-                value, info = cost({**flat, **gains})
-            except ValueError as exc:   # gains the law refuses (a rule the space did not know): infeasible
-                trial.set_user_attr("refused", str(exc))
-                raise optuna.TrialPruned(f"refused: {exc}") from None
+        for i, (value, info) in enumerate(measured):
             total += value
             trial.set_user_attr(f"scenario{i}", info)
             trial.report(total / (i + 1), step=i)
-            if trial.should_prune():
-                raise optuna.TrialPruned()
         return total / len(scenario_set)
     return objective
 
