@@ -22,6 +22,8 @@ from pathlib import Path
 import numpy as np
 import pinocchio as pin
 
+from ..native import NativeIntegrator
+
 
 class RobotModel:
     """Pinocchio model/data pair of a URDF with n one-dimensional (revolute) joints."""
@@ -44,6 +46,7 @@ class RobotModel:
         self.joint_names: list[str] = [str(n) for n in self.model.names[1:]]
         self.n = self.model.nv
         self._lower = np.tril_indices(self.n, -1)
+        self._compiled: NativeIntegrator | None | bool = None   # for batches: M and H of every row in one call
 
     def inertia(self, q: np.ndarray) -> np.ndarray:
         """M(q), symmetric positive definite, shape (n, n); for a batch q (..., n): (..., n, n)."""
@@ -55,13 +58,26 @@ class RobotModel:
 
     def bias(self, q: np.ndarray, qd: np.ndarray) -> np.ndarray:
         """H(q, q_dot) = C(q, q_dot) q_dot + G(q), shape (n,) (a batch: (..., n))."""
+        if q.ndim == 2 and self._terms() is not None:
+            return self.inertia_and_bias(q, qd)[1]
         if q.ndim > 1:
             return _rows(self.bias, q, qd)
         return pin.nonLinearEffects(self.model, self.data, q, qd).copy()
 
     def inertia_and_bias(self, q: np.ndarray, qd: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """(M(q), H(q, q_dot)) in one pass (a batch: row by row)."""
+        """(M(q), H(q, q_dot)) in one pass (a batch (B, n): every row in one compiled call, with the
+        Pinocchio functions :meth:`inertia` and :meth:`bias` call, so with their bits; row by row in
+        Python without the compiled library)."""
+        if q.ndim == 2 and self._terms() is not None:
+            terms = self._terms().terms_batch(q, qd)
+            if terms is not None:
+                return terms
         return self.inertia(q), self.bias(q, qd)
+
+    def _terms(self) -> NativeIntegrator | None:
+        if self._compiled is None:
+            self._compiled = NativeIntegrator.create(self.model) or False
+        return self._compiled or None
 
     def forward_dynamics(self, q: np.ndarray, qd: np.ndarray, tau: np.ndarray) -> np.ndarray:
         """q_ddot = M^-1 (tau - H), by the articulated-body algorithm."""

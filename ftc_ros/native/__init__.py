@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import ctypes
 import os
+import time
 from pathlib import Path
 
 import numpy as np
@@ -52,6 +53,12 @@ def _load():
                                                 ctypes.c_void_p, ctypes.c_void_p, ctypes.c_double, ctypes.c_int,
                                                 ctypes.c_void_p]
         lib.ftc_plant_advance_batch.restype = None
+    if hasattr(lib, "ftc_terms_batch"):
+        lib.ftc_terms_batch.argtypes = [ctypes.c_void_p, ctypes.c_int] + [ctypes.c_void_p] * 4
+        lib.ftc_terms_batch.restype = None
+    if hasattr(lib, "ftc_plant_aba_loop"):
+        lib.ftc_plant_aba_loop.argtypes = [ctypes.c_void_p, ctypes.c_void_p, ctypes.c_void_p, ctypes.c_int]
+        lib.ftc_plant_aba_loop.restype = ctypes.c_double
     _lib = lib
     return lib
 
@@ -139,6 +146,27 @@ class NativeIntegrator:
         for r in range(rows):
             q, qd = self.advance(x[r, :self.n], x[r, self.n:], loads[r], coulomb[r], viscous[r], h, substeps)
             x[r, :self.n], x[r, self.n:] = q, qd
+
+    def terms_batch(self, q: np.ndarray, qd: np.ndarray) -> tuple[np.ndarray, np.ndarray] | None:
+        """(M(q), H(q, q_dot)) of B states (B, n), shapes (B, n, n) and (B, n), by the Pinocchio calls the
+        Python model makes (the same bits); None with a library built before this call was."""
+        if not hasattr(self._lib, "ftc_terms_batch"):
+            return None
+        q, qd = np.ascontiguousarray(q, float), np.ascontiguousarray(qd, float)
+        rows, n = q.shape
+        m, h = np.empty((rows, n, n)), np.empty((rows, n))
+        self._lib.ftc_terms_batch(self._handle, rows, q.ctypes.data, qd.ctypes.data, m.ctypes.data, h.ctypes.data)
+        return m, h
+
+    def aba_seconds(self, q: np.ndarray, qd: np.ndarray, load: np.ndarray, count: int = 20000) -> float | None:
+        """Wall seconds of one ABA call in C++ (``count`` calls in a loop), the floor of a period's cost;
+        None with a library built before this measurement was."""
+        if not hasattr(self._lib, "ftc_plant_aba_loop"):
+            return None
+        x, tau = np.ascontiguousarray(np.concatenate((q, qd)), float), np.ascontiguousarray(load, float)
+        started = time.perf_counter()
+        self._lib.ftc_plant_aba_loop(self._handle, x.ctypes.data, tau.ctypes.data, count)
+        return (time.perf_counter() - started) / count
 
     def __del__(self):
         if getattr(self, "_handle", None):

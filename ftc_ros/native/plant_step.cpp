@@ -12,6 +12,8 @@
 #include <string>
 
 #include <pinocchio/algorithm/aba.hpp>
+#include <pinocchio/algorithm/crba.hpp>
+#include <pinocchio/algorithm/rnea.hpp>
 #include <pinocchio/multibody.hpp>
 
 namespace {
@@ -126,6 +128,46 @@ void ftc_plant_advance_batch(void* plant, int rows, double* x, const double* loa
   for (int r = 0; r < rows; ++r) {
     ftc_plant_advance(plant, x + 2 * n * r, loads + (2 * m + 1) * n * r, coulomb + n * r, viscous + n * r, h, m, work);
   }
+}
+
+// M(q) (upper triangle mirrored, as RobotModel.inertia) and H(q, q_dot) of each of B states q, qd
+// (B, n) into m (B, n, n) and h (B, n): what a law needs per run of a batch, in one call. The same
+// Pinocchio functions (crba, nonLinearEffects) as the Python model calls, so the same bits.
+void ftc_terms_batch(void* plant, int rows, const double* q, const double* qd, double* m, double* h) {
+  NativePlant& p = *static_cast<NativePlant*>(plant);
+  const int n = p.n;
+  for (int r = 0; r < rows; ++r) {
+    for (int i = 0; i < n; ++i) {
+      p.q[i] = q[n * r + i];
+      p.v[i] = qd[n * r + i];
+    }
+    pinocchio::crba<double, 0, pinocchio::JointCollectionDefaultTpl, CRef>(p.model, p.data, CRef(p.q),
+                                                                           pinocchio::Convention::LOCAL);
+    double* out = m + n * n * r;
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < n; ++j) out[n * i + j] = i <= j ? p.data.M(i, j) : p.data.M(j, i);
+    const Vec& nle = pinocchio::nonLinearEffects<double, 0, pinocchio::JointCollectionDefaultTpl, CRef, CRef>(
+        p.model, p.data, CRef(p.q), CRef(p.v));
+    for (int i = 0; i < n; ++i) h[n * r + i] = nle[i];
+  }
+}
+
+// ABA alone, count times at the state x (2n) under load (n): what a period's 4 m evaluations cost at
+// the least (ftc-ros bench core prints it beside the period). Returns the last q_ddot[0] (kept live).
+double ftc_plant_aba_loop(void* plant, const double* x, const double* load, int count) {
+  NativePlant& p = *static_cast<NativePlant*>(plant);
+  for (int i = 0; i < p.n; ++i) {
+    p.q[i] = x[i];
+    p.v[i] = x[p.n + i];
+    p.tau[i] = load[i];
+  }
+  double last = 0.0;
+  for (int k = 0; k < count; ++k) {
+    p.q[0] = x[0] + 1e-12 * k;  // a new state each call, as in a period
+    last = pinocchio::aba<double, 0, pinocchio::JointCollectionDefaultTpl, CRef, CRef, CRef>(
+        p.model, p.data, CRef(p.q), CRef(p.v), CRef(p.tau), pinocchio::Convention::LOCAL)[0];
+  }
+  return last;
 }
 
 }  // extern "C"

@@ -12,7 +12,7 @@ import numpy as np
 
 from ..laws import LAWS, PAPER_LAWS, make_law
 from .scenario import Scenario
-from .simulator import simulate
+from .simulator import sample_count, simulate
 
 
 def _per_call_us(fn, repeat: int) -> float:
@@ -61,14 +61,39 @@ def plant_period_parts_us(repeat: int) -> dict[str, float] | None:
     model, data = sc.model.model, sc.model.model.createData()
     q, qd = np.array([0.1, 0.2, 0.3]), np.array([0.3, -0.2, 0.1])
     evaluations = 4 * plant.substeps
+    aba = min(native.aba_seconds(q, qd, tau, 20 * repeat) or float("nan") for _ in range(3)) * 1e6
     return {"fault table": _per_call_us(lambda: plant.faults.delivered_table(stages, tau), repeat),
             "call into C++, no step": call,
             f"{evaluations} stage evaluations in C++": steps - call,
             "per stage evaluation in C++": (steps - call) / evaluations,
+            "Pinocchio's ABA alone in C++, per call": aba,
+            f"the floor: {evaluations} x ABA alone": evaluations * aba,
             "pinocchio.aba from Python, per call": _per_call_us(lambda: pin.aba(model, data, q, qd, tau), repeat)}
 
 
-def run_core_bench(duration: float = 20.0, repeat: int = 2000) -> str:
+def batch_rows(duration: float, size: int = 32) -> list[str]:
+    """Cost per run of a batch of ``size`` draws (the paper's fault at drawn onsets, as a study's) against
+    a single ``simulate`` of the same scenario, per paper law, measured side by side."""
+    from .batch import simulate_batch
+    rows = [f"| law ({duration:g} s, 1 ms) | single `simulate`, s | batch of {size}, s per run | "
+            "per row-period, us | single / batched |", "| --- | --- | --- | --- | --- |"]
+    rng = np.random.default_rng(0)
+    onsets = rng.uniform(0.3, 0.7, size) * duration
+    periods = sample_count(duration, 1e-3)
+    for name in PAPER_LAWS:
+        scenarios = [Scenario.paper(name, duration=duration, **{"fault.onset": float(t)}) for t in onsets]
+        started = time.perf_counter()
+        simulate(scenarios[0])
+        single = time.perf_counter() - started
+        started = time.perf_counter()
+        simulate_batch(scenarios)
+        per_run = (time.perf_counter() - started) / size
+        rows.append(f"| `{name}` | {single:.3f} | {per_run:.3f} | {per_run / periods * 1e6:.1f} | "
+                    f"{single / per_run:.1f}x |")
+    return rows
+
+
+def run_core_bench(duration: float = 20.0, repeat: int = 2000, batch_duration: float = 5.0) -> str:
     """``ftc-ros bench core``: per-step costs of the plant and each law, whole runs, ratios measured side by side."""
     sc = Scenario.paper("nn_stsmc")
     plant = sc.make_plant()
@@ -90,4 +115,5 @@ def run_core_bench(duration: float = 20.0, repeat: int = 2000) -> str:
         total += res.wall_time_s
         rows.append(f"| `{name}` | {res.wall_time_s:.2f} | {res.samples / res.wall_time_s:,.0f} |")
     rows.append(f"| all four, one after another | {total:.2f} | |")
+    rows += ["", *batch_rows(batch_duration)]
     return "\n".join(rows)
