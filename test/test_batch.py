@@ -57,6 +57,9 @@ ROWS = [
     {"fault.onset": 0.45, "uncertainty.scale": 3.0},
     {"fault.onset": 0.6, "fault.kind": "locked", "fault.joint": "joint3"},
     {"fault.enabled": False},
+    {"fault.onset": 0.3, "fault2.enabled": True, "fault2.joint": "joint3", "fault2.onset": 0.5,
+     "fault2.rho.form": "ramp", "fault2.rho.amplitude": 0.9, "fault2.rho.ramp_time": 0.3,
+     "fault2.rho.time_origin": "onset"},
 ]
 
 
@@ -120,3 +123,17 @@ def test_what_a_batch_cannot_hold_is_said():
     assert "duration" in batch_problem([a, d])
     with pytest.raises(ValueError, match="cannot run as one batch"):
         simulate_batch([a, b])
+
+
+def test_a_payload_the_laws_do_not_know_batches_and_changes_the_arm():
+    """payload_scale moves the plant's arm, not the controller's model; rows of one payload batch."""
+    rows = [{"fault.onset": 0.3, "payload_scale": 1.5}, {"fault.onset": 0.45, "payload_scale": 1.5}]
+    scenarios = _scenarios("pftc_stsmc", rows, duration=0.8)
+    assert batch_problem(scenarios) is None
+    assert "payload" in batch_problem([*scenarios, *_scenarios("pftc_stsmc", ROWS[:1], duration=0.8)])
+    for batched, scenario in zip(simulate_batch(scenarios), scenarios):
+        _assert_same(batched, simulate(scenario))
+    nominal = simulate(_scenarios("pftc_stsmc", [{"fault.onset": 0.3}], duration=0.8)[0])
+    assert not np.array_equal(nominal.q, simulate(scenarios[0]).q)
+    assert scenarios[0].make_plant().model.model.inertias[3].mass == pytest.approx(1.5 * 23.1)
+    assert scenarios[0].model.model.inertias[3].mass == pytest.approx(23.1)

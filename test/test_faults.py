@@ -66,3 +66,28 @@ def test_bad_joint_refused():
 def test_uncertainty_eq46_with_sign_zero():
     xi = Uncertainty.paper()(np.array([0.0, -0.1, 0.2]), np.array([1.0, 2.0, 3.0]))
     assert np.allclose(xi, [0.0 + 0.3, -0.3 + 0.6, 0.32 + 0.6])
+
+
+def test_a_ramp_grows_from_offset_to_offset_plus_amplitude_over_ramp_time():
+    from ftc_ros.arm.faults import Signal
+    ramp = Signal("ramp", offset=0.1, amplitude=0.8, ramp_time=2.0, time_origin="onset")
+    assert [ramp(t, onset=3.0) for t in (2.0, 3.0, 4.0, 5.0, 9.0)] == pytest.approx([0.1, 0.1, 0.5, 0.9, 0.9])
+    t = np.linspace(0.0, 10.0, 101)
+    assert np.array_equal(ramp.values(t, 3.0), np.array([ramp(x, 3.0) for x in t]))
+    assert ramp.upper_bound() == pytest.approx(0.9)
+    with pytest.raises(FaultError, match="ramp_time"):
+        Signal("ramp", amplitude=0.5, ramp_time=0.0)
+
+
+def test_two_fault_slots_act_together_on_two_joints_and_never_on_one():
+    from ftc_ros.run.scenario import Scenario
+    two = Scenario.paper("ftsmc", **{"fault2.enabled": True, "fault2.joint": "joint3", "fault2.onset": 2.0,
+                                     "fault2.rho.form": "ramp", "fault2.rho.amplitude": 0.9})
+    assert sorted(f.joint for f in two.faults.faults) == [1, 2]
+    with pytest.raises(ValueError, match="at most one fault per joint"):
+        Scenario.paper("ftsmc", **{"fault2.enabled": True, "fault2.joint": "joint2"})
+    with pytest.raises(ValueError, match="fault2.joint"):
+        Scenario.paper("ftsmc", **{"fault2.enabled": True})
+    with pytest.raises(ValueError, match="lock-in-place"):
+        Scenario.paper("ftsmc", **{"fault2.enabled": True, "fault2.joint": "joint1", "fault2.rho.form": "ramp",
+                                   "fault2.rho.amplitude": 1.0})

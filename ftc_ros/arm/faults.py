@@ -23,7 +23,7 @@ from typing import Any
 
 import numpy as np
 
-SIGNAL_FORMS = ("constant", "sine")
+SIGNAL_FORMS = ("constant", "sine", "ramp")
 FAULT_KINDS = ("actuator", "locked")   # fault.kind: Eq. 2's actuator fault, or a brake holding the joint
 TIME_ORIGINS = ("absolute", "onset")
 
@@ -38,6 +38,8 @@ class Signal:
 
     ``constant``: value(t) = offset.
     ``sine``:     value(t) = offset + amplitude sin(omega (t - t0) + phase),
+    ``ramp``:     value(t) = offset + amplitude min(1, max(0, (t - t0) / ramp_time))   (not in the paper:
+                  a fault that grows, e.g. a loss of effectiveness reaching 90 % over a few seconds),
     with t0 = 0 (``time_origin='absolute'``) or t0 = the fault onset (``'onset'``).
     """
 
@@ -47,6 +49,7 @@ class Signal:
     omega: float = 0.0
     phase: float = 0.0
     time_origin: str = "absolute"
+    ramp_time: float = 1.0
 
     def __post_init__(self):
         if self.form not in SIGNAL_FORMS:
@@ -56,11 +59,15 @@ class Signal:
         for name in ("offset", "amplitude", "omega", "phase"):
             if not math.isfinite(getattr(self, name)):
                 raise FaultError(f"signal {name} must be finite, got {getattr(self, name)}")
+        if not (math.isfinite(self.ramp_time) and self.ramp_time > 0):
+            raise FaultError(f"signal ramp_time must be > 0 s, got {self.ramp_time}")
 
     def __call__(self, t: float, onset: float = 0.0) -> float:
         if self.form == "constant":
             return self.offset
         t0 = onset if self.time_origin == "onset" else 0.0
+        if self.form == "ramp":
+            return self.offset + self.amplitude * min(max((t - t0) / self.ramp_time, 0.0), 1.0)
         return self.offset + self.amplitude * math.sin(self.omega * (t - t0) + self.phase)
 
     def values(self, t: np.ndarray, onset: float = 0.0) -> np.ndarray:
@@ -68,10 +75,14 @@ class Signal:
         if self.form == "constant":
             return np.full(np.shape(t), self.offset)
         t0 = onset if self.time_origin == "onset" else 0.0
+        if self.form == "ramp":
+            return self.offset + self.amplitude * np.minimum(np.maximum((t - t0) / self.ramp_time, 0.0), 1.0)
         return self.offset + self.amplitude * np.sin(self.omega * (t - t0) + self.phase)
 
     def upper_bound(self) -> float:
         """sup over t of the signal."""
+        if self.form == "ramp":
+            return self.offset + max(self.amplitude, 0.0)
         return self.offset + (abs(self.amplitude) if self.form == "sine" else 0.0)
 
 
@@ -241,6 +252,8 @@ class _SignalArrays:
 
     def __init__(self, signals: list[Signal], onset: np.ndarray):
         self.constant = np.array([s.form == "constant" for s in signals], bool)
+        self.ramp = np.array([s.form == "ramp" for s in signals], bool)
+        self.ramp_time = np.array([s.ramp_time for s in signals], float)
         self.offset = np.array([s.offset for s in signals], float)
         self.amplitude = np.array([s.amplitude for s in signals], float)
         self.omega = np.array([s.omega for s in signals], float)
@@ -250,5 +263,9 @@ class _SignalArrays:
     def values(self, times: np.ndarray, which: np.ndarray) -> np.ndarray:
         """Each selected signal at ``times``: shape (selected, m)."""
         c = (self.offset[which, None], self.amplitude[which, None], self.omega[which, None], self.phase[which, None])
-        sine = c[0] + c[1] * np.sin(c[2] * (times[None, :] - self.t0[which, None]) + c[3])
+        since = times[None, :] - self.t0[which, None]
+        sine = c[0] + c[1] * np.sin(c[2] * since + c[3])
+        if self.ramp[which].any():
+            ramp = c[0] + c[1] * np.minimum(np.maximum(since / self.ramp_time[which, None], 0.0), 1.0)
+            sine = np.where(self.ramp[which, None], ramp, sine)
         return np.where(self.constant[which, None], c[0], sine)

@@ -15,6 +15,7 @@ n joints; ``locked_joints`` names the others. The Franka Panda's two fingers are
 
 from __future__ import annotations
 
+import copy
 import hashlib
 import xml.etree.ElementTree as ET
 from pathlib import Path
@@ -78,6 +79,20 @@ class RobotModel:
         if self._compiled is None:
             self._compiled = NativeIntegrator.create(self.model) or False
         return self._compiled or None
+
+    def with_payload(self, scale: float) -> RobotModel:
+        """A copy whose last link's mass and rotational inertia (about its centre of mass) are ``scale``
+        times the URDF's: a payload the controller's model does not know (the plant's ``payload_scale``;
+        1.5 is the benchmark's +50 %). The centre of mass stays where it is."""
+        if scale == 1.0:
+            return self
+        other = copy.copy(self)
+        other.model = pin.Model(self.model)
+        last = other.model.njoints - 1
+        body = other.model.inertias[last]
+        other.model.inertias[last] = pin.Inertia(body.mass * scale, body.lever, body.inertia * scale)
+        other.data, other._compiled = other.model.createData(), None
+        return other
 
     def forward_dynamics(self, q: np.ndarray, qd: np.ndarray, tau: np.ndarray) -> np.ndarray:
         """q_ddot = M^-1 (tau - H), by the articulated-body algorithm."""

@@ -29,7 +29,13 @@ class Plant:
     def __init__(self, model: RobotModel, faults: FaultSet | None = None, uncertainty: Uncertainty | None = None,
                  control_period: float = 1e-3, integration_step: float = 1e-4,
                  q0: np.ndarray | None = None, qd0: np.ndarray | None = None, engine: str = "pinocchio",
-                 mjcf_path: str | None = None):
+                 mjcf_path: str | None = None, payload_scale: float = 1.0):
+        if not (np.isfinite(payload_scale) and payload_scale > 0):
+            raise ValueError(f"payload_scale must be > 0, got {payload_scale}")
+        if payload_scale != 1.0 and engine != "pinocchio":
+            raise ValueError("payload_scale acts on the Pinocchio model: with engine mujoco, change the MJCF")
+        self.payload_scale = float(payload_scale)
+        model = model.with_payload(self.payload_scale)   # the plant's own arm; the laws keep the URDF's
         self.model, self.n = model, model.n
         self.faults = faults or FaultSet()
         self.period_ns = seconds_to_ns(control_period)

@@ -510,7 +510,7 @@ class PlantNode(Node):
         if any(n.startswith("actuator.") for n in names):
             self.get_logger().info(f"actuator saturation at t={self.plant.time:g} s: "
                                    f"{'off' if change.saturation is None else change.saturation.tolist()} Nm")
-        if any(n.startswith(("fault.", "uncertainty.")) for n in names):
+        if any(n.startswith(("fault.", "fault2.", "uncertainty.")) for n in names):
             rows = [dict(r, joint=self.names[r["joint"]]) for r in change.faults.status(self.plant.time)]
             self.get_logger().info(f"fault/uncertainty updated at t={self.plant.time:g} s: {rows}")
             self.last_status_key = None

@@ -82,13 +82,18 @@ COMMAND_INTERFACE: dict[str, Param] = {
 }
 
 _SIGNAL = {
-    "form": ("sine or constant", "value(t) = offset + amplitude sin(omega (t - t0) + phase), or offset", ""),
+    "form": ("sine, constant or ramp", "value(t) = offset + amplitude sin(omega (t - t0) + phase); offset; or "
+                                       "offset + amplitude min(1, max(0, (t - t0) / ramp_time))", ""),
     "offset": ("a finite number", "offset of the signal", ""),
     "amplitude": ("a finite number", "amplitude of the signal", ""),
     "omega": ("a finite number", "angular frequency of the signal", "rad/s"),
     "phase": ("a finite number", "phase of the signal", "rad"),
     "time_origin": ("absolute or onset", "t0 of the signal: 0 (absolute) or the fault's onset", ""),
+    "ramp_time": ("a number > 0", "form ramp: the time the signal takes from offset to offset + amplitude", "s"),
 }
+#: A second fault slot's defaults (``fault2.*``, not in the paper's file): off, Eq. 2 with nothing in it.
+_FAULT2_DEFAULTS = {"enabled": False, "joint": "", "onset": 0.0, "form": "constant", "offset": 0.0, "amplitude": 0.0,
+                    "omega": 0.0, "phase": 0.0, "time_origin": "absolute", "ramp_time": 1.0}
 #: The actuator fault (Eq. 2, 55) and the uncertainty (Eq. 46): checked by building them.
 FAULT: dict[str, Param] = {
     "fault.enabled": Param(FROM_FILE, described("true or false", "the actuator fault of Eq. 2 on or off")),
@@ -99,8 +104,20 @@ FAULT: dict[str, Param] = {
                                                         "(fault.rho, fault.bias); locked (not in the paper): a brake "
                                                         "holds the joint at its position from the first control "
                                                         "period at or after the onset, the others move on")),
-    **{f"fault.{part}.{key}": Param(FROM_FILE, described(allowed, f"{what}: {doc}", unit))
+    **{f"fault.{part}.{key}": Param(FROM_FILE if key != "ramp_time" else 1.0,
+                                    described(allowed, f"{what}: {doc}", unit))
        for part, what in (("rho", "loss of effectiveness rho(t) of Eq. 2, < 1"), ("bias", "bias f(t) of Eq. 2 [Nm]"))
+       for key, (allowed, doc, unit) in _SIGNAL.items()},
+    "fault2.enabled": Param(False, described("true or false", "a second actuator fault (or lock) on another joint, "
+                                                          "at the same time as fault.* (not in the paper)")),
+    "fault2.joint": Param("", described("a joint name of the URDF, not fault.joint's (empty: none, while "
+                                        "fault2.enabled is false)", "the second faulty joint")),
+    "fault2.onset": Param(0.0, described("a finite number", "time from which the second fault acts", "s")),
+    "fault2.kind": Param("actuator", choice(FAULT_KINDS, "as fault.kind, for the second fault")),
+    "fault2.onset_mode": Param("absolute", choice(("absolute", "relative"), "as fault.onset_mode, for the second "
+                                                                          "fault")),
+    **{f"fault2.{part}.{key}": Param(_FAULT2_DEFAULTS[key], described(allowed, f"{what}: {doc}", unit))
+       for part, what in (("rho", "second fault's rho(t), < 1"), ("bias", "second fault's bias f(t) [Nm]"))
        for key, (allowed, doc, unit) in _SIGNAL.items()},
     "uncertainty.enabled": Param(FROM_FILE, described("true or false", "the uncertainty Xi of Eq. 46 on or off")),
     "uncertainty.coulomb": Param(FROM_FILE, described("a list of finite numbers, one per joint",
@@ -125,6 +142,9 @@ PLANT: dict[str, Param] = {
                                                  "uncertainty, saturation and encoders around either): pinocchio "
                                                  "(ABA, compiled) or mujoco (mj_forward; the mujoco extra)"),
                     read_only=True),
+    "payload_scale": Param(1.0, at_least(0.0, "the last link's mass and rotational inertia in the plant, times "
+                                              "the URDF's (not in the paper: a payload the controller's model does "
+                                              "not know; engine pinocchio)", strict=True, hi=1e3), read_only=True),
     "mjcf_file": Param("", text("engine mujoco: an MJCF of the arm whose joints carry the URDF's names; empty: "
                                 "MuJoCo compiles the URDF (visual and collision geometry removed)"), read_only=True),
     "robot_description_file": URDF,

@@ -62,6 +62,8 @@ def batch_problem(scenarios: Sequence[Scenario]) -> str | None:
             return "no reference for the robot's joints"
         if float(s.params.get("max_effort", 1e6)) != float(first.params.get("max_effort", 1e6)):
             return "different max_effort"
+        if float(s.params.get("payload_scale", 1.0)) != float(first.params.get("payload_scale", 1.0)):
+            return "different payload_scale (the plants' arms differ)"
     gains = [gains_for(first.law_name, s.params, first.model.n) for s in scenarios]
     if any(not _same_gains(gains[0], g) for g in gains[1:]):
         return f"different gains of {first.law_name}"
@@ -87,7 +89,7 @@ def batch_key(scenario: Scenario) -> tuple | None:
         return None
     values = tuple((f.name, repr(np.asarray(getattr(gains, f.name)).tolist())) for f in dataclasses.fields(gains))
     return (s.law_name, s.model.urdf_digest, s.duration, s.control_period, s.integration_step,
-            float(s.params.get("max_effort", 1e6)), values)
+            float(s.params.get("max_effort", 1e6)), float(s.params.get("payload_scale", 1.0)), values)
 
 
 def groups(keys: Sequence, size: int = BATCH_SIZE) -> list[list[int]]:

@@ -28,7 +28,7 @@ from .events import EventError, ParamEvent, parse_events
 from .link import LockstepLink, link_from_params
 from .plant_run import SafeRange
 
-SIGNAL_KEYS = ("form", "offset", "amplitude", "omega", "phase", "time_origin")
+SIGNAL_KEYS = ("form", "offset", "amplitude", "omega", "phase", "time_origin", "ramp_time")
 
 
 def flatten(tree: dict, prefix: str = "") -> dict[str, Any]:
@@ -66,7 +66,7 @@ def load_params_file(path: str | Path | None = None, node: str | None = None) ->
 def signal_from_params(flat: dict[str, Any], prefix: str) -> Signal:
     """A :class:`Signal` from ``prefix.form``, ``prefix.offset``, ... (missing keys: defaults)."""
     kwargs = {k: flat[f"{prefix}.{k}"] for k in SIGNAL_KEYS if f"{prefix}.{k}" in flat}
-    for k in ("offset", "amplitude", "omega", "phase"):
+    for k in ("offset", "amplitude", "omega", "phase", "ramp_time"):
         if k in kwargs:
             if isinstance(kwargs[k], bool) or not isinstance(kwargs[k], (int, float)):
                 raise ParamError(f"{prefix}.{k}", kwargs[k], "a number")
@@ -77,34 +77,59 @@ def signal_from_params(flat: dict[str, Any], prefix: str) -> Signal:
         raise FaultError(f"parameters {prefix}.*: {exc}") from None
 
 
-def fault_from_params(flat: dict[str, Any], joint_names: list[str], now: float = 0.0) -> FaultSet:
-    """The ``fault.*`` parameters as a :class:`FaultSet` (empty when ``fault.enabled`` is false).
+#: The fault slots of /plant: Eq. 2's fault (``fault.*``) and a second one on another joint (``fault2.*``,
+#: not in the paper: two simultaneous faults).
+FAULT_SLOTS = ("fault", "fault2")
 
-    ``fault.onset_mode``: ``absolute`` (default) or ``relative`` (onset = now + fault.onset).
-    The description is validated even when disabled, so a bad value is refused when it is set.
+
+def fault_from_params(flat: dict[str, Any], joint_names: list[str], now: float = 0.0) -> FaultSet:
+    """The ``fault.*`` and ``fault2.*`` parameters as a :class:`FaultSet` (a slot whose ``enabled`` is
+    false adds nothing; at most one fault per joint).
+
+    ``<slot>.onset_mode``: ``absolute`` (default) or ``relative`` (onset = now + <slot>.onset).
+    Each description is validated even when disabled, so a bad value is refused when it is set.
     """
-    mode = flat.get("fault.onset_mode", "absolute")
+    faults, locks = [], []
+    for slot in FAULT_SLOTS:
+        fault, lock = _slot(flat, slot, joint_names, now)
+        faults += [fault] if fault is not None else []
+        locks += [lock] if lock is not None else []
+    try:
+        return FaultSet(faults, n=len(joint_names), locks=locks)
+    except FaultError as exc:
+        raise FaultError(f"fault and fault2: {exc}") from None
+
+
+def _slot(flat: dict[str, Any], slot: str, joint_names: list[str], now: float):
+    """One slot's (actuator fault, lock): each None unless the slot is enabled as that kind."""
+    mode = flat.get(f"{slot}.onset_mode", "absolute")
     if mode not in ("absolute", "relative"):
-        raise ParamError("fault.onset_mode", mode, "one of absolute, relative")
-    raw_onset = flat.get("fault.onset", 0.0)
+        raise ParamError(f"{slot}.onset_mode", mode, "one of absolute, relative")
+    raw_onset = flat.get(f"{slot}.onset", 0.0)
     if isinstance(raw_onset, bool) or not isinstance(raw_onset, (int, float)):
-        raise ParamError("fault.onset", raw_onset, "a number")
+        raise ParamError(f"{slot}.onset", raw_onset, "a number")
     onset = float(raw_onset) + (now if mode == "relative" else 0.0)
-    joint = joint_index(flat.get("fault.joint", joint_names[0]), joint_names)
-    kind = flat.get("fault.kind", "actuator")
+    enabled = bool(flat.get(f"{slot}.enabled", False))
+    raw_joint = flat.get(f"{slot}.joint", joint_names[0] if slot == "fault" else "")
+    if raw_joint == "":   # fault2's default: no joint named, allowed only while the slot is off
+        if enabled:
+            raise ParamError(f"{slot}.joint", raw_joint, f"a joint of {joint_names} when {slot}.enabled is true")
+        raw_joint = joint_names[0]
+    joint = joint_index(raw_joint, joint_names)
+    kind = flat.get(f"{slot}.kind", "actuator")
     if kind not in FAULT_KINDS:
-        raise ParamError("fault.kind", kind, "one of " + ", ".join(FAULT_KINDS))
-    rho, bias = signal_from_params(flat, "fault.rho"), signal_from_params(flat, "fault.bias")
+        raise ParamError(f"{slot}.kind", kind, "one of " + ", ".join(FAULT_KINDS))
+    rho, bias = signal_from_params(flat, f"{slot}.rho"), signal_from_params(flat, f"{slot}.bias")
     try:
         fault = ActuatorFault(joint=joint, onset=onset, rho=rho, bias=bias)
     except FaultError as exc:
-        raise FaultError(f"fault.rho (form {rho.form}, offset {rho.offset:g}, amplitude {rho.amplitude:g}) "
+        raise FaultError(f"{slot}.rho (form {rho.form}, offset {rho.offset:g}, amplitude {rho.amplitude:g}) "
                          f"is not allowed: {exc}") from None
-    if not flat.get("fault.enabled", False):
-        return FaultSet()
+    if not enabled:
+        return None, None
     if kind == "locked":   # a brake holds the joint from the onset; rho and bias do not apply
-        return FaultSet([], n=len(joint_names), locks=[JointLock(joint, onset)])
-    return FaultSet([fault], n=len(joint_names))
+        return None, JointLock(joint, onset)
+    return fault, None
 
 
 def uncertainty_from_params(flat: dict[str, Any], n: int) -> Uncertainty | None:
@@ -222,7 +247,8 @@ class Scenario:
         """The plant of this scenario (its engine, faults, uncertainty, q(0) and saturation)."""
         plant = Plant(self.model, self.faults, self.uncertainty, self.control_period, self.integration_step,
                       q0=self.q0, engine=str(self.params.get("engine", "pinocchio")),
-                      mjcf_path=self.params.get("mjcf_file") or None)
+                      mjcf_path=self.params.get("mjcf_file") or None,
+                      payload_scale=float(self.params.get("payload_scale", 1.0)))
         plant.set_saturation(saturation_from_params(self.params, self.model))
         return plant
 
@@ -241,7 +267,7 @@ class PlantChange:
         """Put the change into ``plant``; returns the encoder model from now on (``sensor`` if untouched)."""
         if any(n.startswith("actuator.") for n in self.names):
             plant.set_saturation(self.saturation)
-        if any(n.startswith(("fault.", "uncertainty.")) for n in self.names):
+        if any(n.startswith(("fault.", "fault2.", "uncertainty.")) for n in self.names):
             plant.faults = self.faults
             plant.set_uncertainty(self.uncertainty)
         if any(n.startswith("sensor.") for n in self.names):
