@@ -43,7 +43,7 @@ def register(sub) -> None:
                                    "torque, chatter and divergence; a ranking per scenario and overall. Writes "
                                    "leaderboard.md, benchmark.json, runs.csv (every run; a rerun resumes from it) "
                                    "and plots in --out.")
-    p.add_argument("--suite", metavar="DIR", help="a directory of scenario files (default: the packaged suite-v1)")
+    p.add_argument("--suite", metavar="DIR", help="a directory of scenario files (default: the packaged suite-v2)")
     p.add_argument("--laws", nargs="+", help="laws to rank (default all registered: the paper's four and the "
                                              "baselines)")
     p.add_argument("--draws", type=integer(1, 100000), default=10, metavar="N", help="draws per scenario and law "

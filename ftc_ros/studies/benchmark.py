@@ -1,7 +1,7 @@
 """The FTC benchmark: a versioned suite of scenarios, every law on the same seeded draws, metrics per
 run and per cell with bootstrap intervals, and one ranking (``ftc-ros benchmark``).
 
-A suite is a directory of scenario files (``benchmark/suite-v1/`` in the package). Each is YAML::
+A suite is a directory of scenario files (``benchmark/suite-v2/`` in the package). Each is YAML::
 
     name: encoder_noise_1e-3
     description: the paper's fault with 1e-3 rad of encoder noise on every joint
@@ -41,7 +41,7 @@ from ..wire import jsonio
 from .runner import Progress, batches, read_table, write_table
 from .study import Refused, Study, parse_study, run_id, simulate_configurations
 
-SUITE = "suite-v1"
+SUITE = "suite-v2"
 SETTLE_RAD = 1e-3
 BOOTSTRAP = 2000
 METRICS = ("mse", "peak_after", "settling_s", "rms_torque", "tv_per_s", "saturated_s", "detect_delay_s")
@@ -63,7 +63,7 @@ class BenchScenario:
 
 
 def default_suite() -> Path:
-    """The packaged suite (``share/ftc_ros/benchmark/suite-v1``)."""
+    """The packaged suite (``share/ftc_ros/benchmark/suite-v2``; suite-v1, the first 11 scenarios, stays beside it)."""
     return share_dir() / "benchmark" / SUITE
 
 
