@@ -88,12 +88,12 @@ def test_the_ensemble_is_seeded_and_flags_a_spread_beyond_the_printed_digits():
     assert "± 1.0e-01" in table2_markdown([summary]) and "over 3 in-process runs" in table2_markdown([summary])
 
 
-def test_figure_4_has_the_papers_panels_first():
+def test_figure_4_has_the_papers_laws_first_in_table_2s_order():
     class R:
         def __init__(self, law):
             self.law = law
     runs = {k: R(k) for k in ("nn_stsmc", "aftc_stsmc", "ftsmc", "my_law", "pftc_stsmc")}
-    assert _panel_order(runs) == ["ftsmc", "pftc_stsmc", "nn_stsmc", "aftc_stsmc", "my_law"]
+    assert _panel_order(runs) == ["ftsmc", "aftc_stsmc", "pftc_stsmc", "nn_stsmc", "my_law"]
 
 
 def test_figures_come_as_png_pdf_and_svg_with_events_marked(tmp_path):

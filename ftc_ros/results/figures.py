@@ -32,7 +32,7 @@ DPI = 300
 FORMATS = ("png", "pdf", "svg")
 MAX_POINTS = 4000          # per drawn line: min/max envelope beyond this (keeps chatter visible)
 LOG_FLOOR = 1e-12          # rad: |e| below this is drawn at it on the log axes
-PANEL_ORDER = ("ftsmc", "pftc_stsmc", "nn_stsmc", "aftc_stsmc")   # Fig. 4 (a)-(c) as in the paper, then (d)
+PANEL_ORDER = ("ftsmc", "aftc_stsmc", "pftc_stsmc", "nn_stsmc")   # Fig. 4's panels in Table 2's column order
 LAW_COLOURS = {"ftsmc": "tab:red", "aftc_stsmc": "tab:green", "pftc_stsmc": "tab:orange", "nn_stsmc": "tab:blue"}
 
 
@@ -140,8 +140,9 @@ def _panel_order(runs: dict) -> list[str]:
 
 
 def fig4_synchronization(runs: dict, path: Path) -> Path:
-    """Fig. 4: the joints' errors side by side, one panel per law: (a) conventional TSMC, (b) PFTC
-    S-TSMC, (c) PFTC NN-S-TSMC as in the paper, (d) AFTC S-TSMC, then any other law."""
+    """Fig. 4: the joints' errors side by side, one panel per law, in Table 2's order: (a) conventional
+    TSMC, (b) AFTC S-TSMC, (c) PFTC S-TSMC, (d) PFTC NN-S-TSMC, then any other law (the paper's
+    figure shows (a) TSMC, (b) PFTC, (c) NN; the tables and this figure read in one order)."""
     order = _panel_order(runs)
     fig, axes = plt.subplots(len(order), 1, figsize=(8, 2.3 * len(order) + 0.7), squeeze=False, sharex=True)
     first = runs[order[0]]
@@ -181,7 +182,8 @@ def fig5_weights(run, path: Path) -> Path:
         axes[n, 0].plot(*envelope(t, norms[:, i]), lw=0.9, color=f"C{i}", label=f"||W_{i + 1}||")
     axes[n, 0].set_ylabel("||W_i|| [Nm]")
     axes[n, 0].grid(alpha=0.3, lw=0.4)
-    axes[n, 0].legend(fontsize=8, loc="upper left", ncol=n)
+    axes[n, 0].legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0)   # beside: no
+    # curve hidden under it
     _mark_time(axes[n, 0], {"run": run}, label=False)
     axes[0, 0].set_title("Online-updated weights of the Chebyshev network (PFTC NN-S-TSMC)")
     axes[-1, 0].set_xlabel("t [s]")

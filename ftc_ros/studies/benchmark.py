@@ -262,8 +262,10 @@ def plot_benchmark(result: dict[str, Any], out: Path) -> list[Path]:
     fig, ax = plt.subplots(figsize=(1.0 + 0.9 * len(scenarios), 1.0 + 0.45 * len(laws)))
     im = ax.imshow(ranks, cmap="viridis_r", aspect="auto")
     for i in range(len(laws)):
-        for j in range(len(scenarios)):
-            ax.text(j, i, f"{ranks[i, j]:.0f}", ha="center", va="center", color="white", fontsize=9)
+        for j in range(len(scenarios)):   # viridis_r is light at low ranks: dark text there
+            light = im.norm(ranks[i, j]) < 0.4
+            ax.text(j, i, f"{ranks[i, j]:.0f}", ha="center", va="center", color="black" if light else "white",
+                    fontsize=9)
     ax.set_xticks(range(len(scenarios)), scenarios, rotation=40, ha="right")
     ax.set_yticks(range(len(laws)), names)
     ax.set_title(f"{result['suite']}: rank by mean MSE (1 = best)")

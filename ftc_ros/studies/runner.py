@@ -17,6 +17,7 @@ import time
 from pathlib import Path
 from typing import Any
 
+from ..laws import LAW_TITLES
 from ..run.batch import BATCH_SIZE, groups
 from ..run.executor import execute
 from .study import Study, run_id, run_many, settings_columns, study_size, summary_by_law
@@ -187,7 +188,8 @@ def summary_markdown(rows: list[dict[str, Any]]) -> str:
 
 
 def plot_study(rows: list[dict[str, Any]], study: Study, out_dir: Path) -> list[Path]:
-    """Box plots of each joint's MSE per law (log scale) and, for a 2-D grid, a heatmap per law."""
+    """Box plots of each joint's MSE per law (log scale) and, for a 2-D grid, a heatmap per law with its
+    values written in; laws by their display names, as the tables name them."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -201,7 +203,7 @@ def plot_study(rows: list[dict[str, Any]], study: Study, out_dir: Path) -> list[
         fig, axes = plt.subplots(1, len(joints), figsize=(4 * len(joints), 3.6), squeeze=False, sharey=True)
         for ax, j in zip(axes[0], joints):
             data = [[r[f"mse.{j}"] for r in ok if r["law"] == law and r[f"mse.{j}"] > 0] for law in laws]
-            ax.boxplot(data, tick_labels=laws, whis=(5, 95), showfliers=True)
+            ax.boxplot(data, tick_labels=[LAW_TITLES.get(law, law) for law in laws], whis=(5, 95), showfliers=True)
             ax.set_yscale("log")
             ax.set_title(f"MSE {j} [rad^2]")
             ax.tick_params(axis="x", rotation=30)
@@ -226,7 +228,12 @@ def plot_study(rows: list[dict[str, Any]], study: Study, out_dir: Path) -> list[
             ax.set_xlabel(xn)
             ax.set_ylabel(yn)
             fig.colorbar(im, ax=ax).set_label("log10 MSE sum [rad^2]")
-            ax.set_title(law)
+            for (i, j), value in np.ndenumerate(z):
+                if np.isfinite(value):
+                    light = im.norm(np.log10(value)) > 0.6   # viridis is light at its top
+                    ax.text(j, i, f"{value:.1e}", ha="center", va="center", fontsize=7,
+                            color="black" if light else "white")
+            ax.set_title(LAW_TITLES.get(law, law))
             fig.tight_layout()
             paths.append(out_dir / f"study_heatmap_{law}.png")
             fig.savefig(paths[-1], dpi=200)
