@@ -169,7 +169,7 @@ def print_help(node_name: str, summary: str, defaults: dict[str, Any], docs: dic
 
 def make_executor():
     """rclpy's EventsExecutor (measured 1.35x the lockstep rate of SingleThreadedExecutor here,
-    docs/performance.md); ``FTC_ROS_EXECUTOR=single`` selects SingleThreadedExecutor."""
+    docs/performance-notes.md); ``FTC_ROS_EXECUTOR=single`` selects SingleThreadedExecutor."""
     if os.environ.get("FTC_ROS_EXECUTOR", "events") == "single":
         return SingleThreadedExecutor()
     from rclpy.experimental import EventsExecutor

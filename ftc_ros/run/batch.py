@@ -37,7 +37,7 @@ from .scenario import Scenario
 from .simulator import SimResult, sample_count, simulate
 
 #: Runs per batch in studies: past 32 the per-row work (Pinocchio's M and H, the RK4) dominates
-#: and a bigger batch buys little (docs/performance.md, "Batched runs").
+#: and a bigger batch buys little (docs/performance-notes.md, "Batched runs").
 BATCH_SIZE = 32
 _COMMON = ("duration", "control_period", "integration_step")
 

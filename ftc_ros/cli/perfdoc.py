@@ -1,0 +1,154 @@
+"""``ftc-ros bench doc``: docs/performance.md regenerated from one command.
+
+The page is the output of one run on one machine: the machine's own figures first (CPU, cores,
+load, versions, and two reference speeds measured in the same run, a pure-Python loop and a
+numpy operation on three numbers, so that a reader on a machine 3x faster or slower can scale
+every row), then ``ftc-ros bench core`` of this checkout beside the same command at an older
+commit (``--against REV``: a git worktree of REV with its own compiled step, run one after the
+other on the same machine), then ``ftc-ros bench ros``. What the figures mean, against which
+target, is written by hand in docs/performance-notes.md; this page is not edited by hand.
+"""
+
+from __future__ import annotations
+
+import os
+import platform
+import re
+import subprocess
+import sys
+import tempfile
+import time
+from datetime import UTC, datetime
+from pathlib import Path
+
+import numpy as np
+
+from ..run.bench import run_core_bench
+
+NOTES = "performance-notes.md"
+
+
+def reference_speeds() -> dict[str, float]:
+    """Two speeds of this machine, measured now: ns per iteration of a pure-Python loop with one
+    float add, and ns per ``np.add`` of two 3-element arrays (the laws' typical operation)."""
+    def best(fn, count: int) -> float:
+        out = float("inf")
+        for _ in range(5):
+            started = time.perf_counter()
+            fn(count)
+            out = min(out, (time.perf_counter() - started) / count)
+        return out * 1e9
+
+    def loop(count: int) -> None:
+        x = 0.0
+        for _ in range(count):
+            x += 1.0
+
+    a, b = np.ones(3), np.ones(3)
+
+    def small(count: int) -> None:
+        for _ in range(count):
+            np.add(a, b)
+    return {"python_loop_ns": best(loop, 200_000), "numpy_small_op_ns": best(small, 100_000)}
+
+
+def machine_lines() -> list[str]:
+    """What this machine is, in a few lines (CPU model, cores, memory, load, versions, reference speeds)."""
+    cpu = next((line.split(":", 1)[1].strip() for line in _read("/proc/cpuinfo").splitlines()
+                if line.startswith("model name")), platform.processor() or platform.machine())
+    memory = next((line.split()[1] for line in _read("/proc/meminfo").splitlines() if line.startswith("MemTotal")), "")
+    load = os.getloadavg() if hasattr(os, "getloadavg") else (float("nan"),) * 3
+    import pinocchio
+    speeds = reference_speeds()
+    return [f"- CPU: {cpu}; {os.cpu_count()} cores; {int(memory) / 2**20:.0f} GiB" if memory else f"- CPU: {cpu}",
+            f"- load average at the start: {load[0]:.2f} / {load[1]:.2f} / {load[2]:.2f} (1 / 5 / 15 min)",
+            f"- Python {platform.python_version()}, numpy {np.__version__}, Pinocchio {pinocchio.__version__}",
+            f"- reference speeds, this run: a pure-Python loop iteration {speeds['python_loop_ns']:.1f} ns, "
+            f"`np.add` of two 3-element arrays {speeds['numpy_small_op_ns']:.0f} ns (scale the rows below by "
+            "these to compare with another machine)"]
+
+
+def _read(path: str) -> str:
+    try:
+        return Path(path).read_text()
+    except OSError:
+        return ""
+
+
+def table_values(markdown: str) -> dict[str, float]:
+    """``{first cell: first number}`` of every table row whose second cell is a number."""
+    out = {}
+    for line in markdown.splitlines():
+        cells = [c.strip() for c in line.strip().strip("|").split("|")]
+        if len(cells) >= 2 and not set(cells[0]) <= {"-", " "}:
+            number = re.fullmatch(r"[-+]?[\d,]*\.?\d+(e[-+]?\d+)?", cells[1].replace("x", ""))
+            if number:
+                out[cells[0]] = float(cells[1].replace(",", "").replace("x", ""))
+    return out
+
+
+def core_at(rev: str, duration: float, repeat: int) -> str:
+    """``ftc-ros bench core`` of commit ``rev`` (a worktree of this repository, its compiled step built)."""
+    repo = Path(__file__).resolve().parents[2]
+    with tempfile.TemporaryDirectory(prefix="ftc_ros_perf_") as tmp:
+        tree = Path(tmp) / "tree"
+        subprocess.run(["git", "worktree", "add", "--detach", str(tree), rev], cwd=repo, check=True,
+                       capture_output=True, text=True)
+        try:
+            env = {**os.environ, "PYTHONPATH": str(tree)}
+            subprocess.run([sys.executable, "-m", "ftc_ros.native"], cwd=tree, env=env, check=True,
+                           capture_output=True, text=True)
+            res = subprocess.run([sys.executable, "-m", "ftc_ros.cli", "bench", "core", "--duration", f"{duration:g}",
+                                  "--repeat", str(repeat)], cwd=tree, env=env, capture_output=True, text=True)
+            if res.returncode != 0:
+                raise RuntimeError(f"ftc-ros bench core at {rev} failed:\n{res.stderr[-2000:]}")
+            return res.stdout
+        finally:
+            subprocess.run(["git", "worktree", "remove", "--force", str(tree)], cwd=repo, capture_output=True)
+
+
+def comparison(old: str, new: str, rev: str, head: str) -> list[str]:
+    """Rows present in both outputs: the old figure, the new one, and new / old."""
+    a, b = table_values(old), table_values(new)
+    rows = [f"| row of `ftc-ros bench core` | `{rev}` | `{head}` | now / before |", "| --- | --- | --- | --- |"]
+    for key, value in b.items():
+        if key in a and a[key] != 0:
+            rows.append(f"| {key} | {a[key]:,.2f} | {value:,.2f} | {value / a[key]:.2f} |")
+    return rows
+
+
+def _head() -> str:
+    repo = Path(__file__).resolve().parents[2]
+    res = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=repo, capture_output=True, text=True)
+    dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no"], cwd=repo, capture_output=True,
+                           text=True).stdout.strip()
+    return (res.stdout.strip() or "this checkout") + (" + uncommitted changes" if dirty else "")
+
+
+def write_doc(out: Path, against: str | None, duration: float, repeat: int, realtime: float) -> Path:
+    """Run everything and write the page; returns its path."""
+    from .bench_ros import run_ros_bench
+    command = " ".join(["ftc-ros", *sys.argv[1:]]) if sys.argv and "bench" in sys.argv else "ftc-ros bench doc"
+    started = datetime.now(UTC)
+    head = _head()
+    lines = ["# Performance", "",
+             f"Generated by `{command}` on {started:%Y-%m-%d %H:%M} UTC at `{head}`: every figure on this page "
+             "comes from that one command on the machine below, and the page is not edited by hand. What "
+             f"the figures mean, against which target, and what bounds them: [{NOTES}]({NOTES}).", "",
+             "## The machine", "", *machine_lines(), ""]
+    core = run_core_bench(duration=duration, repeat=repeat)
+    lines += ["## The core (one process): `ftc-ros bench core`", "", core, ""]
+    if against:
+        old = core_at(against, duration, repeat)
+        lines += [f"## Side by side: `{against}` and `{head}`", "",
+                  f"`ftc-ros bench core` of commit `{against}` (a worktree, its compiled step built), run right after "
+                  "the one above on the same machine; rows both versions print.", "",
+                  *comparison(old, core, against, head), ""]
+    if realtime >= 0:
+        plot = out.with_name("performance-realtime.png")
+        lines += ["## The ROS graph: `ftc-ros bench ros`", "",
+                  run_ros_bench(realtime_s=realtime, plot=plot if realtime > 0 else None), ""]
+    elapsed = (datetime.now(UTC) - started).total_seconds()
+    lines += [f"The command took {elapsed / 60:.1f} min."]
+    out.write_text("\n".join(lines) + "\n")
+    return out
