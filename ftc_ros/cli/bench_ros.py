@@ -16,6 +16,7 @@ from log text.
 
 from __future__ import annotations
 
+import json
 import os
 import subprocess
 import sys
@@ -85,14 +86,25 @@ def run_loop(domain: int, out: Path, law: str = "nn_stsmc", duration: float = 4.
                         recorder=["-p", f"output:={bag}", *recorder_args] if record else None,
                         plant=["-p", f"duration:={duration}", "-p", f"summary_file:={summary_file}", *plant_args])
 
-        def sample() -> None:   # the last CPU sample before the end
+        def sample() -> None:   # the last CPU sample before the end; the first once the plant steps
             cpu.update({role: cpu_seconds(p.pid) for role, p in graph.procs.items()})
+            if not first and summary_file.is_file():
+                try:
+                    steps = json.loads(summary_file.read_text()).get("steps") or 0
+                except (OSError, ValueError):
+                    return
+                if steps > 0:
+                    first.update(cpu, steps=steps)
+        first: dict = {}
         summary = graph.wait_plant(summary_file, duration, 120 + 20 * duration, on_tick=sample)
     finally:
         graph.stop()
         if client is not None:
             client.close()
     summary["cpu"] = cpu
+    if first and (summary.get("steps") or 0) > first["steps"]:   # start-up (imports, discovery) left out
+        summary["cpu_us_per_period"] = 1e6 * sum(cpu[k] - first.get(k, 0.0) for k in cpu) / (
+            summary["steps"] - first["steps"])
     if live:
         summary["live_messages"] = sum(len(v) for v in client.messages.values())
     if record:
@@ -103,9 +115,13 @@ def run_loop(domain: int, out: Path, law: str = "nn_stsmc", duration: float = 4.
 
 
 def cpu_row(label: str, r: dict) -> str:
+    """A run's CPU per process (% of one core over the run) and the whole graph's CPU per control period
+    (us, summed over its processes from the plant's first step on: what a period costs the machine,
+    whatever the rate)."""
     wall = r["wall_s"] or 1.0
     parts = ", ".join(f"{name} {100 * s / wall:.0f} %" for name, s in sorted(r["cpu"].items()))
-    return f"| {label} | {parts} |"
+    per_period = r.get("cpu_us_per_period")
+    return f"| {label} | {parts} | {'n/a' if per_period is None else f'{per_period:,.0f}'} |"
 
 
 def realtime_figures(r: dict, period: float = 1e-3) -> dict:
@@ -189,7 +205,8 @@ def run_ros_bench(duration: float = 5.0, realtime_s: float = 60.0, plot: Path | 
 
 
 def _ros_bench(tmp: Path, domain: int, duration: float, realtime_s: float, plot: Path | None) -> str:
-    rows, cpu_rows = [], ["| run | CPU per process (% of one core over the run) |", "| --- | --- |"]
+    rows, cpu_rows = [], ["| run | CPU per process (% of one core over the run) | graph CPU per period, summed "
+                          "over its processes [us] |", "| --- | --- | --- |"]
     avail = machine_availability(5.0)
     rows += [f"Machine: a busy thread that never sleeps found {100 * avail['late_fraction']:.1f} % of 1 ms periods "
              f"taken from it in 5 s (max gap {avail['max_gap_ms']:.0f} ms, {avail['gaps_over_5ms']} gaps over "
