@@ -137,3 +137,24 @@ def test_a_payload_the_laws_do_not_know_batches_and_changes_the_arm():
     assert not np.array_equal(nominal.q, simulate(scenarios[0]).q)
     assert scenarios[0].make_plant().model.model.inertias[3].mass == pytest.approx(1.5 * 23.1)
     assert scenarios[0].model.model.inertias[3].mass == pytest.approx(23.1)
+
+
+def test_groups_keep_equal_keys_together_in_near_equal_parts():
+    from ftc_ros.run.batch import groups
+    keys = ["a"] * 50 + [None, "b", "a"]
+    out = groups(keys, size=32)
+    assert sorted(i for g in out for i in g) == list(range(len(keys)))
+    sizes = sorted(len(g) for g in out if keys[g[0]] == "a")
+    assert sizes == [25, 26]                         # 51 runs of "a": two parts, not 32 + 19
+    assert [50] in out and [51] in out               # the run alone (None) and the only "b"
+    assert all(len({keys[i] for i in g}) == 1 for g in out)
+
+
+def test_the_performance_page_compares_rows_both_versions_print():
+    from ftc_ros.cli.perfdoc import comparison, table_values
+    old = "| item | us per call |\n| --- | --- |\n| plant period | 43.1 |\n| control step `ftsmc` | 15.0 |\n"
+    new = old.replace("43.1", "21.55") + "| a new row | 3.0 |\n| `nn_stsmc` | 0.543 | 0.187 | 37.4 | 2.9x |\n"
+    assert table_values(new) == {"plant period": 21.55, "control step `ftsmc`": 15.0, "a new row": 3.0,
+                                 "`nn_stsmc`": 0.543}
+    rows = comparison(old, new, "abc", "def")
+    assert rows[2] == "| plant period | 43.10 | 21.55 | 0.50 |" and len(rows) == 4
