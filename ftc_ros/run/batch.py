@@ -36,8 +36,8 @@ from .plant_run import PlantRun
 from .scenario import Scenario
 from .simulator import SimResult, sample_count, simulate
 
-#: Runs per batch in studies: past 32 the per-row work (Pinocchio's M and H, the RK4) dominates
-#: and a bigger batch buys little (docs/performance-notes.md, "Batched runs").
+#: Runs per batch in studies: past 32 the per-row work (the RK4's ABA calls) dominates and 64 buys
+#: 2-7 % (docs/performance-notes.md, "Batched runs": us per row-period for B = 1 ... 64).
 BATCH_SIZE = 32
 _COMMON = ("duration", "control_period", "integration_step")
 
