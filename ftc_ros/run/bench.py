@@ -93,6 +93,25 @@ def batch_rows(duration: float, size: int = 32) -> list[str]:
     return rows
 
 
+def batch_size_rows(sizes=(1, 4, 8, 16, 32, 64), duration: float = 1.0, law: str = "nn_stsmc") -> list[str]:
+    """us per row-period of ``simulate_batch`` for each batch size (the first B of max(sizes) draws of the
+    fault onset), beside a single ``simulate``: where a bigger batch stops paying."""
+    from .batch import simulate_batch
+    scenarios = [Scenario.paper(law, duration=duration, **{"fault.onset": 0.3 * duration + 0.005 * i})
+                 for i in range(max(sizes))]
+    periods = sample_count(duration, 1e-3)
+    started = time.perf_counter()
+    simulate(scenarios[0])
+    cells = [f"{(time.perf_counter() - started) / periods * 1e6:.1f}"]
+    for size in sizes:
+        started = time.perf_counter()
+        simulate_batch(scenarios[:size])
+        cells.append(f"{(time.perf_counter() - started) / size / periods * 1e6:.1f}")
+    return [f"| `{law}`, us per row-period ({duration:g} s runs) | single `simulate` | "
+            + " | ".join(f"B = {b}" for b in sizes) + " |", "| --- " * (len(sizes) + 2) + "|",
+            f"| | {' | '.join(cells)} |"]
+
+
 def run_core_bench(duration: float = 20.0, repeat: int = 2000, batch_duration: float = 5.0) -> str:
     """``ftc-ros bench core``: per-step costs of the plant and each law, whole runs, ratios measured side by side."""
     sc = Scenario.paper("nn_stsmc")
@@ -115,5 +134,5 @@ def run_core_bench(duration: float = 20.0, repeat: int = 2000, batch_duration: f
         total += res.wall_time_s
         rows.append(f"| `{name}` | {res.wall_time_s:.2f} | {res.samples / res.wall_time_s:,.0f} |")
     rows.append(f"| all four, one after another | {total:.2f} | |")
-    rows += ["", *batch_rows(batch_duration)]
+    rows += ["", *batch_rows(batch_duration), "", *batch_size_rows()]
     return "\n".join(rows)
