@@ -1,6 +1,14 @@
-"""The forward dynamics a plant integrates: Pinocchio's or MuJoCo's (``engine``).
+"""The forward dynamics a plant integrates: Pinocchio's, the package's own, or MuJoCo's (``engine``).
 
-Both give q_ddot = M(q)^-1 (tau - H(q, q_dot)) for the arm of a URDF; everything around them (the
+``pinocchio`` (the default and the reference): Pinocchio's articulated-body algorithm, compiled
+into the RK4 step (:mod:`ftc_ros.native`), bit for bit what ``pinocchio.aba`` gives from Python.
+``serial``: the same algorithm written out for trees of revolute joints in the compiled step
+(``serial_aba`` of ``plant_step.cpp``, no joint-model dispatch): 2-2.5x cheaper per evaluation,
+equal to Pinocchio's within a few 1e-15 relative per evaluation (``test/test_native.py``), so a run
+differs from the reference only at round-off, which chaotic loops (AFTC at 1 ms) amplify; for
+studies that want the speed (docs/performance-notes.md). ``mujoco``: MuJoCo's.
+
+All give q_ddot = M(q)^-1 (tau - H(q, q_dot)) for the arm of a URDF; everything around them (the
 RK4 of :class:`~ftc_ros.arm.plant.Plant`, the faults of Eq. 2, the uncertainty of Eq. 46, the
 saturation, the encoders) is one implementation for both. MuJoCo's own integrators hold
 ``qfrc_applied`` over their stages while Eq. 46 depends on the state at each stage, so the plant
@@ -24,7 +32,7 @@ from pathlib import Path
 
 import numpy as np
 
-ENGINES = ("pinocchio", "mujoco")
+ENGINES = ("pinocchio", "serial", "mujoco")
 
 
 def mujoco_available() -> bool:

@@ -32,7 +32,7 @@ class Plant:
                  mjcf_path: str | None = None, payload_scale: float = 1.0):
         if not (np.isfinite(payload_scale) and payload_scale > 0):
             raise ValueError(f"payload_scale must be > 0, got {payload_scale}")
-        if payload_scale != 1.0 and engine != "pinocchio":
+        if payload_scale != 1.0 and engine == "mujoco":
             raise ValueError("payload_scale acts on the Pinocchio model: with engine mujoco, change the MJCF")
         self.payload_scale = float(payload_scale)
         model = model.with_payload(self.payload_scale)   # the plant's own arm; the laws keep the URDF's
@@ -53,7 +53,10 @@ class Plant:
         self.engine = engine
         self._mujoco = (MujocoDynamics(model.urdf_path, model.joint_names, mjcf_path, model.locked_joints)
                         if engine == "mujoco" else None)
-        self._native = NativeIntegrator.create(model.model) if engine == "pinocchio" else None
+        self._native = NativeIntegrator.create(model.model) if engine in ("pinocchio", "serial") else None
+        if engine == "serial" and (self._native is None or not self._native.use_serial(True)):
+            raise ValueError("engine serial needs the compiled step (python -m ftc_ros.native) and an arm of "
+                             "revolute joints only; use engine pinocchio")
         self.q0 = np.zeros(self.n) if q0 is None else np.asarray(q0, float).copy()
         self.qd0 = np.zeros(self.n) if qd0 is None else np.asarray(qd0, float).copy()
         self.saturation: np.ndarray | None = None   # effort limits (n,), or None: no saturation
@@ -167,9 +170,12 @@ class Plant:
 
     @property
     def backend(self) -> str:
-        """``native`` (compiled RK4 step around Pinocchio), ``numpy`` (Pinocchio) or ``mujoco``."""
+        """``native`` (compiled RK4 step around Pinocchio), ``serial`` (compiled, the package's own ABA),
+        ``numpy`` (Pinocchio) or ``mujoco``."""
         if self._mujoco is not None:
             return "mujoco"
+        if self.engine == "serial":
+            return "serial"
         return "numpy" if self._native is None else "native"
 
     def hold(self) -> None:

@@ -53,9 +53,11 @@ def add_event_option(p) -> None:
 
 
 def add_engine_option(p) -> None:
-    p.add_argument("--engine", choices=ENGINES, help="the plant's forward dynamics: pinocchio (default) or mujoco "
-                                                    "(the same RK4, faults, uncertainty and saturation around "
-                                                    "MuJoCo's mj_forward)")
+    p.add_argument("--engine", choices=ENGINES, help="the plant's forward dynamics: pinocchio (default, the "
+                                                    "reference), serial (the package's own compiled ABA for revolute "
+                                                    "arms: about 2x cheaper, equal within round-off) or mujoco (the "
+                                                    "same RK4, faults, uncertainty and saturation around MuJoCo's "
+                                                    "mj_forward)")
 
 
 def add_robot_option(p) -> None:

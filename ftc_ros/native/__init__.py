@@ -53,6 +53,11 @@ def _load():
                                                 ctypes.c_void_p, ctypes.c_void_p, ctypes.c_double, ctypes.c_int,
                                                 ctypes.c_void_p]
         lib.ftc_plant_advance_batch.restype = None
+    if hasattr(lib, "ftc_plant_use_serial"):
+        lib.ftc_plant_use_serial.argtypes = [ctypes.c_void_p, ctypes.c_int]
+        lib.ftc_plant_use_serial.restype = ctypes.c_int
+        lib.ftc_serial_aba.argtypes = [ctypes.c_void_p] + [ctypes.c_void_p] * 4
+        lib.ftc_serial_aba.restype = None
     if hasattr(lib, "ftc_terms_batch"):
         lib.ftc_terms_batch.argtypes = [ctypes.c_void_p, ctypes.c_int] + [ctypes.c_void_p] * 4
         lib.ftc_terms_batch.restype = None
@@ -146,6 +151,22 @@ class NativeIntegrator:
         for r in range(rows):
             q, qd = self.advance(x[r, :self.n], x[r, self.n:], loads[r], coulomb[r], viscous[r], h, substeps)
             x[r, :self.n], x[r, self.n:] = q, qd
+
+    def use_serial(self, on: bool = True) -> bool:
+        """Stage evaluations by the library's own articulated-body algorithm for revolute trees (the
+        ``serial`` engine: the same dynamics as Pinocchio's ABA in another order of operations) or by
+        Pinocchio's; False when the serial one cannot run this model (a joint that is not revolute) or
+        the library predates it."""
+        if not hasattr(self._lib, "ftc_plant_use_serial"):
+            return not on
+        return bool(self._lib.ftc_plant_use_serial(self._handle, int(on)))
+
+    def serial_qdd(self, q: np.ndarray, qd: np.ndarray, tau: np.ndarray) -> np.ndarray:
+        """q_ddot of the serial evaluation at (q, q_dot, tau) (for tests against Pinocchio's ABA)."""
+        args = [np.ascontiguousarray(a, float) for a in (q, qd, tau)]
+        out = np.empty(self.n)
+        self._lib.ftc_serial_aba(self._handle, *(a.ctypes.data for a in args), out.ctypes.data)
+        return out
 
     def terms_batch(self, q: np.ndarray, qd: np.ndarray) -> tuple[np.ndarray, np.ndarray] | None:
         """(M(q), H(q, q_dot)) of B states (B, n), shapes (B, n, n) and (B, n), by the Pinocchio calls the

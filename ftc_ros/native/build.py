@@ -45,7 +45,7 @@ def build(out_dir: Path | None = None, verbose: bool = False) -> Path:
         raise RuntimeError(f"libpinocchio_default.so not found under {prefix}")
     out = Path(out_dir or SOURCE.parent) / LIBRARY_NAME
     tmp = out.with_suffix(".so.tmp")
-    cmd = [compiler, "-O2", "-std=c++17", "-fPIC", "-shared", "-ffp-contract=off", "-fno-fast-math",
+    cmd = [compiler, "-O3", "-std=c++17", "-fPIC", "-shared", "-ffp-contract=off", "-fno-fast-math",
            *[f"-D{d}" for d in DEFINES], f"-I{prefix / 'include'}", f"-I{eigen[0]}", str(SOURCE), "-o", str(tmp),
            f"-L{libdir}", "-lpinocchio_default", f"-Wl,-rpath,{libdir}"]
     if verbose:

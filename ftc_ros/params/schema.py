@@ -139,8 +139,11 @@ PLANT: dict[str, Param] = {
     "mode": Param("lockstep", choice(("lockstep", "realtime"), "lockstep: one period per answered state; realtime: "
                                                                "wall clock"), read_only=True),
     "engine": Param("pinocchio", choice(ENGINES, "the forward dynamics the plant integrates (the same RK4, faults, "
-                                                 "uncertainty, saturation and encoders around either): pinocchio "
-                                                 "(ABA, compiled) or mujoco (mj_forward; the mujoco extra)"),
+                                                 "uncertainty, saturation and encoders around each): pinocchio "
+                                                 "(Pinocchio's ABA, compiled; the reference), serial (the package's "
+                                                 "own ABA for revolute arms, compiled: about 2x cheaper, equal to "
+                                                 "Pinocchio's within round-off) or mujoco (mj_forward; the mujoco "
+                                                 "extra)"),
                     read_only=True),
     "payload_scale": Param(1.0, at_least(0.0, "the last link's mass and rotational inertia in the plant, times "
                                               "the URDF's (not in the paper: a payload the controller's model does "

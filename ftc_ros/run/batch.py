@@ -54,8 +54,10 @@ def batch_problem(scenarios: Sequence[Scenario]) -> str | None:
             return "two robots"
         if any(getattr(s, k) != getattr(first, k) for k in _COMMON):
             return "different duration, control period or integration step"
-        if str(s.params.get("engine", "pinocchio")) != "pinocchio":
-            return "the MuJoCo engine (batches run on Pinocchio)"
+        if str(s.params.get("engine", "pinocchio")) == "mujoco":
+            return "the MuJoCo engine (batches run on the compiled step)"
+        if str(s.params.get("engine", "pinocchio")) != str(first.params.get("engine", "pinocchio")):
+            return "two engines"
         if s.events:
             return "scheduled events (a batch runs one configuration from start to end)"
         if s.trajectory is None:
@@ -81,14 +83,15 @@ def batch_key(scenario: Scenario) -> tuple | None:
     batch, :func:`batch_problem`); None: it runs alone (MuJoCo, events, no reference, gains that do
     not build)."""
     s = scenario
-    if str(s.params.get("engine", "pinocchio")) != "pinocchio" or s.events or s.trajectory is None:
+    engine = str(s.params.get("engine", "pinocchio"))
+    if engine == "mujoco" or s.events or s.trajectory is None:
         return None
     try:
         gains = gains_for(s.law_name, s.params, s.model.n)
     except ValueError:
         return None
     values = tuple((f.name, repr(np.asarray(getattr(gains, f.name)).tolist())) for f in dataclasses.fields(gains))
-    return (s.law_name, s.model.urdf_digest, s.duration, s.control_period, s.integration_step,
+    return (s.law_name, engine, s.model.urdf_digest, s.duration, s.control_period, s.integration_step,
             float(s.params.get("max_effort", 1e6)), float(s.params.get("payload_scale", 1.0)), values)
 
 
