@@ -27,15 +27,16 @@ def _per_call_us(fn, repeat: int) -> float:
 
 
 def plant_period_us(repeat: int) -> dict[str, float]:
-    """One control period (10 RK4 steps, fault active) with the compiled step and with numpy."""
+    """One control period (10 RK4 steps, fault active): the compiled step (Pinocchio's ABA, and engine serial's own)
+    and the numpy integrator."""
     sc = Scenario.paper("nn_stsmc")
     out = {}
     tau = np.array([1.0, 20.0, 3.0])
-    for backend in ("native", "numpy"):
-        plant = sc.make_plant()
+    for backend in ("native", "serial", "numpy"):
+        plant = Scenario.paper("nn_stsmc", engine="serial").make_plant() if backend == "serial" else sc.make_plant()
         if backend == "numpy":
             plant._native = None
-        elif plant.backend != "native":
+        elif plant.backend != backend:
             continue
         plant.k = 6000   # inside the fault window, so the fault is evaluated
         out[backend] = _per_call_us(lambda p=plant: (p.advance(tau), setattr(p, "k", 6000)), repeat)
@@ -71,25 +72,31 @@ def plant_period_parts_us(repeat: int) -> dict[str, float] | None:
             "pinocchio.aba from Python, per call": _per_call_us(lambda: pin.aba(model, data, q, qd, tau), repeat)}
 
 
-def batch_rows(duration: float, size: int = 32) -> list[str]:
+def batch_rows(duration: float, size: int = 32, engines: tuple[str, ...] = ("pinocchio", "serial")) -> list[str]:
     """Cost per run of a batch of ``size`` draws (the paper's fault at drawn onsets, as a study's) against
-    a single ``simulate`` of the same scenario, per paper law, measured side by side."""
+    a single ``simulate`` of the same scenario, per paper law and engine, measured side by side; the
+    last column: a single run on the reference engine against a batched run on the last engine."""
     from .batch import simulate_batch
-    rows = [f"| law ({duration:g} s, 1 ms) | single `simulate`, s | batch of {size}, s per run | "
-            "per row-period, us | single / batched |", "| --- | --- | --- | --- | --- |"]
+    rows = [f"| law ({duration:g} s, 1 ms) | engine | single `simulate`, s | batch of {size}, s per run | "
+            "per row-period, us | single / batched | reference single / this batched |",
+            "| --- | --- | --- | --- | --- | --- | --- |"]
     rng = np.random.default_rng(0)
     onsets = rng.uniform(0.3, 0.7, size) * duration
     periods = sample_count(duration, 1e-3)
     for name in PAPER_LAWS:
-        scenarios = [Scenario.paper(name, duration=duration, **{"fault.onset": float(t)}) for t in onsets]
-        started = time.perf_counter()
-        simulate(scenarios[0])
-        single = time.perf_counter() - started
-        started = time.perf_counter()
-        simulate_batch(scenarios)
-        per_run = (time.perf_counter() - started) / size
-        rows.append(f"| `{name}` | {single:.3f} | {per_run:.3f} | {per_run / periods * 1e6:.1f} | "
-                    f"{single / per_run:.1f}x |")
+        reference = None
+        for engine in engines:
+            scenarios = [Scenario.paper(name, duration=duration, engine=engine, **{"fault.onset": float(t)})
+                         for t in onsets]
+            started = time.perf_counter()
+            simulate(scenarios[0])
+            single = time.perf_counter() - started
+            reference = reference or single
+            started = time.perf_counter()
+            simulate_batch(scenarios)
+            per_run = (time.perf_counter() - started) / size
+            rows.append(f"| `{name}` | {engine} | {single:.3f} | {per_run:.3f} | {per_run / periods * 1e6:.1f} | "
+                        f"{single / per_run:.1f}x | {reference / per_run:.1f}x |")
     return rows
 
 
