@@ -158,3 +158,23 @@ def test_the_performance_page_compares_rows_both_versions_print():
                                  "`nn_stsmc`": 0.543}
     rows = comparison(old, new, "abc", "def")
     assert rows[2] == "| plant period | 43.10 | 21.55 | 0.50 |" and len(rows) == 4
+
+
+def test_a_law_that_does_not_declare_batchable_runs_alone():
+    """Every built-in law declares it; a subclass (a plugin overriding step) does not inherit it."""
+    from ftc_ros.laws.base import is_batchable
+    from ftc_ros.laws.ftsmc import Ftsmc
+    from ftc_ros.run.batch import batch_key
+    assert all(is_batchable(LAWS[name]) for name in ALL_LAWS if LAWS[name].__module__.startswith("ftc_ros."))
+
+    class Mine(Ftsmc):
+        name = "mine"
+    assert not is_batchable(Mine)
+    scenario = _scenarios("ftsmc", ROWS[:1])[0]
+    assert batch_key(scenario) is not None
+    LAWS["mine"] = Mine
+    try:
+        scenario.law_name = "mine"
+        assert batch_key(scenario) is None and "batchable" in batch_problem([scenario, scenario])
+    finally:
+        del LAWS["mine"]

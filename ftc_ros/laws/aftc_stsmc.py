@@ -50,6 +50,7 @@ class AftcStsmcGains(RemarkGains):
 class AftcStsmc(ControlLaw):
     """AFTC S-TSMC. Signals: ``e``, ``eps``, ``E``, ``S``, ``phi_hat``, ``d_hat`` = M phi_hat (shape (n,))."""
 
+    batchable = True   # written on (..., n) arrays: test/test_batch.py
     name = "aftc_stsmc"
     equations = "Eq. 49-52"
     Gains = AftcStsmcGains
@@ -135,6 +136,7 @@ class AftcStsmcAntiWindup(AftcStsmc):
     default limit (1e9 Nm) it is the paper's law, bit for bit.
     """
 
+    batchable = True   # written on (..., n) arrays: test/test_batch.py
     name = "aftc_stsmc_aw"
     title = "AFTC S-TSMC, anti-windup"
     equations = "Eq. 49-52 + conditional integration (Astrom and Rundqwist 1989)"

@@ -175,6 +175,11 @@ def build_gains(cls: type, prefix: str, flat: dict[str, Any], n: int):
     return cls(**values)
 
 
+def is_batchable(cls: type) -> bool:
+    """Whether law class ``cls`` itself declares that its step works on batches (see :class:`ControlLaw`)."""
+    return bool(vars(cls).get("batchable", False))
+
+
 class ControlLaw(ABC):
     """A control law with explicit state.
 
@@ -183,10 +188,13 @@ class ControlLaw(ABC):
     state it sees); ``signals()`` reads out the internal signals of the last step (for Figures 4
     and 5).
 
-    Batches: every law is written on arrays of shape (..., n), so that one instance steps B runs at
-    once (:meth:`batched`: q, q_dot, the reference and the torque of shape (B, n), M of shape (B, n, n),
-    each row its own run); a single run is the law with ``batch = ()``. Rows never mix (no reduction
-    over the leading axis), and each row has the bits of the single run of the same inputs.
+    Batches: the built-in laws are written on arrays of shape (..., n), so that one instance steps B
+    runs at once (:meth:`batched`: q, q_dot, the reference and the torque of shape (B, n), M of shape
+    (B, n, n), each row its own run); a single run is the law with ``batch = ()``. Rows never mix (no
+    reduction over the leading axis), and each row has the bits of the single run of the same inputs.
+    A class says so by declaring ``batchable = True`` itself (:func:`is_batchable`: not inherited, so
+    a plugin that overrides ``step`` with (n,)-only arithmetic, where ``m @ x`` would pair the wrong
+    axes of a batch, runs alone until it declares it).
 
     Time: ``ts`` is the control period the law is designed for; ``dt`` is the time since the
     previous sample, over which a law with integrators (observer, weights, integrals) advances
@@ -197,6 +205,7 @@ class ControlLaw(ABC):
     name: ClassVar[str]
     equations: ClassVar[str]
     Gains: ClassVar[type]
+    batchable: ClassVar[bool] = False
     batch: tuple[int, ...] = ()
 
     def __init__(self, model: RobotModel, gains, ts: float):

@@ -32,6 +32,7 @@ class ComputedTorqueGains:
 class ComputedTorque(ControlLaw):
     """Computed torque + PD. Signals: ``e`` (shape (n,))."""
 
+    batchable = True   # written on (..., n) arrays: test/test_batch.py
     name = "computed_torque"
     title = "Computed torque + PD"
     equations = "Siciliano et al. 2009, Sec. 8.5.2"

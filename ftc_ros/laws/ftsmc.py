@@ -30,6 +30,7 @@ class FtsmcGains(RemarkGains):
 class Ftsmc(ControlLaw):
     """Conventional FTSMC. Signals: ``e``, ``S`` (shape (n,))."""
 
+    batchable = True   # written on (..., n) arrays: test/test_batch.py
     name = "ftsmc"
     equations = "Eq. 47-48"
     Gains = FtsmcGains

@@ -40,6 +40,7 @@ class NdobGains:
 class NdobComputedTorque(ControlLaw):
     """NDOB + computed torque. Signals: ``e``, ``d_hat`` (the disturbance estimate in Nm)."""
 
+    batchable = True   # written on (..., n) arrays: test/test_batch.py
     name = "ndob_ct"
     title = "NDOB + computed torque"
     equations = "Chen et al. 2000"

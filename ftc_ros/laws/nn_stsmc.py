@@ -36,6 +36,7 @@ class NnStsmcGains(SyncSurfaceGains):
 class NnStsmc(SynchronousLaw):
     """PFTC NN-S-TSMC. Signals: ``e``, ``eps``, ``S``, ``zeta_hat`` (n,), ``weights`` (n, 16)."""
 
+    batchable = True   # written on (..., n) arrays: test/test_batch.py
     name = "nn_stsmc"
     equations = "Eq. 27-37"
     Gains = NnStsmcGains
@@ -109,6 +110,7 @@ class NnStsmcRobust(NnStsmc):
     the paper's law.
     """
 
+    batchable = True   # written on (..., n) arrays: test/test_batch.py
     name = "nn_stsmc_robust"
     title = "NN-S-TSMC, robust adaptation"
     equations = "Eq. 27-37 + leakage and dead zone (Ioannou and Sun 1996)"

@@ -31,6 +31,7 @@ class PdGravityGains:
 class PdGravity(ControlLaw):
     """PD + gravity compensation. Signals: ``e`` (shape (n,))."""
 
+    batchable = True   # written on (..., n) arrays: test/test_batch.py
     name = "pd_gravity"
     title = "PD + gravity"
     equations = "Takegaki and Arimoto 1981"

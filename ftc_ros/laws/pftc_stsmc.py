@@ -31,6 +31,7 @@ class PftcStsmcGains(SyncSurfaceGains):
 class PftcStsmc(SynchronousLaw):
     """PFTC S-TSMC. Signals: ``e``, ``eps`` (synchronization error), ``S``, ``tau2``."""
 
+    batchable = True   # written on (..., n) arrays: test/test_batch.py
     name = "pftc_stsmc"
     equations = "Eq. 11-20"
     Gains = PftcStsmcGains

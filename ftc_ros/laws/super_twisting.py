@@ -37,6 +37,7 @@ class SuperTwistingGains:
 class SuperTwisting(ControlLaw):
     """Super-twisting SMC on computed torque. Signals: ``e``, ``S`` (shape (n,))."""
 
+    batchable = True   # written on (..., n) arrays: test/test_batch.py
     name = "super_twisting"
     title = "Super-twisting SMC"
     equations = "Levant 1993; Moreno and Osorio 2012"

@@ -27,7 +27,8 @@ import numpy as np
 
 from ..arm.plant import PlantBatch
 from ..arm.trajectory import Reference
-from ..laws import ControlLaw, gains_for, make_law
+from ..laws import ControlLaw, gains_for, law_class, make_law
+from ..laws.base import is_batchable
 from ..laws.detection import detector_for
 from ..wire.messages import Command
 from ..wire.timebase import ns_to_seconds
@@ -47,6 +48,8 @@ def batch_problem(scenarios: Sequence[Scenario]) -> str | None:
     if not scenarios:
         return "no scenarios"
     first = scenarios[0]
+    if not is_batchable(law_class(first.law_name)):
+        return f"{first.law_name} does not declare batchable = True (its step may not work on (B, n) arrays)"
     for s in scenarios:
         if s.law_name != first.law_name:
             return f"two laws ({first.law_name}, {s.law_name})"
@@ -87,6 +90,8 @@ def batch_key(scenario: Scenario) -> tuple | None:
     if engine == "mujoco" or s.events or s.trajectory is None:
         return None
     try:
+        if not is_batchable(law_class(s.law_name)):
+            return None
         gains = gains_for(s.law_name, s.params, s.model.n)
     except ValueError:
         return None
