@@ -19,6 +19,7 @@ from ..native import NativeIntegrator
 from ..wire.timebase import ns_to_seconds, seconds_to_ns
 from .engines import ENGINES, MujocoDynamics
 from .faults import BatchFaults, FaultSet
+from .linalg import solve
 from .model import RobotModel
 from .uncertainty import Uncertainty
 
@@ -155,6 +156,7 @@ class Plant:
         are the brakes'). The same RK4 as :meth:`advance`, in numpy (the compiled step has no brake)."""
         n = self.n
         free = np.array([i for i in range(n) if i not in locked])
+        block = np.ix_(free, free)
         self.qd = self.qd.copy()
         self.qd[locked] = 0.0
 
@@ -164,7 +166,7 @@ class Plant:
                           else self.model.inertia_and_bias(q, qd))
             xi = self._coulomb * np.sign(q) + self._viscous * qd
             qdd = np.zeros(n)
-            qdd[free] = np.linalg.solve(mass[np.ix_(free, free)], (load - xi - bias)[free])
+            qdd[free] = solve(mass[block], (load - xi - bias)[free])   # np.linalg.solve's LAPACK call and bits
             return np.concatenate((qd, qdd))
         self._rk4(f, loads)
 

@@ -13,6 +13,7 @@ from typing import Any, ClassVar
 
 import numpy as np
 
+from ..arm.linalg import solve  # noqa: F401 - the laws take it from here
 from ..arm.model import RobotModel
 from ..arm.trajectory import Reference
 
@@ -42,25 +43,6 @@ def power_rate(x: np.ndarray, x_dot: np.ndarray, lam: np.ndarray, limit: float, 
         u = lam * ax ** (lam - 1.0) * x_dot
     u = np.where(np.isnan(u), 0.0, u)
     return clip(u, limit)
-
-
-try:   # the LAPACK gesv gufunc behind np.linalg.solve, without its Python wrapper
-    from numpy.linalg._umath_linalg import solve1 as _gesv
-except ImportError:  # pragma: no cover - a numpy without the private module
-    _gesv = None
-
-
-def solve(m: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """np.linalg.solve(m, b) for one (n, n) system, same LAPACK call and bits, a third of the cost.
-
-    The wrapper's error state is what costs; it is only needed when the result is not finite
-    (a singular or non-finite M), so then the call is repeated through numpy to raise or warn.
-    """
-    if _gesv is not None:
-        x = _gesv(m, b, signature="dd->d")
-        if np.isfinite(x).all():
-            return x
-    return np.linalg.solve(m, b)
 
 
 def matvec(m: np.ndarray, x: np.ndarray) -> np.ndarray:
