@@ -158,6 +158,9 @@ def test_the_performance_page_compares_rows_both_versions_print():
                                  "`nn_stsmc`": 0.543}
     rows = comparison(old, new, "abc", "def")
     assert rows[2] == "| plant period | 43.10 | 21.55 | 0.50 |" and len(rows) == 4
+    from ftc_ros.cli.perfdoc import in_machine_units
+    scaled = in_machine_units(old, numpy_op_ns=431.0).splitlines()
+    assert scaled[0].endswith("in `np.add` of this run |") and scaled[2] == "| plant period | 43.1 | 100 |"
 
 
 def test_a_law_that_does_not_declare_batchable_runs_alone():
