@@ -27,6 +27,7 @@ class LiveClient:
         self.json: list[dict] = []
         self.server_info: dict = {}
         self.connected = threading.Event()
+        self.closed_by_server = False
         self._loop = asyncio.new_event_loop()
         self._stop: asyncio.Event | None = None
         self._out: asyncio.Queue | None = None
@@ -49,6 +50,7 @@ class LiveClient:
                 await asyncio.sleep(0.2)
 
     async def _main(self) -> None:
+        import websockets
         self._stop, self._out = asyncio.Event(), asyncio.Queue()
         async with await self._connect() as ws:
             self.subprotocol = ws.subprotocol
@@ -60,6 +62,9 @@ class LiveClient:
                         frame = await asyncio.wait_for(ws.recv(), 0.2)
                     except TimeoutError:
                         continue
+                    except websockets.exceptions.ConnectionClosed:   # the server went away: the client ends
+                        self.closed_by_server = True
+                        break
                     if isinstance(frame, bytes):
                         if frame[0] == 1:
                             sub, log_ns = struct.unpack_from("<IQ", frame, 1)
