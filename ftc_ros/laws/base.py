@@ -51,11 +51,15 @@ def matvec(m: np.ndarray, x: np.ndarray) -> np.ndarray:
     The same BLAS call per row as ``m @ x`` on one matrix (numpy's matmul loops gemv over the
     stack), so a row of a batched run has the bits of the single run (a test pins it).
     """
+    if x.ndim == 1 and m.ndim == 2:   # one run: the plain product, the same gemv and bits, less overhead
+        return m @ x
     return np.matmul(m, x[..., None])[..., 0]
 
 
 def dot(x: np.ndarray, y: np.ndarray) -> np.ndarray:
     """x . y over the last axis, shape (...,); the bits of ``x @ y`` for one pair of vectors."""
+    if x.ndim == 1 and y.ndim == 1:
+        return x @ y
     return np.matmul(x[..., None, :], y[..., :, None])[..., 0, 0]
 
 

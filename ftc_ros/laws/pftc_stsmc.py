@@ -45,8 +45,7 @@ class PftcStsmc(SynchronousLaw):
         norm_s = norm(st.s)[..., None]   # per run of a batch: shape (..., 1)
         bound = g.a0 + g.a1 * norm(q) + g.a2 * dot(qd, qd) + g.gamma * norm(nominal)
         w = (bound / (1.0 - g.gamma))[..., None]
-        moving = norm_s > 0.0
-        with np.errstate(divide="ignore", invalid="ignore"):
-            tau2 = np.where(moving, st.s * (w / np.where(moving, norm_s, 1.0)), 0.0)
+        moving = norm_s > 0.0   # S = 0: tau2 = 0 (the division is by 1 there, and thrown away)
+        tau2 = np.where(moving, st.s * (w / np.where(moving, norm_s, 1.0)), 0.0)
         self._signals = {"e": st.e, "eps": st.eps, "S": st.s, "tau2": tau2}
         return nominal + tau2
