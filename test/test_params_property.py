@@ -121,7 +121,27 @@ fin = math.isfinite
 def signal_ok(merged, prefix) -> bool:
     form, origin = merged[f"{prefix}.form"], merged[f"{prefix}.time_origin"]
     numbers = [merged[f"{prefix}.{k}"] for k in ("offset", "amplitude", "omega", "phase")]
-    return form in ("constant", "sine") and origin in ("absolute", "onset") and all(fin(x) for x in numbers)
+    ramp_time = merged[f"{prefix}.ramp_time"]
+    return (form in ("constant", "sine", "ramp") and origin in ("absolute", "onset") and all(fin(x) for x in numbers)
+            and fin(ramp_time) and ramp_time > 0)
+
+
+def slot_ok(merged, slot) -> bool:
+    """A fault slot's signals valid and its rho below 1 at its largest (sine: offset + |amplitude|; ramp:
+    offset + max(amplitude, 0); constant: offset)."""
+    form, offset, amplitude = (merged[f"{slot}.rho.{k}"] for k in ("form", "offset", "amplitude"))
+    bound = offset + (abs(amplitude) if form == "sine" else max(amplitude, 0.0) if form == "ramp" else 0.0)
+    return signal_ok(merged, f"{slot}.rho") and signal_ok(merged, f"{slot}.bias") and bound < 1.0
+
+
+def second_fault_ok(merged) -> bool:
+    """fault2: an empty joint only while off; on, a joint of the arm that fault (if on) does not hold."""
+    joint, enabled = merged["fault2.joint"], merged["fault2.enabled"]
+    if joint == "":
+        return not enabled
+    if joint not in JOINTS:
+        return False
+    return not (enabled and merged["fault.enabled"] and merged["fault.joint"] == joint)
 
 
 def plant_allows(name, value, current) -> bool:
@@ -144,12 +164,16 @@ def plant_allows(name, value, current) -> bool:
         "sensor.dropout": lambda: fin(v) and 0 <= v <= 1, "sensor.seed": lambda: v >= 0,
         "uncertainty.viscous": lambda: len(v) in (1, 3) and all(fin(x) for x in v),
     }
+    if name in ("fault2.enabled", "fault2.joint"):
+        return second_fault_ok(merged)
+    second = {"fault2.onset": lambda: fin(v), "fault2.kind": lambda: v in ("actuator", "locked"),
+              "fault2.onset_mode": lambda: v in ("absolute", "relative")}
     if name in simple:
         return simple[name]()
-    assert name.startswith(("fault.rho.", "fault.bias.")), name
-    rho_bound = merged["fault.rho.offset"] + (abs(merged["fault.rho.amplitude"])
-                                              if merged["fault.rho.form"] == "sine" else 0.0)
-    return signal_ok(merged, "fault.rho") and signal_ok(merged, "fault.bias") and rho_bound < 1.0
+    if name in second:
+        return second[name]()
+    assert name.startswith(("fault.rho.", "fault.bias.", "fault2.rho.", "fault2.bias.")), name
+    return slot_ok(merged, name.split(".")[0])
 
 
 RULES = {
