@@ -206,6 +206,11 @@ def test_a_killed_recorder_loses_at_most_a_second_and_reindex_makes_the_bag_whol
     states = graph.watch("/joint_states", JointState)
     graph.start_loop("ftsmc", observers=2, duration=0.0)
     graph.wait_for(lambda: len(states) > 1500, 60, "the recorded loop to run")
+    # the recorder writes each node's parameters into the bag as soon as it has fetched them (the law's
+    # name among them); under load that fetch can take longer than 1500 states: wait for it, as a user
+    # would see it in the log, so that the kill tests what a killed recording keeps
+    graph.wait_for(lambda: "stored the parameters of /controller" in Path(rec.log_path).read_text(), 60,
+                   "the recorder to store /controller's parameters")
     killed_wall = time.time_ns()
     rec.send_signal(signal.SIGKILL)
     rec.wait()
