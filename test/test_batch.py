@@ -116,7 +116,7 @@ def test_a_row_the_controller_refuses_is_its_single_run_too():
 
 def test_what_a_batch_cannot_hold_is_said():
     a, b = _scenarios("ftsmc", ROWS[:1]) + _scenarios("nn_stsmc", ROWS[:1])
-    assert "two laws" in batch_problem([a, b])
+    assert "different law" in batch_problem([a, b])
     c = Scenario.paper("ftsmc", duration=1.0, **{"ftsmc.k1": [1.0, 2.0, 3.0]})
     assert "gains" in batch_problem([a, c])
     d = Scenario.paper("ftsmc", duration=2.0)

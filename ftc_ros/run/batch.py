@@ -40,64 +40,55 @@ from .simulator import SimResult, sample_count, simulate
 #: Runs per batch in studies: past 32 the per-row work (the RK4's ABA calls) dominates and 64 buys
 #: 2-7 % (docs/performance-notes.md, "Batched runs": us per row-period for B = 1 ... 64).
 BATCH_SIZE = 32
-_COMMON = ("duration", "control_period", "integration_step")
+def _alone(s: Scenario) -> str | None:
+    """Why ``s`` runs alone whatever the others are (None: it can share a batch)."""
+    if str(s.params.get("engine", "pinocchio")) == "mujoco":
+        return "the MuJoCo engine (batches run on the compiled step)"
+    if s.events:
+        return "scheduled events (a batch runs one configuration from start to end)"
+    if s.trajectory is None:
+        return "no reference for the robot's joints"
+    try:
+        if not is_batchable(law_class(s.law_name)):
+            return f"{s.law_name} does not declare batchable = True (its step may not work on (B, n) arrays)"
+        gains_for(s.law_name, s.params, s.model.n)
+    except ValueError as exc:
+        return str(exc)
+    return None
+
+
+def _shared(s: Scenario) -> dict:
+    """What the rows of one batch must have in common, by name."""
+    gains = gains_for(s.law_name, s.params, s.model.n)
+    return {"law": s.law_name, "engine": str(s.params.get("engine", "pinocchio")), "robot": s.model.urdf_digest,
+            "duration": s.duration, "control_period": s.control_period, "integration_step": s.integration_step,
+            "max_effort": float(s.params.get("max_effort", 1e6)),
+            "payload_scale (the plants' arms)": float(s.params.get("payload_scale", 1.0)),
+            "gains": tuple((f.name, repr(np.asarray(getattr(gains, f.name)).tolist()))
+                           for f in dataclasses.fields(gains))}
+
+
+def batch_key(scenario: Scenario) -> tuple | None:
+    """What a scenario shares with the others of its batch (scenarios with equal keys can be one
+    batch); None: it runs alone (:func:`batch_problem` says why)."""
+    return None if _alone(scenario) else tuple(_shared(scenario).values())
 
 
 def batch_problem(scenarios: Sequence[Scenario]) -> str | None:
     """Why ``scenarios`` cannot run as one batch (None: they can)."""
     if not scenarios:
         return "no scenarios"
-    first = scenarios[0]
-    if not is_batchable(law_class(first.law_name)):
-        return f"{first.law_name} does not declare batchable = True (its step may not work on (B, n) arrays)"
     for s in scenarios:
-        if s.law_name != first.law_name:
-            return f"two laws ({first.law_name}, {s.law_name})"
-        if s.model.urdf_digest != first.model.urdf_digest:
-            return "two robots"
-        if any(getattr(s, k) != getattr(first, k) for k in _COMMON):
-            return "different duration, control period or integration step"
-        if str(s.params.get("engine", "pinocchio")) == "mujoco":
-            return "the MuJoCo engine (batches run on the compiled step)"
-        if str(s.params.get("engine", "pinocchio")) != str(first.params.get("engine", "pinocchio")):
-            return "two engines"
-        if s.events:
-            return "scheduled events (a batch runs one configuration from start to end)"
-        if s.trajectory is None:
-            return "no reference for the robot's joints"
-        if float(s.params.get("max_effort", 1e6)) != float(first.params.get("max_effort", 1e6)):
-            return "different max_effort"
-        if float(s.params.get("payload_scale", 1.0)) != float(first.params.get("payload_scale", 1.0)):
-            return "different payload_scale (the plants' arms differ)"
-    gains = [gains_for(first.law_name, s.params, first.model.n) for s in scenarios]
-    if any(not _same_gains(gains[0], g) for g in gains[1:]):
-        return f"different gains of {first.law_name}"
+        reason = _alone(s)
+        if reason:
+            return reason
+    first = _shared(scenarios[0])
+    for s in scenarios[1:]:
+        other = _shared(s)
+        differ = [name for name in first if first[name] != other[name]]
+        if differ:
+            return f"different {', '.join(differ)}"
     return None
-
-
-def _same_gains(a, b) -> bool:
-    return all(np.array_equal(np.asarray(getattr(a, f.name)), np.asarray(getattr(b, f.name)))
-               if not isinstance(getattr(a, f.name), str) else getattr(a, f.name) == getattr(b, f.name)
-               for f in dataclasses.fields(a))
-
-
-def batch_key(scenario: Scenario) -> tuple | None:
-    """What a scenario shares with the others of its batch (scenarios with equal keys can be one
-    batch, :func:`batch_problem`); None: it runs alone (MuJoCo, events, no reference, gains that do
-    not build)."""
-    s = scenario
-    engine = str(s.params.get("engine", "pinocchio"))
-    if engine == "mujoco" or s.events or s.trajectory is None:
-        return None
-    try:
-        if not is_batchable(law_class(s.law_name)):
-            return None
-        gains = gains_for(s.law_name, s.params, s.model.n)
-    except ValueError:
-        return None
-    values = tuple((f.name, repr(np.asarray(getattr(gains, f.name)).tolist())) for f in dataclasses.fields(gains))
-    return (s.law_name, engine, s.model.urdf_digest, s.duration, s.control_period, s.integration_step,
-            float(s.params.get("max_effort", 1e6)), float(s.params.get("payload_scale", 1.0)), values)
 
 
 def groups(keys: Sequence, size: int = BATCH_SIZE) -> list[list[int]]:
