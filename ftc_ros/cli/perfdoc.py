@@ -150,7 +150,8 @@ def _head() -> str:
 def write_doc(out: Path, against: str | None, duration: float, repeat: int, realtime: float) -> Path:
     """Run everything and write the page; returns its path."""
     from .bench_ros import run_ros_bench
-    command = " ".join(["ftc-ros", *sys.argv[1:]]) if sys.argv and "bench" in sys.argv else "ftc-ros bench doc"
+    command = "ftc-ros bench doc" + (f" --against {against}" if against else "") + (
+        f" --out {out}" if str(out) != "docs/performance.md" else "")
     started = datetime.now(UTC)
     head = _head()
     lines = ["# Performance", "",

@@ -72,6 +72,32 @@ def plant_period_parts_us(repeat: int) -> dict[str, float] | None:
             "pinocchio.aba from Python, per call": _per_call_us(lambda: pin.aba(model, data, q, qd, tau), repeat)}
 
 
+def batched_rk4_us(repeat: int, rows: int = 32, robots: tuple = (None, "panda")) -> dict[str, float]:
+    """The compiled RK4 of one control period alone (``advance_batch``: no fault table, no law), per row
+    of a batch of ``rows``, on each engine's stage evaluation, for the Table 1 arm and the Panda."""
+    from ..arm.model import RobotModel
+    from ..arm.resources import default_urdf, robot_urdf
+    from ..native import NativeIntegrator
+    out = {}
+    for robot in robots:
+        model = RobotModel(robot_urdf(robot) if robot else default_urdf())
+        native = NativeIntegrator.create(model.model)
+        if native is None:
+            return out
+        rng = np.random.default_rng(0)
+        n = model.n
+        x0 = np.ascontiguousarray(rng.normal(0.0, 0.3, (rows, 2 * n)))
+        loads = np.ascontiguousarray(rng.normal(0.0, 5.0, (rows, 21, n)))
+        coulomb, viscous = np.full((rows, n), 0.2), np.full((rows, n), 0.1)
+        for engine in ("pinocchio", "serial"):
+            if not native.use_serial(engine == "serial"):
+                continue
+            args = (x0.copy(), loads, coulomb, viscous, 1e-4, 10)   # the state advances in place, period after period
+            out[f"{robot or 'Table 1 arm'}, `{engine}`"] = _per_call_us(
+                lambda step=native.advance_batch, a=args: step(*a), repeat) / rows
+    return out
+
+
 def batch_rows(duration: float, size: int = 32, engines: tuple[str, ...] = ("pinocchio", "serial")) -> list[str]:
     """Cost per run of a batch of ``size`` draws (the paper's fault at drawn onsets, as a study's) against
     a single ``simulate`` of the same scenario, per paper law and engine, measured side by side; the
@@ -130,6 +156,8 @@ def run_core_bench(duration: float = 20.0, repeat: int = 2000, batch_duration: f
         rows.append(f"| plant period (1 ms = {plant.substeps} RK4 steps), `{backend}` integrator | {us:.1f} |")
     for part, us in (plant_period_parts_us(repeat // 4) or {}).items():
         rows.append(f"| of the compiled period: {part} | {us:.2f} |")
+    for which, us in batched_rk4_us(max(1, repeat // 40)).items():
+        rows.append(f"| the compiled RK4 alone, per row of a batch of 32: {which} | {us:.1f} |")
     for name in LAWS:
         law = make_law(name, sc.model, sc.params, sc.control_period)
         us = _per_call_us(lambda law=law: law.step(6.0, q, qd, ref), repeat)
