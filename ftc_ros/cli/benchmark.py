@@ -44,8 +44,8 @@ def register(sub) -> None:
                                    "leaderboard.md, benchmark.json, runs.csv (every run; a rerun resumes from it) "
                                    "and plots in --out.")
     p.add_argument("--suite", metavar="DIR", help="a directory of scenario files (default: the packaged suite-v2)")
-    p.add_argument("--laws", nargs="+", help="laws to rank (default all registered: the paper's four and the "
-                                             "baselines)")
+    p.add_argument("--laws", nargs="+", help="laws to rank (default all registered: the paper's four, the "
+                                             "baselines and the variants)")
     p.add_argument("--draws", type=integer(1, 100000), default=10, metavar="N", help="draws per scenario and law "
                                                                                     "(default 10)")
     p.add_argument("--duration", type=real(hi=1e5), help="seconds of sim time per run (default: each scenario's)")

@@ -96,7 +96,7 @@ def register(sub) -> None:
     p = sub.add_parser("tune", help="search a law's gains with Optuna (MSE over one or many scenarios)",
                        description="Search a law's gains with Optuna: objective = the mean over the scenarios of "
                                    "the sum of Table 2's MSE, penalised beyond the URDF effort limits, a divergence "
-                                   "costing 1e3; hopeless trials pruned on the partial mean. The study lives in an "
+                                   "costing 1e3; a trial's scenarios run as one batch. The study lives in an "
                                    "Optuna storage and resumes when rerun; the best gains come out as a complete "
                                    "ROS 2 parameter file for simulate, experiment and the nodes.")
     p.add_argument("--law", required=True, choices=list(LAWS), help="the law whose gains are tuned")

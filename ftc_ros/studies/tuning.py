@@ -8,8 +8,9 @@ keeps its default's proportions between joints and is scaled by a log-uniform fa
 
 Objective: the mean over the scenarios of the sum over joints of Table 2's MSE, times a penalty
 1 + 10 x (how far the commanded torque exceeds the URDF effort limit, relative); a scenario that
-diverges (the safety brake) costs ``DIVERGED``. After each scenario the running mean is reported,
-so Optuna's median pruner stops a hopeless trial early. The study lives in an Optuna storage
+diverges (the safety brake) costs ``DIVERGED``. A trial's scenarios run as one batch
+(:func:`ftc_ros.run.batch.simulate_many`), so a trial is not stopped part-way (no pruner: the
+whole set costs about what two or three single runs did). The study lives in an Optuna storage
 (SQLite file by default, any URL, e.g. PostgreSQL, shared by several processes and machines);
 rerunning resumes it.
 """
@@ -131,8 +132,8 @@ def _cost(result) -> tuple[float, dict]:
 
 def objective_factory(law: str, base: dict[str, Any], space, scenario_set: list[dict[str, Any]]):
     """Optuna's objective: a trial's gains -> the mean over the scenarios of Table 2's MSE summed over joints,
-    plus the effort penalty; a divergence costs DIVERGED. The scenarios of a trial run as one batch; the
-    partial means are reported scenario by scenario as before (Optuna's record of the trial)."""
+    plus the effort penalty; a divergence costs DIVERGED. The scenarios of a trial run as one batch; what
+    each measured is a user attribute of the trial."""
     import optuna
 
     def objective(trial) -> float:
@@ -142,12 +143,9 @@ def objective_factory(law: str, base: dict[str, Any], space, scenario_set: list[
         except ValueError as exc:   # gains the law refuses (a rule the space did not know): infeasible
             trial.set_user_attr("refused", str(exc))
             raise optuna.TrialPruned(f"refused: {exc}") from None
-        total = 0.0
-        for i, (value, info) in enumerate(measured):
-            total += value
+        for i, (_, info) in enumerate(measured):
             trial.set_user_attr(f"scenario{i}", info)
-            trial.report(total / (i + 1), step=i)
-        return total / len(scenario_set)
+        return sum(value for value, _ in measured) / len(scenario_set)
     return objective
 
 
@@ -156,7 +154,6 @@ def open_study(name: str, storage: str):
     import optuna
     try:
         return optuna.create_study(study_name=name, storage=storage, direction="minimize", load_if_exists=True,
-                                   pruner=optuna.pruners.MedianPruner(n_startup_trials=5, n_warmup_steps=0),
                                    sampler=optuna.samplers.TPESampler(seed=None))
     except Exception as exc:  # noqa: BLE001 - sqlalchemy and the drivers raise their own types
         raise ValueError(f"cannot open the Optuna storage {storage!r}: {type(exc).__name__}: "
