@@ -44,3 +44,39 @@ def test_trajectory_decoder_matches_rclpy():
     assert np.array_equal(view.positions, values[:, 0]) and np.array_equal(view.accelerations, values[:, 2])
     with pytest.raises(CdrError):
         parse_joint_trajectory(serialize_message(msg)[:150])
+
+
+@pytest.mark.parametrize("n,frame", [(3, ""), (1, "base_link"), (7, "/controller#4242"), (0, "")])
+@pytest.mark.parametrize("sizes", [(1, 1, 1), (1, 1, 0), (0, 0, 1), (1, 0, 0)])
+def test_encoder_is_read_back_by_rclpy_and_by_our_decoder(n, frame, sizes):
+    from rclpy.serialization import deserialize_message
+
+    from ftc_ros.wire.cdr import JointStateEncoder
+    names = [f"j{'x' * i}" for i in range(n)]   # every name length mod 4: the padding between them
+    arrays = [RNG.normal(size=n * k).tolist() for k in sizes]
+    stamp = 7_999_999_999
+    data = JointStateEncoder(names, frame).encode(stamp, *arrays)
+    back = deserialize_message(data, JointState)
+    assert (back.header.stamp.sec, back.header.stamp.nanosec, back.header.frame_id) == (7, 999_999_999, frame)
+    assert list(back.name) == names
+    assert [list(back.position), list(back.velocity), list(back.effort)] == arrays
+    view = parse_joint_state(data)
+    assert (view.stamp_ns, view.frame_id, view.name) == (stamp, frame, names)
+    assert [view.position.tolist(), view.velocity.tolist(), view.effort.tolist()] == arrays
+
+
+def test_decoder_keeps_senders_apart():
+    """The decoder caches a sender's frame_id and names by their bytes: two senders interleaved, and one
+    whose names change but not their lengths, are each decoded as sent."""
+    def serialized(names, frame, value):
+        msg = JointState(name=names, position=[value] * len(names))
+        msg.header.frame_id = frame
+        return serialize_message(msg)
+    a, b, c = serialized(["a1", "a2"], "/x#1", 1.0), serialized(["b1", "b2"], "/y#2", 2.0), \
+        serialized(["a1", "a3"], "/x#1", 3.0)
+    for data, names, frame, value in [(a, ["a1", "a2"], "/x#1", 1.0), (b, ["b1", "b2"], "/y#2", 2.0),
+                                      (a, ["a1", "a2"], "/x#1", 1.0), (c, ["a1", "a3"], "/x#1", 3.0)]:
+        view = parse_joint_state(data)
+        assert (view.name, view.frame_id, view.position.tolist()) == (names, frame, [value, value])
+    with pytest.raises(CdrError):
+        parse_joint_state(a[:20])   # cut inside the names

@@ -30,7 +30,8 @@ from ..params.rules import check
 from ..params.schema import CONTROLLER_READ_ONLY, CONTROLLER_RULES, check_controller, controller_defaults, node_params
 from ..run.controller_run import ControllerRun
 from ..run.scenario import events_from_params
-from ..wire.cdr import CdrError, JointStateView, parse_joint_state, parse_joint_trajectory
+from ..run.timeline import Timeline
+from ..wire.cdr import CdrError, JointStateEncoder, JointStateView, parse_joint_state, parse_joint_trajectory
 from ..wire.messages import CommandInterface, missing_joints, order_by_name
 from ..wire.topics import SIGNAL_TOPICS
 from .common import (
@@ -84,8 +85,8 @@ class ControllerNode(Node):
         # diagnostics as diagnostic_updater publishes them: on a change, and at 1 Hz of wall time
         self.create_timer(1.0, self.publish_diagnosis, clock=Clock(clock_type=ClockType.STEADY_TIME))
         # header.frame_id names this sender: the plant follows one controller when several publish
-        self.cmd_msg = JointState(name=self.names)
-        self.cmd_msg.header.frame_id = f"{self.get_fully_qualified_name()}#{os.getpid()}"
+        self.encoder = JointStateEncoder(self.names, f"{self.get_fully_qualified_name()}#{os.getpid()}")
+        self.timeline = Timeline("controller")   # FTC_ROS_TIMELINE: where a lockstep step goes
         self.signal_pubs = {topic: self.create_publisher(JointState, f"/controller/{topic}", STATE_QOS)
                             for topic in SIGNAL_TOPICS.values()}   # all up front: a recorder sees them at once
         self.signal_msgs: dict[str, JointState] = {}
@@ -138,8 +139,11 @@ class ControllerNode(Node):
     def on_state_bytes(self, data: bytes) -> None:
         """A /joint_states message as raw CDR (decoded without rclpy's message objects); a malformed one is said
         and ignored."""
+        self.timeline.mark("c_in")
         try:
-            self.on_state(parse_joint_state(data))
+            msg = parse_joint_state(data)
+            self.timeline.mark("c_decoded")
+            self.on_state(msg)
         except CdrError as exc:
             self.warn_throttled(f"ignored /joint_states: {exc}")
 
@@ -152,9 +156,10 @@ class ControllerNode(Node):
             return
         q = order_by_name(msg.name, msg.position, self.names)
         qd = order_by_name(msg.name, msg.velocity, self.names)
-        if q is None or qd is None or not (np.all(np.isfinite(q)) and np.all(np.isfinite(qd))):
+        if q is None or qd is None or not (np.isfinite(q).all() and np.isfinite(qd).all()):
             self.refuse_state(msg)
             return
+        self.timeline.mark("c_checked")
         ref = self.run.reference.at(stamp)   # looked up once: the run takes it as given
         if ref is None:
             self.pending = msg
@@ -162,6 +167,7 @@ class ControllerNode(Node):
             return
         self.events.play(stamp)   # the period's scheduled changes, before its command
         out = self.run.update(stamp, q, qd, ref)
+        self.timeline.mark("c_law")
         if out.refused:
             self.get_logger().error(out.refused, throttle_duration_sec=2.0)
             return
@@ -175,6 +181,7 @@ class ControllerNode(Node):
             self.publish_diagnosis()
         if out.signals_due:
             self.publish_law_signals(to_stamp(stamp))
+        self.timeline.mark("c_out")
 
     def refuse_state(self, msg: JointStateView) -> None:
         """A state the controller cannot use: no command for it; counted, said on
@@ -220,9 +227,10 @@ class ControllerNode(Node):
             self.array_msg.data = self.iface.array(tau)
             self.pub_cmd.publish(self.array_msg)
             return
-        self.cmd_msg.header.stamp = to_stamp(stamp)
-        self.cmd_msg.effort = tau.tolist()
-        self.pub_cmd.publish(self.cmd_msg)
+        data = self.encoder.encode(stamp, effort=tau.tolist())   # CDR bytes: no message object
+        self.timeline.mark("c_pub0")
+        self.pub_cmd.publish(data)
+        self.timeline.mark("c_pub1")
 
     def publish_law_signals(self, stamp) -> None:
         """The law's internal signals on /controller/<topic>, stamped with the state's stamp (names
@@ -239,6 +247,10 @@ class ControllerNode(Node):
             msg.header.stamp = stamp
             msg.position = np.ravel(value).tolist()
             self.signal_pubs[topic].publish(msg)
+
+    def close(self) -> None:
+        """At the end: the timeline, when asked for (``FTC_ROS_TIMELINE``)."""
+        self.timeline.save()
 
     # ----- parameters ---------------------------------------------------------------------------
     def on_set_parameters(self, params):

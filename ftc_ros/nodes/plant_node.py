@@ -29,8 +29,9 @@ from ..params.schema import PLANT_READ_ONLY, PLANT_RULES, check_plant, node_para
 from ..run.machine import measure_ceiling
 from ..run.plant_run import LockstepGate, Phase, PlantRun
 from ..run.scenario import Scenario, plant_change
+from ..run.timeline import Timeline
 from ..wire import jsonio
-from ..wire.cdr import CdrError, parse_joint_state
+from ..wire.cdr import CdrError, JointStateEncoder, parse_joint_state
 from ..wire.messages import CommandError, CommandInterface, command_from, command_from_array
 from ..wire.timebase import seconds_to_ns
 from ..wire.topics import RECORDER_PROGRESS
@@ -109,7 +110,8 @@ class PlantNode(Node):
         self.command_publishers: list[str] = []
         self.publishers_seen: dict[str, list[str]] = {}
 
-        self.clock_msg, self.state_msg = ClockMsg(), JointState(name=self.names)
+        self.clock_msg, self.encoder = ClockMsg(), JointStateEncoder(self.names)   # states go out as CDR bytes
+        self.timeline = Timeline("plant")   # FTC_ROS_TIMELINE: where a lockstep step goes
         self.pub_clock = self.create_publisher(ClockMsg, "/clock", STATE_QOS)
         self.pub_state = self.create_publisher(JointState, "/joint_states", STATE_QOS)
         self.pub_true = self.create_publisher(JointState, "/plant/true_joint_states", STATE_QOS)
@@ -204,25 +206,22 @@ class PlantNode(Node):
         (``events``) act first: the encoders measure this state with them."""
         ns = self.plant.time_ns
         self.events.play(ns)
-        stamp = to_stamp(ns)
-        msg = self.state_msg
-        msg.header.stamp = stamp
-        msg.effort = self.run.delivered().tolist()
-        if self.sensor is None:
-            msg.position, msg.velocity = self.plant.q.tolist(), self.plant.qd.tolist()
-            self.pub_state.publish(msg)          # the state first: it is on the controller's critical path
+        effort, encode = self.run.delivered().tolist(), self.encoder.encode
+        if self.sensor is None:   # the state first: it is on the controller's critical path
+            data = encode(ns, self.plant.q.tolist(), self.plant.qd.tolist(), effort)
+            self.timeline.mark("p_pub0")
+            self.pub_state.publish(data)
+            self.timeline.mark("p_pub1")
         else:   # the encoders' view to the controller, the truth beside it (a re-send measures nothing new)
             if self.measured.k != self.plant.k:
                 self.measured = Measured(self.plant.k, *self.sensor.measure(self.plant.k, self.plant.time, self.plant.q,
                                                                      self.plant.qd))
-            msg.position, msg.velocity = self.measured.q.tolist(), self.measured.qd.tolist()
-            self.pub_state.publish(msg)
-            msg.position, msg.velocity = self.plant.q.tolist(), self.plant.qd.tolist()
-            self.pub_true.publish(msg)
+            self.pub_state.publish(encode(ns, self.measured.q.tolist(), self.measured.qd.tolist(), effort))
+            self.pub_true.publish(encode(ns, self.plant.q.tolist(), self.plant.qd.tolist(), effort))
         self.run.note_sent(ns)
         self.published += 1
         if with_clock or self.plant.k % self.clock_every == 0 or self.run.done:
-            self.clock_msg.clock = stamp
+            self.clock_msg.clock = to_stamp(ns)
             self.pub_clock.publish(self.clock_msg)
             self.description.publish_tf(self.plant.q, ns)   # /tf at the clock's rate, off the critical path
         self.maybe_publish_status()
@@ -342,10 +341,13 @@ class PlantNode(Node):
     def on_command(self, data: bytes) -> None:
         """A /joint_commands message: decoded and checked (``command_from``: names, finite efforts), then
         offered to the run, whose rules (stamps, sources) decide whether it steps the plant."""
+        mark = self.timeline.mark
+        mark("p_in")
         if self.run.done:
             return
         try:
             msg = parse_joint_state(data)
+            mark("p_decoded")
             cmd = command_from(msg.stamp_ns, msg.name, msg.effort, self.names, msg.frame_id)
         except (CdrError, CommandError) as exc:
             self.run.refuse()
@@ -353,8 +355,11 @@ class PlantNode(Node):
             return
         if self.mode == "lockstep" and not self.published_first:
             return
+        mark("p_checked")
         if self.run.offer(cmd):
+            mark("p_stepped")
             self.after_step()
+            mark("p_out")
 
     def on_command_array(self, msg: Float64MultiArray) -> None:
         """A ros2_control command (``Float64MultiArray`` in the order of ``joints``): checked
@@ -531,7 +536,9 @@ class PlantNode(Node):
         return accept()
 
     def close(self) -> None:
-        """Write the final summary; give reliable publishers a moment to deliver the last samples."""
+        """Write the final summary (and the timeline, when asked for); give reliable publishers a moment to
+        deliver the last samples."""
+        self.timeline.save()
         self.write_summary()
         time.sleep(0.2)
 

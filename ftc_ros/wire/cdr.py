@@ -77,16 +77,115 @@ class _Cursor:
         return arr
 
 
+# JointState's decoder and encoder work on absolute offsets into the payload (body = offset 4 on);
+# index 1 of each pair is little endian (the encapsulation's flag bit).
+_U32 = (struct.Struct(">I"), struct.Struct("<I"))
+_TIME = (struct.Struct(">iI"), struct.Struct("<iI"))
+_F8 = (np.dtype(">f8"), np.dtype("<f8"))
+_BODY = 4
+_NAMES_CACHE: dict[bytes, tuple[str, tuple[str, ...]]] = {}
+
+
+def _pad(off: int, n: int) -> int:
+    """Offset ``off`` (into the payload) aligned to ``n`` relative to the body."""
+    return off + (-(off - _BODY)) % n
+
+
+def _strings_end(data: bytes, u32: struct.Struct) -> int:
+    """The offset after JointState's header.frame_id and name[] (the block a sender never changes)."""
+    (n,) = u32.unpack_from(data, 12)
+    off = _pad(16 + n, 4)
+    (count,) = u32.unpack_from(data, off)
+    off += 4
+    for _ in range(count):
+        off = _pad(off, 4)
+        (n,) = u32.unpack_from(data, off)
+        off += 4 + n
+    return off
+
+
+def _decode_strings(data: bytes, end: int) -> tuple[str, tuple[str, ...]]:
+    """frame_id and the names (payload offsets 12 to ``end``), cached by their bytes."""
+    c = _Cursor(data)
+    c.off = 8   # the body's offset after the stamp
+    frame_id, names = c.string(), tuple(c.strings())
+    if len(_NAMES_CACHE) > 64:
+        _NAMES_CACHE.clear()
+    _NAMES_CACHE[data[12:end]] = frame_id, names
+    return frame_id, names
+
+
 def parse_joint_state(data: bytes) -> JointStateView:
-    """Decode a serialized sensor_msgs/JointState."""
+    """Decode a serialized sensor_msgs/JointState. A sender's frame_id and names are the same bytes in
+    every message: they are decoded once and looked up by those bytes after (the 1 kHz loop's share)."""
     try:
-        c = _Cursor(data)
-        stamp, frame_id = c.time(), c.string()
-        names = c.strings()
-        position, velocity, effort = c.doubles(), c.doubles(), c.doubles()
+        if len(data) < 16 or data[0] != 0:
+            raise CdrError("not a CDR payload")
+        little = data[1] & 1
+        u32 = _U32[little]
+        sec, nanosec = _TIME[little].unpack_from(data, _BODY)
+        off = _strings_end(data, u32)
+        frame_id, names = _NAMES_CACHE.get(data[12:off]) or _decode_strings(data, off)
+        arrays = []
+        for _ in range(3):
+            off = _pad(off, 4)
+            (n,) = u32.unpack_from(data, off)
+            off = _pad(off + 4, 8) if n else off + 4
+            arrays.append(np.frombuffer(data, dtype=_F8[little], count=n, offset=off))
+            off += 8 * n
     except (struct.error, ValueError, UnicodeDecodeError) as exc:
         raise CdrError(f"malformed JointState: {exc}") from None
-    return JointStateView(stamp, frame_id, names, position, velocity, effort)
+    return JointStateView(stamp_to_ns(sec, nanosec), frame_id, list(names), *arrays)
+
+
+class JointStateEncoder:
+    """sensor_msgs/JointState to CDR (little endian) for one sender's fixed frame_id and names: the
+    bytes of those are built once, a message is its stamp and its arrays packed after them (the
+    same bytes as rclpy's serializer, which the tests check; rclpy's message objects check every
+    element of every array in Python on assignment, which the 1 kHz loop cannot spare)."""
+
+    def __init__(self, names: list[str], frame_id: str = ""):
+        self.names = list(names)
+        block = bytearray()
+
+        def string(text: str) -> None:
+            raw = text.encode() + b"\0"
+            block.extend(b"\0" * ((-(len(block) + 8)) % 4))
+            block.extend(_U32[1].pack(len(raw)) + raw)
+        string(frame_id)
+        block.extend(b"\0" * ((-(len(block) + 8)) % 4))
+        block.extend(_U32[1].pack(len(self.names)))
+        for name in self.names:
+            string(name)
+        self.prefix = b"\0\1\0\0"
+        self.block = bytes(block)
+        self._layouts: dict[tuple[int, int, int], tuple[struct.Struct, int]] = {}
+
+    def _layout(self, sizes: tuple[int, int, int]) -> struct.Struct:
+        """The packing of stamp and three arrays of these lengths (alignment padding included)."""
+        layout = self._layouts.get(sizes)
+        if layout is None:
+            fmt, off = "<iI", 12 + len(self.block)
+            fmt += f"{len(self.block)}s"
+            for n in sizes:
+                pad = (-(off - _BODY)) % 4
+                fmt, off = fmt + "x" * pad + "I", off + pad + 4
+                if n:
+                    pad = (-(off - _BODY)) % 8
+                    fmt, off = fmt + "x" * pad + f"{n}d", off + pad + 8 * n
+            layout = self._layouts[sizes] = struct.Struct(fmt)
+        return layout
+
+    def encode(self, stamp_ns: int, position=(), velocity=(), effort=()) -> bytes:
+        """The CDR of the message stamped ``stamp_ns`` (ns) with these arrays (sequences of floats)."""
+        position, velocity, effort = list(position), list(velocity), list(effort)
+        sizes = (len(position), len(velocity), len(effort))
+        sec, nanosec = divmod(int(stamp_ns), 1_000_000_000)
+        values = [sec, nanosec, self.block]
+        for seq in (position, velocity, effort):
+            values.append(len(seq))
+            values.extend(seq)
+        return self.prefix + self._layout(sizes).pack(*values)
 
 
 @dataclass

@@ -62,7 +62,7 @@ def order_by_name(names: Sequence[str], values, expected: Sequence[str]) -> np.n
     with ``names`` (:func:`missing_joints` says which)."""
     if len(values) != len(names):
         return None
-    if len(names) == len(expected) and list(names) == list(expected):
+    if names == expected or (len(names) == len(expected) and list(names) == list(expected)):
         return np.asarray(values, dtype=float)
     index = _index(tuple(names))
     try:
@@ -112,7 +112,7 @@ def command_from_array(data, joints: Sequence[str], expected: Sequence[str]) -> 
     if len(data) != len(joints):
         raise CommandError(f"{len(data)} values; expected one for each of {list(joints)}")
     tau = order_by_name(joints, data, expected)
-    if tau is None or not np.all(np.isfinite(tau)):
+    if tau is None or not np.isfinite(tau).all():
         raise CommandError(f"non-finite effort {list(data)}")
     return Command(None, tau, "")
 
@@ -123,7 +123,7 @@ def command_from(stamp: int, names: Sequence[str], effort, expected: Sequence[st
     if tau is None:
         raise CommandError(f"names {list(names)} with {len(effort)} efforts; "
                            f"expected one effort for each of {list(expected)}")
-    if not np.all(np.isfinite(tau)):
+    if not np.isfinite(tau).all():
         raise CommandError(f"non-finite effort {tau.tolist()}")
     if stamp < 0:
         raise CommandError(f"negative stamp {stamp} ns")
