@@ -31,6 +31,7 @@ from ..laws import PAPER_LAWS
 from ..run.machine import MachineCeiling, machine_availability
 from ..run.scenario import Scenario
 from ..run.simulator import simulate
+from ..run.timeline import ENV, load, step_breakdown
 from ..wire.live_client import LiveClient
 from ..wire.timebase import ns_to_seconds
 from .graph import DomainLease, GraphRunner, graph_env, requested_domain, start_node, stop
@@ -38,12 +39,14 @@ from .graph import DomainLease, GraphRunner, graph_env, requested_domain, start_
 TICKS = os.sysconf("SC_CLK_TCK")
 
 
-def echo_rate(domain: int, count: int = 3000, extra_env: dict | None = None) -> float:
+def echo_rate(domain: int, count: int = 3000, extra_env: dict | None = None, raw: bool = False) -> float:
+    """Round trips/s of the bare echo (``ftc_ros.nodes.echo``; ``raw``: the nodes' own way)."""
     env = graph_env(domain, extra_env)
-    server = subprocess.Popen([sys.executable, "-m", "ftc_ros.nodes.echo", "server"], env=env,
+    path = ["raw"] if raw else []
+    server = subprocess.Popen([sys.executable, "-m", "ftc_ros.nodes.echo", "server", *path], env=env,
                               stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
     try:
-        out = subprocess.run([sys.executable, "-m", "ftc_ros.nodes.echo", "client", str(count)], env=env,
+        out = subprocess.run([sys.executable, "-m", "ftc_ros.nodes.echo", "client", str(count), *path], env=env,
                              capture_output=True, text=True, timeout=120, check=True)
         return float(out.stdout.strip().splitlines()[-1])
     finally:
@@ -103,8 +106,9 @@ def run_loop(domain: int, out: Path, law: str = "nn_stsmc", duration: float = 4.
             client.close()
     summary["cpu"] = cpu
     if first and (summary.get("steps") or 0) > first["steps"]:   # start-up (imports, discovery) left out
-        summary["cpu_us_per_period"] = 1e6 * sum(cpu[k] - first.get(k, 0.0) for k in cpu) / (
-            summary["steps"] - first["steps"])
+        steps = summary["steps_after_first"] = summary["steps"] - first["steps"]
+        summary["cpu_first"] = {k: v for k, v in first.items() if k != "steps"}
+        summary["cpu_us_per_period"] = 1e6 * sum(cpu[k] - first.get(k, 0.0) for k in cpu) / steps
     if live:
         summary["live_messages"] = sum(len(v) for v in client.messages.values())
     if record:
@@ -115,11 +119,12 @@ def run_loop(domain: int, out: Path, law: str = "nn_stsmc", duration: float = 4.
 
 
 def cpu_row(label: str, r: dict) -> str:
-    """A run's CPU per process (% of one core over the run) and the whole graph's CPU per control period
-    (us, summed over its processes from the plant's first step on: what a period costs the machine,
-    whatever the rate)."""
-    wall = r["wall_s"] or 1.0
-    parts = ", ".join(f"{name} {100 * s / wall:.0f} %" for name, s in sorted(r["cpu"].items()))
+    """A run's CPU per process (% of one core from the plant's first step to its end: start-up, imports
+    and discovery left out) and the whole graph's CPU per control period (us, summed over its
+    processes over the same stretch: what a period costs the machine, whatever the rate)."""
+    first, steps = r.get("cpu_first") or {}, r.get("steps_after_first")
+    wall = (r["wall_s"] or 1.0) * (steps / r["steps"] if steps and r["steps"] else 1.0)
+    parts = ", ".join(f"{name} {100 * (s - first.get(name, 0.0)) / wall:.0f} %" for name, s in sorted(r["cpu"].items()))
     per_period = r.get("cpu_us_per_period")
     return f"| {label} | {parts} | {'n/a' if per_period is None else f'{per_period:,.0f}'} |"
 
@@ -211,18 +216,12 @@ def _ros_bench(tmp: Path, domain: int, duration: float, realtime_s: float, plot:
     rows += [f"Machine: a busy thread that never sleeps found {100 * avail['late_fraction']:.1f} % of 1 ms periods "
              f"taken from it in 5 s (max gap {avail['max_gap_ms']:.0f} ms, {avail['gaps_over_5ms']} gaps over "
              "5 ms): the ceiling of any 1 kHz loop on this machine.", ""]
-    rows += ["| measurement | steps (round trips) / s | ratio to round trip |", "| --- | --- | --- |"]
-    rt = echo_rate(domain)
+    pair_rows, rt = lockstep_pairs(domain, tmp, duration, cpu_rows)
     ceiling = MachineCeiling(1e-3, avail["late_fraction"], avail["max_gap_ms"], 1e3 / rt, None,
                              "a bare round trip between processes (mean)")
     rows[1:1] = ["", f"Feasibility (run/machine.py's rule): {ceiling.line()}."]
-    rows.append(f"| bare rclpy round trip (JointState ping-pong, 2 processes) | {rt:,.0f} | 1.00 |")
-    for i, law in enumerate(("ftsmc", "nn_stsmc")):
-        r = run_loop(domain, tmp / f"lock{i}", law, duration)
-        rows.append(f"| lockstep, `{law}` (3 processes) | {r['steps_per_s']:,.0f} | {r['steps_per_s'] / rt:.2f} |")
-        cpu_rows.append(cpu_row(f"lockstep `{law}`, {r['steps_per_s']:,.0f} steps/s", r))
-    rt2 = echo_rate(domain)
-    rows.append(f"| bare rclpy round trip again (drift check) | {rt2:,.0f} | {rt2 / rt:.2f} |")
+    rows += pair_rows
+    rows += step_rows(domain, tmp, duration)
     rows += ["", "| recorder (`nn_stsmc` lockstep), alternating pairs | without [steps/s] | with [steps/s] | "
              "slowdown | recorded msg/s |", "| --- | --- | --- | --- | --- |"]
     for i in range(3):
@@ -268,6 +267,55 @@ def _ros_bench(tmp: Path, domain: int, duration: float, realtime_s: float, plot:
         plot_realtime(figures, avail, plot)
         rows += ["", f"![realtime]({plot.name})"]
     return "\n".join(rows)
+
+
+def lockstep_pairs(domain: int, tmp: Path, duration: float, cpu_rows: list[str], pairs: int = 3,
+                   laws: tuple[str, ...] = ("ftsmc", "nn_stsmc")) -> tuple[list[str], float]:
+    """Lockstep with the recorder in its gate against the bare round trip, in ``pairs`` rounds of
+    (round trip, the nodes' own round trip, each law's lockstep run): each ratio from neighbours in
+    time, and their spread (the round trip alone moves by more than the gap from one minute to the
+    next). Returns the rows and the first round trip (round trips / s)."""
+    head = " | ".join(f"lockstep `{law}` + recorder [steps/s] | ratio" for law in laws)
+    rows = [f"| round | bare round trip [/s] | the nodes' round trip [/s] | {head} |",
+            "| --- | --- | --- |" + " --- | --- |" * len(laws)]
+    ratios: dict[str, list[float]] = {law: [] for law in laws}
+    fast: dict[str, list[float]] = {law: [] for law in laws}
+    first = None
+    for i in range(pairs):
+        rt, rt_raw = echo_rate(domain), echo_rate(domain, raw=True)
+        first = first or rt
+        cells = []
+        for law in laws:
+            r = run_loop(domain, tmp / f"pair_{law}{i}", law, duration, record=True)
+            ratios[law].append(r["steps_per_s"] / rt)
+            fast[law].append(r["steps_per_s"] / rt_raw)
+            cells.append(f"{r['steps_per_s']:,.0f} | {ratios[law][-1]:.2f}")
+            if i == 0:
+                cpu_rows.append(cpu_row(f"lockstep `{law}` with recorder, {r['steps_per_s']:,.0f} steps/s", r))
+        rows.append(f"| {i + 1} | {rt:,.0f} | {rt_raw:,.0f} | {' | '.join(cells)} |")
+
+    def spread(values: list[float]) -> str:
+        return f"median {sorted(values)[len(values) // 2]:.2f} (range {min(values):.2f}-{max(values):.2f})"
+    rows += ["", "Lockstep (4 processes: plant, controller, trajectory, recorder in the gate) over the bare round "
+             "trip (2 processes, rclpy's default executor and message objects): " + "; ".join(
+                 f"`{law}` {spread(ratios[law])}" for law in laws) + f", over {pairs} rounds. Over the nodes' own "
+             "round trip (EventsExecutor, CDR bytes: the floor of a step's two DDS hops): " + "; ".join(
+                 f"`{law}` {spread(fast[law])}" for law in laws) + "."]
+    return rows, first
+
+
+def step_rows(domain: int, tmp: Path, duration: float, law: str = "nn_stsmc") -> list[str]:
+    """Where a lockstep step goes: one run (recorder on) with ``FTC_ROS_TIMELINE``, its marks put on one
+    time line (:func:`ftc_ros.run.timeline.step_breakdown`)."""
+    out = tmp / "timeline"
+    out.mkdir(parents=True, exist_ok=True)
+    r = run_loop(domain, out, law, duration, record=True, extra_env={ENV: str(out / "tl")})
+    rows = ["", f"| where a lockstep step goes (`{law}`, recorder on, {r['steps_per_s']:,.0f} steps/s; "
+            "`FTC_ROS_TIMELINE`) | median [us] | mean [us] | p90 [us] |", "| --- | --- | --- | --- |"]
+    marks = load(out / "tl_plant.npz"), load(out / "tl_controller.npz")
+    rows += [f"| {label} | {median:,.1f} | {mean:,.1f} | {p90:,.1f} |"
+             for label, median, mean, p90 in step_breakdown(*marks)]
+    return rows
 
 
 def live_rows(domain: int, tmp: Path, duration: float, cpu_rows: list[str], pairs: int = 3) -> list[str]:
