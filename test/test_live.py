@@ -60,6 +60,27 @@ def test_tf_chains_to_pinocchios_forward_kinematics():
             assert chain_pose(msg, poses, link).isApprox(poses.world_pose(link, q), 1e-12)
 
 
+def test_tf_encoder_pads_every_frame_name_length():
+    """Frame names of every length mod 4 (the padding before each pose's doubles), read back by mcap_ros2;
+    the recorder's per-state path (TfDeriver) gives the same bytes as encode_tf."""
+    from ftc_ros.arm.kinematics import Transform
+    from ftc_ros.wire.cdr import JointStateView
+    from ftc_ros.wire.tfmsg import TfDeriver
+    decode = tf_decoder()
+    names = ["a", "bb", "ccc", "dddd", "eeeee"]
+    transforms = [Transform(p, c, (0.1 * i, -0.2, 0.3), (0.0, 0.0, 0.6, 0.8)) for i, (p, c) in
+                  enumerate(zip(names, names[1:] + ["f"]))]
+    msg = decode(encode_tf(transforms, 7_000_000_005))
+    assert [(t.header.frame_id, t.child_frame_id) for t in msg.transforms] == [(t.parent, t.child) for t in transforms]
+    assert [(t.transform.translation.x, t.transform.rotation.z, t.header.stamp.nanosec) for t in msg.transforms] == \
+        [(0.1 * i, 0.6, 5) for i in range(5)]
+    deriver = TfDeriver()
+    deriver.start(default_urdf().read_text())
+    q = np.array([0.3, -0.7, 1.1])
+    state = JointStateView(42, "", deriver.names, q, q, q)
+    assert deriver.encode(state) == encode_tf(deriver.poses.moving_transforms(q), 42)
+
+
 def test_the_live_view_serves_the_graph_and_a_leaving_client_changes_nothing(graph):
     port = free_port()
     states = graph.watch("/joint_states", JointState)

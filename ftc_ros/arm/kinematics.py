@@ -51,15 +51,22 @@ class LinkPoses:
         self.moving = [(p, c, frame[p], frame[c]) for _, kind, p, c in joints if kind != "fixed"]
         self.fixed = [(p, c, frame[p], frame[c]) for _, kind, p, c in joints if kind == "fixed"]
 
-    def _pairs(self, q: np.ndarray, pairs) -> list[Transform]:
+    def _poses(self, q: np.ndarray, pairs) -> list[tuple[float, ...]]:
+        """(x, y, z, qx, qy, qz, qw) of each parent -> child pair at q."""
         pin.framesForwardKinematics(self.model, self.data, np.asarray(q, float))
-        out = []
-        for parent, child, ip, ic in pairs:
-            rel = self.data.oMf[ip].actInv(self.data.oMf[ic])
-            quat = pin.Quaternion(rel.rotation)   # stored x, y, z, w
-            out.append(Transform(parent, child, tuple(float(v) for v in rel.translation),
-                                 (float(quat.x), float(quat.y), float(quat.z), float(quat.w))))
+        oMf, out = self.data.oMf, []
+        for _, _, ip, ic in pairs:
+            rel = oMf[ip].actInv(oMf[ic])
+            out.append((*rel.translation.tolist(), *pin.Quaternion(rel.rotation).coeffs().tolist()))  # x, y, z, w
         return out
+
+    def _pairs(self, q: np.ndarray, pairs) -> list[Transform]:
+        return [Transform(parent, child, pose[:3], pose[3:])
+                for (parent, child, _, _), pose in zip(pairs, self._poses(q, pairs))]
+
+    def moving_poses(self, q: np.ndarray) -> list[tuple[float, ...]]:
+        """/tf's poses at q as (x, y, z, qx, qy, qz, qw), in the order of ``moving``."""
+        return self._poses(q, self.moving)
 
     def moving_transforms(self, q: np.ndarray) -> list[Transform]:
         """/tf at q: one transform per non-fixed joint, parent link -> child link."""

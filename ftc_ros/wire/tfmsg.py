@@ -95,19 +95,38 @@ class _Writer:
             self.buf += struct.pack("<d", v)
 
 
+class TfEncoder:
+    """TFMessage CDR for a fixed list of (parent, child) frames: the layout (strings, alignment) is built
+    once, a message is its stamp and the poses packed into it in one call (the recorder derives one per
+    /joint_states). The bytes are :func:`encode_tf`'s, which is built on it."""
+
+    def __init__(self, frames: list[tuple[str, str]]):
+        self.frames = list(frames)
+        fmt, off = "<I", 4   # offsets relative to the body (after the 4-byte encapsulation header)
+        for parent, child in self.frames:
+            fmt, off = fmt + "iI", off + 8
+            for text in (parent, child):
+                raw = text.encode() + b"\0"
+                pad = (-off) % 4
+                fmt, off = fmt + "x" * pad + f"I{len(raw)}s", off + pad + 4 + len(raw)
+            pad = (-off) % 8
+            fmt, off = fmt + "x" * pad + "7d", off + pad + 56
+        self.layout = struct.Struct(fmt)
+        self.strings = [[len(t.encode()) + 1, t.encode() + b"\0"] for pair in self.frames for t in pair]
+
+    def encode(self, stamp_ns: int, poses: list[tuple[float, ...]]) -> bytes:
+        """The message stamped ``stamp_ns`` with one pose (x, y, z, qx, qy, qz, qw) per frame pair."""
+        sec, nanosec = ns_to_stamp(stamp_ns)
+        values: list = [len(self.frames)]
+        for i, pose in enumerate(poses):
+            values += [sec, nanosec, *self.strings[2 * i], *self.strings[2 * i + 1], *pose]
+        return b"\x00\x01\x00\x00" + self.layout.pack(*values)
+
+
 def encode_tf(transforms: list[Transform], stamp_ns: int) -> bytes:
     """A TFMessage of ``transforms``, each stamped ``stamp_ns`` (header.frame_id = parent link)."""
-    w = _Writer()
-    sec, nanosec = ns_to_stamp(stamp_ns)
-    w.u32(len(transforms))
-    for t in transforms:
-        w.i32(sec)
-        w.u32(nanosec)
-        w.string(t.parent)
-        w.string(t.child)
-        w.f64s(t.translation)
-        w.f64s(t.rotation)
-    return bytes(w.buf)
+    return TfEncoder([(t.parent, t.child) for t in transforms]).encode(
+        stamp_ns, [(*t.translation, *t.rotation) for t in transforms])
 
 
 def encode_string(text: str) -> bytes:
@@ -130,14 +149,16 @@ class TfDeriver:
 
     def __init__(self):
         self.poses: LinkPoses | None = None
+        self.encoder: TfEncoder | None = None
         self.names: list[str] = []
         self.pending: list[tuple[bytes, int, int]] = []   # /joint_states received before /robot_description
 
     def start(self, urdf_xml: str) -> None:
         self.poses = LinkPoses(xml=urdf_xml)
+        self.encoder = TfEncoder([(parent, child) for parent, child, _, _ in self.poses.moving])
         self.names = [str(n) for n in self.poses.model.names[1:]]
 
     def encode(self, msg) -> bytes | None:
         """/tf of one state; None when its joints are not the URDF's."""
         q = order_by_name(msg.name, msg.position, self.names)
-        return None if q is None else encode_tf(self.poses.moving_transforms(q), msg.stamp_ns)
+        return None if q is None else self.encoder.encode(msg.stamp_ns, self.poses.moving_poses(q))
