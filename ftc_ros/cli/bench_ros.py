@@ -2,8 +2,10 @@
 
 - the machine itself: how often a busy thread is not scheduled (a virtual machine's host takes
   its CPUs away), which bounds any 1 kHz loop here;
-- the bare rclpy round trip between two processes (the DDS baseline) and the lockstep loop's
-  steps/s against it; the recorder's cost in alternating pairs;
+- the bare rclpy round trip between two processes (the DDS baseline; beside it the nodes' own way,
+  EventsExecutor and CDR bytes) and the lockstep loop's steps/s with the recorder in its gate against
+  it, in rounds (median and range); where a lockstep step goes (``FTC_ROS_TIMELINE``); the
+  recorder's cost in alternating pairs;
 - realtime at 1 kHz with the recorder on: periods on time, states published, commands answering
   before the next period, latency; and every law's Table 2 MSE from its realtime bag against the
   lockstep numbers (``simulate``, bit-identical to lockstep);
@@ -71,7 +73,7 @@ def cpu_seconds(pid: int) -> float:
 
 def run_loop(domain: int, out: Path, law: str = "nn_stsmc", duration: float = 4.0, plant_args: list[str] = (),
              record: bool = False, extra_env: dict | None = None, recorder_args: list[str] = (),
-             controller_args: list[str] = (), live: bool = False) -> dict:
+             controller_args: list[str] = (), live: bool = False, pin: bool = False) -> dict:
     """One run of the graph on ``domain`` (held by the caller), its logs (and bag) in ``out``; returns the
     plant's run summary (its ``summary_file``: data, not log text), ``cpu`` (CPU s per node while the
     plant ran) and, with ``record``, ``recorded`` (the bag's metadata.yaml message count) and ``bag``."""
@@ -87,7 +89,8 @@ def run_loop(domain: int, out: Path, law: str = "nn_stsmc", duration: float = 4.
                 raise RuntimeError(f"no live view:\n{graph.tail('foxglove', 40)}")
         graph.start_run(law, controller=list(controller_args), observers=int(live),
                         recorder=["-p", f"output:={bag}", *recorder_args] if record else None,
-                        plant=["-p", f"duration:={duration}", "-p", f"summary_file:={summary_file}", *plant_args])
+                        plant=["-p", f"duration:={duration}", "-p", f"summary_file:={summary_file}", *plant_args],
+                        pin=pin)
 
         def sample() -> None:   # the last CPU sample before the end; the first once the plant steps
             cpu.update({role: cpu_seconds(p.pid) for role, p in graph.procs.items()})
@@ -104,7 +107,7 @@ def run_loop(domain: int, out: Path, law: str = "nn_stsmc", duration: float = 4.
         graph.stop()
         if client is not None:
             client.close()
-    summary["cpu"] = cpu
+    summary["cpu"], summary["pinned"] = cpu, graph.pinned
     if first and (summary.get("steps") or 0) > first["steps"]:   # start-up (imports, discovery) left out
         steps = summary["steps_after_first"] = summary["steps"] - first["steps"]
         summary["cpu_first"] = {k: v for k, v in first.items() if k != "steps"}
@@ -272,35 +275,40 @@ def _ros_bench(tmp: Path, domain: int, duration: float, realtime_s: float, plot:
 def lockstep_pairs(domain: int, tmp: Path, duration: float, cpu_rows: list[str], pairs: int = 3,
                    laws: tuple[str, ...] = ("ftsmc", "nn_stsmc")) -> tuple[list[str], float]:
     """Lockstep with the recorder in its gate against the bare round trip, in ``pairs`` rounds of
-    (round trip, the nodes' own round trip, each law's lockstep run): each ratio from neighbours in
-    time, and their spread (the round trip alone moves by more than the gap from one minute to the
-    next). Returns the rows and the first round trip (round trips / s)."""
-    head = " | ".join(f"lockstep `{law}` + recorder [steps/s] | ratio" for law in laws)
+    (round trip, the nodes' own round trip, each law's lockstep run unpinned and pinned): each ratio
+    from neighbours in time, and their spread (the round trip alone moves by more than the gap from
+    one minute to the next). Pinned: ``ftc-ros experiment --pin``'s placement (the ping-pong on one
+    CPU, the recorder on another). Returns the rows and the first round trip (round trips / s)."""
+    variants = [(law, pin) for law in laws for pin in (False, True)]
+    head = " | ".join(f"`{law}`{' pinned' if pin else ''} [steps/s] | ratio" for law, pin in variants)
     rows = [f"| round | bare round trip [/s] | the nodes' round trip [/s] | {head} |",
-            "| --- | --- | --- |" + " --- | --- |" * len(laws)]
-    ratios: dict[str, list[float]] = {law: [] for law in laws}
-    fast: dict[str, list[float]] = {law: [] for law in laws}
+            "| --- | --- | --- |" + " --- | --- |" * len(variants)]
+    ratios: dict[tuple[str, bool], list[float]] = {v: [] for v in variants}
+    fast: dict[tuple[str, bool], list[float]] = {v: [] for v in variants}
     first = None
     for i in range(pairs):
         rt, rt_raw = echo_rate(domain), echo_rate(domain, raw=True)
         first = first or rt
         cells = []
-        for law in laws:
-            r = run_loop(domain, tmp / f"pair_{law}{i}", law, duration, record=True)
-            ratios[law].append(r["steps_per_s"] / rt)
-            fast[law].append(r["steps_per_s"] / rt_raw)
-            cells.append(f"{r['steps_per_s']:,.0f} | {ratios[law][-1]:.2f}")
+        for law, pin in variants:
+            r = run_loop(domain, tmp / f"pair_{law}{i}{'p' * pin}", law, duration, record=True, pin=pin)
+            ratios[law, pin].append(r["steps_per_s"] / rt)
+            fast[law, pin].append(r["steps_per_s"] / rt_raw)
+            cells.append(f"{r['steps_per_s']:,.0f} | {ratios[law, pin][-1]:.2f}")
             if i == 0:
-                cpu_rows.append(cpu_row(f"lockstep `{law}` with recorder, {r['steps_per_s']:,.0f} steps/s", r))
+                where = f", pinned {r['pinned']}" if pin else ""
+                cpu_rows.append(cpu_row(f"lockstep `{law}` with recorder{where}, {r['steps_per_s']:,.0f} steps/s", r))
         rows.append(f"| {i + 1} | {rt:,.0f} | {rt_raw:,.0f} | {' | '.join(cells)} |")
 
     def spread(values: list[float]) -> str:
         return f"median {sorted(values)[len(values) // 2]:.2f} (range {min(values):.2f}-{max(values):.2f})"
+
+    def summary(by: dict) -> str:
+        return "; ".join(f"`{law}`{' pinned' if pin else ''} {spread(by[law, pin])}" for law, pin in variants)
     rows += ["", "Lockstep (4 processes: plant, controller, trajectory, recorder in the gate) over the bare round "
-             "trip (2 processes, rclpy's default executor and message objects): " + "; ".join(
-                 f"`{law}` {spread(ratios[law])}" for law in laws) + f", over {pairs} rounds. Over the nodes' own "
-             "round trip (EventsExecutor, CDR bytes: the floor of a step's two DDS hops): " + "; ".join(
-                 f"`{law}` {spread(fast[law])}" for law in laws) + "."]
+             f"trip (2 processes, rclpy's default executor and message objects), over {pairs} rounds: "
+             f"{summary(ratios)}. Over the nodes' own round trip (EventsExecutor, CDR bytes: the floor of a step's "
+             f"two DDS hops): {summary(fast)}."]
     return rows, first
 
 

@@ -38,7 +38,7 @@ PROBE_S = 3.5
 
 def run_law(law: str, out: Path, duration: float, params_file: Path, lease: DomainLease, timeout: float,
             overrides: list[str] = (), provenance: dict | None = None, live: bool = False,
-            probe: float = 0.0) -> Path:
+            probe: float = 0.0, pin: bool = False) -> Path:
     """One recorded run of ``law`` on the leased domain (:class:`GraphRunner`); returns the bag directory.
     Another graph on the domain before the run (``probe`` s of looking) or a foreign publisher on the
     run's topics during it is an error of the run (:class:`ChildFailed`)."""
@@ -65,7 +65,10 @@ def run_law(law: str, out: Path, duration: float, params_file: Path, lease: Doma
     try:
         graph.start_run(law, common, plant=["-p", f"duration:={duration}", "-p", f"summary_file:={summary_file}"],
                         recorder=["-p", f"output:={bag}", "-p", f"metadata_file:={meta}"], observers=int(live),
-                        probe=probe)
+                        probe=probe, pin=pin)
+        if graph.pinned is not None:
+            print(f"  pinned: plant, controller and trajectory on CPU {graph.pinned[0]}, the recorder on CPU "
+                  f"{graph.pinned[1]}", file=sys.stderr, flush=True)
         summary = graph.wait_plant(summary_file, duration, timeout, show=True)
     finally:
         graph.stop()
@@ -162,7 +165,7 @@ def _run_laws(laws, out, duration, params_file, lease, args, record, bags, live:
               f"{lease.domain} ({how})", file=sys.stderr, flush=True)
         bags.append(run_law(law, out, duration, params_file, lease, args.timeout, args.set or [],
                             {**record, "ros_domain_id": str(lease.domain)}, live=live,
-                            probe=PROBE_S if i == 0 else 0.0))
+                            probe=PROBE_S if i == 0 else 0.0, pin=getattr(args, "pin", False)))
 
 
 def _report(args, bags, out, duration, params_file, overrides, record) -> int:
@@ -213,6 +216,9 @@ def register(sub) -> None:
     p.add_argument("--live", action="store_true", help="also serve the running graph to Foxglove (foxglove_node) "
                                                         "at ws://localhost:PORT while the laws run")
     p.add_argument("--port", type=integer(1, 65535), default=8765, help="--live: the WebSocket port (default 8765)")
+    p.add_argument("--pin", action="store_true",
+                   help="pin the lockstep ping-pong (plant, controller, trajectory) to the least busy CPU and the "
+                        "recorder to the next (cpu_affinity; docs/performance-notes.md has what it bought here)")
     p.add_argument("--ensemble", type=integer(0, 10000), default=8, metavar="N",
                    help="N in-process runs per law with q(0) perturbed by 1e-14 rad, to show the spread of an MSE "
                         "that is not defined to the printed precision (default 8; 0: none)")

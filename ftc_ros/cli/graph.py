@@ -34,6 +34,7 @@ from collections.abc import Callable, Iterable
 from pathlib import Path
 
 from ..nodes import NODES
+from ..run.machine import cpu_busy, lockstep_cpus
 
 #: Domains a reservation picks from: 0 is every ROS user's default, and the ROS docs' safe
 #: range (no port clash with the host's ephemeral ports) ends at 101.
@@ -228,6 +229,7 @@ class GraphRunner:
         self.env = graph_env(self.lease.domain, extra_env)
         self.procs: dict[str, subprocess.Popen] = {}
         self.logs: dict[str, Path] = {}
+        self.pinned: tuple[int, int] | None = None   # start_run(pin=True): (the loop's CPU, the recorder's)
 
     @property
     def domain(self) -> int:
@@ -270,14 +272,21 @@ class GraphRunner:
 
     def start_run(self, law: str, common: list[str] = (), plant: list[str] = (), controller: list[str] = (),
                   trajectory: list[str] = (), recorder: list[str] | None = None, observers: int = 0,
-                  ready_timeout: float = 60.0, probe: float = 0.0) -> subprocess.Popen:
+                  ready_timeout: float = 60.0, probe: float = 0.0, pin: bool = False) -> subprocess.Popen:
         """Recorder (when ``recorder`` is a list of its arguments), trajectory and controller; then,
         once the recorder sees them (the ready handshake) and no foreign plant or controller is on
         the graph, the plant, which waits for its subscribers (controller, recorder and
         ``observers`` more) before its first state. With ``probe`` > 0, a look at the domain of that
         many seconds (:mod:`ftc_ros.cli.probe`) runs beside the start and must find no other graph.
-        Returns the plant's process."""
+        With ``pin``, the ping-pong (plant, controller, trajectory) runs on the least busy CPU and the
+        recorder on the next (``cpu_affinity``, :func:`~ftc_ros.run.machine.lockstep_cpus`; ``self.pinned``
+        says where, None when this machine leaves nothing to choose). Returns the plant's process."""
         sim = ["-p", "use_sim_time:=true"]
+        self.pinned = lockstep_cpus(os.sched_getaffinity(0), cpu_busy()) if pin else None
+        if self.pinned is not None:
+            loop = ["-p", f"cpu_affinity:=[{self.pinned[0]}]"]
+            common, recorder = [*common, *loop], None if recorder is None else [
+                *recorder, "-p", f"cpu_affinity:=[{self.pinned[1]}]"]
         seen = self.out / "probe.json"
         if probe > 0:
             seen.unlink(missing_ok=True)

@@ -191,6 +191,25 @@ def set_thread_priority(node: Node, priority: int) -> None:
                                   "normal scheduling: realtime deadlines may be missed on a busy machine")
 
 
+def set_cpu_affinity(node: Node, cpus: Iterable[int]) -> None:
+    """Every thread of this process (and the threads it starts later, which inherit it) on ``cpus``
+    (``cpu_affinity``; [-1]: left to the operating system), as ros2_control's controller manager
+    pins its loop. A CPU this process may not use is said once and the node runs unpinned."""
+    cpus = [int(c) for c in cpus]
+    if cpus == [-1]:
+        return
+    allowed = os.sched_getaffinity(0)
+    if not set(cpus) <= allowed:
+        node.get_logger().warning(f"cpu_affinity {cpus}: this process may only use CPUs {sorted(allowed)}; "
+                                  "running unpinned")
+        return
+    try:
+        for tid in os.listdir("/proc/self/task"):
+            os.sched_setaffinity(int(tid), cpus)
+    except OSError as exc:
+        node.get_logger().warning(f"could not pin to CPUs {cpus} ({exc}); running unpinned")
+
+
 def stop_on_signals() -> threading.Event:
     """SIGINT and SIGTERM set the returned event: the spin loop ends and the node closes in order
     (rclpy's own handler would shut the context down under a running callback)."""

@@ -155,6 +155,14 @@ def seconds_in(lo: float, hi: float, doc: str) -> Rule:
     return Rule(f"a number of seconds in ({lo:g}, {hi:g}]", lambda x: _number(x) and lo < x <= hi, doc, "s")
 
 
+def cpu_list(doc: str = "") -> Rule:
+    """[-1] (no pinning), or CPU numbers 0..1023, each once."""
+    return Rule("[-1] (the operating system's choice) or a list of distinct CPU numbers in 0..1023",
+                lambda x: isinstance(x, (list, tuple)) and len(x) > 0 and all(
+                    isinstance(v, int) and not isinstance(v, bool) for v in x) and (
+                    list(x) == [-1] or (len(set(x)) == len(x) and all(0 <= v <= 1023 for v in x))), doc)
+
+
 def strings(doc: str = "") -> Rule:
     """A list of strings."""
     return Rule("a list of strings", lambda x: isinstance(x, (list, tuple)) and all(isinstance(v, str) for v in x),

@@ -46,6 +46,7 @@ from .rules import (
     boolean,
     check,
     choice,
+    cpu_list,
     described,
     existing_file_or_empty,
     finite_vector,
@@ -62,6 +63,12 @@ from .rules import (
 PRIORITY = integer_in(0, 99, "SCHED_FIFO priority of the process in realtime runs (as ros2_control's); a lockstep run "
                              "takes normal priority; 0 = normal scheduling")
 URDF = Param("", existing_file_or_empty("URDF of the arm"), read_only=True)
+#: ``cpu_affinity``, as ros2_control's controller manager takes it: the CPUs every thread of the process
+#: may run on, set at start; a CPU the process may not use is said once and the node runs unpinned.
+AFFINITY = Param([-1], cpu_list("CPUs every thread of the process may run on (as ros2_control's "
+                                "cpu_affinity), set at start; [-1]: the operating system's choice (ftc-ros "
+                                "experiment --pin: the lockstep ping-pong on one CPU, the recorder on another)"),
+                 read_only=True)
 EVENTS = Param([""], described("a list of T:NODE:NAME=VALUE strings",
                                "changes scheduled at sim times (--event): the node applies its own at the first "
                                "control period whose time is >= T"), read_only=True)
@@ -159,6 +166,7 @@ PLANT: dict[str, Param] = {
     "clock_period": Param(0.01, at_least(0.0, "sim time between /clock messages; 0 = every control period", "s",
                                          hi=3600.0)),
     "thread_priority": Param(50, PRIORITY, read_only=True),
+    "cpu_affinity": AFFINITY,
     "machine_check": Param(True, boolean("realtime: before the run, measure what this machine allows at the "
                                          "control period (a busy thread's lost periods, two DDS hops: 0.7 s) and say "
                                          "in one line whether it is feasible; the summary compares the loop with it"),
@@ -207,6 +215,7 @@ CONTROLLER: dict[str, Param] = {
     "max_effort": Param(1.0e6, at_least(0.0, "refuse the law's own output beyond this |torque| (and any non-finite "
                                              "one): publish nothing, say so", "Nm", strict=True)),
     "thread_priority": Param(50, PRIORITY, read_only=True),
+    "cpu_affinity": AFFINITY,
     **DETECTION_PARAMS,
     **COMMAND_INTERFACE,
     "events": EVENTS,
@@ -224,6 +233,7 @@ TRAJECTORY: dict[str, Param] = {
     "horizon": Param(0.2, at_least(0.0, "seconds of reference in each /reference message", "s", strict=True),
                      read_only=True),
     "robot_description_file": URDF,
+    "cpu_affinity": AFFINITY,
     "events": EVENTS,
 }
 
@@ -233,6 +243,7 @@ LINK: dict[str, Param] = {"control_period": Param(FROM_FILE, at_least(0.0, "cont
 
 RECORDER: dict[str, Param] = {
     "output": Param("", text("bag directory (default bag_<date>_<time>)"), read_only=True),
+    "cpu_affinity": AFFINITY,
     "topics": Param(list(RUN_TOPICS), topic_list("topics to record"), read_only=True),
     "metadata_file": Param("", text("YAML of extra run metadata to store (empty: none)"), read_only=True),
     "parameter_nodes": Param(["/plant", "/controller", "/trajectory"],

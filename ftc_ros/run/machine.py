@@ -96,3 +96,29 @@ def measure_ceiling(period: float, hop_ms=None, seconds: float = 0.5) -> Machine
     hops = hop_ms() if hop_ms is not None else None
     p50, p99 = (2 * hops[0], 2 * hops[1]) if hops else (None, None)
     return MachineCeiling(period, avail["late_fraction"], avail["max_gap_ms"], p50, p99)
+
+
+def cpu_busy(seconds: float = 0.2, stat: str = "/proc/stat") -> dict[int, float]:
+    """Each CPU's busy share (0..1) over ``seconds``, from the kernel's per-CPU counters (Linux)."""
+    def read() -> dict[int, tuple[int, int]]:
+        out = {}
+        with open(stat) as f:
+            for line in f:
+                name, *fields = line.split()
+                if name.startswith("cpu") and name[3:].isdigit():
+                    ticks = [int(v) for v in fields[:8]]
+                    out[int(name[3:])] = (ticks[3] + ticks[4], sum(ticks))   # idle + iowait, all
+        return out
+    before = read()
+    time.sleep(seconds)
+    after = read()
+    return {cpu: 1.0 - (after[cpu][0] - before[cpu][0]) / max(1, after[cpu][1] - before[cpu][1])
+            for cpu in before if cpu in after}
+
+
+def lockstep_cpus(allowed: set[int], busy: dict[int, float]) -> tuple[int, int] | None:
+    """Where a pinned lockstep graph goes (``ftc-ros experiment --pin``): its ping-pong (plant,
+    controller, trajectory) on the least busy CPU this process may use, the recorder on the next
+    least busy; None with fewer than two CPUs to choose from."""
+    ranked = sorted(allowed, key=lambda c: (busy.get(c, 0.0), c))
+    return (ranked[0], ranked[1]) if len(ranked) >= 2 else None
