@@ -209,17 +209,19 @@ class PlantNode(Node):
         ns = self.plant.time_ns
         self.events.play(ns)
         effort, encode = self.run.delivered().tolist(), self.encoder.encode
-        if self.sensor is None:   # the state first: it is on the controller's critical path
-            data = encode(ns, self.plant.q.tolist(), self.plant.qd.tolist(), effort)
-            self.timeline.mark("p_pub0")
-            self.pub_state.publish(data)
-            self.timeline.mark("p_pub1")
+        truth = encode(ns, self.plant.q.tolist(), self.plant.qd.tolist(), effort)
+        if self.sensor is None:
+            seen = truth
         else:   # the encoders' view to the controller, the truth beside it (a re-send measures nothing new)
             if self.measured.k != self.plant.k:
                 self.measured = Measured(self.plant.k, *self.sensor.measure(self.plant.k, self.plant.time, self.plant.q,
                                                                      self.plant.qd))
-            self.pub_state.publish(encode(ns, self.measured.q.tolist(), self.measured.qd.tolist(), effort))
-            self.pub_true.publish(encode(ns, self.plant.q.tolist(), self.plant.qd.tolist(), effort))
+            seen = encode(ns, self.measured.q.tolist(), self.measured.qd.tolist(), effort)
+        self.timeline.mark("p_pub0")
+        self.pub_state.publish(seen)   # the state first: it is on the controller's critical path
+        self.timeline.mark("p_pub1")
+        if self.sensor is not None:
+            self.pub_true.publish(truth)
         self.run.note_sent(ns)
         self.published += 1
         if with_clock or self.plant.k % self.clock_every == 0 or self.run.done:

@@ -139,10 +139,12 @@ def parse_joint_state(data: bytes) -> JointStateView:
 
 
 class JointStateEncoder:
-    """sensor_msgs/JointState to CDR (little endian) for one sender's fixed frame_id and names: the
-    bytes of those are built once, a message is its stamp and its arrays packed after them (the
-    same bytes as rclpy's serializer, which the tests check; rclpy's message objects check every
-    element of every array in Python on assignment, which the 1 kHz loop cannot spare)."""
+    """sensor_msgs/JointState to CDR (XCDR1, little endian) for one sender's fixed frame_id and names:
+    the bytes of those are built once, a message is its stamp and its arrays packed after them in
+    one ``struct`` call. rclpy's deserializer reads them back as the message (the tests check it; the
+    padding is zeros where rclpy's serializer leaves whatever the buffer held, and there is no
+    trailing padding). rclpy's message objects check every element of every array in Python on
+    assignment, which the 1 kHz loop cannot spare."""
 
     def __init__(self, names: list[str], frame_id: str = ""):
         self.names = list(names)
@@ -159,7 +161,7 @@ class JointStateEncoder:
             string(name)
         self.prefix = b"\0\1\0\0"
         self.block = bytes(block)
-        self._layouts: dict[tuple[int, int, int], tuple[struct.Struct, int]] = {}
+        self._layouts: dict[tuple[int, int, int], struct.Struct] = {}
 
     def _layout(self, sizes: tuple[int, int, int]) -> struct.Struct:
         """The packing of stamp and three arrays of these lengths (alignment padding included)."""
