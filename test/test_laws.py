@@ -149,7 +149,7 @@ def test_gain_change_keeps_the_law_state(arm):
 @pytest.mark.filterwarnings("ignore:invalid value encountered:RuntimeWarning")   # the gufunc's own flag
 def test_solve_is_numpys_solve_bit_for_bit_and_still_refuses_a_singular_matrix():
     """laws.base.solve skips np.linalg.solve's wrapper, not its LAPACK call (same bits)."""
-    from ftc_ros.laws.base import solve
+    from ftc_ros.arm.linalg import solve
     rng = np.random.default_rng(7)
     for _ in range(200):
         a = rng.normal(size=(3, 3))

@@ -19,7 +19,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .base import ControlLaw, RemarkGains, matvec, power_rate, scalar_field, sig_power, solve, switching, vector_field
+from ..arm.linalg import solve
+from .base import ControlLaw, RemarkGains, matvec, power_rate, scalar_field, sig_power, switching, vector_field
 from .eso import ExtendedStateObserver
 from .sync import sync_matrix
 

@@ -13,7 +13,6 @@ from typing import Any, ClassVar
 
 import numpy as np
 
-from ..arm.linalg import solve  # noqa: F401 - the laws take it from here
 from ..arm.model import RobotModel
 from ..arm.trajectory import Reference
 

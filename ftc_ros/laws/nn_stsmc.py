@@ -18,7 +18,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .base import scalar_field, solve
+from ..arm.linalg import solve
+from .base import scalar_field
 from .chebyshev import ChebyshevNetwork
 from .synchronous import SynchronousLaw, SyncSurfaceGains
 

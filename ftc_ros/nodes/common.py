@@ -176,6 +176,11 @@ def make_executor():
     return EventsExecutor()
 
 
+def _threads() -> list[int]:
+    """The ids of this process's threads (the middleware's included)."""
+    return [int(tid) for tid in os.listdir("/proc/self/task")]
+
+
 def set_thread_priority(node: Node, priority: int) -> None:
     """SCHED_FIFO at ``priority`` for every thread of this process (the middleware's receive
     threads deliver the messages), as ros2_control's controller manager does (``thread_priority``,
@@ -184,8 +189,8 @@ def set_thread_priority(node: Node, priority: int) -> None:
     if priority <= 0:
         return
     try:
-        for tid in os.listdir("/proc/self/task"):
-            os.sched_setscheduler(int(tid), os.SCHED_FIFO, os.sched_param(priority))
+        for tid in _threads():
+            os.sched_setscheduler(tid, os.SCHED_FIFO, os.sched_param(priority))
     except (PermissionError, OSError, AttributeError) as exc:
         node.get_logger().warning(f"could not enable SCHED_FIFO at priority {priority} ({exc}); running with "
                                   "normal scheduling: realtime deadlines may be missed on a busy machine")
@@ -204,8 +209,8 @@ def set_cpu_affinity(node: Node, cpus: Iterable[int]) -> None:
                                   "running unpinned")
         return
     try:
-        for tid in os.listdir("/proc/self/task"):
-            os.sched_setaffinity(int(tid), cpus)
+        for tid in _threads():
+            os.sched_setaffinity(tid, cpus)
     except OSError as exc:
         node.get_logger().warning(f"could not pin to CPUs {cpus} ({exc}); running unpinned")
 

@@ -40,6 +40,8 @@ from .simulator import SimResult, sample_count, simulate
 #: Runs per batch in studies: past 32 the per-row work (the RK4's ABA calls) dominates and 64 buys
 #: 2-7 % (docs/performance-notes.md, "Batched runs": us per row-period for B = 1 ... 64).
 BATCH_SIZE = 32
+
+
 def _alone(s: Scenario) -> str | None:
     """Why ``s`` runs alone whatever the others are (None: it can share a batch)."""
     if str(s.params.get("engine", "pinocchio")) == "mujoco":

@@ -138,6 +138,26 @@ def parse_joint_state(data: bytes) -> JointStateView:
     return JointStateView(stamp_to_ns(sec, nanosec), frame_id, list(names), *arrays)
 
 
+class CdrWriter:
+    """XCDR1 little-endian writer of the fixed parts of a message (strings, counts); alignment relative
+    to the byte after the encapsulation header."""
+
+    def __init__(self):
+        self.buf = bytearray(b"\x00\x01\x00\x00")
+
+    def align(self, n: int) -> None:
+        self.buf += b"\x00" * ((-(len(self.buf) - _BODY)) % n)
+
+    def u32(self, v: int) -> None:
+        self.align(4)
+        self.buf += _U32[1].pack(v)
+
+    def string(self, s: str) -> None:
+        data = s.encode() + b"\x00"
+        self.u32(len(data))
+        self.buf += data
+
+
 class JointStateEncoder:
     """sensor_msgs/JointState to CDR (XCDR1, little endian) for one sender's fixed frame_id and names:
     the bytes of those are built once, a message is its stamp and its arrays packed after them in
@@ -148,19 +168,14 @@ class JointStateEncoder:
 
     def __init__(self, names: list[str], frame_id: str = ""):
         self.names = list(names)
-        block = bytearray()
-
-        def string(text: str) -> None:
-            raw = text.encode() + b"\0"
-            block.extend(b"\0" * ((-(len(block) + 8)) % 4))
-            block.extend(_U32[1].pack(len(raw)) + raw)
-        string(frame_id)
-        block.extend(b"\0" * ((-(len(block) + 8)) % 4))
-        block.extend(_U32[1].pack(len(self.names)))
+        w = CdrWriter()
+        w.u32(0)   # the stamp's place (sec, nanosec): packed per message
+        w.u32(0)
+        w.string(frame_id)
+        w.u32(len(self.names))
         for name in self.names:
-            string(name)
-        self.prefix = b"\0\1\0\0"
-        self.block = bytes(block)
+            w.string(name)
+        self.prefix, self.block = bytes(w.buf[:_BODY]), bytes(w.buf[12:])
         self._layouts: dict[tuple[int, int, int], struct.Struct] = {}
 
     def _layout(self, sizes: tuple[int, int, int]) -> struct.Struct:

@@ -27,7 +27,6 @@ class LiveClient:
         self.json: list[dict] = []
         self.server_info: dict = {}
         self.connected = threading.Event()
-        self.closed_by_server = False
         self._loop = asyncio.new_event_loop()
         self._stop: asyncio.Event | None = None
         self._out: asyncio.Queue | None = None
@@ -63,7 +62,6 @@ class LiveClient:
                     except TimeoutError:
                         continue
                     except websockets.exceptions.ConnectionClosed:   # the server went away: the client ends
-                        self.closed_by_server = True
                         break
                     if isinstance(frame, bytes):
                         if frame[0] == 1:

@@ -12,10 +12,10 @@ import copy
 import hashlib
 import json
 import struct
-from collections.abc import Iterable
 
 from ..arm.kinematics import LinkPoses, Transform
 from ..bag.schema import SEPARATOR, _share_dirs, msg_text, schema_text
+from .cdr import CdrWriter
 from .messages import order_by_name
 from .timebase import ns_to_stamp
 
@@ -67,34 +67,6 @@ def schema_for(type_name: str) -> str:
     return tf_schema_text() if type_name == TF_TYPE else schema_text(type_name)
 
 
-class _Writer:
-    """XCDR1 little-endian writer; alignment relative to the byte after the encapsulation header."""
-
-    def __init__(self):
-        self.buf = bytearray(b"\x00\x01\x00\x00")
-
-    def align(self, n: int) -> None:
-        self.buf += b"\x00" * ((-(len(self.buf) - 4)) % n)
-
-    def u32(self, v: int) -> None:
-        self.align(4)
-        self.buf += struct.pack("<I", v)
-
-    def i32(self, v: int) -> None:
-        self.align(4)
-        self.buf += struct.pack("<i", v)
-
-    def string(self, s: str) -> None:
-        data = s.encode() + b"\x00"
-        self.u32(len(data))
-        self.buf += data
-
-    def f64s(self, values: Iterable[float]) -> None:
-        self.align(8)
-        for v in values:
-            self.buf += struct.pack("<d", v)
-
-
 class TfEncoder:
     """TFMessage CDR for a fixed list of (parent, child) frames: the layout (strings, alignment) is built
     once, a message is its stamp and the poses packed into it in one call (the recorder derives one per
@@ -131,7 +103,7 @@ def encode_tf(transforms: list[Transform], stamp_ns: int) -> bytes:
 
 def encode_string(text: str) -> bytes:
     """A std_msgs/String."""
-    w = _Writer()
+    w = CdrWriter()
     w.string(text)
     return bytes(w.buf)
 
