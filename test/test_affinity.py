@@ -24,7 +24,7 @@ def test_lockstep_cpus_takes_the_two_least_busy():
     assert lockstep_cpus({0}, {0: 0.0}) is None
 
 
-def test_cpu_busy_reads_every_cpu(tmp_path):
+def test_cpu_busy_reads_every_cpu():
     busy = cpu_busy(0.05)
     assert set(busy) >= os.sched_getaffinity(0) and all(0.0 <= v <= 1.0 for v in busy.values())
 
@@ -48,3 +48,20 @@ def test_nodes_pin_every_thread_and_refuse_nothing_for_a_cpu_they_cannot_use(gra
     assert allowed_cpus(ctrl.pid) == {frozenset({cpu})}
     log = Path(plant.log_path).read_text()
     assert "cpu_affinity [1023]: this process may only use CPUs" in log and "running unpinned" in log
+
+
+@pytest.mark.skipif(len(os.sched_getaffinity(0)) < 2, reason="needs two CPUs")
+def test_a_pinned_run_puts_the_ping_pong_on_one_cpu_and_the_recorder_on_another(tmp_path):
+    """GraphRunner.start_run(pin=True), as ``ftc-ros experiment --pin`` starts a run: every thread of the
+    plant, the controller and the trajectory on the CPU it chose, the recorder's on the other."""
+    from ftc_ros.cli.graph import GraphRunner
+    with GraphRunner(tmp_path, label="pinned run") as graph:
+        plant = graph.start_run("ftsmc", recorder=["-p", f"output:={tmp_path / 'bag'}"], pin=True,
+                                plant=["-p", "duration:=0.0"])
+        loop, rec = graph.pinned
+        assert loop != rec
+        want = {"plant": loop, "controller": loop, "trajectory": loop, "recorder": rec}
+        for role, cpu in want.items():   # each node pins itself at the end of its start-up
+            graph.wait_until(lambda role=role, cpu=cpu: allowed_cpus(graph.procs[role].pid) == {frozenset({cpu})},
+                             60, f"the {role} on CPU {cpu}")
+        assert plant.poll() is None
