@@ -107,15 +107,15 @@ def test_play_republishes_everything_in_order_with_timing(recorded, graph):
     out, _ = recorded
     bag = out / "aftc_stsmc" / "bag"
     recorded_states = read_run(bag)
-    arrivals = []
-    got = graph.watch("/joint_states", JointState, arrivals)
+    got = graph.watch("/joint_states", JointState)
     with open(bag / "bag_0.mcap", "rb") as f:
         times = [m.log_time for _, _, m in make_reader(f).iter_messages(topics=["/joint_states"])]
     span = (max(times) - min(times)) / 1e9
     rate = 1.5
+    report = out / "play_report.yaml"
     res = subprocess.run([sys.executable, "-m", "ftc_ros.cli", "play", str(bag), "--rate", str(rate),
-                          "--topics", "/joint_states", "--wait-for-subscribers", "1"], env=graph.env,
-                         capture_output=True, text=True, timeout=120)
+                          "--topics", "/joint_states", "--wait-for-subscribers", "1", "--report", str(report)],
+                         env=graph.env, capture_output=True, text=True, timeout=120)
     assert res.returncode == 0, res.stderr
     expected = recorded_states.counts["/joint_states"]
     graph.wait_for(lambda: len(got) >= expected, 10, f"all {expected} replayed states (player: {res.stderr[-200:]})")
@@ -123,8 +123,10 @@ def test_play_republishes_everything_in_order_with_timing(recorded, graph):
     assert stamps == sorted(stamps) and len(stamps) == recorded_states.counts["/joint_states"]
     by_stamp = {m.header.stamp.sec * 10**9 + m.header.stamp.nanosec: list(m.position) for m in got}
     assert np.array_equal(np.array([by_stamp[k] for k in sorted(by_stamp)]), recorded_states.q)
-    played = arrivals[-1] - arrivals[0]
-    assert played >= 0.98 * span / rate   # never ahead of the recorded timing (a busy machine only delays it)
+    # never ahead of the recorded timing, by the player's own clock (a busy machine only delays it; the
+    # observer's callback times are no measure: a late first callback shortens their span)
+    played = yaml.safe_load(report.read_text())
+    assert played["sent"] == expected and played["wall_s"] >= 0.98 * span / rate
 
 
 def test_play_replays_a_whole_bag_and_skips_types_not_installed(recorded, graph):
