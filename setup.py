@@ -64,7 +64,7 @@ setup(
     },
     zip_safe=False,
     cmdclass={"build_py": BuildPyWithNativeStep},
-    package_data={PACKAGE: ["native/plant_step.cpp"]},
+    package_data={PACKAGE: ["native/plant_step.cpp", "native/serial_lanes.cpp", "native/serial_aba.hpp"]},
     maintainer="ftc_ros developers",
     maintainer_email="ftc-ros@example.com",
     description="Fault-tolerant synchronous TSMC with a Chebyshev neural network, on ROS 2",

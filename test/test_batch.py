@@ -41,6 +41,7 @@ def test_batched_law_rows_equal_single_runs_bit_for_bit(arm, name):
 
 
 # ----- whole runs: simulate_batch's rows against simulate ------------------------------------------
+from ftc_ros.native import backend  # noqa: E402
 from ftc_ros.run.batch import batch_problem, simulate_batch  # noqa: E402
 from ftc_ros.run.scenario import Scenario  # noqa: E402
 from ftc_ros.run.simulator import simulate  # noqa: E402
@@ -63,10 +64,10 @@ ROWS = [
 ]
 
 
-def _scenarios(law: str, rows=ROWS, duration: float = 1.0) -> list[Scenario]:
+def _scenarios(law: str, rows=ROWS, duration: float = 1.0, engine: str | None = None) -> list[Scenario]:
     out = []
     for extra in rows:
-        extra = dict(extra)
+        extra = dict(extra) | ({"engine": engine} if engine else {})
         scale = extra.pop("uncertainty.scale", None)
         s = Scenario.paper(law, duration=duration, **extra)
         if scale is not None:
@@ -93,8 +94,13 @@ def _assert_same(batched, single):
 
 
 @pytest.mark.parametrize("law", ["ftsmc", "aftc_stsmc", "pftc_stsmc", "nn_stsmc"])
-def test_every_row_of_a_batch_is_its_single_run_bit_for_bit(law):
-    scenarios = _scenarios(law)
+@pytest.mark.parametrize("engine", [None, "serial"])
+def test_every_row_of_a_batch_is_its_single_run_bit_for_bit(law, engine):
+    """Nine draws (two full groups of the serial engine's lanes and a ninth alone in a group padded with
+    copies of it; from 0.6 s a locked row takes its own step and the batch is eight)."""
+    if engine == "serial" and backend() != "native":
+        pytest.skip("the compiled step is not built")
+    scenarios = _scenarios(law, engine=engine)
     assert batch_problem(scenarios) is None
     for batched, scenario in zip(simulate_batch(scenarios), scenarios):
         _assert_same(batched, simulate(scenario))

@@ -3,7 +3,9 @@
 ``pinocchio`` (the default and the reference): Pinocchio's articulated-body algorithm, compiled
 into the RK4 step (:mod:`ftc_ros.native`), bit for bit what ``pinocchio.aba`` gives from Python.
 ``serial``: the same algorithm written out for trees of revolute joints in the compiled step
-(``serial_aba`` of ``plant_step.cpp``, no joint-model dispatch): 2-2.5x cheaper per evaluation,
+(``serial_aba_t`` of ``serial_aba.hpp``, no joint-model dispatch): 2-2.5x cheaper per evaluation,
+and in a batch several runs per vector instruction (``serial_lanes.cpp``, 4 per AVX2 vector: 5-6x
+cheaper per row than Pinocchio's),
 equal to Pinocchio's within a few 1e-15 relative per evaluation (``test/test_native.py``), so a run
 differs from the reference only at round-off, which chaotic loops (AFTC at 1 ms) amplify; for
 studies that want the speed (docs/performance-notes.md). ``mujoco``: MuJoCo's.

@@ -61,6 +61,9 @@ def _load():
     if hasattr(lib, "ftc_terms_batch"):
         lib.ftc_terms_batch.argtypes = [ctypes.c_void_p, ctypes.c_int] + [ctypes.c_void_p] * 4
         lib.ftc_terms_batch.restype = None
+    if hasattr(lib, "ftc_plant_batch_lanes"):
+        lib.ftc_plant_batch_lanes.argtypes = []
+        lib.ftc_plant_batch_lanes.restype = ctypes.c_int
     if hasattr(lib, "ftc_plant_aba_loop"):
         lib.ftc_plant_aba_loop.argtypes = [ctypes.c_void_p, ctypes.c_void_p, ctypes.c_void_p, ctypes.c_int]
         lib.ftc_plant_aba_loop.restype = ctypes.c_double
@@ -71,6 +74,15 @@ def _load():
 def backend() -> str:
     """``native`` when the compiled step is loaded, else ``numpy``."""
     return "native" if _load() is not None else "numpy"
+
+
+def batch_lanes() -> int:
+    """How many runs of a batch the serial engine steps per vector instruction on this CPU (1: row by
+    row; 0: the compiled step is not loaded)."""
+    lib = _load()
+    if lib is None:
+        return 0
+    return int(lib.ftc_plant_batch_lanes()) if hasattr(lib, "ftc_plant_batch_lanes") else 1
 
 
 def _model_arrays(model) -> tuple[list[int], list[int], np.ndarray] | None:
