@@ -121,3 +121,21 @@ def test_a_law_that_cannot_be_configured_is_refused_not_diverged():
         {"refused": False, "diverged": False, "mse": 1.0}, {"refused": False, "diverged": True, "mse": 5.0}]
     c = cell(rows)
     assert c["n"] == 2 and c["refused"] == 2 and c["diverged_rate"] == 0.5 and c["mse"]["mean"] == 1.0
+
+
+def test_the_engine_option_reaches_every_run_and_its_id(tmp_path):
+    """``--engine serial`` (the batched engine of studies that want speed) goes into every scenario's
+    parameters, so into the runs' ids too: a resumed table never mixes two engines' runs."""
+    from ftc_ros.native import backend
+    from ftc_ros.studies.benchmark import batch_metrics, run_id
+
+    suite = write_suite(tmp_path)
+    plain, serial = load_suite(suite, 2, 0.2), load_suite(suite, 2, 0.2, "serial")
+    assert all(s.base.get("engine") in (None, "pinocchio") for s in plain)
+    assert all(s.base["engine"] == "serial" for s in serial)
+    serial[0].study.laws = ["ftsmc"]
+    configs = serial[0].study.configurations()
+    assert {run_id(c, serial[0].base) for c in configs}.isdisjoint({run_id(c, plain[0].base) for c in configs})
+    if backend() == "native":
+        rows = batch_metrics(serial[0].base, configs, serial[0].scored)
+        assert all(not r["diverged"] and not r["refused"] for r in rows)

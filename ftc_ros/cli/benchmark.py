@@ -11,7 +11,7 @@ from ..studies.benchmark import default_suite, load_suite, run_benchmark, write_
 from ..studies.runner import dask_client
 from ..wire import jsonio
 from .argtypes import integer, real
-from .core_commands import resolve_laws
+from .core_commands import add_engine_option, resolve_laws
 
 
 def cmd_benchmark(args) -> int:
@@ -19,7 +19,7 @@ def cmd_benchmark(args) -> int:
     leaderboard and the JSON; ``--json`` prints the JSON too."""
     suite_dir = Path(args.suite) if args.suite else default_suite()
     laws = resolve_laws(args.laws or ["all"])
-    suite = load_suite(suite_dir, args.draws, args.duration)   # every file checked before any run
+    suite = load_suite(suite_dir, args.draws, args.duration, args.engine)   # every file checked before any run
     client = dask_client(args.scheduler) if args.scheduler else None
     total = len(suite) * len(laws) * args.draws
     print(f"benchmark {suite_dir.name}: {len(suite)} scenarios x {len(laws)} laws x {args.draws} draws = {total} "
@@ -49,6 +49,7 @@ def register(sub) -> None:
     p.add_argument("--draws", type=integer(1, 100000), default=10, metavar="N", help="draws per scenario and law "
                                                                                     "(default 10)")
     p.add_argument("--duration", type=real(hi=1e5), help="seconds of sim time per run (default: each scenario's)")
+    add_engine_option(p)
     p.add_argument("--out", default="benchmark-results", help="output directory (default benchmark-results)")
     p.add_argument("--json", action="store_true", help="print the cells and the ranking as JSON")
     p.add_argument("--jobs", type=integer(1, 1024), default=2 * multiprocessing.cpu_count(),

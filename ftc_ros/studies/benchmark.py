@@ -67,8 +67,9 @@ def default_suite() -> Path:
     return share_dir() / "benchmark" / SUITE
 
 
-def load_scenario(path: Path, draws: int, duration: float | None) -> BenchScenario:
-    """A scenario file with ``draws`` runs per law (``duration`` overrides the file's)."""
+def load_scenario(path: Path, draws: int, duration: float | None, engine: str | None = None) -> BenchScenario:
+    """A scenario file with ``draws`` runs per law (``duration`` and ``engine``, the plant's forward
+    dynamics, override the file's)."""
     try:
         doc = yaml.safe_load(path.read_text())
     except (OSError, yaml.YAMLError) as exc:
@@ -90,6 +91,8 @@ def load_scenario(path: Path, draws: int, duration: float | None) -> BenchScenar
         robot_urdf(robot)
         base["robot_description_file"] = str(robot)
     base.update(study.settings)
+    if engine:
+        base["engine"] = engine
     names = Scenario.from_params({**base, "control_law": "ftsmc"}).model.joint_names
     excluded = list(doc.get("score_exclude") or [])
     if any(j not in names for j in excluded):
@@ -98,12 +101,12 @@ def load_scenario(path: Path, draws: int, duration: float | None) -> BenchScenar
                          [j for j in names if j not in excluded])
 
 
-def load_suite(directory: Path, draws: int, duration: float | None) -> list[BenchScenario]:
-    """Every ``*.yaml`` of ``directory``, in name order."""
+def load_suite(directory: Path, draws: int, duration: float | None, engine: str | None = None) -> list[BenchScenario]:
+    """Every ``*.yaml`` of ``directory``, in name order (:func:`load_scenario`)."""
     files = sorted(Path(directory).glob("*.yaml"))
     if not files:
         raise BenchmarkError(f"no scenario files (*.yaml) in {directory}")
-    return [load_scenario(f, draws, duration) for f in files]
+    return [load_scenario(f, draws, duration, engine) for f in files]
 
 
 def run_metrics(base: dict[str, Any], config: dict[str, Any], scored: list[str], scenario: str = "") -> dict[str, Any]:
