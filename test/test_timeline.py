@@ -73,3 +73,14 @@ def test_a_lockstep_run_marks_every_step(graph):
     assert len(path) == 10
     period = rows["step period (a command in to the next)"]
     assert abs(sum(rows[k] for k in path) - period) < 0.1 * period, rows
+
+
+def test_the_publish_cost_rows_measure_each_reader_count(graph):
+    """``bench ros``'s publish-cost table: real sinks in other processes on this graph's domain, one row
+    per reader count, every figure a positive time (what they are is a benchmark's business, not a test's)."""
+    from ftc_ros.cli.bench_ros import publish_cost_rows
+
+    rows = publish_cost_rows(graph.domain, readers=(0, 1))
+    body = [r for r in rows if r.startswith("| | ")]
+    assert [r.split("|")[2].strip() for r in body] == ["0", "1"]
+    assert all(float(cell) > 0 for r in body for cell in r.strip(" |").split("|")[1:]), body

@@ -55,6 +55,32 @@ def echo_rate(domain: int, count: int = 3000, extra_env: dict | None = None, raw
         stop([server])
 
 
+def publish_cost_rows(domain: int, readers: tuple[int, ...] = (0, 1, 2)) -> list[str]:
+    """What one ``publish`` of a raw JointState costs the publishing thread with 0, 1 and 2 readers in
+    other processes, a call per ms, the thread sleeping or busy in between (``ftc_ros.nodes.echo
+    publish-cost``): a lockstep step has two such calls on its critical path, each after a wait."""
+    env = graph_env(domain)
+    rows = ["", "| one `publish` of a JointState (raw CDR), a call per ms | readers | CPU [us], sleeping between | "
+            "wall [us], sleeping between | CPU [us], busy between | wall [us], busy between |",
+            "| --- | --- | --- | --- | --- | --- |"]
+    for count in readers:
+        sinks = [subprocess.Popen([sys.executable, "-m", "ftc_ros.nodes.echo", "sink"], env=env,
+                                  stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
+                 for _ in range(count)]
+        try:
+            cells = []
+            for pacing in ("sleep", "busy"):
+                out = subprocess.run([sys.executable, "-m", "ftc_ros.nodes.echo", "publish-cost", str(count), pacing],
+                                     env=env, capture_output=True, text=True, timeout=120, check=True)
+                cpu, wall = (float(v) for v in out.stdout.split()[-2:])
+                cells.append((cpu, wall))
+        finally:
+            stop(sinks)
+        (cs, ws), (cb, wb) = cells
+        rows.append(f"| | {count} | {cs:.1f} | {ws:.1f} | {cb:.1f} | {wb:.1f} |")
+    return rows
+
+
 def free_port() -> int:
     import socket
     with socket.socket() as s:
@@ -225,6 +251,7 @@ def _ros_bench(tmp: Path, domain: int, duration: float, realtime_s: float, plot:
     rows[1:1] = ["", f"Feasibility (run/machine.py's rule): {ceiling.line()}."]
     rows += pair_rows
     rows += step_rows(domain, tmp, duration)
+    rows += publish_cost_rows(domain)
     rows += ["", "| recorder (`nn_stsmc` lockstep), alternating pairs | without [steps/s] | with [steps/s] | "
              "slowdown | recorded msg/s |", "| --- | --- | --- | --- | --- |"]
     for i in range(3):
