@@ -35,10 +35,24 @@ def executor(raw: bool):
 
 
 def serve(raw: bool = False) -> None:
+    """Answer every /bench/ping with the same message on /bench/pong."""
     rclpy.init()
     node = Node("bench_echo_server")
     pub = node.create_publisher(JointState, "/bench/pong", STATE_QOS)
     node.create_subscription(JointState, "/bench/ping", pub.publish, STATE_QOS, raw=raw)
+    _spin(node, raw)
+
+
+def sink() -> None:
+    """Take every /bench/ping (raw) and drop it: a reader for :func:`publish_cost`."""
+    rclpy.init()
+    node = Node("bench_sink")
+    node.create_subscription(JointState, "/bench/ping", lambda _m: None, STATE_QOS, raw=True)
+    _spin(node, True)
+
+
+def _spin(node: Node, raw: bool) -> None:
+    """Run ``node``'s callbacks until the process is told to stop."""
     ex = executor(raw)
     ex.add_node(node)
     try:
@@ -76,20 +90,6 @@ def client(count: int, raw: bool = False) -> float:
     node.destroy_node()
     rclpy.shutdown()
     return rate
-
-
-def sink() -> None:
-    """Take every /bench/ping (raw) and drop it: a reader for :func:`publish_cost`."""
-    rclpy.init()
-    node = Node("bench_sink")
-    node.create_subscription(JointState, "/bench/ping", lambda _m: None, STATE_QOS, raw=True)
-    ex = executor(True)
-    ex.add_node(node)
-    try:
-        while rclpy.ok():
-            ex.spin_once(timeout_sec=0.1)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
 
 
 def publish_cost(readers: int, pacing: str, count: int = 2000) -> tuple[float, float]:
