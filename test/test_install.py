@@ -8,6 +8,7 @@ from pathlib import Path
 
 import pytest
 
+from ftc_ros.native import backend
 from ftc_ros.nodes import NODES  # the one node list
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -50,6 +51,12 @@ def test_wheel_carries_index_marker_and_executable_launchers(tmp_path):
     wheel = next(tmp_path.glob("ftc_ros-*.whl"))
     with zipfile.ZipFile(wheel) as zf:
         infos = {i.filename.split(".data/data/", 1)[-1]: i for i in zf.infolist() if ".data/data/" in i.filename}
+        names = set(zf.namelist())
+    # the compiled step's sources, and the library build_py compiled from them (both of its parts)
+    assert {f"ftc_ros/native/{f}" for f in ("plant_step.cpp", "serial_lanes.cpp", "serial_aba.hpp")} <= names
+    if backend() == "native":
+        assert "ftc_ros/native/libftc_plant_step.so" in names
+        assert not any(n.endswith(".lanes.o") for n in names)
     assert "share/ament_index/resource_index/packages/ftc_ros" in infos
     assert "share/ftc_ros/package.xml" in infos and "share/ftc_ros/config/paper.yaml" in infos
     for exe in NODES:
