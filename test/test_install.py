@@ -62,3 +62,19 @@ def test_wheel_carries_index_marker_and_executable_launchers(tmp_path):
     for exe in NODES:
         info = infos[f"lib/ftc_ros/{exe}"]
         assert (info.external_attr >> 16) & 0o111, f"{exe} lost its run bit in the wheel"
+
+
+def test_the_lanes_are_built_for_what_the_machine_has(monkeypatch):
+    """build.py's rule for serial_lanes.cpp: AVX2 (four runs per vector, no FMA) where /proc/cpuinfo
+    lists it, else the x86-64 baseline; FTC_ROS_LANES_FLAGS overrides; and the library loaded here
+    steps a batch in as many lanes as it says."""
+    from ftc_ros.native import batch_lanes
+    from ftc_ros.native.build import cpu_flags, lanes_flags
+    monkeypatch.delenv("FTC_ROS_LANES_FLAGS", raising=False)
+    assert lanes_flags({"sse2", "avx", "avx2", "fma"}) == (["-mavx2", "-DFTC_LANES=4"], "avx2")
+    assert lanes_flags({"sse2", "avx"}) == (["-DFTC_LANES=2"], None)
+    assert lanes_flags(set()) == (["-DFTC_LANES=2"], None)
+    monkeypatch.setenv("FTC_ROS_LANES_FLAGS", "-mavx512f -DFTC_LANES=8")
+    assert lanes_flags({"avx2"}) == (["-mavx512f", "-DFTC_LANES=8"], "avx512f")
+    if backend() == "native":
+        assert batch_lanes() == (4 if "avx2" in cpu_flags() else 2)

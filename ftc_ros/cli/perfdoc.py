@@ -85,9 +85,20 @@ def machine_lines(speeds: dict[str, float] | None = None) -> list[str]:
     return [f"- CPU: {cpu}; {os.cpu_count()} cores; {int(memory) / 2**20:.0f} GiB" if memory else f"- CPU: {cpu}",
             f"- load average at the start: {load[0]:.2f} / {load[1]:.2f} / {load[2]:.2f} (1 / 5 / 15 min)",
             f"- Python {platform.python_version()}, numpy {np.__version__}, Pinocchio {pinocchio.__version__}",
+            f"- the compiled plant step: {compiled_step_line()}",
             f"- reference speeds, this run: a pure-Python loop iteration {speeds['python_loop_ns']:.1f} ns, "
             f"`np.add` of two 3-element arrays {speeds['numpy_small_op_ns']:.0f} ns (scale the rows below by "
             "these to compare with another machine)"]
+
+
+def compiled_step_line() -> str:
+    """Whether the compiled step is loaded, and how many runs of a batch its serial engine steps at once."""
+    from ..native import backend, batch_lanes
+    if backend() != "native":
+        return "not built (the plant integrates in numpy)"
+    lanes = batch_lanes()
+    return ("loaded; the serial engine steps a batch " + (f"{lanes} runs per vector instruction" if lanes > 1
+                                                            else "row by row (this CPU lacks the lanes' instructions)"))
 
 
 def _read(path: str) -> str:
