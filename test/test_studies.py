@@ -10,6 +10,7 @@ from pathlib import Path
 
 import pytest
 
+from ftc_ros.native import backend
 from ftc_ros.studies.runner import read_table
 from ftc_ros.studies.study import StudyError, load_study, parse_study, run_parameters
 
@@ -270,3 +271,22 @@ def test_every_law_can_be_configured_from_a_robots_parameter_file(robot):
         pytest.skip("example-robot-data is not installed")
     check_controller({**controller_defaults(), **load_params_file(robot_params_file(robot))},
                      RobotModel(robot_urdf(robot)).n)
+
+
+def test_a_study_takes_the_scenario_options_of_the_command_line(tmp_path):
+    """``sweep --random``: --control-period, --engine and --event reach every run (they were once
+    accepted and dropped); --engine goes into the runs' settings, so into their ids."""
+    common = ["--random", "fault.onset=uniform:0.1,0.2", "--runs", "2", "--laws", "ftsmc", "--duration", "0.3",
+              "--jobs", "1", "--json"]
+    res = sweep(*common, "--control-period", "0.002", "--engine", "pinocchio", "--event",
+                "0.25:/plant:fault.enabled=false", "--out", str(tmp_path / "a"))
+    assert res.returncode == 0, res.stderr
+    rows = json.loads(res.stdout)["runs"]
+    assert [r["control_period"] for r in rows] == [0.002, 0.002]
+    assert all("0.25:/plant:fault.enabled=false" in r["events"] for r in rows)
+    plain = json.loads(sweep(*common, "--out", str(tmp_path / "b")).stdout)["runs"]
+    assert all(a["mse.joint1"] != b["mse.joint1"] for a, b in zip(rows, plain))   # the runs changed, not a label
+    if backend() == "native":
+        other = json.loads(sweep(*common, "--engine", "serial", "--out", str(tmp_path / "c")).stdout)["runs"]
+        assert {r["id"] for r in other}.isdisjoint({r["id"] for r in plain})
+    assert "--ensemble" in sweep("--ensemble", "2", *common, "--out", str(tmp_path / "d")).stderr

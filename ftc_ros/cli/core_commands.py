@@ -28,7 +28,8 @@ from .bench_ros import run_ros_bench
 from .overrides import apply_overrides, parse_overrides
 
 
-def add_scenario_options(p) -> None:
+def add_scenario_options(p, ensemble: bool = True) -> None:
+    """The options of one scenario (``simulate``, ``sweep``, ``tune``); ``--ensemble`` only where it is used."""
     p.add_argument("--duration", type=real(), help="seconds of sim time (default: the params file's, 20)")
     p.add_argument("--control-period", type=real(hi=10.0), help="control period in s (default 0.001)")
     p.add_argument("--params-file", help="ROS 2 parameter file (default: the packaged config/paper.yaml, or the "
@@ -38,9 +39,10 @@ def add_scenario_options(p) -> None:
     p.add_argument("--set", action="append", metavar="NAME=VALUE",
                    help="override one parameter, e.g. --set nn_stsmc.eta=0.02 --set fault.enabled=false")
     add_event_option(p)
-    p.add_argument("--ensemble", type=integer(0, 10000), default=0, metavar="N",
-                   help="also run N copies with q(0) perturbed by 1e-14 rad (seeded) and show the MSE's mean and "
-                        "spread where it exceeds the printed precision (default 0: none)")
+    if ensemble:
+        p.add_argument("--ensemble", type=integer(0, 10000), default=0, metavar="N",
+                       help="also run N copies with q(0) perturbed by 1e-14 rad (seeded) and show the MSE's mean "
+                            "and spread where it exceeds the printed precision (default 0: none)")
     p.add_argument("--jobs", type=integer(1, 1024), default=2 * multiprocessing.cpu_count(),
                    help="runs simulated in parallel processes (default: twice the cores, so that time-slicing "
                         "evens out runs of unequal length)")
@@ -79,22 +81,25 @@ def robot_base(args) -> dict:
 def scenario_params(args, law: str) -> dict:
     """The flat parameters of one run: the robot's file, ``--duration``, ``--control-period``, ``--engine``,
     ``--set`` and ``--event``, checked."""
-    flat = robot_base(args)
-    flat["control_law"] = law
-    for option in ("duration", "control_period"):
-        value = getattr(args, option)
-        if value is not None and not (value > 0 and value < 1e6):
-            raise ValueError(f"--{option.replace('_', '-')} must be a positive number of seconds, got {value:g}")
-    if args.duration is not None:
-        flat["duration"] = args.duration
-    if args.control_period is not None:
-        flat["control_period"] = args.control_period
-    if getattr(args, "engine", None):
-        flat["engine"] = args.engine
-    flat = apply_overrides(flat, args.set)
+    flat = command_line_settings({**robot_base(args), "control_law": law}, args)
     if getattr(args, "event", None):
         flat["events"] = event_texts(args.event)
     return flat
+
+
+def command_line_settings(flat: dict, args) -> dict:
+    """``--duration``, ``--control-period``, ``--engine`` and then ``--set`` over ``flat`` (a parameter
+    file's values, or a study's on top of them), checked."""
+    flat = dict(flat)
+    for option in ("duration", "control_period"):
+        value = getattr(args, option, None)
+        if value is not None and not (value > 0 and value < 1e6):
+            raise ValueError(f"--{option.replace('_', '-')} must be a positive number of seconds, got {value:g}")
+        if value is not None:
+            flat[option] = value
+    if getattr(args, "engine", None):
+        flat["engine"] = args.engine
+    return apply_overrides(flat, args.set)
 
 
 def _run_batch(param_sets: list[dict]) -> list[SimResult]:
@@ -230,11 +235,9 @@ def cmd_study(args) -> int:
                          f"{study.runs:,} draws); --yes runs it anyway")
     if study.params_file and not args.params_file:
         args.params_file = study.params_file
-    flat = robot_base(args)
-    flat.update(study.settings)
-    if args.duration is not None:
-        flat["duration"] = args.duration
-    flat = apply_overrides(flat, args.set)
+    flat = command_line_settings({**robot_base(args), **study.settings}, args)
+    if args.event:   # after the study's own events
+        flat["events"] = [*(flat.get("events") or []), *event_texts(args.event)]
     Scenario.from_params({**flat, "control_law": study.laws[0]})   # a bad base configuration: refused now
     out = Path(args.out)
     table = out / args.table
@@ -343,7 +346,7 @@ def register(sub) -> None:
     p.add_argument("--scheduler", metavar="tcp://HOST:PORT", help="run on this Dask distributed scheduler")
     p.add_argument("--json", action="store_true", help='one JSON object: {"law", "param", "runs": [{"value", '
                                                          '"mse", ...}]}')
-    add_scenario_options(p)
+    add_scenario_options(p, ensemble=False)
     p.set_defaults(func=cmd_sweep)
 
     p = sub.add_parser("bench", help="benchmarks: the core (us per step) and the ROS loop (steps/s, latency)",

@@ -109,5 +109,5 @@ def register(sub) -> None:
                    help="robust tuning: K seeded Monte Carlo fault draws (joint, onset, rho, bias) instead of the "
                         "paper's scenario (default 0: the paper's)")
     p.add_argument("--seed", type=integer(0), default=0, help="seed of the scenario draws (default 0)")
-    add_scenario_options(p)
+    add_scenario_options(p, ensemble=False)
     p.set_defaults(func=cmd_tune)
