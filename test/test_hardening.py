@@ -16,6 +16,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+import yaml
 from diagnostic_msgs.msg import DiagnosticArray
 from sensor_msgs.msg import JointState
 
@@ -188,8 +189,11 @@ def test_experiment_names_a_killed_node_and_leaves_no_process(tmp_path):
     _, err = proc.communicate(timeout=60)
     assert proc.returncode != 0
     assert "controller_node" in err and "died" in err and "controller.log" in err
-    time.sleep(0.5)
-    assert not [p for p in Path("/proc").iterdir() if p.name.isdigit() and _has(p, marker)]
+    left = lambda: [p for p in Path("/proc").iterdir() if p.name.isdigit() and _has(p, marker)]  # noqa: E731
+    deadline = time.monotonic() + 30   # the condition, with a deadline: every process of the run gone
+    while left() and time.monotonic() < deadline:
+        time.sleep(0.1)
+    assert not left()
 
 
 def _has(proc: Path, marker: str, cmd: bytes = b"") -> bool:
@@ -285,12 +289,16 @@ def test_play_loop_stops_cleanly_on_ctrl_c(graph, tmp_path):
     for k in range(200):
         writer.write("/joint_states", serialize_message(JointState(name=NAMES)), k * 10_000_000, k * 10_000_000)
     writer.close()
-    proc = subprocess.Popen([sys.executable, "-m", "ftc_ros.cli", "play", str(tmp_path / "bag"), "--loop"],
-                            env=graph.env, stderr=subprocess.PIPE, text=True)
-    time.sleep(4.0)
+    seen = graph.watch("/joint_states", JointState)
+    report = tmp_path / "report.yaml"
+    proc = subprocess.Popen([sys.executable, "-m", "ftc_ros.cli", "play", str(tmp_path / "bag"), "--loop",
+                             "--rate", "10", "--report", str(report)], env=graph.env, stderr=subprocess.PIPE, text=True)
+    graph.wait_for(lambda: len(seen) > 250, timeout=120, what="the player in its second pass")   # looping
     proc.send_signal(signal.SIGINT)
     _, err = proc.communicate(timeout=30)
-    assert "Traceback" not in err and proc.returncode in (0, 130), err
+    assert "Traceback" not in err and proc.returncode == 0, err
+    done = yaml.safe_load(report.read_text())   # stopped between two messages, the report written
+    assert done["interrupted"] is True and done["sent"] >= 250
 
 
 # ----- command line -----------------------------------------------------------------------------

@@ -3,13 +3,17 @@
 Like ``ros2 bag play --clock``: every message is republished as recorded (serialized bytes, no
 decoding) on a publisher of its type, spaced by its original log-time gaps divided by the rate;
 ``/clock`` comes from the bag (the plant's sim time), so nodes with ``use_sim_time`` follow the
-replay.
+replay. Ctrl-C (SIGINT) or SIGTERM stops it between two messages: a handler sets a flag that the
+loop and its waits look at (a KeyboardInterrupt can be lost inside a destructor or a middleware
+callback; a flag cannot), the report is written and what was sent is delivered.
 """
 
 from __future__ import annotations
 
 import importlib
+import signal
 import sys
+import threading
 import time
 from pathlib import Path
 
@@ -46,7 +50,9 @@ def play(bag: str, rate: float = 1.0, topics: list[str] | None = None, loop: boo
         raise ValueError(f"--rate must be > 0, got {rate}")
     path = mcap_path(bag)
     summary = check_bag(path)   # a bad or unfinished file: one line saying what is wrong
-    rclpy.init(signal_handler_options=SignalHandlerOptions.NO)   # Ctrl-C: KeyboardInterrupt, then a clean stop
+    stop = threading.Event()
+    previous = {s: signal.signal(s, lambda *_: stop.set()) for s in (signal.SIGINT, signal.SIGTERM)}
+    rclpy.init(signal_handler_options=SignalHandlerOptions.NO)   # the signals are this function's (above)
     node = rclpy.create_node("ftc_ros_player")
     pubs: dict[int, object] = {}
     sent = 0
@@ -63,31 +69,32 @@ def play(bag: str, rate: float = 1.0, topics: list[str] | None = None, loop: boo
             pubs[cid] = node.create_publisher(msg_class, ch.topic, _qos_for(ch.topic))
         if not pubs:
             raise ValueError(f"{bag}: no topic to replay (none selected, or none of an installed type)")
-        time.sleep(1.0)  # let subscribers discover the publishers
+        stop.wait(1.0)  # let subscribers discover the publishers
         deadline = time.monotonic() + 30.0
-        while wait_for_subscribers and time.monotonic() < deadline and \
+        while wait_for_subscribers and time.monotonic() < deadline and not stop.is_set() and \
                 min(p.get_subscription_count() for p in pubs.values()) < wait_for_subscribers:
-            time.sleep(0.05)
+            stop.wait(0.05)
         started = time.monotonic()
-        while True:
-            sent += _play_once(path, pubs, rate, progress)
+        while not stop.is_set():
+            sent += _play_once(path, pubs, rate, progress, stop)
             if not loop:
                 break
         if report:
             Path(report).write_text(yaml.safe_dump({"sent": sent, "wall_s": time.monotonic() - started,
-                                                    "rate": rate}))
+                                                    "rate": rate, "interrupted": stop.is_set()}))
         for pub in pubs.values():  # reliable delivery of the last messages before the node goes
-            pub.wait_for_all_acked(Duration(seconds=5))
-    except KeyboardInterrupt:
-        pass
+            pub.wait_for_all_acked(Duration(seconds=1 if stop.is_set() else 5))
     finally:
         node.destroy_node()
         if rclpy.ok():
             rclpy.shutdown()
+        for s, handler in previous.items():
+            signal.signal(s, handler)
     return sent
 
 
-def _play_once(path, pubs, rate, progress) -> int:
+def _play_once(path, pubs, rate, progress, stop: threading.Event) -> int:
+    """One pass over the bag at ``rate``; returns the messages published (fewer once ``stop`` is set)."""
     sent, t0_bag, t0_wall = 0, None, time.monotonic()
     with open(path, "rb") as f:
         for _, channel, message in make_reader(f).iter_messages(log_time_order=True):
@@ -96,9 +103,11 @@ def _play_once(path, pubs, rate, progress) -> int:
                 continue
             if t0_bag is None:
                 t0_bag = message.log_time
-            delay = t0_wall + ns_to_seconds(message.log_time - t0_bag) / rate - time.monotonic()
-            if delay > 0:
-                time.sleep(delay)
+            due = t0_wall + ns_to_seconds(message.log_time - t0_bag) / rate
+            while (delay := due - time.monotonic()) > 0 and not stop.is_set():
+                stop.wait(min(delay, 0.1))   # a signal taken by another thread is seen within 0.1 s
+            if stop.is_set():
+                break
             pub.publish(message.data)
             sent += 1
             if progress and sent % 5000 == 0:
