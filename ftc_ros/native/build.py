@@ -19,9 +19,7 @@ from pathlib import Path
 
 LIBRARY_NAME = "libftc_plant_step.so"
 SOURCE = Path(__file__).with_name("plant_step.cpp")
-LANES_SOURCE = Path(__file__).with_name("serial_lanes.cpp")
-#: Every file the library is built from (scripts/setup-venv rebuilds when one changes).
-SOURCES = (SOURCE, LANES_SOURCE, Path(__file__).with_name("serial_aba.hpp"))
+LANES_SOURCE = Path(__file__).with_name("serial_lanes.cpp")   # with serial_aba.hpp, which both include
 DEFINES = ["BOOST_MPL_LIMIT_LIST_SIZE=30", "BOOST_MPL_LIMIT_VECTOR_SIZE=30", "BOOST_MPL_CFG_NO_PREPROCESSED_HEADERS",
            "BOOST_FUSION_INVOKE_MAX_ARITY=12", "PINOCCHIO_ENABLE_TEMPLATE_INSTANTIATION"]
 
