@@ -80,7 +80,7 @@ def test_the_publish_cost_rows_measure_each_reader_count(graph):
     per reader count, every figure a positive time (what they are is a benchmark's business, not a test's)."""
     from ftc_ros.cli.bench_ros import publish_cost_rows
 
-    rows = publish_cost_rows(graph.domain, readers=(0, 1))
+    rows = publish_cost_rows(graph.domain, readers=(0, 1), count=200)
     body = [r for r in rows if r.startswith("| | ")]
     assert [r.split("|")[2].strip() for r in body] == ["0", "1"]
     assert all(float(cell) > 0 for r in body for cell in r.strip(" |").split("|")[1:]), body

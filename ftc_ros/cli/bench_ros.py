@@ -55,7 +55,7 @@ def echo_rate(domain: int, count: int = 3000, extra_env: dict | None = None, raw
         stop([server])
 
 
-def publish_cost_rows(domain: int, readers: tuple[int, ...] = (0, 1, 2)) -> list[str]:
+def publish_cost_rows(domain: int, readers: tuple[int, ...] = (0, 1, 2), count: int = 2000) -> list[str]:
     """What one ``publish`` of a raw JointState costs the publishing thread with 0, 1 and 2 readers in
     other processes, a call per ms, the thread sleeping or busy in between (``ftc_ros.nodes.echo
     publish-cost``): a lockstep step has two such calls on its critical path, each after a wait."""
@@ -63,21 +63,22 @@ def publish_cost_rows(domain: int, readers: tuple[int, ...] = (0, 1, 2)) -> list
     rows = ["", "| one `publish` of a JointState (raw CDR), a call per ms | readers | CPU [us], sleeping between | "
             "wall [us], sleeping between | CPU [us], busy between | wall [us], busy between |",
             "| --- | --- | --- | --- | --- | --- |"]
-    for count in readers:
+    for readers_now in readers:
         sinks = [subprocess.Popen([sys.executable, "-m", "ftc_ros.nodes.echo", "sink"], env=env,
                                   stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
-                 for _ in range(count)]
+                 for _ in range(readers_now)]
         try:
             cells = []
             for pacing in ("sleep", "busy"):
-                out = subprocess.run([sys.executable, "-m", "ftc_ros.nodes.echo", "publish-cost", str(count), pacing],
+                out = subprocess.run([sys.executable, "-m", "ftc_ros.nodes.echo", "publish-cost", str(readers_now),
+                                      pacing, str(count)],
                                      env=env, capture_output=True, text=True, timeout=120, check=True)
                 cpu, wall = (float(v) for v in out.stdout.split()[-2:])
                 cells.append((cpu, wall))
         finally:
             stop(sinks)
         (cs, ws), (cb, wb) = cells
-        rows.append(f"| | {count} | {cs:.1f} | {ws:.1f} | {cb:.1f} | {wb:.1f} |")
+        rows.append(f"| | {readers_now} | {cs:.1f} | {ws:.1f} | {cb:.1f} | {wb:.1f} |")
     return rows
 
 

@@ -6,7 +6,7 @@ Plain (the baseline of ``ftc-ros bench ros``): rclpy's default SingleThreadedExe
 objects. ``raw``: the way the nodes themselves move messages (rclpy's EventsExecutor, the CDR bytes
 published and taken as they are), the floor of a lockstep step's two DDS hops.
 
-``sink`` takes every /bench/ping and does nothing; ``publish-cost R sleep|busy`` publishes 2,000 raw
+``sink`` takes every /bench/ping and does nothing; ``publish-cost R sleep|busy [N]`` publishes N (2,000) raw
 JointStates, one per millisecond, to R sinks and prints the median CPU and wall microseconds of one
 ``publish`` call: between calls it sleeps (as a lockstep node waits on its peer) or stays busy (a
 CPU that does not halt), which on a virtual machine is the difference between a cold and a warm call.
@@ -128,7 +128,7 @@ if __name__ == "__main__":
     if sys.argv[1] == "sink":
         sink()
     elif sys.argv[1] == "publish-cost":
-        cpu_us, wall_us = publish_cost(int(sys.argv[2]), sys.argv[3])
+        cpu_us, wall_us = publish_cost(int(sys.argv[2]), sys.argv[3], *(int(a) for a in sys.argv[4:5]))
         print(f"{cpu_us:.2f} {wall_us:.2f}")
     elif sys.argv[1] == "server":
         serve(raw_path)
