@@ -49,3 +49,26 @@ def test_a_serial_run_is_the_reference_run_within_round_off_and_batches_bit_for_
     for batched, scenario in zip(simulate_batch(scenarios), scenarios):
         assert np.array_equal(batched.q, simulate(scenario).q) and np.array_equal(batched.tau_cmd,
                                                                                   simulate(scenario).tau_cmd)
+
+
+@pytest.mark.parametrize("robot", [None, "ur5", "panda", "z1"])
+@pytest.mark.parametrize("rows", [1, 2, 5, 8])
+def test_the_serial_engines_lanes_are_its_rows_one_by_one_bit_for_bit(robot, rows):
+    """A batch through the lanes (four runs per vector, a last group padded with copies of its last row)
+    against each row advanced alone: the same bits, on arms of 3-7 joints with aligned and unaligned axes,
+    each row with its own state, torques, friction."""
+    model = RobotModel(robot_urdf(robot) if robot else default_urdf())
+    native = NativeIntegrator.create(model.model)
+    assert native.use_serial(True)
+    rng = np.random.default_rng(rows)
+    n = model.n
+    x = np.ascontiguousarray(rng.uniform(-1, 1, (rows, 2 * n)))
+    loads = np.ascontiguousarray(rng.uniform(-20, 20, (rows, 21, n)))
+    coulomb = np.ascontiguousarray(rng.uniform(0, 2, (rows, n)))
+    viscous = np.ascontiguousarray(rng.uniform(0, 1, (rows, n)))
+    alone = [native.advance(x[r, :n], x[r, n:], loads[r], coulomb[r], viscous[r], 1e-4, 10) for r in range(rows)]
+    batch = x.copy()
+    native.advance_batch(batch, loads, coulomb, viscous, 1e-4, 10)
+    for r, (q, qd) in enumerate(alone):
+        assert np.array_equal(batch[r, :n], q) and np.array_equal(batch[r, n:], qd), r
+    assert not np.array_equal(batch, x)   # it moved
