@@ -51,7 +51,9 @@ def play(bag: str, rate: float = 1.0, topics: list[str] | None = None, loop: boo
     path = mcap_path(bag)
     summary = check_bag(path)   # a bad or unfinished file: one line saying what is wrong
     stop = threading.Event()
-    previous = {s: signal.signal(s, lambda *_: stop.set()) for s in (signal.SIGINT, signal.SIGTERM)}
+    previous = {}   # signal handlers belong to the main thread: called from another, the caller keeps its own
+    if threading.current_thread() is threading.main_thread():
+        previous = {s: signal.signal(s, lambda *_: stop.set()) for s in (signal.SIGINT, signal.SIGTERM)}
     rclpy.init(signal_handler_options=SignalHandlerOptions.NO)   # the signals are this function's (above)
     node = rclpy.create_node("ftc_ros_player")
     pubs: dict[int, object] = {}
