@@ -232,12 +232,14 @@ class RecorderNode(Node):
 
     def _got_values(self, name, names, fut) -> None:
         self.params[name] = {k: parameter_value_to_python(v) for k, v in zip(names, fut.result().values)}
-        self.get_logger().info(f"stored the parameters of {name} ({len(names)})")
         if self.failed is None:   # each node's parameters as they come (a node may never come)
             try:   # into the bag at once: a killed recording keeps the run's parameters
                 self.bag.add_run_metadata(self.run_metadata())
             except OSError as exc:
                 self.fail(exc)
+                return
+            # said once they are in the file (a monitor, or a test, may kill the recorder on this line)
+            self.get_logger().info(f"stored the parameters of {name} ({len(names)})")
 
     def run_metadata(self) -> dict[str, str]:
         """What the bag's ``ftc_ros`` record says about the run: the launcher's metadata, provenance (what
