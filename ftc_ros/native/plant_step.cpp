@@ -54,8 +54,6 @@ inline bool lanes_usable() {
 #endif
 }
 
-inline double sign(double x) { return Scalar<double>::sign(x); }
-
 // d/dt [q, q_dot] for state x = [q, q_dot] (2n) and delivered torque load (n), into out (2n).
 inline void derivative(NativePlant& p, const double* x, const double* load, const double* coulomb,
                        const double* viscous, double* out) {
@@ -67,9 +65,8 @@ inline void derivative(NativePlant& p, const double* x, const double* load, cons
   for (int i = 0; i < n; ++i) {
     p.q[i] = x[i];
     p.v[i] = x[n + i];
-    const double xi = coulomb[i] * sign(x[i]) + viscous[i] * x[n + i];
-    p.tau[i] = load[i] - xi;
   }
+  net_torque(n, x, load, coulomb, viscous, p.tau.data());
   const Vec& a = pinocchio::aba<double, 0, pinocchio::JointCollectionDefaultTpl, CRef, CRef, CRef>(
       p.model, p.data, CRef(p.q), CRef(p.v), CRef(p.tau), pinocchio::Convention::LOCAL);
   for (int i = 0; i < n; ++i) {

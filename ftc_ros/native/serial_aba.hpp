@@ -260,16 +260,23 @@ void serial_aba_t(const Chain& s, SerialWork<T>& w, const T* q, const T* qd, con
   }
 }
 
+// The torque the joints feel at x = [q, q_dot]: the delivered torque load less Eq. 46's friction,
+// tau_i = load_i - (c_i sgn(q_i) + b_i q_dot_i), for both engines (n values into tau).
+template <class T>
+inline void net_torque(int n, const T* x, const T* load, const T* coulomb, const T* viscous, T* tau) {
+  for (int i = 0; i < n; ++i) {
+    const T xi = coulomb[i] * Scalar<T>::sign(x[i]) + viscous[i] * x[n + i];
+    tau[i] = load[i] - xi;
+  }
+}
+
 // d/dt [q, q_dot] of the serial engine for x = [q, q_dot] (2n) under the delivered torque load (n),
 // into out (2n); T = Lanes: LANES runs, each with its own coulomb and viscous coefficients.
 template <class T>
 inline void serial_derivative(const Chain& s, SerialWork<T>& w, const T* x, const T* load, const T* coulomb,
                               const T* viscous, T* tau, T* out) {
   const int n = s.n;
-  for (int i = 0; i < n; ++i) {
-    const T xi = coulomb[i] * Scalar<T>::sign(x[i]) + viscous[i] * x[n + i];
-    tau[i] = load[i] - xi;
-  }
+  net_torque(n, x, load, coulomb, viscous, tau);
   serial_aba_t(s, w, x, x + n, tau, out + n);
   for (int i = 0; i < n; ++i) out[i] = x[n + i];
 }
