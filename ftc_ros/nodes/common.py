@@ -244,6 +244,8 @@ def run_node(factory: Callable[[], Node], argv: list[str] | None = None, executo
         except (ValueError, FileNotFoundError, ParameterException) as exc:
             print(f"{node_name}: error: {exc}", file=sys.stderr)
             return 2
+        if node.has_parameter("cpu_affinity"):   # every node that declares it, before the executor's threads
+            set_cpu_affinity(node, node.get_parameter("cpu_affinity").value)
         gc.freeze()   # start-up objects leave the collector's view: shorter pauses in the 1 kHz loop
         executor = (executor_factory or make_executor)()
         executor.add_node(node)

@@ -44,7 +44,6 @@ from .common import (
     merged_with,
     node_main,
     refuse,
-    set_cpu_affinity,
     set_thread_priority,
     to_stamp,
 )
@@ -95,7 +94,6 @@ class ControllerNode(Node):
         self.create_subscription(JointTrajectory, "/reference", self.on_reference, REFERENCE_QOS, raw=True)
         self.status_sub = self.create_subscription(DiagnosticArray, "/fault_status", self.on_plant_status, 10)
         self.add_on_set_parameters_callback(self.on_set_parameters)
-        set_cpu_affinity(self, flat["cpu_affinity"])
         self.get_logger().info(f"control law {self.run.law.name} ({self.run.law.equations}), "
                                f"joints {self.names}, Ts = {self.ts} s, commands: {self.iface.kind} on "
                                f"{self.iface.topic}" + (f" in the order {list(self.iface.joints)}"

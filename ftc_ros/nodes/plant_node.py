@@ -47,7 +47,6 @@ from .common import (
     merged_with,
     node_main,
     refuse,
-    set_cpu_affinity,
     set_thread_priority,
     to_stamp,
 )
@@ -143,7 +142,6 @@ class PlantNode(Node):
             f"uncertainty {'on' if self.plant.uncertainty is not None else 'off'}")
         self.description = RobotDescription(self, self.scenario.model.urdf_path)
         self.events = EventPlayer(self, flat["events"])
-        set_cpu_affinity(self, flat["cpu_affinity"])
         self.try_first_publish()
 
     @property

@@ -37,7 +37,7 @@ from ..wire import jsonio
 from ..wire.cdr import header_stamp_ns, parse_joint_state
 from ..wire.tfmsg import TfDeriver, encode_tf, parse_string, tf_schema_text, tf_type_hash
 from ..wire.topics import DERIVED_TOPICS, LATCHED_TOPICS, RECORDER_PROGRESS, RUN_TOPICS
-from .common import PROGRESS_QOS, Inbox, declare_all, node_main, set_cpu_affinity, to_stamp
+from .common import PROGRESS_QOS, Inbox, declare_all, node_main, to_stamp
 
 DEFAULTS = RECORDER_DEFAULTS
 
@@ -105,7 +105,6 @@ class RecorderNode(Node):
         self.ready_since: float | None = None
         if self.ready_file:
             self.ready_timer = self.create_timer(0.05, self.check_ready, clock=self.wall)
-        set_cpu_affinity(self, get("cpu_affinity"))
         self.get_logger().info(f"recording {len(get('topics'))} topics to {self.bag.path}")
 
     def check_ready(self) -> None:

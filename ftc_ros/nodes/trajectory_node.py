@@ -30,7 +30,6 @@ from .common import (
     from_stamp,
     merged_with,
     node_main,
-    set_cpu_affinity,
     to_stamp,
 )
 
@@ -56,7 +55,6 @@ class TrajectoryNode(Node):
         self.next_k = 0  # first sample index not yet published
         self.pub = self.create_publisher(JointTrajectory, "/reference", REFERENCE_QOS)
         self.create_subscription(ClockMsg, "/clock", self.on_clock, CLOCK_QOS)
-        set_cpu_affinity(self, flat["cpu_affinity"])
         self.publish_window()
 
     def on_clock(self, msg: ClockMsg) -> None:
