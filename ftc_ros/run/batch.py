@@ -37,8 +37,9 @@ from .plant_run import PlantRun
 from .scenario import Scenario
 from .simulator import SimResult, sample_count, simulate
 
-#: Runs per batch in studies: past 32 the per-row work (the RK4's ABA calls) dominates and 64 buys
-#: 2-7 % (docs/performance-notes.md, "Batched runs": us per row-period for B = 1 ... 64).
+#: Runs per batch in studies: past 32 the per-row work (the RK4's ABA calls) dominates; 64 buys 2-7 %
+#: on Pinocchio and about 16 % on the serial engine's lanes, and the cut is bounded by the workers too
+#: (docs/performance-notes.md; ``ftc-ros bench core``'s last table: us per row-period for B = 1 ... 64).
 BATCH_SIZE = 32
 
 

@@ -126,23 +126,29 @@ def batch_rows(duration: float, size: int = 32, engines: tuple[str, ...] = ("pin
     return rows
 
 
-def batch_size_rows(sizes=(1, 4, 8, 16, 32, 64), duration: float = 1.0, law: str = "nn_stsmc") -> list[str]:
+def batch_size_rows(sizes=(1, 4, 8, 16, 32, 64), duration: float = 1.0, law: str = "nn_stsmc",
+                    engines: tuple[str, ...] = ("pinocchio", "serial")) -> list[str]:
     """us per row-period of ``simulate_batch`` for each batch size (the first B of max(sizes) draws of the
-    fault onset), beside a single ``simulate``: where a bigger batch stops paying."""
+    fault onset), beside a single ``simulate``, per engine: where a bigger batch stops paying."""
     from .batch import simulate_batch
-    scenarios = [Scenario.paper(law, duration=duration, **{"fault.onset": 0.3 * duration + 0.005 * i})
-                 for i in range(max(sizes))]
     periods = sample_count(duration, 1e-3)
-    started = time.perf_counter()
-    simulate(scenarios[0])
-    cells = [f"{(time.perf_counter() - started) / periods * 1e6:.1f}"]
-    for size in sizes:
+    rows = [f"| `{law}`, us per row-period ({duration:g} s runs) | single `simulate` | "
+            + " | ".join(f"B = {b}" for b in sizes) + " |", "| --- " * (len(sizes) + 2) + "|"]
+    for engine in engines:
+        scenarios = [Scenario.paper(law, duration=duration, engine=engine,
+                                    **{"fault.onset": 0.3 * duration + 0.005 * i}) for i in range(max(sizes))]
         started = time.perf_counter()
-        simulate_batch(scenarios[:size])
-        cells.append(f"{(time.perf_counter() - started) / size / periods * 1e6:.1f}")
-    return [f"| `{law}`, us per row-period ({duration:g} s runs) | single `simulate` | "
-            + " | ".join(f"B = {b}" for b in sizes) + " |", "| --- " * (len(sizes) + 2) + "|",
-            f"| | {' | '.join(cells)} |"]
+        try:
+            simulate(scenarios[0])
+        except ValueError:   # engine serial without the compiled step
+            continue
+        cells = [f"{(time.perf_counter() - started) / periods * 1e6:.1f}"]
+        for size in sizes:
+            started = time.perf_counter()
+            simulate_batch(scenarios[:size])
+            cells.append(f"{(time.perf_counter() - started) / size / periods * 1e6:.1f}")
+        rows.append(f"| {engine} | {' | '.join(cells)} |")
+    return rows
 
 
 def run_core_bench(duration: float = 20.0, repeat: int = 2000, batch_duration: float = 5.0) -> str:
