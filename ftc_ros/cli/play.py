@@ -5,15 +5,14 @@ decoding) on a publisher of its type, spaced by its original log-time gaps divid
 ``/clock`` comes from the bag (the plant's sim time), so nodes with ``use_sim_time`` follow the
 replay. Ctrl-C (SIGINT) or SIGTERM stops it between two messages: a handler sets a flag that the
 loop and its waits look at (a KeyboardInterrupt can be lost inside a destructor or a middleware
-callback; a flag cannot), the report is written and what was sent is delivered.
+callback; a flag cannot), the report is written and what was sent is delivered. The flag is a plain
+attribute (:mod:`ftc_ros.run.signals`), not a ``threading.Event``, whose ``set`` in a handler can deadlock.
 """
 
 from __future__ import annotations
 
 import importlib
-import signal
 import sys
-import threading
 import time
 from pathlib import Path
 
@@ -21,6 +20,7 @@ import yaml
 from mcap.reader import make_reader
 
 from ..bag.reader import check_bag, mcap_path
+from ..run.signals import StopFlag, restore_signals, stop_on_signals
 from ..wire.timebase import ns_to_seconds
 from .argtypes import integer, real
 
@@ -50,10 +50,7 @@ def play(bag: str, rate: float = 1.0, topics: list[str] | None = None, loop: boo
         raise ValueError(f"--rate must be > 0, got {rate}")
     path = mcap_path(bag)
     summary = check_bag(path)   # a bad or unfinished file: one line saying what is wrong
-    stop = threading.Event()
-    previous = {}   # signal handlers belong to the main thread: called from another, the caller keeps its own
-    if threading.current_thread() is threading.main_thread():
-        previous = {s: signal.signal(s, lambda *_: stop.set()) for s in (signal.SIGINT, signal.SIGTERM)}
+    stop, previous = stop_on_signals()   # from another thread than the main one, the caller keeps its handlers
     rclpy.init(signal_handler_options=SignalHandlerOptions.NO)   # the signals are this function's (above)
     node = rclpy.create_node("ftc_ros_player")
     pubs: dict[int, object] = {}
@@ -73,29 +70,28 @@ def play(bag: str, rate: float = 1.0, topics: list[str] | None = None, loop: boo
             raise ValueError(f"{bag}: no topic to replay (none selected, or none of an installed type)")
         stop.wait(1.0)  # let subscribers discover the publishers
         deadline = time.monotonic() + 30.0
-        while wait_for_subscribers and time.monotonic() < deadline and not stop.is_set() and \
+        while wait_for_subscribers and time.monotonic() < deadline and not stop.stopped and \
                 min(p.get_subscription_count() for p in pubs.values()) < wait_for_subscribers:
             stop.wait(0.05)
         started = time.monotonic()
-        while not stop.is_set():
+        while not stop.stopped:
             sent += _play_once(path, pubs, rate, progress, stop)
             if not loop:
                 break
         if report:
             Path(report).write_text(yaml.safe_dump({"sent": sent, "wall_s": time.monotonic() - started,
-                                                    "rate": rate, "interrupted": stop.is_set()}))
+                                                    "rate": rate, "interrupted": stop.stopped}))
         for pub in pubs.values():  # reliable delivery of the last messages before the node goes
-            pub.wait_for_all_acked(Duration(seconds=1 if stop.is_set() else 5))
+            pub.wait_for_all_acked(Duration(seconds=1 if stop.stopped else 5))
     finally:
         node.destroy_node()
         if rclpy.ok():
             rclpy.shutdown()
-        for s, handler in previous.items():
-            signal.signal(s, handler)
+        restore_signals(previous)
     return sent
 
 
-def _play_once(path, pubs, rate, progress, stop: threading.Event) -> int:
+def _play_once(path, pubs, rate, progress, stop: StopFlag) -> int:
     """One pass over the bag at ``rate``; returns the messages published (fewer once ``stop`` is set)."""
     sent, t0_bag, t0_wall = 0, None, time.monotonic()
     with open(path, "rb") as f:
@@ -106,9 +102,9 @@ def _play_once(path, pubs, rate, progress, stop: threading.Event) -> int:
             if t0_bag is None:
                 t0_bag = message.log_time
             due = t0_wall + ns_to_seconds(message.log_time - t0_bag) / rate
-            while (delay := due - time.monotonic()) > 0 and not stop.is_set():
-                stop.wait(min(delay, 0.1))   # a signal taken by another thread is seen within 0.1 s
-            if stop.is_set():
+            if (delay := due - time.monotonic()) > 0:
+                stop.wait(delay)
+            if stop.stopped:
                 break
             pub.publish(message.data)
             sent += 1

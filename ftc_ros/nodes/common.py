@@ -6,7 +6,6 @@ import gc
 import importlib
 import os
 import re
-import signal
 import sys
 import threading
 import time
@@ -26,6 +25,7 @@ from rclpy.signals import SignalHandlerOptions
 
 from ..params.schema import ROS_BUILTIN, check_type, known_parameters, unknown_message
 from ..run.events import Schedule, parse_events
+from ..run.signals import stop_on_signals
 from ..wire.timebase import ns_to_seconds, ns_to_stamp, stamp_ns
 
 #: State, command and signal topics: reliable, with a queue deep enough that a recorder which
@@ -215,15 +215,6 @@ def set_cpu_affinity(node: Node, cpus: Iterable[int]) -> None:
         node.get_logger().warning(f"could not pin to CPUs {cpus} ({exc}); running unpinned")
 
 
-def stop_on_signals() -> threading.Event:
-    """SIGINT and SIGTERM set the returned event: the spin loop ends and the node closes in order
-    (rclpy's own handler would shut the context down under a running callback)."""
-    stopping = threading.Event()
-    for sig in (signal.SIGINT, signal.SIGTERM):
-        signal.signal(sig, lambda *_: stopping.set())
-    return stopping
-
-
 def run_node(factory: Callable[[], Node], argv: list[str] | None = None, executor_factory=None,
              node_name: str = "node") -> int:
     """Standard main: init, spin until the node says it is done or a signal, shut down cleanly.
@@ -236,7 +227,8 @@ def run_node(factory: Callable[[], Node], argv: list[str] | None = None, executo
     except Exception as exc:  # noqa: BLE001 - rcl's parser errors have no common Python type
         print(f"{node_name}: error: cannot start: {str(exc).strip()}", file=sys.stderr)
         return 2
-    stopping = stop_on_signals()
+    stopping, _ = stop_on_signals()   # a lock-free flag: rclpy's own handler would shut the context down
+                                     # under a running callback
     node, code = None, 0
     try:
         try:

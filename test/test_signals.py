@@ -1,0 +1,60 @@
+"""The stop flag that SIGINT/SIGTERM set in the nodes and ``ftc-ros play`` (ftc_ros.run.signals)."""
+
+import os
+import signal
+import subprocess
+import sys
+import threading
+
+from ftc_ros.run import signals
+from ftc_ros.run.signals import StopFlag, restore_signals, stop_on_signals
+
+
+def test_a_signal_inside_the_wait_sets_the_flag_and_ends_the_wait(monkeypatch):
+    """The handler runs where the main thread is: here inside the wait's own sleep. A
+    ``threading.Event`` set there deadlocks when the wait holds the event's lock; the flag has none."""
+    flag, previous = stop_on_signals()
+    sleeps = []
+
+    def sleep_and_signal(seconds):
+        sleeps.append(seconds)
+        signal.raise_signal(signal.SIGINT)   # the handler runs before raise_signal returns
+    monkeypatch.setattr(signals.time, "sleep", sleep_and_signal)
+    try:
+        assert flag.wait(60.0) is True and flag.stopped
+        assert sleeps == [0.1]   # one slice, then the flag ended the wait
+    finally:
+        restore_signals(previous)
+    assert signal.getsignal(signal.SIGINT) is signal.default_int_handler
+
+
+def test_outside_the_main_thread_the_callers_handlers_stay():
+    before = signal.getsignal(signal.SIGTERM)
+    got = []
+    worker = threading.Thread(target=lambda: got.append(stop_on_signals()))
+    worker.start()
+    worker.join()
+    flag, previous = got[0]
+    assert previous == {} and signal.getsignal(signal.SIGTERM) is before and not flag.stopped
+
+
+def test_a_process_waiting_on_the_flag_stops_on_each_signal():
+    code = ("import sys\nfrom ftc_ros.run.signals import stop_on_signals\nflag, _ = stop_on_signals()\n"
+            "print('ready', flush=True)\nwhile not flag.wait(1e-5): pass\nprint('stopped', flush=True)\n")
+    for sig in (signal.SIGINT, signal.SIGTERM):
+        proc = subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.PIPE, text=True,
+                                env={**os.environ, "PYTHONPATH": os.pathsep.join(sys.path)})
+        assert proc.stdout.readline() == "ready\n"
+        proc.send_signal(sig)
+        out, _ = proc.communicate(timeout=30)
+        assert out == "stopped\n" and proc.returncode == 0
+
+
+def test_the_flag_is_usable_as_a_handler_and_from_any_thread():
+    flag = StopFlag(slice_s=0.01)
+    assert flag.wait(0.0) is False
+    threading.Timer(0.0, flag.set).start()
+    assert flag.wait(60.0) is True and flag.is_set()
+    flag2 = StopFlag()
+    flag2.set(signal.SIGINT, None)
+    assert flag2.stopped
