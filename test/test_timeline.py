@@ -6,7 +6,15 @@ import signal
 import numpy as np
 from sensor_msgs.msg import JointState
 
-from ftc_ros.run.timeline import CONTROLLER_MARKS, PLANT_MARKS, Timeline, load, step_breakdown
+from ftc_ros.run.timeline import (
+    CONTROLLER_MARKS,
+    PLANT_MARKS,
+    Timeline,
+    critical_path,
+    load,
+    ratio_budget,
+    step_breakdown,
+)
 
 US = 1_000
 
@@ -38,6 +46,14 @@ def test_breakdown_of_known_stretches():
     assert rows["controller: c_law -> c_pub0"] == (20, 20)
     assert rows["DDS: state, the plant's publish called -> the controller's callback"] == (30, 30)
     assert rows["DDS: command, the controller's publish called -> the plant's callback"] == (40, 40)
+
+
+def test_the_critical_path_and_the_budget_of_a_ratio():
+    path = critical_path(*synthetic(), skip=5)
+    assert path == {"plant": 40, "state_hop": 30, "controller": 80, "command_hop": 40, "work": 120, "hops": 70}
+    # 0.6x a round trip of 5,000/s (200 us): a step may take 333 us, 263 beside the 70 us of hops
+    text = ratio_budget(path, 5000.0)
+    assert "a step may take 333 us" in text and "leaves 263 us for the two nodes' work, against 120" in text
 
 
 def test_off_by_default_and_saves_what_it_marked(tmp_path, monkeypatch):

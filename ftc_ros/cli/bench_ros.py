@@ -33,7 +33,7 @@ from ..laws import PAPER_LAWS
 from ..run.machine import MachineCeiling, machine_availability
 from ..run.scenario import Scenario
 from ..run.simulator import simulate
-from ..run.timeline import ENV, load, step_breakdown
+from ..run.timeline import ENV, critical_path, load, ratio_budget, step_breakdown
 from ..wire.live_client import LiveClient
 from ..wire.timebase import ns_to_seconds
 from .graph import DomainLease, GraphRunner, graph_env, requested_domain, start_node, stop
@@ -342,15 +342,18 @@ def lockstep_pairs(domain: int, tmp: Path, duration: float, cpu_rows: list[str],
 
 def step_rows(domain: int, tmp: Path, duration: float, law: str = "nn_stsmc") -> list[str]:
     """Where a lockstep step goes: one run (recorder on) with ``FTC_ROS_TIMELINE``, its marks put on one
-    time line (:func:`ftc_ros.run.timeline.step_breakdown`)."""
+    time line (:func:`ftc_ros.run.timeline.step_breakdown`), and what its critical path leaves the nodes'
+    work at 0.6x a bare round trip measured just before (:func:`ftc_ros.run.timeline.ratio_budget`)."""
     out = tmp / "timeline"
     out.mkdir(parents=True, exist_ok=True)
+    round_trip = echo_rate(domain)
     r = run_loop(domain, out, law, duration, record=True, extra_env={ENV: str(out / "tl")})
     rows = ["", f"| where a lockstep step goes (`{law}`, recorder on, {r['steps_per_s']:,.0f} steps/s; "
             "`FTC_ROS_TIMELINE`) | median [us] | mean [us] | p90 [us] |", "| --- | --- | --- | --- |"]
     marks = load(out / "tl_plant.npz"), load(out / "tl_controller.npz")
     rows += [f"| {label} | {median:,.1f} | {mean:,.1f} | {p90:,.1f} |"
              for label, median, mean, p90 in step_breakdown(*marks)]
+    rows += ["", ratio_budget(critical_path(*marks), round_trip)]
     return rows
 
 

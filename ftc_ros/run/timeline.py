@@ -91,3 +91,29 @@ def step_breakdown(plant: dict[str, np.ndarray], controller: dict[str, np.ndarra
     rows.append(("DDS: command, the controller's publish called -> the plant's callback",
                  *_stats(_after(controller["c_pub0"], plant["p_in"], skip))))
     return rows
+
+
+def critical_path(plant: dict[str, np.ndarray], controller: dict[str, np.ndarray], skip: int = 500) -> dict[str, float]:
+    """The medians (us) of what a lockstep step waits for, in order: the plant's work from a command in
+    to its state's publish call (``plant``), the state's hop, the controller's work from the state in
+    to its command's publish call (``controller``), the command's hop; and ``work`` and ``hops``, their
+    sums. A step's period is at least their sum (what either side does after its publish call is off
+    the path when it ends before the other side answers)."""
+    out = {"plant": _stats(_after(plant["p_in"], plant["p_pub0"], skip))[0],
+           "state_hop": _stats(_after(plant["p_pub0"], controller["c_in"], skip))[0],
+           "controller": _stats(_after(controller["c_in"], controller["c_pub0"], skip))[0],
+           "command_hop": _stats(_after(controller["c_pub0"], plant["p_in"], skip))[0]}
+    out["work"], out["hops"] = out["plant"] + out["controller"], out["state_hop"] + out["command_hop"]
+    return out
+
+
+def ratio_budget(path: dict[str, float], round_trip_per_s: float, ratio: float = 0.6) -> str:
+    """One sentence: the step against the bare round trip at ``ratio`` (issue 20's 0.6x): how long a
+    step may take, and what that leaves the two nodes' work beside the hops measured."""
+    allowed = 1e6 / (ratio * round_trip_per_s)
+    left = allowed - path["hops"]
+    return (f"On the path of a step (medians): the plant's work {path['plant']:,.0f} us, the state's hop "
+            f"{path['state_hop']:,.0f}, the controller's work {path['controller']:,.0f}, the command's hop "
+            f"{path['command_hop']:,.0f}: {path['work'] + path['hops']:,.0f} us. At {ratio:g}x the bare round trip "
+            f"({1e6 / round_trip_per_s:,.0f} us, {round_trip_per_s:,.0f}/s) a step may take {allowed:,.0f} us; beside "
+            f"these hops that leaves {left:,.0f} us for the two nodes' work, against {path['work']:,.0f}.")
