@@ -72,17 +72,32 @@ class MachineCeiling:
             return "marginal"
         return "not feasible"
 
+    def shortfalls(self) -> list[str]:
+        """Which conditions of *feasible* the figures miss, in words (empty when feasible)."""
+        period_ms, out = self.period * 1e3, []
+        if self.lost_fraction > 0.01:
+            out.append(f"a busy thread loses {self.lost_fraction:.1%} of periods (feasible: at most 1 %, "
+                       "marginal: 5 %)")
+        if self.round_trip_p50_ms is not None and self.round_trip_p50_ms > 0.25 * period_ms:
+            out.append(f"the round trip's median {self.round_trip_p50_ms:.3f} ms is more than a quarter of the "
+                       f"period (marginal up to half: {0.5 * period_ms:g} ms)")
+        if self.round_trip_p99_ms is not None and self.round_trip_p99_ms > period_ms:
+            out.append(f"its p99 {self.round_trip_p99_ms:.3f} ms is more than the period")
+        return out
+
     def line(self) -> str:
-        """One line: the verdict for the period, with the measured figures."""
+        """One line: the verdict for the period, with the measured figures and, unless feasible, why."""
         if self.round_trip_p50_ms is None:
             trip = "round trip not measured"
         elif self.round_trip_p99_ms is None:
             trip = f"{self.round_trip_source} {self.round_trip_p50_ms:.3f} ms"
         else:
             trip = f"{self.round_trip_source} p50 {self.round_trip_p50_ms:.3f} ms, p99 {self.round_trip_p99_ms:.3f} ms"
+        why = self.shortfalls()
         return (f"a {self.period * 1e3:g} ms realtime period is {self.verdict()} on this machine: a busy thread "
                 f"loses {self.lost_fraction:.1%} of periods (longest gap {self.max_gap_ms:.1f} ms), {trip}; at best "
-                f"{self.on_time_ceiling:.1%} of periods on time")
+                f"{self.on_time_ceiling:.1%} of periods on time" + (f" (why not feasible: {'; '.join(why)})"
+                                                                    if why else ""))
 
     def as_dict(self) -> dict:
         """The figures and the verdict, for the run summary and ``bench ros``."""
