@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import contextlib
+import os
 import signal
 import sys
 from pathlib import Path
@@ -82,9 +83,13 @@ def stop_after_trial_on_ctrl_c(study):
     best gains so far are written; twice: stop at once (one line, exit 130)."""
     def on_sigint(signum, frame):
         signal.signal(signal.SIGINT, signal.default_int_handler)
-        print("\nftc-ros tune: stopping after the current trial (Ctrl-C again to stop now)", file=sys.stderr,
-              flush=True)
-        study.stop()
+        # straight to the file descriptor: a print here, while the main thread is inside one on the same
+        # stream (Optuna's log), raises "reentrant call" (the handler runs between its bytecodes)
+        os.write(sys.stderr.fileno(), b"\nftc-ros tune: stopping after the current trial (Ctrl-C again to stop now)\n")
+        try:
+            study.stop()
+        except RuntimeError:   # not inside optimize (setting up, or writing the gains): stop at once
+            raise KeyboardInterrupt from None
     previous = signal.signal(signal.SIGINT, on_sigint)
     try:
         yield
