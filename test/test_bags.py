@@ -130,19 +130,25 @@ def test_play_republishes_everything_in_order_with_timing(recorded, graph):
 
 
 def test_play_replays_a_whole_bag_and_skips_types_not_installed(recorded, graph):
-    """Every bag carries /tf (tf2_msgs), which the wheels lack: play says so in one line and plays the rest."""
+    """Every bag carries /tf (tf2_msgs), which the wheels lack: play says so in one line and plays the rest.
+    It loops until this test has heard the bag's last state (its 1 s for discovery is no promise on a busy
+    machine: a pass that ends before the player matched our subscriber reaches nobody), then stops on SIGINT."""
     bag = recorded[0] / "aftc_stsmc" / "bag"
     got = graph.watch("/joint_states", JointState)
-    res = subprocess.run([sys.executable, "-m", "ftc_ros.cli", "play", str(bag), "--rate", "4"], env=graph.env,
-                         capture_output=True, text=True, timeout=120)
-    assert res.returncode == 0, res.stderr
+    proc = subprocess.Popen([sys.executable, "-m", "ftc_ros.cli", "play", str(bag), "--rate", "4", "--loop"],
+                            env=graph.env, stderr=subprocess.PIPE, text=True)
+    last = read_run(bag).t[-1]
+    try:
+        graph.wait_for(lambda: any(m.header.stamp.sec + m.header.stamp.nanosec * 1e-9 >= last - 1e-9 for m in got[:]),
+                       60, "the replay to reach the bag's last state")
+    finally:
+        proc.send_signal(signal.SIGINT)
+        _, err = proc.communicate(timeout=60)
+    assert proc.returncode == 0 and "Traceback" not in err, err
     try:
         import tf2_msgs  # noqa: F401
     except ImportError:
-        assert "skipping /tf (tf2_msgs/msg/TFMessage)" in res.stderr and "Traceback" not in res.stderr
-    last = read_run(bag).t[-1]   # without --wait-for-subscribers the first states may go before we hear them
-    graph.wait_for(lambda: got and got[-1].header.stamp.sec + got[-1].header.stamp.nanosec * 1e-9 >= last - 1e-9, 60,
-                   "the replay to reach the bag's last state")
+        assert err.count("skipping /tf (tf2_msgs/msg/TFMessage)") == 1, err   # said once, not per pass
 
 
 def _recorder_with_publisher(graph, tmp_path, chunk_size):
