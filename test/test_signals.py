@@ -13,6 +13,7 @@ from ftc_ros.run.signals import StopFlag, restore_signals, stop_on_signals
 def test_a_signal_inside_the_wait_sets_the_flag_and_ends_the_wait(monkeypatch):
     """The handler runs where the main thread is: here inside the wait's own sleep. A
     ``threading.Event`` set there deadlocks when the wait holds the event's lock; the flag has none."""
+    before = signal.getsignal(signal.SIGINT)   # the default one, or SIG_IGN under a shell's background job
     flag, previous = stop_on_signals()
     sleeps = []
 
@@ -25,7 +26,7 @@ def test_a_signal_inside_the_wait_sets_the_flag_and_ends_the_wait(monkeypatch):
         assert sleeps == [0.1]   # one slice, then the flag ended the wait
     finally:
         restore_signals(previous)
-    assert signal.getsignal(signal.SIGINT) is signal.default_int_handler
+    assert signal.getsignal(signal.SIGINT) is before   # the caller's handler is back
 
 
 def test_outside_the_main_thread_the_callers_handlers_stay():
