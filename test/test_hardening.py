@@ -301,6 +301,42 @@ def test_play_loop_stops_cleanly_on_ctrl_c(graph, tmp_path):
     assert done["interrupted"] is True and done["sent"] >= 250
 
 
+def test_ctrl_c_on_an_experiment_keeps_what_it_recorded(tmp_path):
+    """Ctrl-C during a run: one line, exit 130, the graph stopped in order (the recorder last, its bag
+    finished: summary, index, metadata.yaml), no node process left behind."""
+    out = tmp_path / "exp"
+    env = {k: v for k, v in os.environ.items() if k != "ROS_DOMAIN_ID"}   # the experiment reserves its own
+    proc = subprocess.Popen([sys.executable, "-m", "ftc_ros.cli", "experiment", "--laws", "ftsmc", "--duration", "60",
+                             "--out", str(out)], env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    summary = out / "ftsmc" / "plant_summary.json"
+
+    def steps() -> int:
+        try:
+            return int(json.loads(summary.read_text()).get("steps") or 0)
+        except (OSError, ValueError):
+            return 0
+    deadline = time.monotonic() + 300
+    while steps() < 1000 and proc.poll() is None and time.monotonic() < deadline:
+        time.sleep(0.1)
+    assert proc.poll() is None and steps() >= 1000, "the run did not start"
+    proc.send_signal(signal.SIGINT)
+    _, err = proc.communicate(timeout=120)
+    assert proc.returncode == 130 and err.rstrip().endswith("ftc-ros experiment: interrupted"), err[-2000:]
+    assert "Traceback" not in err
+    bag = out / "ftsmc" / "bag"
+    check_bag(bag)   # finished, not merely rescued
+    assert (bag / "metadata.yaml").is_file() and read_run(bag).samples >= 1000
+    left = [pid for pid in os.listdir("/proc") if pid.isdigit() and str(out).encode() in _cmdline(pid)]
+    assert left == [], f"node processes left behind: {left}"
+
+
+def _cmdline(pid: str) -> bytes:
+    try:
+        return Path(f"/proc/{pid}/cmdline").read_bytes()
+    except OSError:
+        return b""
+
+
 # ----- command line -----------------------------------------------------------------------------
 def test_command_line_refuses_bad_values_in_one_line(tmp_path):
     a_file = tmp_path / "a_file"
