@@ -3,6 +3,7 @@ diverging run as a row, and the same study on a real Dask scheduler and worker."
 
 import json
 import os
+import signal
 import subprocess
 import sys
 import time
@@ -290,3 +291,38 @@ def test_a_study_takes_the_scenario_options_of_the_command_line(tmp_path):
         other = json.loads(sweep(*common, "--engine", "serial", "--out", str(tmp_path / "c")).stdout)["runs"]
         assert {r["id"] for r in other}.isdisjoint({r["id"] for r in plain})
     assert "--ensemble" in sweep("--ensemble", "2", *common, "--out", str(tmp_path / "d")).stderr
+
+
+def test_ctrl_c_stops_a_pooled_study_at_once_and_keeps_its_finished_rows(tmp_path):
+    """SIGINT to ``sweep --jobs 2``: the queued batches are cancelled and the workers terminated (the
+    pool's own exit would first run every batch queued: minutes of work here), exit 130 in one line,
+    no worker left, the rows of the batches done before it kept."""
+    study = write(tmp_path, "laws: [ftsmc]\nruns: 1000\nseed: 3\nduration: 10\nrandom:\n"
+                            "  fault.onset: {uniform: [1, 4]}\n")
+    out = tmp_path / "out"
+    proc = subprocess.Popen([sys.executable, "-m", "ftc_ros.cli", "sweep", "--study", str(study), "--out", str(out),
+                             "--jobs", "2"], stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+
+    def rows() -> int:
+        try:
+            return len(read_table(out / "runs.csv"))
+        except (OSError, ValueError):   # a line being written
+            return 0
+    deadline = time.monotonic() + 600
+    while rows() == 0 and proc.poll() is None and time.monotonic() < deadline:
+        time.sleep(0.1)
+    done = rows()
+    assert proc.poll() is None and 0 < done < 1000, "no batch finished, or the study ended before the signal"
+    proc.send_signal(signal.SIGINT)
+    _, err = proc.communicate(timeout=120)   # what was queued would take minutes more
+    assert proc.returncode == 130 and err.rstrip().endswith("ftc-ros sweep: interrupted"), err[-2000:]
+    assert "Traceback" not in err and done <= rows() < 1000
+    left = [pid for pid in os.listdir("/proc") if pid.isdigit() and _cmdline_has(pid, str(out))]
+    assert left == [], f"workers left behind: {left}"
+
+
+def _cmdline_has(pid: str, text: str) -> bool:
+    try:
+        return text.encode() in Path(f"/proc/{pid}/cmdline").read_bytes()
+    except OSError:
+        return False
