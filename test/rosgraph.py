@@ -149,3 +149,16 @@ class Graph:
         self.executor.shutdown()
         self.node.destroy_node()
         rclpy.shutdown(context=self.context)
+
+
+def processes_mentioning(text: str) -> list[int]:
+    """The pids of this machine's processes whose command line contains ``text`` (a run's output
+    directory: a node, or a pool's forked worker, left behind)."""
+    found = []
+    for pid in filter(str.isdigit, os.listdir("/proc")):
+        try:
+            if text.encode() in Path(f"/proc/{pid}/cmdline").read_bytes():
+                found.append(int(pid))
+        except OSError:   # gone meanwhile
+            continue
+    return found

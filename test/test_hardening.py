@@ -18,6 +18,7 @@ import numpy as np
 import pytest
 import yaml
 from diagnostic_msgs.msg import DiagnosticArray
+from rosgraph import processes_mentioning
 from sensor_msgs.msg import JointState
 
 from ftc_ros.bag.reader import BagError, check_bag, read_run
@@ -326,15 +327,8 @@ def test_ctrl_c_on_an_experiment_keeps_what_it_recorded(tmp_path):
     bag = out / "ftsmc" / "bag"
     check_bag(bag)   # finished, not merely rescued
     assert (bag / "metadata.yaml").is_file() and read_run(bag).samples >= 1000
-    left = [pid for pid in os.listdir("/proc") if pid.isdigit() and str(out).encode() in _cmdline(pid)]
+    left = processes_mentioning(str(out))
     assert left == [], f"node processes left behind: {left}"
-
-
-def _cmdline(pid: str) -> bytes:
-    try:
-        return Path(f"/proc/{pid}/cmdline").read_bytes()
-    except OSError:
-        return b""
 
 
 # ----- command line -----------------------------------------------------------------------------

@@ -10,6 +10,7 @@ import time
 from pathlib import Path
 
 import pytest
+from rosgraph import processes_mentioning
 
 from ftc_ros.native import backend
 from ftc_ros.studies.runner import read_table
@@ -317,12 +318,5 @@ def test_ctrl_c_stops_a_pooled_study_at_once_and_keeps_its_finished_rows(tmp_pat
     _, err = proc.communicate(timeout=120)   # what was queued would take minutes more
     assert proc.returncode == 130 and err.rstrip().endswith("ftc-ros sweep: interrupted"), err[-2000:]
     assert "Traceback" not in err and done <= rows() < 1000
-    left = [pid for pid in os.listdir("/proc") if pid.isdigit() and _cmdline_has(pid, str(out))]
+    left = processes_mentioning(str(out))
     assert left == [], f"workers left behind: {left}"
-
-
-def _cmdline_has(pid: str, text: str) -> bool:
-    try:
-        return text.encode() in Path(f"/proc/{pid}/cmdline").read_bytes()
-    except OSError:
-        return False
