@@ -151,14 +151,34 @@ class Graph:
         rclpy.shutdown(context=self.context)
 
 
-def processes_mentioning(text: str) -> list[int]:
-    """The pids of this machine's processes whose command line contains ``text`` (a run's output
-    directory: a node, or a pool's forked worker, left behind)."""
+MARKER = "FTC_TEST_MARKER"
+
+
+def marked_env(env: dict | None = None) -> tuple[dict, str]:
+    """An environment (``env``, else this process's) with a fresh marker that every process of a command
+    inherits (its nodes, a pool's forked workers), and the marker, for :func:`marked_processes`."""
+    marker = f"ftc-test-{os.getpid()}-{time.time_ns()}"
+    return {**(os.environ if env is None else env), MARKER: marker}, marker
+
+
+def marked_processes(marker: str, cmdline: str = "") -> list[int]:
+    """The pids of this machine's processes carrying ``marker`` in their environment (and ``cmdline``
+    in their command line)."""
     found = []
     for pid in filter(str.isdigit, os.listdir("/proc")):
         try:
-            if text.encode() in Path(f"/proc/{pid}/cmdline").read_bytes():
+            if marker.encode() in Path(f"/proc/{pid}/environ").read_bytes() and \
+                    cmdline.encode() in Path(f"/proc/{pid}/cmdline").read_bytes():
                 found.append(int(pid))
-        except OSError:   # gone meanwhile
+        except OSError:   # gone meanwhile, or not ours to read
             continue
     return found
+
+
+def left_behind(marker: str, timeout: float = 30.0) -> list[int]:
+    """The processes still carrying ``marker`` once none is left or ``timeout`` times :data:`PATIENCE`
+    has passed (a condition with a deadline: a process that is exiting takes its moment)."""
+    deadline = time.monotonic() + timeout * PATIENCE
+    while (left := marked_processes(marker)) and time.monotonic() < deadline:
+        time.sleep(0.1)
+    return left

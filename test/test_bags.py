@@ -1,7 +1,6 @@
 """Record, replay and report: MCAP bags written as rosbag2 writes them."""
 
 import json
-import os
 import signal
 import subprocess
 import sys
@@ -14,6 +13,7 @@ import yaml
 from mcap.reader import make_reader
 from mcap.stream_reader import StreamReader
 from mcap_ros2.reader import read_ros2_messages
+from rosgraph import left_behind, marked_env
 from sensor_msgs.msg import JointState
 
 from ftc_ros.bag.reader import read_metadata, read_run
@@ -193,21 +193,12 @@ def test_sigkill_leaves_a_readable_file_up_to_the_last_chunk(graph, tmp_path):
 
 
 def test_experiment_with_a_crashing_child_fails_and_leaves_no_process(tmp_path):
-    marker = f"ftc-test-{os.getpid()}-{time.time_ns()}"
-    env = dict(os.environ, FTC_TEST_MARKER=marker)
+    env, marker = marked_env()
     res = experiment(tmp_path, "--laws", "ftsmc", "--duration", "1", "--set", "ftsmc.lam=[0.6, 0.6]", env=env,
                      timeout=120)
     assert res.returncode != 0
     assert "controller_node" in res.stderr and "exit code 2" in res.stderr and "ftsmc.lam" in res.stderr
-    time.sleep(0.5)
-    leftovers = []
-    for proc in Path("/proc").iterdir():
-        try:
-            if proc.name.isdigit() and marker.encode() in (proc / "environ").read_bytes():
-                leftovers.append(proc.name)
-        except OSError:
-            continue
-    assert not leftovers
+    assert left_behind(marker) == []
 
 
 def test_the_rosbags_library_reads_the_bag(recorded):

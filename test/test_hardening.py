@@ -18,7 +18,7 @@ import numpy as np
 import pytest
 import yaml
 from diagnostic_msgs.msg import DiagnosticArray
-from rosgraph import processes_mentioning
+from rosgraph import left_behind, marked_env, marked_processes
 from sensor_msgs.msg import JointState
 
 from ftc_ros.bag.reader import BagError, check_bag, read_run
@@ -174,8 +174,7 @@ def test_a_held_plant_reports_on_a_wall_clock_rate_to_a_late_monitor(graph):
 
 
 def test_experiment_names_a_killed_node_and_leaves_no_process(tmp_path):
-    marker = f"ftc-kill-{os.getpid()}-{time.time_ns()}"
-    env = dict(os.environ, FTC_TEST_MARKER=marker)
+    env, marker = marked_env()
     proc = subprocess.Popen([sys.executable, "-m", "ftc_ros.cli", "experiment", "--out", str(tmp_path), "--laws",
                              "ftsmc", "--duration", "30"], env=env,
                             stderr=subprocess.PIPE, text=True)
@@ -184,24 +183,13 @@ def test_experiment_names_a_killed_node_and_leaves_no_process(tmp_path):
     while not (summary.exists() and json.loads(summary.read_text() or "{}").get("time", 0) > 0.5):
         assert time.monotonic() < deadline and proc.poll() is None, "the run did not start"
         time.sleep(0.2)
-    controllers = [p for p in Path("/proc").iterdir() if p.name.isdigit() and _has(p, marker, b"controller_node")]
+    controllers = marked_processes(marker, "controller_node")
     assert controllers
-    os.kill(int(controllers[0].name), signal.SIGKILL)
+    os.kill(controllers[0], signal.SIGKILL)
     _, err = proc.communicate(timeout=60)
     assert proc.returncode != 0
     assert "controller_node" in err and "died" in err and "controller.log" in err
-    left = lambda: [p for p in Path("/proc").iterdir() if p.name.isdigit() and _has(p, marker)]  # noqa: E731
-    deadline = time.monotonic() + 30   # the condition, with a deadline: every process of the run gone
-    while left() and time.monotonic() < deadline:
-        time.sleep(0.1)
-    assert not left()
-
-
-def _has(proc: Path, marker: str, cmd: bytes = b"") -> bool:
-    try:
-        return marker.encode() in (proc / "environ").read_bytes() and cmd in (proc / "cmdline").read_bytes()
-    except OSError:
-        return False
+    assert left_behind(marker) == []
 
 
 # ----- bags -------------------------------------------------------------------------------------
@@ -306,7 +294,7 @@ def test_ctrl_c_on_an_experiment_keeps_what_it_recorded(tmp_path):
     """Ctrl-C during a run: one line, exit 130, the graph stopped in order (the recorder last, its bag
     finished: summary, index, metadata.yaml), no node process left behind."""
     out = tmp_path / "exp"
-    env = {k: v for k, v in os.environ.items() if k != "ROS_DOMAIN_ID"}   # the experiment reserves its own
+    env, marker = marked_env({k: v for k, v in os.environ.items() if k != "ROS_DOMAIN_ID"})   # it reserves its own
     proc = subprocess.Popen([sys.executable, "-m", "ftc_ros.cli", "experiment", "--laws", "ftsmc", "--duration", "60",
                              "--out", str(out)], env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
     summary = out / "ftsmc" / "plant_summary.json"
@@ -327,8 +315,7 @@ def test_ctrl_c_on_an_experiment_keeps_what_it_recorded(tmp_path):
     bag = out / "ftsmc" / "bag"
     check_bag(bag)   # finished, not merely rescued
     assert (bag / "metadata.yaml").is_file() and read_run(bag).samples >= 1000
-    left = processes_mentioning(str(out))
-    assert left == [], f"node processes left behind: {left}"
+    assert left_behind(marker) == []   # no node process
 
 
 # ----- command line -----------------------------------------------------------------------------

@@ -10,7 +10,7 @@ import time
 from pathlib import Path
 
 import pytest
-from rosgraph import processes_mentioning
+from rosgraph import left_behind, marked_env
 
 from ftc_ros.native import backend
 from ftc_ros.studies.runner import read_table
@@ -301,8 +301,9 @@ def test_ctrl_c_stops_a_pooled_study_at_once_and_keeps_its_finished_rows(tmp_pat
     study = write(tmp_path, "laws: [ftsmc]\nruns: 1000\nseed: 3\nduration: 10\nrandom:\n"
                             "  fault.onset: {uniform: [1, 4]}\n")
     out = tmp_path / "out"
+    env, marker = marked_env()
     proc = subprocess.Popen([sys.executable, "-m", "ftc_ros.cli", "sweep", "--study", str(study), "--out", str(out),
-                             "--jobs", "2"], stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+                             "--jobs", "2"], env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
 
     def rows() -> int:
         try:
@@ -318,5 +319,4 @@ def test_ctrl_c_stops_a_pooled_study_at_once_and_keeps_its_finished_rows(tmp_pat
     _, err = proc.communicate(timeout=120)   # what was queued would take minutes more
     assert proc.returncode == 130 and err.rstrip().endswith("ftc-ros sweep: interrupted"), err[-2000:]
     assert "Traceback" not in err and done <= rows() < 1000
-    left = processes_mentioning(str(out))
-    assert left == [], f"workers left behind: {left}"
+    assert left_behind(marker) == []   # no worker
