@@ -17,8 +17,8 @@ def test_the_verdict_follows_the_stated_rule():
     assert "p50 0.200 ms, p99 0.900 ms" in line and "at best 92.0% of periods on time" in line
     assert "round trip not measured" in MachineCeiling(1e-3, 0.0, 0.0, None, None).line()
     assert "why not" not in MachineCeiling(1e-3, 0.005, 1.2, 0.2, 0.9).line()   # feasible: nothing to explain
-    assert line.endswith("(why not feasible: a busy thread loses 8.0% of periods (feasible: at most 1 %, "
-                         "marginal: 5 %))")
+    assert line.endswith("(why not feasible: a busy thread loses 8.0% of periods (feasible: at most 1%, "
+                         "marginal: 5%))")
     slow = MachineCeiling(1e-3, 0.0, 0.6, 0.566, 1.2).line()   # every period stepped, the trip too long
     assert "at best 100.0% of periods on time (why not feasible: the round trip's median 0.566 ms is more than a " \
            "quarter of the period (marginal up to half: 0.5 ms); its p99 1.200 ms is more than the period)" in slow

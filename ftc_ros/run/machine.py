@@ -22,6 +22,11 @@ from __future__ import annotations
 import time
 from dataclasses import asdict, dataclass
 
+#: The rule's bounds: the share of periods a busy thread may lose, and the round trip's median as a
+#: share of the period, for *feasible* and for *marginal* (its p99 within the period for *feasible*).
+FEASIBLE_LOST, MARGINAL_LOST = 0.01, 0.05
+FEASIBLE_TRIP, MARGINAL_TRIP = 0.25, 0.5
+
 
 def machine_availability(seconds: float = 5.0, period: float = 1e-3) -> dict:
     """How often this machine lets a busy thread run: the gaps a tight loop sees between clock reads.
@@ -63,24 +68,23 @@ class MachineCeiling:
 
     def verdict(self) -> str:
         """``feasible``, ``marginal`` or ``not feasible`` (the rule of the module docstring)."""
-        period_ms = self.period * 1e3
-        p50 = 0.0 if self.round_trip_p50_ms is None else self.round_trip_p50_ms   # unknown: not held against it
-        p99 = 0.0 if self.round_trip_p99_ms is None else self.round_trip_p99_ms
-        if self.lost_fraction <= 0.01 and p50 <= 0.25 * period_ms and p99 <= period_ms:
+        if not self.shortfalls():
             return "feasible"
-        if self.lost_fraction <= 0.05 and p50 <= 0.5 * period_ms:
+        p50 = 0.0 if self.round_trip_p50_ms is None else self.round_trip_p50_ms   # unknown: not held against it
+        if self.lost_fraction <= MARGINAL_LOST and p50 <= MARGINAL_TRIP * self.period * 1e3:
             return "marginal"
         return "not feasible"
 
     def shortfalls(self) -> list[str]:
-        """Which conditions of *feasible* the figures miss, in words (empty when feasible)."""
+        """Which conditions of *feasible* the figures miss, in words (empty: feasible; a figure not
+        measured is not held against it)."""
         period_ms, out = self.period * 1e3, []
-        if self.lost_fraction > 0.01:
-            out.append(f"a busy thread loses {self.lost_fraction:.1%} of periods (feasible: at most 1 %, "
-                       "marginal: 5 %)")
-        if self.round_trip_p50_ms is not None and self.round_trip_p50_ms > 0.25 * period_ms:
+        if self.lost_fraction > FEASIBLE_LOST:
+            out.append(f"a busy thread loses {self.lost_fraction:.1%} of periods (feasible: at most "
+                       f"{FEASIBLE_LOST:.0%}, marginal: {MARGINAL_LOST:.0%})")
+        if self.round_trip_p50_ms is not None and self.round_trip_p50_ms > FEASIBLE_TRIP * period_ms:
             out.append(f"the round trip's median {self.round_trip_p50_ms:.3f} ms is more than a quarter of the "
-                       f"period (marginal up to half: {0.5 * period_ms:g} ms)")
+                       f"period (marginal up to half: {MARGINAL_TRIP * period_ms:g} ms)")
         if self.round_trip_p99_ms is not None and self.round_trip_p99_ms > period_ms:
             out.append(f"its p99 {self.round_trip_p99_ms:.3f} ms is more than the period")
         return out
