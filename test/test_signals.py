@@ -55,7 +55,7 @@ def test_the_flag_is_usable_as_a_handler_and_from_any_thread():
     flag = StopFlag(slice_s=0.01)
     assert flag.wait(0.0) is False
     threading.Timer(0.0, flag.set).start()
-    assert flag.wait(60.0) is True and flag.is_set()
+    assert flag.wait(60.0) is True and flag.stopped
     flag2 = StopFlag()
     flag2.set(signal.SIGINT, None)
     assert flag2.stopped

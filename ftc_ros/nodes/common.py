@@ -242,7 +242,7 @@ def run_node(factory: Callable[[], Node], argv: list[str] | None = None, executo
         executor = (executor_factory or make_executor)()
         executor.add_node(node)
         poll = getattr(node, "poll", None)   # a node with its own deadline (the realtime plant)
-        while not stopping.is_set() and rclpy.ok() and not getattr(node, "done", False):
+        while not stopping.stopped and rclpy.ok() and not getattr(node, "done", False):
             executor.spin_once(timeout_sec=poll() if poll else 0.1)
         code = int(getattr(node, "exit_code", 0))
     finally:

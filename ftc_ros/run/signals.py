@@ -2,9 +2,9 @@
 
 A Python signal handler runs in the main thread between two of its bytecodes, wherever that thread
 is, including inside ``threading.Event.wait`` while it holds the event's (non-reentrant) lock: an
-``Event.set`` in the handler then waits for that lock forever. Measured: a main thread looping on
-``Event.wait(1e-5)`` hung in 1 of 100 runs when SIGINT set the event from its handler; the same loop on
-:class:`StopFlag` hung in none of 200 (one-off scripts; test/test_signals.py keeps the second).
+``Event.set`` in the handler then waits for that lock forever. ``python scripts/stop_flag_race.py 200``
+(a main thread looping on ``wait(0)`` until SIGINT's handler stops it): with an Event 119 of 200 runs
+hung, with :class:`StopFlag` none.
 """
 
 from __future__ import annotations
@@ -28,9 +28,6 @@ class StopFlag:
         """Stop (usable as a signal handler: it takes and ignores ``signum, frame``)."""
         self.stopped = True
 
-    def is_set(self) -> bool:
-        return self.stopped
-
     def wait(self, seconds: float) -> bool:
         """Sleep up to ``seconds``, returning early once the flag is set; returns the flag."""
         end = time.monotonic() + seconds
@@ -39,11 +36,11 @@ class StopFlag:
         return self.stopped
 
 
-def stop_on_signals(flag: StopFlag | None = None) -> tuple[StopFlag, dict]:
-    """SIGINT and SIGTERM set ``flag`` (a new one by default). Returns it and the handlers it replaced
-    (for :func:`restore_signals`); outside the main thread, where Python refuses to install a handler,
+def stop_on_signals() -> tuple[StopFlag, dict]:
+    """SIGINT and SIGTERM set a new flag. Returns it and the handlers it replaced (for
+    :func:`restore_signals`); outside the main thread, where Python refuses to install a handler,
     nothing is installed and the caller's handlers stay."""
-    flag = flag or StopFlag()
+    flag = StopFlag()
     if threading.current_thread() is not threading.main_thread():
         return flag, {}
     return flag, {sig: signal.signal(sig, flag.set) for sig in STOP_SIGNALS}

@@ -85,12 +85,17 @@ def step_breakdown(plant: dict[str, np.ndarray], controller: dict[str, np.ndarra
     command: the controller's publish call to the plant's)."""
     rows = [("step period (a command in to the next)", *_stats(np.diff(plant["p_in"])[skip:]))]
     rows += [(f"plant: {label}", *_stats(v)) for label, v in _chain(plant, PLANT_MARKS, skip)]
-    rows.append(("DDS: state, the plant's publish called -> the controller's callback",
-                 *_stats(_after(plant["p_pub0"], controller["c_in"], skip))))
+    state_hop, command_hop = _hops(plant, controller, skip)
+    rows.append(("DDS: state, the plant's publish called -> the controller's callback", *_stats(state_hop)))
     rows += [(f"controller: {label}", *_stats(v)) for label, v in _chain(controller, CONTROLLER_MARKS, skip)]
-    rows.append(("DDS: command, the controller's publish called -> the plant's callback",
-                 *_stats(_after(controller["c_pub0"], plant["p_in"], skip))))
+    rows.append(("DDS: command, the controller's publish called -> the plant's callback", *_stats(command_hop)))
     return rows
+
+
+def _hops(plant: dict[str, np.ndarray], controller: dict[str, np.ndarray], skip: int) -> tuple[np.ndarray, np.ndarray]:
+    """The two DDS hops of each step: the plant's publish call to the controller's callback (the state),
+    the controller's publish call to the plant's (the command)."""
+    return _after(plant["p_pub0"], controller["c_in"], skip), _after(controller["c_pub0"], plant["p_in"], skip)
 
 
 def critical_path(plant: dict[str, np.ndarray], controller: dict[str, np.ndarray], skip: int = 500) -> dict[str, float]:
@@ -99,10 +104,10 @@ def critical_path(plant: dict[str, np.ndarray], controller: dict[str, np.ndarray
     to its command's publish call (``controller``), the command's hop; and ``work`` and ``hops``, their
     sums. A step's period is at least their sum (what either side does after its publish call is off
     the path when it ends before the other side answers)."""
-    out = {"plant": _stats(_after(plant["p_in"], plant["p_pub0"], skip))[0],
-           "state_hop": _stats(_after(plant["p_pub0"], controller["c_in"], skip))[0],
+    state_hop, command_hop = _hops(plant, controller, skip)
+    out = {"plant": _stats(_after(plant["p_in"], plant["p_pub0"], skip))[0], "state_hop": _stats(state_hop)[0],
            "controller": _stats(_after(controller["c_in"], controller["c_pub0"], skip))[0],
-           "command_hop": _stats(_after(controller["c_pub0"], plant["p_in"], skip))[0]}
+           "command_hop": _stats(command_hop)[0]}
     out["work"], out["hops"] = out["plant"] + out["controller"], out["state_hop"] + out["command_hop"]
     return out
 
