@@ -49,6 +49,8 @@ def recorder_docs() -> dict[str, str]:
 #: How long the ready conditions must hold before ready_file is written: participants that were on
 #: the domain before this recorder (another graph's plant) have answered discovery by then.
 READY_SETTLE_S = 1.0
+#: Wall seconds after which an unanswered parameter request is sent again.
+PARAM_RETRY_S = 5.0
 
 
 def tf2_missing() -> bool:
@@ -87,7 +89,7 @@ class RecorderNode(Node):
         self.tf = TfDeriver() if tf2_missing() else None   # with tf2_msgs, /tf is recorded from the graph
         self.param_nodes = list(get("parameter_nodes"))
         self.params: dict[str, dict] = {}
-        self.param_requests: dict[str, object] = {}
+        self.param_requests: dict[str, float] = {}   # node -> when its parameters were last asked for
         self.param_clients: dict[str, AsyncParameterClient] = {}
         self.done, self.exit_code, self.failed = False, 0, None
         # The subscriptions live on a node that no executor waits on: nothing wakes per message;
@@ -213,16 +215,19 @@ class RecorderNode(Node):
         self.bag.add_topic(topic, type_name, [_qos_dict(i.qos_profile) for i in infos] or [{}], type_hash)
 
     def fetch_parameters(self) -> None:
-        """Once each node of ``parameter_nodes`` is up, store all its parameters (once)."""
+        """Once each node of ``parameter_nodes`` is up, store all its parameters (once). A request with no
+        answer after :data:`PARAM_RETRY_S` is sent again: a service's response can be lost (Fast DDS:
+        "failed to send response (timeout)" while the client's reader is not yet matched)."""
+        now = time.monotonic()
         for name in self.param_nodes:
-            if name in self.params or name in self.param_requests:
+            if name in self.params or now - self.param_requests.get(name, -PARAM_RETRY_S) < PARAM_RETRY_S:
                 continue
             if name not in self.param_clients:   # one client per node, made once
                 self.param_clients[name] = AsyncParameterClient(self, name)
             client = self.param_clients[name]
             if not client.services_are_ready():
                 continue
-            self.param_requests[name] = client
+            self.param_requests[name] = now
             client.list_parameters(callback=lambda fut, n=name, c=client: self._got_names(n, c, fut))
 
     def _got_names(self, name, client, fut) -> None:
@@ -230,6 +235,8 @@ class RecorderNode(Node):
         client.get_parameters(names, callback=lambda f: self._got_values(name, names, f))
 
     def _got_values(self, name, names, fut) -> None:
+        if name in self.params:   # the answer to a request sent again, after the first one's
+            return
         self.params[name] = {k: parameter_value_to_python(v) for k, v in zip(names, fut.result().values)}
         if self.failed is None:   # each node's parameters as they come (a node may never come)
             try:   # into the bag at once: a killed recording keeps the run's parameters
