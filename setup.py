@@ -53,8 +53,8 @@ setup(
         "sim": ["numpy", "pin", "pyyaml", "mcap", "mcap-ros2-support", "matplotlib"],
         "ros-wheels": ["ros-jazzy-rclpy[fastrtps]", "ros-jazzy-common-interfaces", "ros-jazzy-rosgraph-msgs"],
         "test": ["pytest", "ruff", "wheel", "rosbags", "hypothesis", "websockets"],
-        # the live view (foxglove_node): Foxglove's WebSocket server
-        "live": ["foxglove-sdk"],
+        # the live view (foxglove_node): a server of Foxglove's WebSocket protocol on websockets
+        "live": ["websockets"],
         # studies: Dask clusters, Optuna tuning, Parquet tables, another robot, progress bars
         "studies": ["dask[distributed]", "optuna", "pyarrow", "example-robot-data", "tqdm"],
         # Eigen's headers for the compiled plant step (ftc_ros/native); pin brings Pinocchio's

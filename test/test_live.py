@@ -19,9 +19,9 @@ from ftc_ros.run.simulator import simulate
 from ftc_ros.wire.cdr import parse_joint_state
 from ftc_ros.wire.tfmsg import TF_TYPE, encode_tf, tf_schema_text
 
-pytest.importorskip("foxglove")
 pytest.importorskip("websockets")
 from ftc_ros.wire.live_client import LiveClient  # noqa: E402
+from ftc_ros.wire.live_server import LiveServer  # noqa: E402
 
 
 def free_port() -> int:
@@ -89,7 +89,7 @@ def test_the_live_view_serves_the_graph_and_a_leaving_client_changes_nothing(gra
     deadline = time.monotonic() + 30
     while not client.connected.wait(0.2):
         assert time.monotonic() < deadline, graph.logs()
-    assert client.subprotocol == "foxglove.sdk.v1" and "parameters" in client.server_info["capabilities"]
+    assert client.subprotocol == "foxglove.websocket.v1" and "parameters" in client.server_info["capabilities"]
     ch = client.channels["/joint_states"]
     assert ch["encoding"] == "cdr" and ch["schemaEncoding"] == "ros2msg"
     assert ch["schemaName"] == "sensor_msgs/msg/JointState"
@@ -123,7 +123,7 @@ def test_parameters_from_foxglove_go_through_the_nodes_own_checks(graph):
     port = free_port()
     graph.start("controller_node", "-p", "use_sim_time:=true")
     graph.start("plant_node", "-p", "duration:=0.0")
-    graph.start("foxglove_node", "-p", f"port:={port}")
+    graph.start("foxglove_node", "-p", f"port:={port}", "-p", "writable:=['/controller.control_law']")
     client = LiveClient(f"ws://127.0.0.1:{port}", [])
     assert client.connected.wait(30), graph.logs()
 
@@ -132,18 +132,73 @@ def test_parameters_from_foxglove_go_through_the_nodes_own_checks(graph):
         time.sleep(0.5)
         got = [m for m in client.json if m["op"] == "parameterValues"]
         return {p["name"]: p.get("value") for m in got for p in m["parameters"]}
+
+    def status(text):
+        return lambda: any(m["op"] == "status" and text in m["message"] for m in client.json)
     graph.wait_for(lambda: values().get("/controller.control_law") == "nn_stsmc", 30, "the parameters listed")
     assert "/plant.fault.onset" in values()
     client.send({"op": "setParameters", "parameters": [{"name": "/controller.control_law", "value": "pid"}],
                  "id": "s1"})
-    graph.wait_for(lambda: any(m["op"] == "status" and "valid laws" in m["message"] for m in client.json), 20,
-                   "the refusal's reason")
+    graph.wait_for(status("valid laws"), 20, "the refusal's reason")
     assert graph.get_param("/controller", "control_law") == "nn_stsmc"
     client.send({"op": "setParameters", "parameters": [{"name": "/controller.control_law", "value": "aftc_stsmc"},
-                                                       {"name": "/plant.fault.onset", "value": 7}], "id": "s2"})
+                                                       {"name": "/plant.fault.onset", "value": 7},
+                                                       {"name": "/controller.max_effort", "value": 1e9}], "id": "s2"})
     graph.wait_for(lambda: graph.get_param("/controller", "control_law") == "aftc_stsmc", 20, "the law switched")
-    graph.wait_for(lambda: graph.get_param("/plant", "fault.onset") == 7.0, 20, "the onset set")
+    graph.wait_for(status("/plant.fault.onset: not writable"), 20, "the fault refused")
+    graph.wait_for(status("/controller.max_effort: not writable"), 20, "the guard refused")
+    assert graph.get_param("/plant", "fault.onset") == 5.0 and graph.get_param("/controller", "max_effort") == 1e6
     client.close()
+
+
+def test_the_live_view_is_read_only_by_default_and_refuses_foreign_origins(graph):
+    port = free_port()
+    graph.start("controller_node", "-p", "use_sim_time:=true")
+    graph.start("foxglove_node", "-p", f"port:={port}")
+    graph.wait_for(lambda: "clients may set: none (read-only)" in graph.logs(), 30, "the live view serving")
+    evil = LiveClient(f"ws://127.0.0.1:{port}", [], origin="http://evil.example", connect_timeout=5)
+    assert evil.ended.wait(30) and "403" in str(evil.error) and not evil.connected.is_set()
+    for subprotocol, origin in (("foxglove.sdk.v1", None), ("foxglove.websocket.v1", "https://app.foxglove.dev")):
+        client = LiveClient(f"ws://127.0.0.1:{port}", [], subprotocol=subprotocol, origin=origin)
+        assert client.connected.wait(30) and client.subprotocol == subprotocol, client.error
+        client.send({"op": "setParameters", "parameters": [{"name": "/controller.control_law", "value": "ftsmc"}]})
+        graph.wait_for(lambda c=client: any("not writable" in m.get("message", "") for m in c.json), 20, "refused")
+        client.close()
+    assert graph.get_param("/controller", "control_law") == "nn_stsmc"
+    assert "refused a live-view connection from Origin 'http://evil.example'" in graph.logs()
+
+
+def test_a_parameter_request_nobody_answers_stalls_neither_the_stream_nor_other_clients():
+    import concurrent.futures
+    never: list[concurrent.futures.Future] = []
+
+    def set_parameter(name, value):
+        never.append(concurrent.futures.Future())   # a node that does not answer
+        return never[-1]
+    server = LiveServer("t", "127.0.0.1", 0, origins=["none"], backlog=100, get_parameters=lambda names: {},
+                        set_parameter=set_parameter, set_timeout=2.0)
+    try:
+        channel = server.add_channel("/x", "std_msgs/msg/String", "string data")
+        asking, watching = (LiveClient(f"ws://127.0.0.1:{server.port}", ["/x"]) for _ in range(2))
+        assert asking.connected.wait(10) and watching.connected.wait(10)
+        asking.send({"op": "setParameters", "parameters": [{"name": "/ghost.x", "value": 1}]})
+        deadline = time.monotonic() + 30
+        while not never:
+            assert time.monotonic() < deadline
+            time.sleep(0.01)
+        for i in range(50):                       # the stream while the request waits
+            server.log(channel, b"%d" % i, i)
+            server.flush()
+        for c in (asking, watching):
+            while len(c.messages["/x"]) < 50:
+                assert time.monotonic() < deadline and not never[0].cancelled(), "the stream stalled"
+                time.sleep(0.01)
+        while not any("no answer in 2 s" in m.get("message", "") for m in asking.json):
+            assert time.monotonic() < deadline
+            time.sleep(0.01)
+        assert never[0].cancelled() and watching.connected.is_set() and not watching.ended.is_set()
+    finally:
+        server.stop()
 
 
 def test_a_port_in_use_is_a_clear_error_and_a_non_zero_exit(graph):

@@ -146,7 +146,8 @@ def cmd_experiment(args) -> int:
 def start_live_view(args, out: Path, lease: DomainLease) -> GraphRunner:
     """foxglove_node for the whole experiment (each law's run in turn, on the same graph)."""
     viewer = GraphRunner(out, lease, label="live view")
-    viewer.start("foxglove", "foxglove_node", ["-p", f"port:={args.port}", "-p", "use_sim_time:=true"])
+    writable = ["-p", f"writable:={list(args.writable)}"] if args.writable else []
+    viewer.start("foxglove", "foxglove_node", ["-p", f"port:={args.port}", "-p", "use_sim_time:=true", *writable])
     try:
         viewer.wait_until(lambda: "serving the graph" in tail(viewer.logs["foxglove"], 50), 30,
                           "foxglove_node to serve the graph", period=0.1)
@@ -216,6 +217,9 @@ def register(sub) -> None:
     p.add_argument("--live", action="store_true", help="also serve the running graph to Foxglove (foxglove_node) "
                                                         "at ws://localhost:PORT while the laws run")
     p.add_argument("--port", type=integer(1, 65535), default=8765, help="--live: the WebSocket port (default 8765)")
+    p.add_argument("--writable", action="append", metavar="PATTERN", default=[],
+                   help="--live: a /<node>.<name> pattern Foxglove may set (repeatable; default none: read-only), "
+                        "e.g. --writable /controller.control_law")
     p.add_argument("--pin", action="store_true",
                    help="pin the lockstep ping-pong (plant, controller, trajectory) to the least busy CPU and the "
                         "recorder to the next (cpu_affinity; docs/performance-notes.md has what it bought here)")

@@ -277,6 +277,13 @@ FOXGLOVE: dict[str, Param] = {
                          read_only=True),
     "backlog": Param(1024, integer_at_least(1, "messages buffered per client; a slow client loses its oldest, the "
                                                "graph never waits"), read_only=True),
+    "writable": Param([""], strings("/<node>.<name> patterns (fnmatch: * and ?) a live-view client may set, e.g. "
+                                    "/controller.control_law; [\"\"]: none, the view is read-only; a value set still "
+                                    "passes the node's own rules"), read_only=True),
+    "allowed_origins": Param(["none", "https://app.foxglove.dev"],
+                             strings("Origin headers of WebSocket upgrades that may connect (a web page elsewhere "
+                                     "is refused, HTTP 403); none: a client that sends no Origin (every "
+                                     "non-browser client)"), read_only=True),
 }
 
 #: Parameters every rclpy node has; a ``--set`` of them is passed on, not refused.

@@ -1,4 +1,4 @@
-"""A minimal client of Foxglove's WebSocket protocol (``foxglove.sdk.v1``), for tests and benchmarks.
+"""A minimal client of Foxglove's WebSocket protocol (``foxglove.websocket.v1``), for tests and benchmarks.
 
 It speaks what Foxglove's app speaks: subprotocol negotiation, ``serverInfo`` and ``advertise``,
 ``subscribe`` by channel id, binary message frames (opcode 1: subscription id, log time, payload)
@@ -13,20 +13,23 @@ import struct
 import threading
 from collections import defaultdict
 
-SUBPROTOCOL = "foxglove.sdk.v1"
+SUBPROTOCOL = "foxglove.websocket.v1"
 
 
 class LiveClient:
     """Connects in a background thread; ``messages[topic]`` collects (log_time_ns, payload bytes)."""
 
-    def __init__(self, url: str, topics: list[str] | None = None, connect_timeout: float = 30.0):
+    def __init__(self, url: str, topics: list[str] | None = None, connect_timeout: float = 30.0,
+                 subprotocol: str = SUBPROTOCOL, origin: str | None = None):
         self.url, self.wanted, self.connect_timeout = url, topics, connect_timeout
+        self.subprotocol_offered, self.origin = subprotocol, origin
         self.channels: dict[str, dict] = {}
         self.messages: dict[str, list[tuple[int, bytes]]] = defaultdict(list)
         self.times: list[int] = []
         self.json: list[dict] = []
         self.server_info: dict = {}
-        self.connected = threading.Event()
+        self.connected, self.ended = threading.Event(), threading.Event()
+        self.error: Exception | None = None
         self._loop = asyncio.new_event_loop()
         self._stop: asyncio.Event | None = None
         self._out: asyncio.Queue | None = None
@@ -34,7 +37,12 @@ class LiveClient:
         self.thread.start()
 
     def _run(self) -> None:
-        self._loop.run_until_complete(self._main())
+        try:
+            self._loop.run_until_complete(self._main())
+        except Exception as exc:  # noqa: BLE001 - kept for the caller (a refused handshake, say)
+            self.error = exc
+        finally:
+            self.ended.set()
 
     async def _connect(self):
         """The connection, retried while the server is still starting (up to ``connect_timeout``)."""
@@ -42,7 +50,8 @@ class LiveClient:
         deadline = self._loop.time() + self.connect_timeout
         while True:
             try:
-                return await websockets.connect(self.url, subprotocols=[SUBPROTOCOL], max_size=None)
+                return await websockets.connect(self.url, subprotocols=[self.subprotocol_offered], max_size=None,
+                                              origin=self.origin)
             except OSError:
                 if self._loop.time() > deadline:
                     raise
