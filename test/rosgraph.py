@@ -102,6 +102,11 @@ class Graph:
         with self.lock:
             return self.node.create_publisher(msg_type, topic, OBSERVE_QOS)
 
+    def drop_publisher(self, publisher) -> None:
+        """The test's publisher leaves the graph."""
+        with self.lock:
+            self.node.destroy_publisher(publisher)
+
     def wait_for(self, predicate, timeout: float = 60.0, what: str = "condition") -> None:
         """Until ``predicate()``, within ``timeout`` times :data:`PATIENCE` (a condition with a deadline
         generous for a busy machine, never a measure of speed)."""

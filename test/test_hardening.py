@@ -93,31 +93,43 @@ def test_every_bad_start_up_configuration_exits_2_and_names_what_is_wrong(graph,
 # ----- floods and intruders ---------------------------------------------------------------------
 def test_a_command_flood_never_wedges_the_lockstep_loop(graph):
     """5,000 non-finite commands for the latest state, as fast as a Python thread sends them: all refused,
-    and the loop goes on afterwards (a condition with a deadline, not a recovery time)."""
+    and once the flooding publisher has left, the loop goes on (a condition with a deadline)."""
     states, status, _, _ = start_loop(graph, "ftsmc")
     flood = graph.publisher("/joint_commands", JointState)
     nan = JointState(name=NAMES, effort=[math.nan] * 3)
     for _ in range(5000):
         nan.header.stamp = states[-1].header.stamp   # the latest state's own stamp, as in the report
         flood.publish(nan)
-    n_at_end = from_stamp(states[-1].header.stamp)
-    graph.wait_for(lambda: from_stamp(states[-1].header.stamp) > n_at_end + 100_000_000, 60, "steps after the flood")
     # a burst lands in the plant's 64-deep command queue: what reached it is refused and counted
     graph.wait_for(lambda: int(run_values(status).get("plant: run/refused_commands", 0)) >= 20, 60,
                    "refusals counted")
+    graph.drop_publisher(flood)
+    n_at_end = from_stamp(states[-1].header.stamp)
+    graph.wait_for(lambda: from_stamp(states[-1].header.stamp) > n_at_end + 100_000_000, 60, "steps after the flood")
 
 
-def test_a_second_controller_is_reported_and_the_arm_stays_sane(graph):
-    states, status, _, _ = start_loop(graph, "nn_stsmc")
-    graph.start("controller_node", *SIM, "-p", "control_law:=ftsmc")
-    graph.wait_for(lambda: int(run_values(status).get("plant: run/foreign_commands", 0)) > 50, 30,
-                   "foreign commands counted")
-    graph.wait_for(lambda: run_values(status).get("plant: run/command_publishers") == "2", 10, "two publishers")
-    assert "2 publishers of /joint_commands" in status[-1].status[1].message
-    n = len(states)
-    graph.wait_for(lambda: len(states) > n + 1500, 30, "1.5 s more of the loop")
+def test_a_second_publisher_of_commands_stops_the_arm_and_never_steers_it(graph):
+    """A stranger copying the controller's frame_id, answering each state with [900, -900, 900] Nm: while it
+    is matched no command is applied (time stands still, the arm is held); once it leaves the loop resumes."""
+    states, status, ctrl, _ = start_loop(graph, "nn_stsmc")
+    evil = graph.publisher("/joint_commands", JointState)
+    graph.wait_for(lambda: run_values(status).get("plant: run/command_publishers") == "2", 30, "two publishers")
+    assert "no command applied until one remains" in status[-1].status[1].message
+    frozen = from_stamp(states[-1].header.stamp)
+    frame = f"/controller#{ctrl.pid}"
+    for _ in range(200):
+        msg = JointState(name=NAMES, effort=[900.0, -900.0, 900.0])
+        msg.header.stamp, msg.header.frame_id = states[-1].header.stamp, frame
+        evil.publish(msg)
+    graph.wait_for(lambda: int(run_values(status).get("plant: run/contested_commands", 0)) >= 50, 30,
+                   "the stranger's commands counted, not applied")
+    assert max(from_stamp(m.header.stamp) for m in list(states)) <= frozen + 50_000_000   # a lease's worth at most
+    assert all(abs(e) < 500 for m in list(states) for e in m.effort)   # 900 Nm never delivered
+    graph.drop_publisher(evil)
+    graph.wait_for(lambda: from_stamp(states[-1].header.stamp) > frozen + 1_000_000_000, 60, "the loop resumed")
     q = np.array([m.position for m in list(states)])
     assert np.all(np.abs(q) < 2.0), np.abs(q).max()   # the reference stays within 1 rad
+    assert "2 publishers of commands (/controller, /test_observer)" in graph.logs()   # said who is there
 
 
 def test_an_absurd_command_holds_the_arm_in_a_sane_range(graph):

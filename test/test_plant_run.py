@@ -59,6 +59,46 @@ def test_the_run_follows_one_source_and_a_silent_one_is_replaced():
     assert run.source == "second" and run.summary()["foreign_sources"] == ["second"]
 
 
+def test_two_publishers_of_commands_stop_the_arm_and_none_steers_it():
+    """A stranger with the controller's own frame_id: while two publishers are matched, nothing is applied
+    (lockstep: time stands still); one left, commands are taken after source_timeout."""
+    run, clock, events = make_run(source_timeout=0.2)
+    assert run.offer(cmd(0, source="ctl"))
+    run.contest(["/controller", "/evil"])
+    assert run.phase is Phase.HELD and any(lv == "error" and "/evil" in t for lv, t in events)
+    assert not run.offer(cmd(PERIOD, tau=(900.0, -900.0, 900.0), source="ctl"))   # the copied frame_id
+    assert not run.offer(cmd(PERIOD, source="ctl")) and run.plant.k == 1 and run.counts["contested"] == 2
+    run.contest(["/controller", "/evil"])                                        # said once per episode
+    assert sum("publishers of commands (" in t for _, t in events) == 1
+    run.contest(["/controller"])
+    assert not run.offer(cmd(PERIOD, source="ctl"))                              # not before source_timeout
+    clock.t += 0.25
+    assert run.offer(cmd(PERIOD, source="ctl")) and run.plant.k == 2 and run.phase is Phase.RUNNING
+    assert run.summary()["contested"] == 3 and run.summary()["contested_by"] == []
+
+
+def test_realtime_brakes_while_contested_and_needs_a_fresh_command_after():
+    run, clock, _ = make_run("realtime", command_timeout=0.05)
+    run.note_sent(0)
+    run.offer(cmd(0))
+    clock.t += 0.0011
+    assert run.tick() == 1 and run.phase is Phase.RUNNING
+    run.contest(["/a", "/b"])
+    clock.t += 0.001
+    run.tick()
+    assert run.phase is Phase.HELD and np.all(run.plant.qd == 0.0) and np.all(run.delivered() == 0.0)
+    run.contest(["/a"])
+    clock.t += 0.001
+    run.tick()
+    assert run.phase is Phase.HELD            # no fresh command yet: the brake stays on
+    clock.t += 0.06
+    run.note_sent(run.plant.time_ns)
+    run.offer(cmd(run.plant.time_ns))
+    clock.t += 0.001
+    run.tick()
+    assert run.phase is Phase.RUNNING
+
+
 def test_the_safety_brake_keeps_the_arm_sane_under_an_absurd_command():
     run, clock, events = make_run()
     q0 = run.plant.q.copy()

@@ -19,6 +19,7 @@ from typing import NamedTuple
 import numpy as np
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from rclpy.clock import Clock, ClockType
+from rclpy.event_handler import SubscriptionEventCallbacks
 from rclpy.node import Node
 from rosgraph_msgs.msg import Clock as ClockMsg
 from sensor_msgs.msg import JointState
@@ -118,10 +119,13 @@ class PlantNode(Node):
         self.sensor, self.measured = self.scenario.sensor, NOT_MEASURED
         self.pub_status = self.create_publisher(DiagnosticArray, "/fault_status", STATE_QOS)
         self.iface = CommandInterface.from_params(flat, self.names)
+        matched = SubscriptionEventCallbacks(matched=lambda _info: self.note_publishers())   # one owner, at once
         if self.iface.kind == "ros2_control":   # as a JointGroupEffortController takes them: no stamp
-            self.create_subscription(Float64MultiArray, self.iface.topic, self.on_command_array, COMMAND_QOS)
+            self.create_subscription(Float64MultiArray, self.iface.topic, self.on_command_array, COMMAND_QOS,
+                                     event_callbacks=matched)
         else:
-            self.create_subscription(JointState, self.iface.topic, self.on_command, COMMAND_QOS, raw=True)
+            self.create_subscription(JointState, self.iface.topic, self.on_command, COMMAND_QOS, raw=True,
+                                     event_callbacks=matched)
         self.gate = LockstepGate(flat["wait_for_recorder"], flat["recorder_lead"], flat["max_real_time_factor"],
                                  self.scenario.control_period) if self.mode == "lockstep" else None
         self.create_subscription(Header, RECORDER_PROGRESS, self.on_recorder_progress, PROGRESS_QOS)
@@ -283,7 +287,11 @@ class PlantNode(Node):
         held = self.run.holding
         several = len(self.command_publishers) > 1
         run.level = DiagnosticStatus.WARN if held or several else DiagnosticStatus.OK
-        if held:
+        if self.run.contested_by:
+            run.level = DiagnosticStatus.ERROR
+            run.message = (f"brake: {len(self.run.contested_by)} publishers of {self.iface.topic} "
+                           f"({', '.join(self.run.contested_by)}): no command applied until one remains")
+        elif held:
             run.message = f"brake: holding the arm ({self.run.hold_reason})"
         elif several:
             run.message = (f"{self.mode}: running; {len(self.command_publishers)} publishers of {self.iface.topic} "
@@ -294,6 +302,7 @@ class PlantNode(Node):
                   "time": f"{s['time']:.9g}", "steps": s["steps"], "published_states": s["published_states"],
                   "refused_commands": s["refused"], "stale_commands": s["stale"], "future_commands": s["future"],
                   "duplicate_commands": s["duplicate"], "foreign_commands": s["foreign"],
+                  "contested_commands": s["contested"],
                   "brake_steps": s["brake_steps"], "command_publishers": len(self.command_publishers),
                   "followed_source": s["followed_source"] or ""}
         if "saturated_time_s" in s:
@@ -471,6 +480,7 @@ class PlantNode(Node):
         """The publishers of commands and states now, and the most seen at once during the run (more
         than one is another graph's, or an intruder: the run's summary says so)."""
         self.command_publishers = self.publishers_of(self.iface.topic)   # a killed one stays a few s (DDS lease)
+        self.run.contest(self.command_publishers)
         for topic, now in ((self.iface.topic, self.command_publishers),
                            ("/joint_states", self.publishers_of("/joint_states"))):
             if len(now) > len(self.publishers_seen.get(topic, ())):

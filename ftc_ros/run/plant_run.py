@@ -18,6 +18,12 @@ Rules for commands (each counted in :meth:`PlantRun.summary`, never logged per m
   the first sender it hears; commands of any other sender are counted as ``foreign`` and not
   applied, until the followed sender has been silent for ``source_timeout`` wall seconds; then
   the next sender that answers is followed (a restarted controller takes over).
+- *one owner*: a frame_id can be copied and DDS names no sender, so the caller also tells the
+  run who publishes the command topic (:meth:`PlantRun.contest`). While more than one publisher
+  is matched, no command is applied at all (counted ``contested``): lockstep time stands still,
+  realtime brakes. A stranger can stop the arm this way, never steer it. Once one publisher
+  remains, commands are taken again after ``source_timeout`` (lockstep) or ``command_timeout``
+  (realtime) of wall time.
 
 Safety brake: a control period whose integration leaves the finite numbers or the sane range
 (:class:`SafeRange`: positions beyond the joint limits by far, velocities far beyond the
@@ -97,7 +103,7 @@ class SafeRange:
 class PlantRun:
     """Drives ``plant`` under commands; see the module docstring for the rules."""
 
-    COUNTERS = ("refused", "stale", "future", "duplicate", "foreign", "brake_steps", "deadline_misses",
+    COUNTERS = ("refused", "stale", "future", "duplicate", "foreign", "contested", "brake_steps", "deadline_misses",
                 "answered_in_period", "unstamped_repeat")
 
     def __init__(self, plant: Plant, mode: str = "lockstep", duration: float = 0.0, command_timeout: float = 0.05,
@@ -120,6 +126,8 @@ class PlantRun:
         self.source: str | None = None
         self.source_wall = 0.0
         self.foreign_sources: set[str] = set()
+        self.contested_by: list[str] = []   # the publishers of the command topic while more than one
+        self.resume_wall = 0.0              # commands are taken again from this wall time
         self.answered_ns = -1            # newest stamp whose command was applied
         self.last_command_wall = 0.0
         self.rt_origin: tuple[float, int] | None = None
@@ -169,11 +177,33 @@ class PlantRun:
         """Count a command that could not be decoded or checked (the caller says why)."""
         self.counts["refused"] += 1
 
+    def contest(self, publishers: list[str]) -> None:
+        """The publishers of the command topic now (from the graph). More than one: no command is
+        applied until one remains and ``source_timeout`` (lockstep) / ``command_timeout`` (realtime)
+        has passed; said once per episode, with who is there."""
+        now = self.clock()
+        if len(publishers) > 1:
+            if not self.contested_by:
+                self.on_event("error", f"{len(publishers)} publishers of commands ({', '.join(publishers)}): no "
+                                       "command is applied until one remains (the arm is held)")
+                if self.phase is not Phase.WAITING:   # before the first command nothing moves anyway
+                    self.hold(f"{len(publishers)} publishers of commands, none followed")
+            self.contested_by = list(publishers)
+            self.last_command_wall = -float("inf")   # realtime: the brake from the next period on
+        elif self.contested_by:
+            self.contested_by = []
+            self.resume_wall = now + (self.source_timeout if self.mode == "lockstep" else self.command_timeout)
+            self.on_event("warning", f"one publisher of commands again ({', '.join(publishers) or 'none'}): commands "
+                                     f"are taken from {self.resume_wall - now:.2f} s on")
+
     def offer(self, cmd: Command) -> bool:
         """Take a checked command; True when the plant stepped (lockstep)."""
         if self.phase is Phase.DONE:
             return False
         now = self.clock()
+        if self.contested_by or now < self.resume_wall:
+            self.counts["contested"] += 1
+            return False
         if not self._follows(cmd.source, now):
             return False
         if self.mode == "lockstep":
@@ -300,7 +330,10 @@ class PlantRun:
             self.last_command_wall += (due - 1) * period
             due = 1
         for _ in range(due):
-            if now - self.last_command_wall > self.command_timeout:
+            if self.contested_by:
+                self.hold(f"{len(self.contested_by)} publishers of commands, none followed")
+                self.plant.hold()
+            elif now - self.last_command_wall > self.command_timeout:
                 self.hold(f"no command for over {self.command_timeout * 1e3:.0f} ms")
                 self.plant.hold()
             else:
@@ -319,6 +352,7 @@ class PlantRun:
                "hold_reason": self.hold_reason,
                "time": self.plant.time, "steps": steps, **self.counts,
                "followed_source": self.source, "foreign_sources": sorted(self.foreign_sources),
+               "contested_by": list(self.contested_by),
                "wall_s": wall, "steps_per_s": steps / wall if wall > 0 else None}
         if self.plant.saturation is not None:
             out.update(saturated_time_s=self.plant.saturated_periods * ns_to_seconds(self.plant.period_ns),
