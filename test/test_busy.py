@@ -79,6 +79,8 @@ def test_another_graph_is_a_plant_before_ours_a_state_publisher_or_a_second_cont
     assert foreign_before_plant(ours, {"/joint_commands": ["/controller"]}) == []
     assert foreign_before_plant([*ours, "/plant"], {}) == ["/plant"]
     assert foreign_before_plant([*ours, "/controller"], {}) == ["/controller", "/controller"]
+    assert foreign_before_plant([*ours, "/recorder", "/trajectory"], {}) == ["/trajectory", "/trajectory",
+                                                                             "/recorder", "/recorder"]   # orphans
     assert foreign_before_plant(ours, {"/clock": ["/sim"]}) == ["/sim (publishes /clock)"]
     assert foreign_before_plant(ours, {"/joint_commands": ["/controller", "/teleop"]}) == [
         "/controller (publishes /joint_commands)", "/teleop (publishes /joint_commands)"]

@@ -302,10 +302,8 @@ def test_play_loop_stops_cleanly_on_ctrl_c(graph, tmp_path):
     assert done["interrupted"] is True and done["sent"] >= 250
 
 
-def test_ctrl_c_on_an_experiment_keeps_what_it_recorded(tmp_path):
-    """Ctrl-C during a run: one line, exit 130, the graph stopped in order (the recorder last, its bag
-    finished: summary, index, metadata.yaml), no node process left behind."""
-    out = tmp_path / "exp"
+def start_experiment(out: Path, steps_before: int = 1000):
+    """``ftc-ros experiment`` in the background, returned once its run has stepped ``steps_before`` times."""
     env, marker = marked_env({k: v for k, v in os.environ.items() if k != "ROS_DOMAIN_ID"})   # it reserves its own
     proc = subprocess.Popen([sys.executable, "-m", "ftc_ros.cli", "experiment", "--laws", "ftsmc", "--duration", "60",
                              "--out", str(out)], env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
@@ -317,17 +315,41 @@ def test_ctrl_c_on_an_experiment_keeps_what_it_recorded(tmp_path):
         except (OSError, ValueError):
             return 0
     deadline = time.monotonic() + 300
-    while steps() < 1000 and proc.poll() is None and time.monotonic() < deadline:
+    while steps() < steps_before and proc.poll() is None and time.monotonic() < deadline:
         time.sleep(0.1)
-    assert proc.poll() is None and steps() >= 1000, "the run did not start"
-    proc.send_signal(signal.SIGINT)
+    assert proc.poll() is None and steps() >= steps_before, "the run did not start"
+    return proc, marker
+
+
+@pytest.mark.parametrize("sig, code, said", [(signal.SIGINT, 130, "interrupted"),
+                                             (signal.SIGTERM, 143, "stopped by SIGTERM"),
+                                             (signal.SIGHUP, 129, "stopped by SIGHUP")])
+def test_a_signal_on_an_experiment_stops_it_as_ctrl_c_does(tmp_path, sig, code, said):
+    """Ctrl-C, ``kill``/``timeout`` (SIGTERM) or a closed terminal (SIGHUP) during a run: one line, exit
+    128 + n, the graph stopped in order (the recorder last, its bag finished: summary, index,
+    metadata.yaml), no node process left behind."""
+    out = tmp_path / "exp"
+    proc, marker = start_experiment(out)
+    proc.send_signal(sig)
     _, err = proc.communicate(timeout=120)
-    assert proc.returncode == 130 and err.rstrip().endswith("ftc-ros experiment: interrupted"), err[-2000:]
+    assert proc.returncode == code and err.rstrip().endswith(f"ftc-ros experiment: {said}"), err[-2000:]
     assert "Traceback" not in err
     bag = out / "ftsmc" / "bag"
     check_bag(bag)   # finished, not merely rescued
     assert (bag / "metadata.yaml").is_file() and read_run(bag).samples >= 1000
     assert left_behind(marker) == []   # no node process
+
+
+def test_a_sigkilled_experiment_leaves_no_node_behind(tmp_path):
+    """SIGKILL gives the command no chance to stop its graph: the nodes' parent-death signal does it, and
+    the recorder still finishes its bag (a SIGTERM of its own)."""
+    out = tmp_path / "exp"
+    proc, marker = start_experiment(out)
+    assert marked_processes(marker)
+    proc.kill()
+    proc.wait(timeout=30)
+    assert left_behind(marker) == []
+    check_bag(out / "ftsmc" / "bag")
 
 
 # ----- command line -----------------------------------------------------------------------------

@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import sys
 
+from ..run.signals import Terminated, exit_code, interrupt_on_terminate
 from . import benchmark, core_commands, tune
 from .argtypes import OneLineParser
 
@@ -48,6 +49,7 @@ def main(argv: list[str] | None = None) -> int:
     args, extra = parser.parse_known_args(argv)
     if extra and not getattr(args, "unavailable", False):   # an unavailable command says why, not this
         parser.error(f"unrecognized arguments: {' '.join(extra)}")
+    interrupt_on_terminate()   # SIGTERM and SIGHUP stop a command as Ctrl-C does
     try:
         return int(args.func(args) or 0)
     except (ValueError, OSError) as exc:   # a bad value, a missing file, a symlink loop, a full disk
@@ -55,9 +57,10 @@ def main(argv: list[str] | None = None) -> int:
         return 2
     except ImportError as exc:   # an optional dependency, imported when first needed
         return _unavailable(exc)
-    except KeyboardInterrupt:
-        print(f"ftc-ros {args.command}: interrupted", file=sys.stderr)
-        return 130
+    except KeyboardInterrupt as exc:
+        why = f"stopped by {exc.args[0]}" if isinstance(exc, Terminated) else "interrupted"
+        print(f"ftc-ros {args.command}: {why}", file=sys.stderr)
+        return exit_code(exc)
 
 
 if __name__ == "__main__":

@@ -363,7 +363,6 @@ def live_rows(domain: int, tmp: Path, duration: float, cpu_rows: list[str], pair
     try:
         import websockets  # noqa: F401
 
-        import websockets  # noqa: F401
     except ImportError as exc:
         return ["", f"live view: not measured ({exc.name} not installed)"]
     rows = ["", "| live view (`nn_stsmc` lockstep, foxglove_node + a client on every channel), alternating pairs | "

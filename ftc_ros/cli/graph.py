@@ -16,7 +16,10 @@ Used by ``ftc-ros experiment``, ``ftc-ros bench`` and the tests (``test/rosgraph
 - **child death**: every wait checks the children; one that ends before its time stops the
   run with its name, exit code and the end of its log (:class:`ChildFailed`).
 - **clean stop**: SIGINT in order (plant first, the recorder last, with time to finish its
-  bag), SIGKILL for what is left.
+  bag), SIGKILL for what is left. A command's SIGTERM or SIGHUP is its Ctrl-C
+  (:func:`~ftc_ros.run.signals.interrupt_on_terminate`), and every child has the parent-death
+  signal set (:func:`~ftc_ros.run.signals.die_with_parent`): a SIGKILLed command leaves no node
+  behind.
 """
 
 from __future__ import annotations
@@ -35,6 +38,7 @@ from pathlib import Path
 
 from ..nodes import NODES
 from ..run.machine import cpu_busy, lockstep_cpus
+from ..run.signals import PARENT_ENV
 
 #: Domains a reservation picks from: 0 is every ROS user's default, and the ROS docs' safe
 #: range (no port clash with the host's ephemeral ports) ends at 101.
@@ -42,6 +46,10 @@ DOMAINS = range(1, 102)
 MAX_DOMAIN = 232   # the highest id Fast DDS maps to ports at all (a requested id may be up to it)
 #: SIGINT order at the end of a run: the plant first (no new samples), the recorder last.
 STOP_ORDER = ("plant", "link", "controller", "trajectory", "foxglove")
+
+
+#: Nodes a graph has at most one of: two on one domain before the plant starts means another graph.
+ONE_PER_GRAPH = ("/controller", "/trajectory", "/recorder", "/link", "/foxglove")
 
 
 class ChildFailed(RuntimeError):
@@ -148,6 +156,7 @@ def graph_env(domain_id: int, extra: dict[str, str] | None = None) -> dict[str, 
 def start_node(name: str, args: list[str], env: dict[str, str], log: Path | None = None) -> subprocess.Popen:
     """``ros2 run ftc_ros <name> --ros-args ...`` (run as ``python -m``; same code, same pid after re-exec)."""
     cmd = [sys.executable, "-m", NODES[name], "--ros-args", *args]
+    env = {**env, PARENT_ENV: str(os.getpid())}   # the child dies with this process, even a SIGKILLed one
     if log is None:
         return subprocess.Popen(cmd, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.STDOUT,
                                 start_new_session=True)
@@ -202,13 +211,15 @@ def read_ready_file(path: Path) -> tuple[dict[str, int], list[str], dict[str, li
 
 def foreign_before_plant(nodes: list[str], publishers: dict[str, list[str]]) -> list[str]:
     """The one rule, for the recorder's ready file and the probe alike: before our plant starts, a
-    ``/plant``, any publisher of /joint_states or /clock, and a second ``/controller`` (or publisher of
-    /joint_commands) belong to another graph."""
+    ``/plant``, any publisher of /joint_states or /clock, a second ``/controller``, ``/trajectory``,
+    ``/recorder`` (:data:`ONE_PER_GRAPH`), or a second publisher of /joint_commands belong to another graph
+    (or are orphans of an earlier run)."""
     found = [n for n in nodes if n == "/plant"]
     found += [f"{p} (publishes {t})" for t in ("/joint_states", "/clock") for p in publishers.get(t, [])]
-    controllers = [n for n in nodes if n == "/controller"]
+    for name in ONE_PER_GRAPH:   # a second one: another graph's, or an orphan of an earlier run
+        twins = [n for n in nodes if n == name]
+        found += twins if len(twins) > 1 else []
     commands = publishers.get("/joint_commands", [])
-    found += controllers if len(controllers) > 1 else []
     found += [f"{p} (publishes /joint_commands)" for p in commands] if len(commands) > 1 else []
     return found
 

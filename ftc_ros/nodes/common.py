@@ -25,7 +25,7 @@ from rclpy.signals import SignalHandlerOptions
 
 from ..params.schema import ROS_BUILTIN, check_type, known_parameters, unknown_message
 from ..run.events import Schedule, parse_events
-from ..run.signals import stop_on_signals
+from ..run.signals import die_with_parent, stop_on_signals
 from ..wire.timebase import ns_to_seconds, ns_to_stamp, stamp_ns
 
 #: State, command and signal topics: reliable, with a queue deep enough that a recorder which
@@ -222,6 +222,7 @@ def run_node(factory: Callable[[], Node], argv: list[str] | None = None, executo
     A configuration that cannot start (a refused parameter, a missing file, a malformed
     ``--params-file``) is one line on stderr naming what is wrong, and exit code 2.
     """
+    die_with_parent()   # started by an ftc_ros command: not one second longer than it
     try:
         rclpy.init(args=argv, signal_handler_options=SignalHandlerOptions.NO)
     except Exception as exc:  # noqa: BLE001 - rcl's parser errors have no common Python type

@@ -84,8 +84,9 @@ class FoxgloveNode(Node):
         get = lambda n: self.get_parameter(n).value  # noqa: E731
         check(FOXGLOVE_RULES, {n: get(n) for n in DEFAULTS})   # every value against its rule, one message format
         try:
-            from ..wire.live_server import LiveServer
             import websockets  # noqa: F401
+
+            from ..wire.live_server import LiveServer
         except ImportError:
             raise ValueError("foxglove_node needs the websockets package: pip install 'ftc_ros[live]' "
                              "(./scripts/setup-venv installs it)") from None

@@ -9,7 +9,9 @@ hung, with :class:`StopFlag` none.
 
 from __future__ import annotations
 
+import os
 import signal
+import sys
 import threading
 import time
 
@@ -50,3 +52,46 @@ def restore_signals(previous: dict) -> None:
     """Put back the handlers :func:`stop_on_signals` replaced."""
     for sig, handler in previous.items():
         signal.signal(sig, handler)
+
+
+class Terminated(KeyboardInterrupt):
+    """SIGTERM or SIGHUP taken as Ctrl-C: the same clean stop (graphs stopped in order, bags finished,
+    rows kept), and the exit code 128 + ``signum``."""
+
+    def __init__(self, signum: int) -> None:
+        super().__init__(signal.Signals(signum).name)
+        self.signum = signum
+
+
+def interrupt_on_terminate() -> None:
+    """In the main thread: SIGTERM and SIGHUP raise :class:`Terminated` where SIGINT raises
+    KeyboardInterrupt, so ``timeout``, ``kill`` and a closed terminal stop a command as Ctrl-C does."""
+    if threading.current_thread() is not threading.main_thread():
+        return
+
+    def handler(signum, _frame):
+        raise Terminated(signum)
+    for sig in (signal.SIGTERM, signal.SIGHUP):
+        signal.signal(sig, handler)
+
+
+def exit_code(interrupt: KeyboardInterrupt) -> int:
+    """128 + the signal's number: 130 for Ctrl-C, 143 for SIGTERM, 129 for SIGHUP."""
+    return 128 + getattr(interrupt, "signum", signal.SIGINT)
+
+
+PARENT_ENV = "FTC_ROS_PARENT"   # set by the launcher for its children: its pid
+
+
+def die_with_parent() -> None:
+    """A node started by an ftc_ros launcher (``FTC_ROS_PARENT`` in its environment) gets SIGTERM when
+    the launcher dies, even by SIGKILL (Linux's parent-death signal), so no graph outlives its command;
+    a launcher already gone by the time this runs means SIGTERM at once."""
+    parent = os.environ.get(PARENT_ENV, "")
+    if not parent.isdigit() or not sys.platform.startswith("linux"):
+        return
+    import ctypes
+    pr_set_pdeathsig = 1
+    ctypes.CDLL(None, use_errno=True).prctl(pr_set_pdeathsig, signal.SIGTERM, 0, 0, 0)
+    if os.getppid() != int(parent):
+        os.kill(os.getpid(), signal.SIGTERM)
