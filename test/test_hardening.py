@@ -433,3 +433,101 @@ def test_a_killed_trajectory_holds_the_lockstep_plant_and_a_new_one_resumes_it(g
     graph.start("trajectory_node", *SIM)
     graph.wait_for(lambda: from_stamp(states[-1].header.stamp) > held_at + 100_000_000, 30, "steps again")
     graph.wait_for(lambda: run_values(status).get("plant: run/brake") == "false", 10, "brake released")
+
+
+# ----- wrong runs are loud ----------------------------------------------------------------------
+def one_line_refusal(res, word: str) -> None:
+    assert res.returncode == 2 and "Traceback" not in res.stderr, res.stderr[-2000:]
+    assert res.stderr.strip().count("\n") == 0 and word in res.stderr, res.stderr
+
+
+def test_a_run_that_diverged_exits_3_and_says_why_in_one_line():
+    res = cli("simulate", "--law", "ftsmc", "--duration", "0.5", "--set", "ftsmc.k1=[1e300,1e300,1e300]", "--json")
+    assert res.returncode == 3, res.stderr[-2000:]
+    run = json.loads(res.stdout)["runs"][0]   # the JSON is still written, with the verdict
+    assert run["diverged"] and "refused its own output" in run["diverged_reason"]
+    assert res.stderr.strip().splitlines()[-1] == (
+        "ftc-ros simulate: 1 of 1 runs diverged (ftsmc: the controller refused its own output (2 times))")
+    locked = cli("simulate", "--law", "ftsmc", "--duration", "1", "--set", "fault.kind=locked",
+                 "--set", "fault.onset=0.5")
+    assert locked.returncode == 0, locked.stderr[-2000:]   # a locked joint is a fault the run survives
+
+
+def test_an_event_past_the_end_of_the_run_is_refused_before_it(tmp_path):
+    res = cli("simulate", "--law", "ftsmc", "--duration", "0.5", "--event", "99:/controller:control_law=aftc_stsmc")
+    one_line_refusal(res, "would never happen")
+    assert cli("simulate", "--law", "ftsmc", "--duration", "0.5",
+               "--event", "0.499:/controller:control_law=aftc_stsmc").returncode == 0   # the last period's start
+
+
+BAD_FILES = {
+    "typo.yaml": ("/**:\n  ros__parameters:\n    fault:\n      onsett: 2.0\n", "did you mean fault.onset"),
+    "node_typo.yaml": ("/plant:\n  ros__parameters:\n    nn_stsmc:\n      eta: 0.1\n", "not a parameter of /plant"),
+    "laughs.yaml": ("a: &a [x, x, x, x, x, x, x, x, x]\nb: &b [*a, *a, *a, *a, *a, *a, *a, *a, *a]\n",
+                    "aliases"),
+    "broken.yaml": ("/**: [1, 2\n", "not valid YAML"),
+    "wrong_type.yaml": ("/**:\n  ros__parameters:\n    fault:\n      onset: soon\n", "fault.onset"),
+}
+
+
+@pytest.mark.parametrize("name", sorted(BAD_FILES))
+def test_a_bad_parameter_file_is_one_line_and_exit_2(tmp_path, name):
+    text, word = BAD_FILES[name]
+    path = tmp_path / name
+    path.write_text(text)
+    one_line_refusal(cli("simulate", "--law", "ftsmc", "--duration", "0.1", "--params-file", str(path)), word)
+
+
+def test_a_parameter_file_over_10_mb_is_refused_unread(tmp_path):
+    big = tmp_path / "big.yaml"
+    with big.open("w") as f:
+        f.write("/**:\n  ros__parameters:\n")
+        f.write("    # padding\n" * 1_000_000)
+    one_line_refusal(cli("simulate", "--law", "ftsmc", "--duration", "0.1", "--params-file", str(big)), "too large")
+
+
+def test_a_files_node_sections_apply_in_simulate_as_ros_applies_them(tmp_path):
+    """/** first, the node's own section wins: the same run as --set of the node's value."""
+    from ftc_ros.arm.resources import default_params_file
+    path = tmp_path / "sections.yaml"
+    path.write_text(default_params_file().read_text()
+                    + "\nplant:\n  ros__parameters:\n    fault:\n      onset: 0.3\n")
+    runs = [cli("simulate", "--law", "ftsmc", "--duration", "0.5", *extra, "--json")
+            for extra in (["--params-file", str(path)], ["--set", "fault.onset=0.3"], [])]
+    mse = [json.loads(r.stdout)["runs"][0]["mse"] for r in runs]
+    assert mse[0] == mse[1] != mse[2]
+
+
+def test_unparsable_values_and_unwritable_outputs_are_one_line_before_any_work(tmp_path):
+    one_line_refusal(cli("param", "set", "/plant", "fault.onset", "[1,2"), "not valid YAML")
+    one_line_refusal(cli("simulate", "--law", "ftsmc", "--set", "fault.onset=[1,2"), "not valid YAML")
+    a_file = tmp_path / "a_file"
+    a_file.write_text("x")
+    for args in (["sweep", "--laws", "ftsmc", "--grid", "fault.onset=3,5", "--duration", "0.2"],
+                 ["benchmark", "--laws", "ftsmc", "--draws", "1", "--duration", "0.2"]):
+        one_line_refusal(cli(*args, "--out", str(a_file)), "is a file")
+        one_line_refusal(cli(*args, "--out", "/proc/ftc_ros/out"), "cannot write there")
+
+
+def test_a_changed_study_into_the_same_out_is_refused_naming_what_differs(tmp_path):
+    out = str(tmp_path / "study")
+    base = ["sweep", "--laws", "ftsmc", "--duration", "0.2", "--out", out]
+    assert cli(*base, "--grid", "fault.onset=0.05,0.1").returncode == 0
+    assert cli(*base, "--grid", "fault.onset=0.05,0.1").returncode == 0          # the same study: a resume
+    res = cli(*base, "--grid", "fault.onset=0.05,0.15")
+    one_line_refusal(res, "holds another study (grid:")
+
+
+@pytest.mark.parametrize("edit, word", [
+    (lambda s: s.replace('<mass value="', '<mass value="-', 1), "must be a finite number >= 0"),
+    (lambda s: re.sub(r'<mass value="[^"]*"', '<mass value="nan"', s, count=1), "must be a finite number >= 0"),
+    (lambda s: re.sub(r"<inertia [^>]*/>", "", s, count=1), "has no <inertia>"),
+    (lambda s: re.sub(r'ixx="[^"]*"', 'ixx="-5.0"', s, count=1), "not positive semi-definite"),
+    (lambda s: re.sub(r"<limit [^>]*/>", "", s, count=1), "not a usable URDF"),
+    (lambda s: s[: len(s) // 2], "not XML"),
+])
+def test_a_urdf_that_is_not_a_physical_arm_is_refused_in_one_line(tmp_path, edit, word):
+    from ftc_ros.arm.resources import default_urdf
+    urdf = tmp_path / "arm.urdf"
+    urdf.write_text(edit(default_urdf().read_text()))
+    one_line_refusal(cli("simulate", "--law", "ftsmc", "--duration", "0.1", "--robot", str(urdf)), word)

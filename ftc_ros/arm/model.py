@@ -35,7 +35,8 @@ class RobotModel:
             raise FileNotFoundError(f"URDF not found: {path}")
         self.urdf_path = path
         self.urdf_digest = hashlib.sha256(path.read_bytes()).hexdigest()
-        full = pin.buildModelFromUrdf(str(path))
+        check_urdf(path)
+        full = build_quietly(path)
         self.locked_joints = locked_joints(full, path)
         if self.locked_joints:
             ids = [full.getJointId(name) for name in self.locked_joints]
@@ -117,6 +118,77 @@ def _rows(fn, *arrays: np.ndarray) -> np.ndarray:
 #: A joint whose name holds one of these is an end effector's, not the arm's (Unitree Z1's jointGripper).
 END_EFFECTOR_WORDS = ("finger", "gripper")
 REVOLUTE = ("JointModelRX", "JointModelRY", "JointModelRZ", "JointModelRevoluteUnaligned")
+
+
+INERTIA_KEYS = ("ixx", "ixy", "ixz", "iyy", "iyz", "izz")
+
+
+def _number(text: str | None) -> float:
+    try:
+        return float(text)
+    except (TypeError, ValueError):
+        return float("nan")
+
+
+def check_urdf(path: Path) -> None:
+    """Refuse, in one line, a URDF that is not one (not XML, no ``<robot>``), or a link whose inertial
+    is not physical: a mass that is not a finite number >= 0 (0 only for a frame: zero inertia too,
+    as UR's ``ee_link`` and the Panda's ``link8``), a missing ``<inertia>``, inertia entries that are
+    not finite, or an inertia matrix with a negative eigenvalue. (urdfdom would warn and Pinocchio
+    would build another arm than the file says.)"""
+    try:
+        root = ET.parse(path).getroot()
+    except ET.ParseError as exc:
+        raise ValueError(f"{path}: not a URDF: not XML ({exc})") from None
+    if root.tag != "robot":
+        raise ValueError(f"{path}: not a URDF: the top element is <{root.tag}>, not <robot>")
+    for link in root.iter("link"):
+        inertial, name = link.find("inertial"), link.get("name")
+        if inertial is None:
+            continue
+        mass = inertial.find("mass")
+        value = mass.get("value") if mass is not None else None
+        if not (np.isfinite(_number(value)) and _number(value) >= 0):
+            raise ValueError(f"{path}: link {name}: mass {value!r} must be a finite number >= 0 (kg)")
+        inertia = inertial.find("inertia")
+        if inertia is None:
+            raise ValueError(f"{path}: link {name}: <inertial> has no <inertia> (ixx ... izz, kg m^2)")
+        i = {k: _number(inertia.get(k)) for k in INERTIA_KEYS}
+        bad = [k for k, v in i.items() if not np.isfinite(v)]
+        if bad:
+            raise ValueError(f"{path}: link {name}: inertia {', '.join(bad)} must be finite numbers (kg m^2)")
+        matrix = np.array([[i["ixx"], i["ixy"], i["ixz"]], [i["ixy"], i["iyy"], i["iyz"]],
+                           [i["ixz"], i["iyz"], i["izz"]]])
+        if _number(value) == 0 and np.any(matrix != 0):   # a massless link is a frame (UR's ee_link, Panda's link8)
+            raise ValueError(f"{path}: link {name}: mass 0 with a non-zero inertia (a massless link is a frame: "
+                             "its inertia is zero too)")
+        lowest = float(np.linalg.eigvalsh(matrix)[0])
+        if lowest < -1e-12 * max(1.0, float(np.abs(matrix).max())):
+            raise ValueError(f"{path}: link {name}: the inertia matrix is not positive semi-definite (an "
+                             f"eigenvalue of {lowest:.3g} kg m^2)")
+
+
+def build_quietly(path: Path) -> pin.Model:
+    """``pinocchio.buildModelFromUrdf`` with urdfdom's own stderr lines caught: a URDF it complains
+    about (or that Pinocchio refuses) is one line naming the file and the first complaint."""
+    import os
+    import tempfile
+    with tempfile.TemporaryFile() as caught:
+        saved = os.dup(2)
+        os.dup2(caught.fileno(), 2)
+        try:
+            model, error = pin.buildModelFromUrdf(str(path)), None
+        except Exception as exc:  # noqa: BLE001 - Pinocchio raises its C++ errors as plain Exception types
+            model, error = None, exc
+        finally:
+            os.dup2(saved, 2)
+            os.close(saved)
+        caught.seek(0)
+        said = [line.strip() for line in caught.read().decode(errors="replace").splitlines() if line.strip()]
+    if error is not None or said:
+        first = said[0] if said else str(error).strip().splitlines()[0]
+        raise ValueError(f"{path}: not a usable URDF: {first}")
+    return model
 
 
 def locked_joints(model: pin.Model, urdf_path: Path) -> list[str]:

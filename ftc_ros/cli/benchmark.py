@@ -10,13 +10,14 @@ from pathlib import Path
 from ..studies.benchmark import default_suite, load_suite, run_benchmark, write_outputs
 from ..studies.runner import dask_client
 from ..wire import jsonio
-from .argtypes import integer, real
+from .argtypes import integer, real, writable_dir
 from .core_commands import add_engine_option, resolve_laws
 
 
 def cmd_benchmark(args) -> int:
     """``ftc-ros benchmark``: load and check the suite, run it (local pool or Dask), write the
     leaderboard and the JSON; ``--json`` prints the JSON too."""
+    writable_dir(args.out, "--out")   # before any run
     suite_dir = Path(args.suite) if args.suite else default_suite()
     laws = resolve_laws(args.laws or ["all"])
     suite = load_suite(suite_dir, args.draws, args.duration, args.engine)   # every file checked before any run

@@ -11,7 +11,7 @@ import yaml
 from ..arm.engines import ENGINES
 from ..arm.resources import robot_params_file, robot_urdf
 from ..laws import LAWS, PAPER_LAWS
-from ..params.schema import check_known
+from ..params.schema import check_known, check_params_file
 from ..results import provenance
 from ..results.ensemble import perturbed_params, spread
 from ..results.tables import metrics_markdown, number, table2_markdown
@@ -71,7 +71,9 @@ def add_robot_option(p) -> None:
 def robot_base(args) -> dict:
     """The run's parameter file (the robot's own with --robot) with the robot set."""
     robot = getattr(args, "robot", None)
-    flat = load_params_file(args.params_file or (robot_params_file(robot) if robot else None))
+    path = args.params_file or (robot_params_file(robot) if robot else None)
+    check_params_file(path)   # an unknown or mistyped name is refused, as --set refuses it
+    flat = load_params_file(path)
     if robot:
         robot_urdf(robot)   # an unknown name or a missing file: said now
         flat["robot_description_file"] = str(robot)
@@ -158,6 +160,20 @@ def add_ensembles(summaries: list[dict], param_sets: list[dict], runs: int, jobs
         summary["ensemble"] = spread(members)
 
 
+#: The exit code of a command whose run diverged (braked, refused its own output, ended early, not finite);
+#: 2 stays bad input, 1 an error.
+WRONG_RUN = 3
+
+
+def wrong_runs_exit(command: str, summaries: list[dict]) -> int:
+    """:data:`WRONG_RUN`, said in one line naming each run and why, when a run diverged; else 0."""
+    wrong = [f"{s['control_law']}: {s.get('diverged_reason') or 'diverged'}" for s in summaries if s.get("diverged")]
+    if not wrong:
+        return 0
+    print(f"ftc-ros {command}: {len(wrong)} of {len(summaries)} runs diverged ({'; '.join(wrong)})", file=sys.stderr)
+    return WRONG_RUN
+
+
 def cmd_simulate(args) -> int:
     """``ftc-ros simulate``: the scenario in one process, no ROS graph; Table 2, JSON, figures, ensembles."""
     if args.plots:
@@ -174,7 +190,7 @@ def cmd_simulate(args) -> int:
         print(jsonio.dumps({"runs": summaries, "provenance": provenance.collect(
             sys.argv, parse_overrides(args.set), args.params_file, program="ftc-ros",
             urdf=robot_urdf(param_sets[0].get("robot_description_file")))}))
-        return 0
+        return wrong_runs_exit("simulate", summaries)
     print(f"Table 2 (MSE, rad^2): ours from `ftc-ros simulate`, {summaries[0]['samples']} samples, "
           f"{summaries[0]['duration_s']:g} s")
     print(table2_markdown(summaries))
@@ -183,7 +199,7 @@ def cmd_simulate(args) -> int:
         print(metrics_markdown(summaries))
     walls = ", ".join(f"{s['control_law']} {s['wall_time_s']:.1f} s" for s in summaries)
     print(f"\nwall time: {walls}", file=sys.stderr)
-    return 0
+    return wrong_runs_exit("simulate", summaries)
 
 
 def parse_values(text: str) -> list:
@@ -222,6 +238,7 @@ def cmd_study(args) -> int:
     """``sweep --study FILE`` or ``--grid``/``--random``: the tidy table, summary and plots in --out."""
     import time
 
+    writable_dir(args.out, "--out")   # before any run: a read-only --out, or a file, would lose them all
     study = load_study(args.study) if args.study else parse_study(study_from_flags(args))
     if args.study and args.laws:   # a study file's laws, narrowed from the command line
         bad = [law for law in args.laws if law not in LAWS]

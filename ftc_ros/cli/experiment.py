@@ -20,15 +20,24 @@ import yaml
 from ..arm.resources import default_params_file, default_urdf, robot_params_file, robot_urdf
 from ..bag.reader import BagError, read_run
 from ..laws import LAWS, PAPER_LAWS
+from ..params.schema import check_params_file
 from ..results import provenance
 from ..results.report import write_report
 from ..results.tables import table2_markdown
 from ..run.scenario import Scenario, load_params_file
+from ..run.simulator import divergence
 from ..studies.study import event_texts
 from ..wire import jsonio
 from .argtypes import integer, real, writable_dir
-from .core_commands import add_engine_option, add_ensembles, add_event_option, add_robot_option, resolve_laws
-from .graph import ChildFailed, DomainBusy, DomainLease, GraphRunner, requested_domain, tail
+from .core_commands import (
+    add_engine_option,
+    add_ensembles,
+    add_event_option,
+    add_robot_option,
+    resolve_laws,
+    wrong_runs_exit,
+)
+from .graph import ChildFailed, DomainBusy, DomainLease, GraphRunner, read_json, requested_domain, tail
 from .overrides import parse_overrides
 
 #: Seconds the first run of an experiment looks at its domain for another graph (beside its start):
@@ -116,6 +125,7 @@ def cmd_experiment(args) -> int:
         args.set = [*(args.set or []), "events=" + json.dumps(event_texts(args.event))]
         overrides = parse_overrides(args.set)
     params_file = Path(args.params_file) if args.params_file else default_params_file()
+    check_params_file(params_file)   # an unknown or mistyped name is refused, as --set refuses it
     for law in laws:   # every value and event against the nodes' rules, before any node starts
         Scenario.from_params({**load_params_file(params_file), **overrides, "control_law": law})
     record = provenance.collect(sys.argv, overrides, params_file, program="ftc-ros",
@@ -170,7 +180,7 @@ def _run_laws(laws, out, duration, params_file, lease, args, record, bags, live:
 
 
 def _report(args, bags, out, duration, params_file, overrides, record) -> int:
-    runs = {}
+    runs, plants = {}, {}
     for bag in bags:
         run = read_run(bag)
         try:
@@ -179,7 +189,12 @@ def _report(args, bags, out, duration, params_file, overrides, record) -> int:
             print(f"ftc-ros experiment: {exc}", file=sys.stderr)
             return 1
         runs[run.law] = run
+        plants[run.law] = read_json(Path(bag).parent / "plant_summary.json") or {}
     summaries = [{**r.summary(), "lost": r.lost} for r in runs.values()]
+    for s in summaries:   # the run's verdict, from its plant's counts (as simulate's)
+        mse = [v for v in s["mse"].values()]
+        why = divergence(plants[s["control_law"]], sum(mse) if None not in mse else float("nan"))
+        s.update(diverged=why is not None, diverged_reason=why)
     if args.ensemble:
         print(f"ensemble: {args.ensemble} in-process runs per law with q(0) perturbed by 1e-14 rad, for the spread "
               "of each MSE", file=sys.stderr, flush=True)
@@ -191,7 +206,7 @@ def _report(args, bags, out, duration, params_file, overrides, record) -> int:
     print(f"\nTable 2 (MSE, rad^2), ours over ROS / paper ({summaries[0]['samples']} samples each):")
     print(table2_markdown(summaries))
     print(f"\nbags, figures and {report} are under {out}/", file=sys.stderr)
-    return 0
+    return wrong_runs_exit("experiment", summaries)
 
 
 def register(sub) -> None:

@@ -4,9 +4,8 @@ from __future__ import annotations
 
 from typing import Any
 
-import yaml
-
 from ..params.schema import check_known
+from ..wire import yamlio
 
 
 def parse_override(text: str) -> tuple[str, Any]:
@@ -14,11 +13,7 @@ def parse_override(text: str) -> tuple[str, Any]:
     name, sep, raw = text.partition("=")
     if not sep or not name.strip():
         raise ValueError(f"--set expects name=value, got {text!r}")
-    try:
-        value = yaml.safe_load(raw)
-    except yaml.YAMLError as exc:
-        raise ValueError(f"--set {name}: cannot parse value {raw!r}: {exc}") from None
-    return name.strip(), value
+    return name.strip(), yamlio.loads(raw, f"--set {name}")
 
 
 def parse_overrides(items: list[str] | None) -> dict[str, Any]:

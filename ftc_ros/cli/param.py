@@ -9,9 +9,8 @@ from __future__ import annotations
 
 import sys
 
-import yaml
-
 from ..params.schema import node_params
+from ..wire import yamlio
 from .argtypes import real
 
 TYPE_NAMES = {1: "Boolean", 2: "Integer", 3: "Double", 4: "String", 5: "Byte array", 6: "Boolean array",
@@ -47,6 +46,8 @@ def cmd_param(args) -> int:
     node)."""
     if args.action == "describe" and args.offline:
         return _describe_offline(args)
+    if args.action == "set" and args.value is not None:   # an unparsable value: one line, before any waiting
+        args.parsed = yamlio.loads(args.value, f"param set {args.name}")
     try:
         rclpy, helper, client = _client(args.node, args.timeout)
     except TimeoutError as exc:
@@ -84,7 +85,7 @@ def _set(rclpy, helper, client, args) -> int:
     if not args.name or args.value is None:
         print("param set needs NAME and VALUE", file=sys.stderr)
         return 2
-    value = yaml.safe_load(args.value)
+    value = args.parsed
     if isinstance(value, list) and value and all(isinstance(v, (int, float)) for v in value) \
             and any(isinstance(v, float) for v in value):
         value = [float(v) for v in value]

@@ -13,7 +13,7 @@ from ..laws import LAWS
 from ..results import provenance
 from ..run.scenario import Scenario
 from ..studies.study import settings_id
-from .argtypes import integer
+from .argtypes import integer, writable_dir
 from .core_commands import add_scenario_options, scenario_params
 
 
@@ -36,7 +36,9 @@ def cmd_tune(args) -> int:
     n = Scenario.from_params(base).model.n
     space = search_space(args.law, base, n)
     scenario_set = scenarios(base, args.law, args.scenarios, args.seed, n)
-    Path(args.out).parent.mkdir(parents=True, exist_ok=True)
+    if Path(args.out).is_dir():
+        raise ValueError(f"--out {args.out} is a directory; tune writes a parameter file there")
+    writable_dir(str(Path(args.out).parent), "--out's directory")   # before any trial
     storage = args.storage or f"sqlite:///{Path(args.out).with_suffix('.db')}"
     settings = settings_id({**base, "scenarios": args.scenarios, "seed": args.seed})   # what changes a trial's value
     name = args.study or (f"{args.law}-{'paper' if args.scenarios <= 0 else f'mc{args.scenarios}-seed{args.seed}'}"

@@ -234,7 +234,7 @@ def run_node(factory: Callable[[], Node], argv: list[str] | None = None, executo
     try:
         try:
             node = factory()
-        except (ValueError, FileNotFoundError, ParameterException) as exc:
+        except (ValueError, OSError, ParameterException) as exc:   # OSError: an output it cannot write, say
             print(f"{node_name}: error: {exc}", file=sys.stderr)
             return 2
         if node.has_parameter("cpu_affinity"):   # every node that declares it, before the executor's threads

@@ -33,7 +33,7 @@ from ..bag.writer import BagWriter
 from ..params.rules import check
 from ..params.schema import RECORDER_DEFAULTS, RECORDER_RULES, node_params
 from ..results.provenance import collect, sha256
-from ..wire import jsonio
+from ..wire import jsonio, yamlio
 from ..wire.cdr import header_stamp_ns, parse_joint_state
 from ..wire.tfmsg import TfDeriver, encode_tf, parse_string, tf_schema_text, tf_type_hash
 from ..wire.topics import DERIVED_TOPICS, LATCHED_TOPICS, RECORDER_PROGRESS, RUN_TOPICS
@@ -81,9 +81,12 @@ class RecorderNode(Node):
             if not path.is_file():
                 raise FileNotFoundError(f"metadata_file not found: {path}")
             self.extra = {str(k): v if isinstance(v, str) else yaml.safe_dump(v) for k, v in
-                          (yaml.safe_load(path.read_text()) or {}).items()}
+                          (yamlio.read_file(path, "metadata_file") or {}).items()}
         check(RECORDER_RULES, {n: get(n) for n in DEFAULTS})   # every value against its rule, one message format
-        self.bag = BagWriter(out, chunk_size=int(get("chunk_size")))
+        try:
+            self.bag = BagWriter(out, chunk_size=int(get("chunk_size")))
+        except OSError as exc:
+            raise ValueError(f"output {out}: cannot write a bag there ({exc.strerror or exc})") from None
         self.sim_time, self.sim_now = bool(get("use_sim_time")), 0
         self.wall = Clock(clock_type=ClockType.STEADY_TIME)   # timers on wall time: sim time may stand still
         self.tf = TfDeriver() if tf2_missing() else None   # with tf2_msgs, /tf is recorded from the graph

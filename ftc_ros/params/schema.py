@@ -34,7 +34,13 @@ from ..laws.detection import PARAMS as DETECTION_PARAMS
 from ..run.events import EventError
 from ..run.link import PARAMS as LINK_PARAMS
 from ..run.plant_run import SafeRange
-from ..run.scenario import fault_from_params, load_params_file, trajectory_from_params, uncertainty_from_params
+from ..run.scenario import (
+    fault_from_params,
+    load_params_file,
+    params_file_sections,
+    trajectory_from_params,
+    uncertainty_from_params,
+)
 from ..wire.messages import INTERFACES, CommandInterface
 from ..wire.topics import RUN_TOPICS
 from .rules import (
@@ -479,6 +485,32 @@ def known_parameters() -> set[str]:
     for node in ("plant", "controller", "trajectory", "link"):
         names.update(NODES[node].table())
     return names
+
+
+def check_params_file(path: str | Path | None) -> None:
+    """Every name in a parameter file's ``/**`` section is a parameter of some node, every name in a
+    node's own section one of that node's, each of its type: an unknown name is refused as ``--set``
+    refuses it (with the closest valid names), not silently ignored. Sections of other nodes are
+    theirs (ROS applies them to a node of that name)."""
+    label = str(path) if path else "config/paper.yaml"
+    for section, flat in params_file_sections(path).items():
+        node = section.strip("/")
+        if section == "/**":
+            defaults = {k: v for n in NODES.values() for k, v in n.defaults().items()}
+        elif node in NODES:
+            defaults = NODES[node].defaults()
+        else:
+            continue
+        known = set(defaults) | set(ROS_BUILTIN)
+        for name, value in flat.items():
+            if name not in known:
+                raise ValueError(f"{label}: section {section}: "
+                                 + unknown_message(name, known, "any node" if section == "/**" else section))
+            if name in defaults:
+                try:
+                    check_type(name, value, defaults[name])
+                except ParamError as exc:
+                    raise ParamError(exc.name, exc.value, f"{exc.allowed} (in {label}, section {section})") from None
 
 
 def all_defaults() -> dict[str, Any]:

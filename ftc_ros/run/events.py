@@ -24,6 +24,7 @@ from typing import Any
 
 import yaml
 
+from ..wire import yamlio
 from ..wire.timebase import seconds_to_ns
 
 EVENT_NODES = ("/plant", "/controller", "/trajectory")
@@ -74,9 +75,9 @@ def parse_event(text: str) -> ParamEvent:
     if node not in EVENT_NODES:
         raise EventError(f"--event {text!r}: unknown node {node!r}; events go to {', '.join(EVENT_NODES)}")
     try:
-        value = yaml.safe_load(raw)
-    except yaml.YAMLError as exc:
-        raise EventError(f"--event {text!r}: cannot parse the value {raw!r}: {exc}") from None
+        value = yamlio.loads(raw, f"--event {text!r}")
+    except yamlio.YamlError as exc:
+        raise EventError(str(exc)) from None
     return ParamEvent(t, node, name, value)
 
 

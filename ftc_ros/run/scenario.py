@@ -14,7 +14,6 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-import yaml
 
 from ..arm.faults import FAULT_KINDS, ActuatorFault, FaultError, FaultSet, JointLock, Signal, joint_index
 from ..arm.model import RobotModel
@@ -24,6 +23,8 @@ from ..arm.sensors import SensorModel, sensor_from_params
 from ..arm.trajectory import CosineTrajectory
 from ..arm.uncertainty import Uncertainty
 from ..params.rules import ParamError
+from ..wire import yamlio
+from ..wire.timebase import seconds_to_ns
 from .events import EventError, ParamEvent, parse_events
 from .link import LockstepLink, link_from_params
 from .plant_run import SafeRange
@@ -43,23 +44,39 @@ def flatten(tree: dict, prefix: str = "") -> dict[str, Any]:
     return out
 
 
-def load_params_file(path: str | Path | None = None, node: str | None = None) -> dict[str, Any]:
-    """Flat parameters of a ROS 2 parameter file: ``/**`` first, then ``node``'s own section."""
+#: The nodes of a run whose sections of a parameter file ``ftc-ros simulate`` applies (in this
+#: order over ``/**``: a name in two sections takes the later one's value, the plant's last).
+RUN_NODES = ("link", "trajectory", "controller", "plant")
+
+
+def params_file_sections(path: str | Path | None = None) -> dict[str, dict[str, Any]]:
+    """A ROS 2 parameter file's sections, flat: ``{"/**": {...}, "/plant": {...}}`` (a node's section
+    named with or without its slash). Strict YAML (:mod:`ftc_ros.wire.yamlio`): no aliases, at most
+    10 MB, every error one line."""
     path = Path(path) if path else default_params_file()
-    if not path.is_file():
-        raise FileNotFoundError(f"parameter file not found: {path}")
-    doc = yaml.safe_load(path.read_text()) or {}
+    doc = yamlio.read_file(path, "parameter file") or {}
     if not isinstance(doc, dict):
         raise ValueError(f"{path}: not a ROS 2 parameter file (top level must be a mapping of node names)")
-    flat: dict[str, Any] = {}
-    sections = ["/**"] + ([node, "/" + node.lstrip("/")] if node else [])
-    for section in sections:
-        body = doc.get(section)
-        if body is None:
-            continue
+    sections: dict[str, dict[str, Any]] = {}
+    for section, body in doc.items():
         if not isinstance(body, dict) or "ros__parameters" not in body:
             raise ValueError(f"{path}: section {section!r} has no 'ros__parameters'")
-        flat.update(flatten(body["ros__parameters"] or {}))
+        params = body["ros__parameters"] or {}
+        if not isinstance(params, dict):
+            raise ValueError(f"{path}: section {section!r}: ros__parameters must be a mapping of names")
+        name = str(section) if str(section).startswith("/") else "/" + str(section)
+        sections.setdefault(name, {}).update(flatten(params))
+    return sections
+
+
+def load_params_file(path: str | Path | None = None, node: str | None = None) -> dict[str, Any]:
+    """Flat parameters of a ROS 2 parameter file as ROS applies them: ``/**`` first, then the node's
+    own section (it wins). For ``node`` None (a run in one process): ``/**``, then the sections of
+    :data:`RUN_NODES`."""
+    sections = params_file_sections(path)
+    flat = dict(sections.get("/**", {}))
+    for name in ([node] if node else RUN_NODES):
+        flat.update(sections.get("/" + name.strip("/"), {}))
     return flat
 
 
@@ -293,6 +310,11 @@ def events_from_params(flat: dict[str, Any], model: RobotModel, node: str | None
     from ..params.schema import check_controller, check_events
     events = parse_events([e for e in flat.get("events", []) or [] if e])
     check_events(events)
+    duration, period = float(flat.get("duration", 0.0) or 0.0), float(flat.get("control_period", 0.001))
+    for e in events:   # the last control period starts at duration - Ts: a later event would never happen
+        if duration > 0 and seconds_to_ns(e.t) > seconds_to_ns(duration) - seconds_to_ns(period):
+            raise EventError(f"--event {e.text()}: the run ends at t = {duration:g} s (its last control period "
+                             f"starts at {duration - period:g} s), so this change would never happen")
     merged = dict(flat)
     for e in events:
         if node is not None and e.node != node:

@@ -53,20 +53,36 @@ class SimResult(RunSeries):
         held the arm, the controller refused its own output, the run ended early, or the MSE is not
         finite), the peak commanded torque, and how far it went beyond the URDF's effort limits."""
         mse_sum = float(sum(self.metrics()["mse"].values())) if len(self.t) else float("nan")
-        diverged = bool(self.run.get("brake_steps", 0) > 0 or self.run.get("controller_refused", 0) > 0
-                        or self.run.get("ended_early") or not np.isfinite(mse_sum))
+        why = divergence(self.run, mse_sum)
         tau = np.abs(self.tau_cmd) if len(self.tau_cmd) else np.zeros((1, len(self.joint_names)))
         limits = self.effort_limits if self.effort_limits is not None else np.full(tau.shape[1], np.inf)
         excess = float(np.max(tau / np.where(limits > 0, limits, np.inf)) - 1.0)
-        return {"diverged": diverged, "mse_sum": mse_sum, "max_torque": float(tau.max()),
+        return {"diverged": why is not None, "diverged_reason": why, "mse_sum": mse_sum, "max_torque": float(tau.max()),
                 "effort_excess": excess, "over_effort_limit": bool(np.any(tau > limits))}
 
     def summary(self, source: str = "simulate") -> dict:
         """The run as JSON (the contract's shape: ``control_law``, ``source``, ``duration_s``, ``samples``,
         ``mse``...), its verdict and whether it compares with the paper."""
+        verdict = self.verdict()
         return {**super().summary(source), "wall_time_s": self.wall_time_s, "integrator": self.run.get("integrator"),
-                "brake_steps": self.run.get("brake_steps", 0), "diverged": self.verdict()["diverged"],
+                "brake_steps": self.run.get("brake_steps", 0), "diverged": verdict["diverged"],
+                "diverged_reason": verdict["diverged_reason"],
                 **{k: self.run[k] for k in ("saturated_time_s", "peak_demand_nm") if k in self.run}}
+
+
+def divergence(run: dict, mse_sum: float) -> str | None:
+    """Why a run diverged, from its plant's and controller's counts (None: it did not). A locked joint or
+    a large tracking error is not divergence: the run went on under control (the benchmark's own
+    failure criterion judges tracking)."""
+    if run.get("brake_steps", 0) > 0:
+        return f"the safety brake held the arm ({run['brake_steps']} control periods)"
+    if run.get("controller_refused", 0) > 0:
+        return f"the controller refused its own output ({run['controller_refused']} times)"
+    if run.get("ended_early"):
+        return "the run ended before its duration"
+    if not np.isfinite(mse_sum):
+        return "the tracking error is not finite"
+    return None
 
 
 def sample_count(duration: float, control_period: float) -> int:

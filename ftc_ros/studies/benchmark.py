@@ -32,12 +32,11 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-import yaml
 
 from ..arm.resources import robot_params_file, robot_urdf, share_dir
 from ..run.executor import execute
 from ..run.scenario import Scenario, load_params_file
-from ..wire import jsonio
+from ..wire import jsonio, yamlio
 from .runner import Progress, batches, read_table, write_table
 from .study import Refused, Study, parse_study, run_id, simulate_configurations
 
@@ -71,8 +70,8 @@ def load_scenario(path: Path, draws: int, duration: float | None, engine: str | 
     """A scenario file with ``draws`` runs per law (``duration`` and ``engine``, the plant's forward
     dynamics, override the file's)."""
     try:
-        doc = yaml.safe_load(path.read_text())
-    except (OSError, yaml.YAMLError) as exc:
+        doc = yamlio.read_file(path, "benchmark scenario")
+    except (OSError, yamlio.YamlError) as exc:
         raise BenchmarkError(f"{path}: {exc}") from None
     unknown = set(doc or {}) - {"name", "description", "robot", "score_exclude", "study"}
     if not isinstance(doc, dict) or "name" not in doc or "study" not in doc or unknown:

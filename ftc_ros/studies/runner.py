@@ -20,6 +20,7 @@ from typing import Any
 from ..laws import LAW_TITLES
 from ..run.batch import BATCH_SIZE, groups
 from ..run.executor import execute
+from ..wire import jsonio
 from .study import Study, run_id, run_many, settings_columns, study_size, summary_by_law
 
 SCHEDULER_TIMEOUT_S = 5.0   # the connect; the whole handshake gets 5 s more
@@ -132,6 +133,7 @@ def run_study(study: Study, base: dict[str, Any], table: Path, jobs: int = 0,
         raise ValueError(f"{table} holds {len(other)} runs made with other settings ("
                          f"{'; '.join(differ) or 'other overrides or parameter file values'}); give another --out, "
                          "or remove the table to start over")
+    same_study(study, table)
     have = {r["id"] for r in rows}
     print(f"preparing {study_size(study):,} runs ...", file=sys.stderr, flush=True)
     configurations = study.configurations()
@@ -153,6 +155,27 @@ def run_study(study: Study, base: dict[str, Any], table: Path, jobs: int = 0,
         progress.close()
         write_table(table, rows)
     return rows
+
+
+#: What makes a study the same one across reruns into one --out (its laws may differ: each law's runs
+#: stand alone, on the same draws, so adding or narrowing laws is what a resume is for).
+STUDY_KEYS = ("runs", "seed", "grid", "random", "settings", "params_file")
+
+
+def same_study(study: Study, table: Path) -> None:
+    """Refuse to add a changed study's rows to a table of another (naming what differs); the first
+    run writes the study's definition beside the table (``<table>.study.json``)."""
+    manifest = table.with_name(table.name + ".study.json")
+    now = json.loads(jsonio.dumps({k: getattr(study, k) for k in STUDY_KEYS}))
+    if manifest.is_file():
+        before = json.loads(manifest.read_text())
+        differ = [f"{k}: {before.get(k)!r} there, {now[k]!r} now" for k in STUDY_KEYS if before.get(k) != now[k]]
+        if differ:
+            raise ValueError(f"{table.parent} holds another study ({'; '.join(differ)}); give another --out, or "
+                             "remove it to start over")
+    else:
+        manifest.parent.mkdir(parents=True, exist_ok=True)
+        manifest.write_text(jsonio.dumps(now))
 
 
 def _execute(todo, base, jobs, client):

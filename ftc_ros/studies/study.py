@@ -47,6 +47,7 @@ from ..run.batch import simulate_many
 from ..run.events import parse_events
 from ..run.scenario import Scenario
 from ..run.simulator import SimResult
+from ..wire import yamlio
 
 #: Study-only names: not node parameters, turned into them per run.
 SPECIAL = {"uncertainty.scale": "multiplies uncertainty.coulomb and uncertainty.viscous",
@@ -123,12 +124,11 @@ def load_study(path: str | Path) -> Study:
     path = Path(path)
     if not path.is_file():
         raise FileNotFoundError(f"study file not found: {path}")
-    text = path.read_text()
     try:
-        doc = yaml.safe_load(text) or {}
-        lines = _lines(text)
-    except yaml.YAMLError as exc:
-        raise StudyError(f"{path}: not YAML: {str(exc).splitlines()[0]}") from None
+        doc = yamlio.read_file(path, "study file") or {}
+        lines = _lines(path.read_text())
+    except yamlio.YamlError as exc:
+        raise StudyError(str(exc)) from None
     if not isinstance(doc, dict):
         raise StudyError(f"{path}: a study is a mapping (laws, runs, seed, set, grid, random)")
 
