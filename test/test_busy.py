@@ -14,10 +14,13 @@ import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
 import pytest
 import yaml
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
-from ftc_ros.bag.completeness import Tally, completeness, holes
+from ftc_ros.bag.completeness import StampSet, Tally, completeness, holes
 from ftc_ros.bag.reader import read_run
 from ftc_ros.cli.graph import (
     DomainBusy,
@@ -159,6 +162,29 @@ def test_completeness_counts_what_the_run_published():
     assert holes(report) == ["/joint_commands: 9 of 10 recorded, first missing at t=0.004 s"]
     unknown = completeness(tally, steps=None, period_s=0.001, mode=None)
     assert not unknown["known"] and not unknown["complete"] and "steps" in unknown["why_unknown"]
+
+
+@settings(max_examples=300, deadline=None)
+@given(period=st.sampled_from([1, 3, 1_000_000]), ks=st.lists(st.integers(-20, 80), max_size=120),
+       start=st.integers(-10, 30), count=st.integers(0, 90), stride=st.sampled_from([1, 2, 4]))
+def test_the_stamp_set_holds_exactly_what_was_added(period, ks, start, count, stride):
+    """A lockstep run's stamps cost one run of memory, and membership and the expected-stamp count
+    equal a plain set's whatever the order, repeats and holes."""
+    stamps = [k * period for k in ks]
+    held = StampSet()
+    for s in stamps:
+        held.add(s)
+    want = range(start * period, (start + count) * period, period * stride)
+    assert np.array_equal(held.present(want), np.array([w in set(stamps) for w in want], dtype=bool))
+    assert all(s in held for s in stamps) and all((s in held) == (s in set(stamps)) for s in range(-30, 90))
+
+
+def test_a_long_lockstep_run_costs_the_tally_one_run_per_topic():
+    held = StampSet()
+    for k in range(200_000):
+        held.add(k * 1_000_000)
+        held.add(k * 1_000_000)   # a re-send
+    assert len(held.runs) == 1 and held.present(range(0, 200_000 * 1_000_000, 1_000_000)).all()
 
 
 def record(tmp_path: Path, name: str, plant: list[str], recorder: list[str], duration: float = 0.6) -> Path:

@@ -27,8 +27,7 @@ from rclpy.parameter_client import AsyncParameterClient
 from rclpy.serialization import deserialize_message
 from std_msgs.msg import Header
 
-from ..arm.trajectory import window_periods
-from ..bag.completeness import Tally, completeness, holes
+from ..bag.completeness import Tally, holes, run_completeness, run_status_values
 from ..bag.writer import BagWriter
 from ..params.rules import check
 from ..params.schema import RECORDER_DEFAULTS, RECORDER_RULES, node_params
@@ -269,18 +268,10 @@ class RecorderNode(Node):
 
     def run_completeness(self) -> dict:
         """Expected against recorded per topic, from the plant's last run status and the parameters."""
-        steps = mode = None
+        values = None
         if self.last_run_status is not None:
-            for status in deserialize_message(self.last_run_status, DiagnosticArray).status:
-                if status.name == "plant: run":
-                    values = {kv.key: kv.value for kv in status.values}
-                    steps, mode = int(values.get("steps", 0)), values.get("mode")
-        plant, trajectory = self.params.get("/plant", {}), self.params.get("/trajectory", {})
-        controller = self.params.get("/controller", {})
-        period = plant.get("control_period") or controller.get("control_period")
-        window = window_periods(trajectory["horizon"], trajectory["control_period"]) if "horizon" in trajectory else 0
-        return completeness(self.tally, steps, period, mode, window,
-                            int(controller.get("signal_decimation", 0)), bool(controller.get("publish_signals")))
+            values = run_status_values(deserialize_message(self.last_run_status, DiagnosticArray).status)
+        return run_completeness(self.tally, values, self.params)
 
     def close(self) -> None:
         """Drain, then finish the bag: completeness, summary, index, metadata (also on SIGINT/SIGTERM)."""
