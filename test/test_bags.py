@@ -265,3 +265,62 @@ def test_the_bag_is_on_sim_time_and_carries_the_arm(recorded):
             assert np.allclose([got.translation.x, got.translation.y, got.translation.z], t.translation, atol=1e-15)
             assert np.allclose([got.rotation.x, got.rotation.y, got.rotation.z, got.rotation.w], t.rotation,
                                atol=1e-15)
+
+
+def _rewrite_bag(src: Path, dst: Path, keep=lambda channel, message: True, metadata=lambda name, d: d) -> None:
+    """The bag at ``src`` written again to ``dst`` with only the messages ``keep`` keeps and each metadata
+    record as ``metadata`` returns it: a bag changed after recording."""
+    from mcap.reader import make_reader
+    from mcap.writer import Writer
+    dst.mkdir()
+    with open(next(src.glob("*.mcap")), "rb") as f, open(dst / "bag_0.mcap", "wb") as out:
+        reader, writer = make_reader(f), Writer(out)
+        writer.start(profile="ros2")
+        summary = reader.get_summary()
+        schemas = {sid: writer.register_schema(s.name, s.encoding, s.data) for sid, s in summary.schemas.items()}
+        channels = {cid: writer.register_channel(c.topic, c.message_encoding, schemas[c.schema_id], c.metadata)
+                    for cid, c in summary.channels.items()}
+        for _, channel, m in reader.iter_messages():
+            if keep(channel, m):
+                writer.add_message(channels[m.channel_id], m.log_time, m.data, m.publish_time)
+        for record in reader.iter_metadata():
+            writer.add_metadata(record.name, metadata(record.name, dict(record.metadata)))
+        writer.finish()
+
+
+def _report(bag: Path, *args: str):
+    return subprocess.run([sys.executable, "-m", "ftc_ros.cli", "report", str(bag), *args], capture_output=True,
+                          text=True, timeout=120)
+
+
+def test_report_counts_again_and_refuses_a_bag_whose_record_lies(recorded, tmp_path):
+    """30 states removed, the stored completeness record kept: report recounts from the messages and
+    refuses it (exit 2, naming the topic), where it used to trust the record and report rc 0."""
+    out, _ = recorded
+    seen = []
+
+    def every_50th_state_dropped(channel, _message):
+        if channel.topic != "/joint_states":
+            return True
+        seen.append(1)
+        return len(seen) % 50 != 0
+    _rewrite_bag(out / "aftc_stsmc" / "bag", tmp_path / "changed", every_50th_state_dropped)
+    res = _report(tmp_path / "changed")
+    assert res.returncode == 2 and "Traceback" not in res.stderr, res.stderr
+    assert "/joint_states: the record says 1501 messages, the bag holds 1471" in res.stderr
+    assert "changed after it was recorded" in res.stderr
+
+
+def test_a_bag_that_ends_before_its_run_says_how_much_it_holds(recorded, tmp_path):
+    """A bag cut short (the first second of a 1.5 s run, no completeness record, as a killed recorder
+    leaves it after reindex): report says how much of the run it holds, and refuses it unless
+    --allow-gaps."""
+    out, _ = recorded
+    _rewrite_bag(out / "aftc_stsmc" / "bag", tmp_path / "short", lambda _c, m: m.log_time <= 1_000_000_000,
+                 lambda name, d: {k: v for k, v in d.items() if k != "completeness"})
+    res = _report(tmp_path / "short")
+    assert res.returncode == 2 and "the bag holds 1.000 of 1.500 s of the run" in res.stderr, res.stderr
+    allowed = _report(tmp_path / "short", "--allow-gaps", "--json")
+    assert allowed.returncode == 0, allowed.stderr
+    import json
+    assert json.loads(allowed.stdout)["runs"][0]["samples"] == 1001

@@ -8,6 +8,7 @@ import os
 import subprocess
 import sys
 
+import numpy as np
 import pytest
 
 from ftc_ros.bag.reader import read_run
@@ -119,3 +120,33 @@ def test_a_bad_event_is_one_line_and_exit_2_before_anything_runs(tmp_path):
             assert res.returncode == 2 and "Traceback" not in res.stderr, res.stderr
             assert len(res.stderr.strip().splitlines()) == 1, res.stderr
     assert not (tmp_path / "ftsmc").exists()
+
+
+def test_a_change_of_the_safety_range_while_running_takes_effect():
+    """safety.* are writable while running: the brake uses the new range from the next period (it kept
+    the range built at start, and the change did nothing)."""
+    from ftc_ros.run.plant_run import PlantRun
+    from ftc_ros.run.scenario import plant_change
+    sc = Scenario.paper("ftsmc", duration=0.3)
+    run = PlantRun(sc.make_plant(), safe=sc.safe_range())
+    flat = {**sc.params, "safety.velocity_factor": 1.0, "safety.position_margin": 0.1}
+    plant_change(flat, {"safety.velocity_factor", "safety.position_margin"}, sc.model, 0.0).apply(run.plant, None, run)
+    limits = sc.model.model
+    assert np.array_equal(run.safe.velocity, limits.velocityLimit) and np.array_equal(
+        run.safe.upper, limits.upperPositionLimit + 0.1)
+    wild = {"fault.onset": 0.1, "fault.bias.offset": 3000.0, "fault.bias.form": "constant"}
+    before = simulate(Scenario.paper("ftsmc", duration=0.6, **wild))
+    after = simulate(Scenario.paper("ftsmc", duration=0.6, events=["0.05:/plant:safety.velocity_factor=1.0"],
+                                    **wild))
+    assert before.run["brake_steps"] > 0 and after.run["brake_steps"] != before.run["brake_steps"]
+
+
+def test_a_gain_of_a_law_not_active_takes_effect_when_that_law_becomes_active():
+    switch = "0.2:/controller:control_law=aftc_stsmc"
+    gain = "aftc_stsmc.k1=[120.0, 120.0, 150.0]"
+    changed_while_inactive = simulate(Scenario.paper("ftsmc", duration=0.4, events=[f"0.1:/controller:{gain}", switch]))
+    set_from_start = simulate(Scenario.paper("ftsmc", duration=0.4, events=[switch],
+                                             **{"aftc_stsmc.k1": [120.0, 120.0, 150.0]}))
+    untouched = simulate(Scenario.paper("ftsmc", duration=0.4, events=[switch]))
+    assert np.array_equal(changed_while_inactive.q, set_from_start.q)
+    assert not np.array_equal(changed_while_inactive.q, untouched.q)

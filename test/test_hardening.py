@@ -253,8 +253,14 @@ def test_a_full_disk_stops_the_recorder_with_an_error_and_keeps_what_it_wrote(gr
     assert plant.poll() is None                     # the rest of the graph keeps running
     n = len(states)
     graph.wait_for(lambda: len(states) > n + 200, 10, "the loop after the recorder died")
-    assert cli("reindex", str(bag), env=graph.env).returncode == 0
+    said = re.search(r"(\d+) of the (\d+) messages it was given are on disk", text)
+    assert said, text[-2000:]
+    res = cli("reindex", str(bag), env=graph.env)
+    assert res.returncode == 0 and int(said.group(1)) == int(re.search(r": (\d+) messages on", res.stdout).group(1))
     assert read_run(bag).samples > 100
+    short = cli("report", str(bag), env=graph.env)   # it ended before the run: refused unless --allow-gaps
+    assert short.returncode == 2 and re.search(r"the bag holds \d+\.\d+ of 20\.000 s of the run", short.stderr)
+    assert cli("report", str(bag), "--allow-gaps", env=graph.env).returncode == 0
 
 
 @pytest.mark.parametrize("content", [b"", b"garbage, not a bag at all", b"\x89MCAP0\r\n\x01\x02\x03"])

@@ -20,8 +20,8 @@ from ..results.metrics import RunSeries
 from ..wire.cdr import CdrError, parse_joint_state, parse_joint_trajectory
 from ..wire.messages import ReferenceBook, order_by_name
 from ..wire.timebase import ns_to_seconds
-from ..wire.topics import SIGNAL_TOPICS
-from .completeness import holes
+from ..wire.topics import DERIVED_TOPICS, SIGNAL_TOPICS
+from .completeness import Tally, disagreement, holes, run_completeness, run_status_values
 
 TOPIC_TO_SIGNAL = {f"/controller/{v}": k for k, v in SIGNAL_TOPICS.items()}
 MCAP_MAGIC = b"\x89MCAP0\r\n"
@@ -141,6 +141,7 @@ class BagRun(RunSeries):
     params: dict = field(default_factory=dict)
     events: list = field(default_factory=list)
     lost: list = field(default_factory=list)   # what the bag misses (check_complete), for the table's notes
+    recount: dict = field(default_factory=dict)   # completeness counted from the messages (run_completeness)
 
     @property
     def provenance(self) -> dict:
@@ -153,11 +154,16 @@ class BagRun(RunSeries):
         return self.tau_delivered
 
     @property
-    def completeness(self) -> dict | None:
-        """Expected against recorded per topic, as the recorder measured it (None: not recorded, e.g.
-        a bag of an older version or a killed recorder's)."""
+    def stored_completeness(self) -> dict | None:
+        """Expected against recorded per topic as the recorder stored it (None: not stored, e.g. a killed
+        recorder's bag); :meth:`check_complete` checks it against the messages, never trusts it."""
         text = self.metadata.get("ftc_ros", {}).get("completeness")
         return json.loads(text) if text else None
+
+    @property
+    def completeness(self) -> dict:
+        """Expected against recorded per topic, counted from the bag's own messages."""
+        return self.recount
 
     def summary(self, source: str | None = None) -> dict:
         """The run as JSON (the contract's shape): Table 2's MSE and errors, events, detections, completeness and
@@ -166,12 +172,33 @@ class BagRun(RunSeries):
         out["completeness"] = self.completeness
         return out
 
+    def run_duration(self) -> float:
+        """The plant's ``duration`` (its last value, when an event changed it; 0: until stopped)."""
+        duration = float(self.params.get("duration") or 0.0)
+        for e in self.events:
+            if e["node"] == "/plant" and e["name"] == "duration":
+                duration = float(e["value"])
+        return duration
+
     def check_complete(self, allow_gaps: bool = False) -> list[str]:
-        """Refuse (:class:`BagError`) a lockstep bag with a hole unless ``allow_gaps``; returns the
-        holes (what a realtime bag, or an allowed one, lost) for the table's notes."""
-        report = self.completeness or {}
-        lost = holes(report)
-        if lost and report.get("mode") == "lockstep" and not allow_gaps:
+        """What the bag misses, for the table's notes. Refused (:class:`BagError`): a bag whose stored
+        completeness record disagrees with its messages (changed after recording), and, unless
+        ``allow_gaps``, a bag that ends before its run did (killed, truncated, a full disk) or a lockstep
+        bag with a hole."""
+        stored = self.stored_completeness
+        differ = disagreement(stored, self.recount) if stored is not None else []
+        if differ:
+            raise BagError(f"{self.source}: its completeness record does not match its messages "
+                           f"({'; '.join(differ[:3])}): the bag was changed after it was recorded; not reported")
+        lost = holes(self.recount)
+        duration, period = self.run_duration(), float(self.params.get("control_period") or 0.001)
+        if duration > 0 and self.t[-1] < duration - period / 2:
+            short = f"the bag holds {self.t[-1]:.3f} of {duration:.3f} s of the run"
+            if not allow_gaps:
+                raise BagError(f"{self.source}: {short}: it ended before its run did (a killed recorder, a truncated "
+                               "file or a full disk); --allow-gaps reports it anyway")
+            lost.append(short)
+        if lost and self.recount.get("mode") == "lockstep" and not allow_gaps:
             raise BagError(f"{self.source}: a lockstep bag with a hole: {'; '.join(lost)} (every message of a "
                            "lockstep run should be there; --allow-gaps reports it anyway)")
         return lost
@@ -191,10 +218,16 @@ def read_run(bag: str | Path) -> BagRun:
     truth: dict[int, tuple] = {}   # /plant/true_joint_states (recorded when sensor.* is on)
     declared: dict[str, dict] = {}   # node -> values declared at its start (its initial parameters)
     plant_pending: list = []   # /plant parameter events waiting for the state they act on
+    tally, last_status = Tally(), None   # completeness counted again from the messages themselves
+    wanted = {"/joint_states", "/plant/true_joint_states", "/reference", "/parameter_events", *TOPIC_TO_SIGNAL}
     # one pass over every split of the bag, in order
-    for schema, channel, message in iter_messages(
-            path, ["/joint_states", "/plant/true_joint_states", "/reference", "/parameter_events",
-                   *TOPIC_TO_SIGNAL]):
+    for schema, channel, message in iter_messages(path):
+        if channel.topic not in DERIVED_TOPICS:   # the recorder's own /tf: not part of its count
+            tally.add(channel.topic, message.data)
+        if channel.topic == "/fault_status":
+            last_status = (schema, message.data)
+        if channel.topic not in wanted:
+            continue
         counts[channel.topic] += 1
         try:
             if channel.topic == "/parameter_events":
@@ -248,15 +281,23 @@ def read_run(bag: str | Path) -> BagRun:
         params.update(declared.get(node, {}))
     law = declared.get("/controller", {}).get("control_law") or meta.get("ftc_ros", {}).get(
         "control_law", params.get("control_law", "unknown"))
+    run_values = run_status_values(decode(*last_status).status) if last_status else None
+    by_node = {f"/{n}": node_parameters(meta, n) for n in ("plant", "trajectory", "controller")}
     return BagRun(str(bag), law, names, ns_to_seconds(np.array(stamps)), arr(0), arr(1), q_ref, arr(2),
-                  fault_onset(params, events), signals, signal_times, meta, dict(counts), params, events)
+                  fault_onset(params, events), signals, signal_times, meta, dict(counts), params, events,
+                  recount=run_completeness(tally, run_values, by_node))
+
+
+def node_parameters(meta: dict, node: str) -> dict:
+    """One node's parameters as the recorder stored them (``parameters/<node>``)."""
+    return yaml.safe_load(meta.get("ftc_ros", {}).get(f"parameters/{node}", "") or "{}") or {}
 
 
 def run_parameters(meta: dict) -> dict:
     """The nodes' parameters at the start of the run, merged (/trajectory, /plant, /controller)."""
     out: dict = {}
     for node in ("trajectory", "plant", "controller"):
-        out.update(yaml.safe_load(meta.get("ftc_ros", {}).get(f"parameters/{node}", "") or "{}") or {})
+        out.update(node_parameters(meta, node))
     return out
 
 

@@ -61,28 +61,47 @@ def reindex(bag_dir: str | Path) -> ReindexResult:
     return result
 
 
-def _rewrite(source: Path, bag_dir: Path, target: Path) -> ReindexResult:
-    writer = BagWriter(bag_dir, file_name=target.name)
+def _contents(source: Path):
+    """What a reindex keeps, in order: ``("message", schema, channel, record)`` for each message of a
+    known channel, ``("metadata", record)``, and last ``("end", why the scan stopped)``."""
     schemas: dict[int, Schema] = {}
-    channels: dict[int, tuple[str, Channel]] = {}
-    stopped = "end of file"
+    channels: dict[int, Channel] = {}
     for record in _records(source):
         if isinstance(record, Exception):
-            stopped = f"incomplete record at the end ({type(record).__name__}): dropped"
-            break
+            yield "end", f"incomplete record at the end ({type(record).__name__}): dropped"
+            return
         if isinstance(record, Schema):
             schemas[record.id] = record
-        elif isinstance(record, Channel):
-            schema = schemas.get(record.schema_id)
-            if schema is not None:
-                channels[record.id] = (schema.name, record)
+        elif isinstance(record, Channel) and record.schema_id in schemas:
+            channels[record.id] = record
         elif isinstance(record, Message) and record.channel_id in channels:
-            type_name, ch = channels[record.channel_id]
-            if ch.topic not in writer.topics:
-                writer.add_topic(ch.topic, type_name, ch.metadata.get("offered_qos_profiles", ""),
-                                 ch.metadata.get("topic_type_hash", ""), schemas[ch.schema_id].data)
-            writer.write(ch.topic, record.data, record.log_time, record.publish_time)
+            channel = channels[record.channel_id]
+            yield "message", schemas[channel.schema_id], channel, record
         elif isinstance(record, Metadata) and record.name != "rosbag2":
+            yield "metadata", record
+    yield "end", "end of file"
+
+
+def recoverable(path: str | Path) -> int:
+    """How many messages :func:`reindex` would recover from the file as it is now (a failed recorder
+    says this number, not what it had handed to the writer)."""
+    return sum(1 for item in _contents(Path(path)) if item[0] == "message")
+
+
+def _rewrite(source: Path, bag_dir: Path, target: Path) -> ReindexResult:
+    writer = BagWriter(bag_dir, file_name=target.name)
+    stopped = "end of file"
+    for item in _contents(source):
+        if item[0] == "end":
+            stopped = item[1]
+        elif item[0] == "message":
+            _, schema, ch, record = item
+            if ch.topic not in writer.topics:
+                writer.add_topic(ch.topic, schema.name, ch.metadata.get("offered_qos_profiles", ""),
+                                 ch.metadata.get("topic_type_hash", ""), schema.data)
+            writer.write(ch.topic, record.data, record.log_time, record.publish_time)
+        else:
+            record = item[1]
             writer.writer.add_metadata(record.name, dict(record.metadata))
             writer.run_metadata_written |= record.name == "ftc_ros"
     writer.close()

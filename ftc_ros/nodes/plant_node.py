@@ -519,7 +519,7 @@ class PlantNode(Node):
             change = plant_change(flat, names, self.scenario.model, self.plant.time)
         except ValueError as exc:
             return refuse(str(exc))
-        sensor = change.apply(self.plant, self.sensor)
+        sensor = change.apply(self.plant, self.sensor, self.run)
         if any(n.startswith("sensor.") for n in names):
             self.sensor, self.measured = sensor, NOT_MEASURED
             self.get_logger().info(f"encoder model at t={self.plant.time:g} s: "

@@ -28,6 +28,7 @@ from rclpy.serialization import deserialize_message
 from std_msgs.msg import Header
 
 from ..bag.completeness import Tally, holes, run_completeness, run_status_values
+from ..bag.reindex import recoverable
 from ..bag.writer import BagWriter
 from ..params.rules import check
 from ..params.schema import RECORDER_DEFAULTS, RECORDER_RULES, node_params
@@ -207,9 +208,12 @@ class RecorderNode(Node):
         """A write failed (full disk, I/O error): say so on /rosout, keep what is written, stop (exit 1)."""
         self.failed, self.done, self.exit_code = exc, True, 1
         total = sum(t.count for t in self.bag.topics.values())
+        try:
+            kept = f"{recoverable(self.bag.path)} of the {total} messages it was given are on disk"
+        except OSError:
+            kept = f"what is on disk of the {total} messages it was given is kept"
         self.get_logger().error(f"cannot write {self.bag.path}: {exc.strerror or exc}; stopping the recording. "
-                                f"What is on disk (up to the last complete chunk of {total} messages) is kept; "
-                                f"if the file cannot be finished, run: ftc-ros reindex {self.bag.dir}")
+                                f"{kept} (what ftc-ros reindex recovers: run ftc-ros reindex {self.bag.dir})")
 
     def register(self, topic: str, type_name: str) -> None:
         infos = self.get_publishers_info_by_topic(topic)

@@ -27,7 +27,7 @@ from ..wire import yamlio
 from ..wire.timebase import seconds_to_ns
 from .events import EventError, ParamEvent, parse_events
 from .link import LockstepLink, link_from_params
-from .plant_run import SafeRange
+from .plant_run import PlantRun, SafeRange
 
 SIGNAL_KEYS = ("form", "offset", "amplitude", "omega", "phase", "time_origin", "ramp_time")
 
@@ -255,10 +255,7 @@ class Scenario:
 
     def safe_range(self) -> SafeRange:
         """The safety brake's sane range for this arm: its URDF limits widened by ``safety.*``."""
-        m = self.model.model
-        return SafeRange.from_limits(m.lowerPositionLimit, m.upperPositionLimit, m.velocityLimit,
-                                     float(self.params.get("safety.position_margin", SafeRange.POSITION_MARGIN)),
-                                     float(self.params.get("safety.velocity_factor", SafeRange.VELOCITY_FACTOR)))
+        return safe_range_from(self.params, self.model)
 
     def make_plant(self) -> Plant:
         """The plant of this scenario (its engine, faults, uncertainty, q(0) and saturation)."""
@@ -270,6 +267,15 @@ class Scenario:
         return plant
 
 
+def safe_range_from(flat: dict[str, Any], model: RobotModel) -> SafeRange:
+    """The safety brake's sane range: the URDF's limits widened by ``safety.position_margin`` (rad) and
+    ``safety.velocity_factor``."""
+    m = model.model
+    return SafeRange.from_limits(m.lowerPositionLimit, m.upperPositionLimit, m.velocityLimit,
+                                 float(flat.get("safety.position_margin", SafeRange.POSITION_MARGIN)),
+                                 float(flat.get("safety.velocity_factor", SafeRange.VELOCITY_FACTOR)))
+
+
 @dataclass
 class PlantChange:
     """What a change of /plant parameters does to a running plant (:func:`plant_change`)."""
@@ -279,9 +285,13 @@ class PlantChange:
     uncertainty: Uncertainty | None
     saturation: np.ndarray | None
     sensor: SensorModel | None
+    safe: SafeRange | None = None   # a new sane range for the safety brake (safety.* changed)
 
-    def apply(self, plant: Plant, sensor: SensorModel | None) -> SensorModel | None:
-        """Put the change into ``plant``; returns the encoder model from now on (``sensor`` if untouched)."""
+    def apply(self, plant: Plant, sensor: SensorModel | None, run: PlantRun | None = None) -> SensorModel | None:
+        """Put the change into ``plant`` (and the safety brake's range into ``run``); returns the encoder model
+        from now on (``sensor`` if untouched)."""
+        if self.safe is not None and run is not None:
+            run.safe = self.safe
         if any(n.startswith("actuator.") for n in self.names):
             plant.set_saturation(self.saturation)
         if any(n.startswith(("fault.", "fault2.", "uncertainty.")) for n in self.names):
@@ -300,7 +310,8 @@ def plant_change(flat: dict[str, Any], names: set[str], model: RobotModel, now: 
     faults, uncertainty = check_plant(flat, model.joint_names, names, now=now)
     return PlantChange(set(names), faults, uncertainty, saturation_from_params(flat, model),
                        sensor_from_params(flat, model.joint_names) if any(n.startswith("sensor.") for n in names)
-                       else None)
+                       else None,
+                       safe_range_from(flat, model) if any(n.startswith("safety.") for n in names) else None)
 
 
 def events_from_params(flat: dict[str, Any], model: RobotModel, node: str | None = None) -> list[ParamEvent]:

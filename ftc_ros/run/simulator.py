@@ -138,7 +138,7 @@ def simulate(scenario: Scenario, law: ControlLaw | None = None,
         ref = Reference(ref_q[k], ref_qd[k], ref_qdd[k])
         q, qd = plant.q, plant.qd
         if plant.time_ns >= schedule.next_ns:
-            sensor = _apply_events(schedule.due(plant.time_ns), t, flat, scenario, controller, plant, sensor, events)
+            sensor = _apply_events(schedule.due(plant.time_ns), t, flat, scenario, controller, run, sensor, events)
         q_seen, qd_seen = q, qd
         if sensor is not None:   # the law sees the encoders; the arrays keep the truth
             q_seen, qd_seen = sensor.measure(k, t, q, qd)
@@ -185,7 +185,7 @@ def simulate(scenario: Scenario, law: ControlLaw | None = None,
 
 
 def _apply_events(due: list[ParamEvent], t: float, flat: dict, scenario: Scenario, controller: ControllerRun,
-                  plant, sensor, log: list[dict]):
+                  run: PlantRun, sensor, log: list[dict]):
     """Scheduled changes of this period, as the nodes apply them (:mod:`ftc_ros.run.events`): the
     controller's through :meth:`ControllerRun.change`, the plant's through
     :func:`~ftc_ros.run.scenario.plant_change`; returns the encoder model from now on."""
@@ -198,7 +198,7 @@ def _apply_events(due: list[ParamEvent], t: float, flat: dict, scenario: Scenari
                 flat[e.name] = e.value
                 log.append({"t": t, "node": node, "name": e.name, "value": e.value})
         if node == "/plant":
-            sensor = plant_change(flat, names, scenario.model, t).apply(plant, sensor)
+            sensor = plant_change(flat, names, scenario.model, t).apply(run.plant, sensor, run)
         else:
             controller.change(flat, names)
     return sensor
