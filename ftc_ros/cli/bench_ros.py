@@ -98,9 +98,21 @@ def cpu_seconds(pid: int) -> float:
     return (int(fields[11]) + int(fields[12])) / TICKS
 
 
+def rss_bytes(pid: int) -> int:
+    """Resident memory of a live process (0 when it is gone)."""
+    try:
+        for line in Path(f"/proc/{pid}/status").read_text().splitlines():
+            if line.startswith("VmRSS:"):
+                return int(line.split()[1]) * 1024
+    except OSError:
+        pass
+    return 0
+
+
 def run_loop(domain: int, out: Path, law: str = "nn_stsmc", duration: float = 4.0, plant_args: list[str] = (),
              record: bool = False, extra_env: dict | None = None, recorder_args: list[str] = (),
-             controller_args: list[str] = (), live: bool = False, pin: bool = False) -> dict:
+             controller_args: list[str] = (), live: bool = False, pin: bool = False,
+             rss: list | None = None) -> dict:
     """One run of the graph on ``domain`` (held by the caller), its logs (and bag) in ``out``; returns the
     plant's run summary (its ``summary_file``: data, not log text), ``cpu`` (CPU s per node while the
     plant ran) and, with ``record``, ``recorded`` (the bag's metadata.yaml message count) and ``bag``."""
@@ -119,8 +131,12 @@ def run_loop(domain: int, out: Path, law: str = "nn_stsmc", duration: float = 4.
                         plant=["-p", f"duration:={duration}", "-p", f"summary_file:={summary_file}", *plant_args],
                         pin=pin)
 
+        started = time.monotonic()
+
         def sample() -> None:   # the last CPU sample before the end; the first once the plant steps
             cpu.update({role: cpu_seconds(p.pid) for role, p in graph.procs.items()})
+            if rss is not None and (not rss or time.monotonic() - started - rss[-1][0] >= 5.0):
+                rss.append((time.monotonic() - started, {role: rss_bytes(p.pid) for role, p in graph.procs.items()}))
             if not first and summary_file.is_file():
                 try:
                     steps = json.loads(summary_file.read_text()).get("steps") or 0
@@ -409,6 +425,31 @@ def realtime_variant_rows(domain: int, tmp: Path) -> list[str]:
         ours, f = read_run(r["bag"]).metrics()["mse"], realtime_figures(r)
         ratios = " / ".join(f"{ours[j] / lock[j]:.3g}" for j in lock)
         rows.append(f"| {label} | {100 * f['on_time']:.1f} % | {f['p99']:.2f} | {r['brake_steps']} | {ratios} |")
+    return rows
+
+
+def memory_rows(seconds: float = 600.0, settle: float = 60.0) -> list[str]:
+    """RSS of every node over a realtime run with the recorder: after ``settle`` s (imports, discovery,
+    the first chunks) against the end; no node may hold per-message state for the whole run."""
+    samples: list = []
+    lease = DomainLease.reserve(requested_domain())
+    try:
+        with tempfile.TemporaryDirectory(prefix="ftc_ros_bench_") as tmp:
+            print(f"memory: a {seconds:g} s realtime run with the recorder, RSS every 5 s ...", file=sys.stderr,
+                  flush=True)
+            run_loop(lease.domain, Path(tmp), "nn_stsmc", seconds, ["-p", "mode:=realtime"], record=True,
+                     rss=samples)
+    finally:
+        lease.release()
+    base = next((s for t, s in samples if t >= settle), samples[-1][1])
+    end_t, end = samples[-1]
+    rows = [f"| memory: `nn_stsmc` realtime with the recorder, {end_t:.0f} s wall | RSS at {settle:g} s [MB] | "
+            f"RSS at the end [MB] | growth [MB] | growth per minute [MB] |", "| --- | --- | --- | --- | --- |"]
+    for role in sorted(end):
+        if role in base and end[role] and base[role]:
+            grow = (end[role] - base[role]) / 1e6
+            rows.append(f"| {role} | {base[role] / 1e6:.1f} | {end[role] / 1e6:.1f} | {grow:+.2f} | "
+                        f"{60 * grow / max(end_t - settle, 1e-9):+.3f} |")
     return rows
 
 

@@ -322,6 +322,9 @@ def cmd_bench(args) -> int:
         print()
     if args.what in ("ros", "all"):
         print(run_ros_bench(realtime_s=args.realtime, plot=Path(args.plot) if args.plot else None))
+    if args.what == "memory":
+        from .bench_ros import memory_rows
+        print("\n".join(memory_rows(args.minutes * 60.0)))
     return 0
 
 
@@ -369,10 +372,12 @@ def register(sub) -> None:
     p = sub.add_parser("bench", help="benchmarks: the core (us per step) and the ROS loop (steps/s, latency)",
                        description="Benchmarks, printed as markdown tables with every ratio measured side by side "
                                    "in one run (docs/performance.md has the latest output).")
-    p.add_argument("what", nargs="?", choices=["core", "ros", "all", "doc"], default="core",
+    p.add_argument("what", nargs="?", choices=["core", "ros", "all", "doc", "memory"], default="core",
                    help="core: plant period, control steps, scenario steps/s, batches; ros: the DDS graph "
                         "(lockstep, realtime, recorder, replay); all: both; doc: both, the machine's figures and "
-                        "core beside --against's, written to --out (default core)")
+                        "core beside --against's, written to --out; memory: every node's RSS over a long realtime "
+                        "run with the recorder (--minutes) (default core)")
+    p.add_argument("--minutes", type=real(), default=10.0, help="memory: minutes of the realtime run (default 10)")
     p.add_argument("--out", default="docs/performance.md", help="doc: the page to write (default docs/performance.md)")
     p.add_argument("--against", metavar="REV", help="doc: also run `bench core` at this commit (a git worktree) and "
                                                      "put the two side by side")
