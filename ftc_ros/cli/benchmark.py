@@ -17,10 +17,10 @@ from .core_commands import add_engine_option, resolve_laws
 def cmd_benchmark(args) -> int:
     """``ftc-ros benchmark``: load and check the suite, run it (local pool or Dask), write the
     leaderboard and the JSON; ``--json`` prints the JSON too."""
-    writable_dir(args.out, "--out")   # before any run
     suite_dir = Path(args.suite) if args.suite else default_suite()
     laws = resolve_laws(args.laws or ["all"])
     suite = load_suite(suite_dir, args.draws, args.duration, args.engine)   # every file checked before any run
+    writable_dir(args.out, "--out")   # before any run
     client = dask_client(args.scheduler) if args.scheduler else None
     total = len(suite) * len(laws) * args.draws
     print(f"benchmark {suite_dir.name}: {len(suite)} scenarios x {len(laws)} laws x {args.draws} draws = {total} "

@@ -238,7 +238,6 @@ def cmd_study(args) -> int:
     """``sweep --study FILE`` or ``--grid``/``--random``: the tidy table, summary and plots in --out."""
     import time
 
-    writable_dir(args.out, "--out")   # before any run: a read-only --out, or a file, would lose them all
     study = load_study(args.study) if args.study else parse_study(study_from_flags(args))
     if args.study and args.laws:   # a study file's laws, narrowed from the command line
         bad = [law for law in args.laws if law not in LAWS]
@@ -256,6 +255,7 @@ def cmd_study(args) -> int:
     if args.event:   # after the study's own events
         flat["events"] = [*(flat.get("events") or []), *event_texts(args.event)]
     Scenario.from_params({**flat, "control_law": study.laws[0]})   # a bad base configuration: refused now
+    writable_dir(args.out, "--out")   # before any run: a read-only --out, or a file, would lose them all
     out = Path(args.out)
     table = out / args.table
     started = time.monotonic()

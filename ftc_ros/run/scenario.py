@@ -314,6 +314,22 @@ def plant_change(flat: dict[str, Any], names: set[str], model: RobotModel, now: 
                        safe_range_from(flat, model) if any(n.startswith("safety.") for n in names) else None)
 
 
+def run_end(duration: float, period: float, events: list[ParamEvent]) -> float:
+    """Where a run ends (s of sim time; 0: when stopped), with the plant's ``duration`` changes among
+    ``events``: each applies at the first control period at or after its time, and a duration already
+    passed there ends the run after that period (as :meth:`PlantRun.set_duration` does on /plant)."""
+    end, p = seconds_to_ns(duration), seconds_to_ns(period)
+    for e in sorted(events, key=lambda e: e.t):
+        if e.node != "/plant" or e.name != "duration":
+            continue
+        applied = -(-seconds_to_ns(e.t) // p) * p
+        if end > 0 and applied >= end:   # the run is over before it
+            break
+        new = seconds_to_ns(float(e.value))
+        end = max(new, applied + p) if new > 0 else 0
+    return end / 1e9
+
+
 def events_from_params(flat: dict[str, Any], model: RobotModel, node: str | None = None) -> list[ParamEvent]:
     """The scheduled changes of ``events`` (``T:NODE:NAME=VALUE`` strings), checked before the run:
     names, types, and every value against its node's rules as it would be when applied (in time
@@ -321,7 +337,8 @@ def events_from_params(flat: dict[str, Any], model: RobotModel, node: str | None
     from ..params.schema import check_controller, check_events
     events = parse_events([e for e in flat.get("events", []) or [] if e])
     check_events(events)
-    duration, period = float(flat.get("duration", 0.0) or 0.0), float(flat.get("control_period", 0.001))
+    period = float(flat.get("control_period", 0.001))
+    duration = run_end(float(flat.get("duration", 0.0) or 0.0), period, events)
     for e in events:   # the last control period starts at duration - Ts: a later event would never happen
         if duration > 0 and seconds_to_ns(e.t) > seconds_to_ns(duration) - seconds_to_ns(period):
             raise EventError(f"--event {e.text()}: the run ends at t = {duration:g} s (its last control period "

@@ -15,7 +15,6 @@ import numpy as np
 
 from ..arm.trajectory import Reference
 from ..laws import ControlLaw, make_law
-from ..laws.detection import detector_for
 from ..params.schema import CONTROLLER_EXTRA
 from ..results.metrics import RunSeries
 from ..wire.messages import Command
@@ -23,7 +22,7 @@ from ..wire.timebase import ns_to_seconds
 from .controller_run import ControllerRun
 from .events import ParamEvent, Schedule
 from .plant_run import PlantRun
-from .scenario import Scenario, plant_change
+from .scenario import Scenario, plant_change, run_end
 
 
 @dataclass
@@ -112,12 +111,16 @@ def simulate(scenario: Scenario, law: ControlLaw | None = None,
     # the parameters as events change them; a law switch blends as the controller node's does by default
     flat = {"switch_blend_time": blend_time if switches else CONTROLLER_EXTRA["switch_blend_time"],
             **scenario.params, "control_law": first_law}
-    controller = ControllerRun(scenario.model.joint_names, flat, build, law=law, blend_time=blend_time, detect=False)
+    # detection online, as the controller node diagnoses (started over at a law switch or a detection.* change)
+    controller = ControllerRun(scenario.model.joint_names, flat, build, law=law, blend_time=blend_time)
     plant = scenario.make_plant()
     sensor = scenario.sensor
     run = PlantRun(plant, "lockstep", safe=scenario.safe_range())
     traj = scenario.trajectory
-    n, total = plant.n, sample_count(scenario.duration, scenario.control_period)
+    end = run_end(scenario.duration, scenario.control_period, scenario.events)   # duration events included
+    if not end > 0:
+        raise ValueError("an event sets duration to 0 (run until stopped): a run in one process needs an end")
+    n, total = plant.n, sample_count(end, scenario.control_period)
     arrays = {k: np.empty((total, n)) for k in ("q", "qd", "q_ref", "tau_cmd", "tau_delivered")}
     measured = {"q_measured": np.empty((total, n))} if sensor is not None or any(
         e.name.startswith("sensor.") for e in schedule.pending) else {}
@@ -130,6 +133,7 @@ def simulate(scenario: Scenario, law: ControlLaw | None = None,
     t_arr = np.empty(total)
     signals: dict[str, np.ndarray] = {}
     events: list[dict] = []
+    detections: list[dict] = []
     started = time.perf_counter()
     every = max(1, total // 20)
     ref_q, ref_qd, ref_qdd = traj.samples(np.array([ns_to_seconds(k * plant.period_ns) for k in range(total)]))
@@ -150,6 +154,7 @@ def simulate(scenario: Scenario, law: ControlLaw | None = None,
         if out.refused:   # over ROS the plant re-sends the state and the reset law answers it
             out = controller.update(plant.time_ns, q_seen, qd_seen, ref)
         refused = out.refused is not None   # refused twice: over ROS the loop would stand still here
+        detections += out.detections
         tau = np.full(n, np.nan) if refused else out.tau
         t_arr[k] = t
         arrays["q"][k], arrays["qd"][k], arrays["q_ref"][k] = q, qd, ref.q
@@ -162,9 +167,11 @@ def simulate(scenario: Scenario, law: ControlLaw | None = None,
             tau = link.command(k, tau)
         arrays["tau_delivered"][k] = plant.delivered(t, tau)   # what the actuators give over [t, t + Ts)
         for name, value in controller.law.signals().items():
-            if name not in signals:
-                signals[name] = np.zeros((total, *np.shape(value)))
-            signals[name][k] = value
+            held = signals.get(name)
+            if held is not None and held.shape[1:] == np.shape(value):
+                held[k] = value
+            else:
+                store(signals, name, k, total, value)
         if k < total - 1:
             run.offer(Command(plant.time_ns, tau))
         if progress and k % every == 0:
@@ -173,15 +180,33 @@ def simulate(scenario: Scenario, law: ControlLaw | None = None,
         t_arr, arrays = t_arr[:total], {key: a[:total] for key, a in arrays.items()}
         signals = {key: a[:total] for key, a in signals.items()}
     onset = min(scenario.faults.onsets(), default=None)
-    found = detector_for(signals, scenario.model.joint_names, scenario.params)
-    detections = found[1].run(t_arr, signals[found[0]]) if found else []
     summary = {**run.summary(), "controller_refused": controller.refused_outputs,
-               "ended_early": total < sample_count(scenario.duration, scenario.control_period)}
+               "ended_early": total < sample_count(end, scenario.control_period)}
     return SimResult(first_law, scenario.model.joint_names, t_arr, signals=signals, fault_onset=onset,
                      params=dict(scenario.params), events=events, detections=detections,
                      wall_time_s=time.perf_counter() - started, run=summary,
                      effort_limits=np.asarray(scenario.model.model.effortLimit, float), **arrays)
 
+
+
+def store(signals: dict[str, np.ndarray], name: str, k: int, total: int, value) -> None:
+    """Row ``k`` of a signal's (total, ...) array. A signal whose shape changes while running (an NN
+    of another ``order`` set by an event) grows to the larger shape; what a row does not fill is NaN."""
+    shape = np.shape(value)
+    held = signals.get(name)
+    if held is None:
+        signals[name] = held = np.zeros((total, *shape))
+    elif held.shape[1:] != shape:
+        if len(shape) != held.ndim - 1:
+            raise ValueError(f"signal {name} changed its number of dimensions while running")
+        grown = np.full((total, *np.maximum(held.shape[1:], shape)), np.nan)
+        grown[(slice(None), *(slice(0, s) for s in held.shape[1:]))] = held
+        signals[name] = held = grown
+    if held.shape[1:] == shape:
+        held[k] = value
+    else:
+        held[k] = np.nan
+        held[(k, *(slice(0, s) for s in shape))] = value
 
 
 def _apply_events(due: list[ParamEvent], t: float, flat: dict, scenario: Scenario, controller: ControllerRun,
