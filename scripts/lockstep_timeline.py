@@ -14,13 +14,13 @@ from pathlib import Path
 
 import numpy as np
 
-from ftc_ros.arm.trajectory import Reference
 from ftc_ros.cli.bench_ros import echo_rate, run_loop
 from ftc_ros.cli.graph import DomainLease
 from ftc_ros.laws import make_law
 from ftc_ros.run.controller_run import ControllerRun
 from ftc_ros.run.scenario import Scenario
 from ftc_ros.run.timeline import ENV, critical_path, load, step_breakdown
+from ftc_ros.wire.messages import Reference
 
 VARIANTS = ((True, False), (False, False), (False, True), (True, True))   # (recorder, pinned)
 

@@ -5,7 +5,7 @@ from pathlib import Path
 
 import pytest
 
-from ftc_ros.params.rules import cpu_list
+from ftc_ros.rules import cpu_list
 from ftc_ros.run.machine import cpu_busy, lockstep_cpus
 
 

@@ -8,10 +8,10 @@ import sys
 import numpy as np
 import pytest
 
-from ftc_ros.arm.trajectory import Reference
 from ftc_ros.laws import BASELINES, LAW_TITLES, LAWS, PAPER_LAWS, make_law
 from ftc_ros.run.scenario import Scenario
 from ftc_ros.run.simulator import simulate
+from ftc_ros.wire.messages import Reference
 
 QUIET = {"fault.enabled": False, "uncertainty.enabled": False}
 

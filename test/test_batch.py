@@ -3,8 +3,8 @@
 import numpy as np
 import pytest
 
-from ftc_ros.arm.trajectory import Reference
 from ftc_ros.laws import LAWS, make_law
+from ftc_ros.wire.messages import Reference
 
 ALL_LAWS = sorted(LAWS)
 

@@ -5,11 +5,11 @@ from __future__ import annotations
 
 import numpy as np
 
-from ftc_ros.arm.trajectory import Reference
 from ftc_ros.laws import make_law
 from ftc_ros.run.controller_run import ControllerRun
 from ftc_ros.run.scenario import Scenario
 from ftc_ros.run.simulator import simulate
+from ftc_ros.wire.messages import Reference
 
 
 def make_run(flat_extra=None):

@@ -7,7 +7,8 @@ import pytest
 
 from ftc_ros.arm.faults import ActuatorFault, FaultError, FaultSet, Signal, paper_fault
 from ftc_ros.arm.uncertainty import Uncertainty
-from ftc_ros.run.scenario import fault_from_params, load_params_file
+from ftc_ros.params.files import load_params_file
+from ftc_ros.params.objects import fault_from_params
 
 TAU = np.array([10.0, 20.0, 30.0])
 

@@ -5,11 +5,11 @@ import dataclasses
 import numpy as np
 import pytest
 
-from ftc_ros.arm.trajectory import Reference
 from ftc_ros.laws import BASELINES, LAWS, PAPER_LAWS, GainError, make_law
 from ftc_ros.laws.base import power_rate, sig_power, switching
 from ftc_ros.run.scenario import Scenario
 from ftc_ros.run.simulator import simulate
+from ftc_ros.wire.messages import Reference
 
 
 def test_sig_power_is_odd_and_fractional():

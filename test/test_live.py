@@ -63,9 +63,9 @@ def test_tf_chains_to_pinocchios_forward_kinematics():
 def test_tf_encoder_pads_every_frame_name_length():
     """Frame names of every length mod 4 (the padding before each pose's doubles), read back by mcap_ros2;
     the recorder's per-state path (TfDeriver) gives the same bytes as encode_tf."""
-    from ftc_ros.arm.kinematics import Transform
+    from ftc_ros.arm.kinematics import TfDeriver
     from ftc_ros.wire.cdr import JointStateView
-    from ftc_ros.wire.tfmsg import TfDeriver
+    from ftc_ros.wire.tfmsg import Transform
     decode = tf_decoder()
     names = ["a", "bb", "ccc", "dddd", "eeeee"]
     transforms = [Transform(p, c, (0.1 * i, -0.2, 0.3), (0.0, 0.0, 0.6, 0.8)) for i, (p, c) in

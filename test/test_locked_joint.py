@@ -8,8 +8,9 @@ import pinocchio as pin
 import pytest
 
 from ftc_ros.arm.faults import FaultSet, JointLock
-from ftc_ros.params.rules import ParamError
-from ftc_ros.run.scenario import Scenario, fault_from_params
+from ftc_ros.params.objects import fault_from_params
+from ftc_ros.rules import ParamError
+from ftc_ros.run.scenario import Scenario
 from ftc_ros.run.simulator import simulate
 
 LOCK = {"fault.kind": "locked", "fault.joint": "joint2", "fault.onset": 0.5}

@@ -5,7 +5,8 @@ import pytest
 
 from ftc_ros.arm.model import RobotModel
 from ftc_ros.laws import LAWS
-from ftc_ros.run.scenario import Scenario, load_params_file
+from ftc_ros.params.files import load_params_file
+from ftc_ros.run.scenario import Scenario
 from ftc_ros.run.simulator import simulate
 
 LINK = """  <link name="l{i}"><inertial><origin xyz="0 0 0.15"/><mass value="{m}"/>

@@ -3,7 +3,7 @@
 
 The nodes are built in this process (real rclpy nodes, their real parameter services' callback);
 each parameter gets a few hundred random values, valid and invalid. The oracle below is written
-from the README's parameter tables, independently of ftc_ros.params.rules: 0 crashes, 0 invalid values
+from the README's parameter tables, independently of ftc_ros.rules: 0 crashes, 0 invalid values
 accepted, 0 valid values refused, the node's state unchanged after every refusal, every refusal
 with a reason.
 """

@@ -71,7 +71,7 @@ def test_the_controller_node_runs_the_plugin_law_in_lockstep_like_simulate(graph
     from test_ros_graph import reference_by_stamp, run_lockstep
 
     from ftc_ros.nodes.common import from_stamp
-    from ftc_ros.results.metrics import mse
+    from ftc_ros.run.series import mse
     graph.env = with_path(plugin, graph.env)
     states = run_lockstep(graph, "ctc_pd", 0.5)
     _, out = simulate_json(with_path(plugin), "--law", "ctc_pd", "--duration", "0.5")
@@ -80,18 +80,3 @@ def test_the_controller_node_runs_the_plugin_law_in_lockstep_like_simulate(graph
     ref = reference_by_stamp(graph.refs)
     q_ref = np.array([ref[from_stamp(m.header.stamp)] for m in states])
     assert np.allclose(mse(q_ref - q), list(out["runs"][0]["mse"].values()), rtol=1e-9, atol=0)
-
-
-def test_old_module_names_are_the_moved_modules_with_a_warning():
-    """The flat layout's names (docs/extending.md, 'Where things are') load the module at its new place."""
-    import importlib
-    import sys
-
-    import pytest
-
-    from ftc_ros._moved import MOVED
-    for old, new in MOVED.items():
-        sys.modules.pop(old, None)
-        with pytest.warns(DeprecationWarning, match=f"{old} moved to {new}"):
-            module = importlib.import_module(old)
-        assert module is importlib.import_module(new)

@@ -12,12 +12,13 @@ from sensor_msgs.msg import JointState
 
 from ftc_ros.bag.reader import read_run
 from ftc_ros.cli import main
+from ftc_ros.params.files import load_params_file
+from ftc_ros.params.paper import paper_differences
 from ftc_ros.params.schema import check_known, known_parameters, node_params
 from ftc_ros.results.ensemble import perturbed_params, spread
 from ftc_ros.results.figures import _panel_order
-from ftc_ros.results.paper import paper_differences
 from ftc_ros.results.tables import table2_markdown
-from ftc_ros.run.scenario import Scenario, load_params_file
+from ftc_ros.run.scenario import Scenario
 from ftc_ros.run.simulator import simulate
 from ftc_ros.wire.jsonio import dumps
 

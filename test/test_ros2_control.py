@@ -13,14 +13,20 @@ from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray
 
-from ftc_ros.arm.trajectory import Reference
 from ftc_ros.laws import make_law
 from ftc_ros.nodes.common import to_stamp
-from ftc_ros.params.rules import ParamError
 from ftc_ros.params.schema import check_controller, check_plant, plant_defaults
+from ftc_ros.rules import ParamError
 from ftc_ros.run.controller_run import ControllerRun
 from ftc_ros.run.scenario import Scenario
-from ftc_ros.wire.messages import CommandError, CommandInterface, command_from, command_from_array, order_by_name
+from ftc_ros.wire.messages import (
+    CommandError,
+    CommandInterface,
+    Reference,
+    command_from,
+    command_from_array,
+    order_by_name,
+)
 
 SIM = ("-p", "use_sim_time:=true")
 NAMES = ["joint1", "joint2", "joint3"]

@@ -10,8 +10,8 @@ from sensor_msgs.msg import JointState
 from trajectory_msgs.msg import JointTrajectory
 
 from ftc_ros.nodes.common import from_stamp
-from ftc_ros.results.metrics import mse
 from ftc_ros.run.scenario import Scenario
+from ftc_ros.run.series import mse
 from ftc_ros.run.simulator import simulate
 
 SIM = ("-p", "use_sim_time:=true")

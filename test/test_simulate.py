@@ -9,7 +9,8 @@ import pytest
 
 from ftc_ros.cli.core_commands import run_many
 from ftc_ros.laws import LAWS
-from ftc_ros.run.scenario import Scenario, load_params_file
+from ftc_ros.params.files import load_params_file
+from ftc_ros.run.scenario import Scenario
 from ftc_ros.run.simulator import simulate
 
 
@@ -65,7 +66,7 @@ def test_cli_refuses_unknown_law_and_bad_override():
 
 
 def test_error_correlation_by_hand():
-    from ftc_ros.results.metrics import error_correlation
+    from ftc_ros.run.series import error_correlation
     t = np.linspace(0, 1, 50)
     together = np.stack([np.sin(t), 2 * np.sin(t), 0.5 * np.sin(t)], axis=1)
     assert error_correlation(together) == pytest.approx(1.0)

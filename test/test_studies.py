@@ -158,7 +158,8 @@ def run_robot_over_ros(graph, robot: str, law: str):
     from sensor_msgs.msg import JointState
 
     from ftc_ros.arm.resources import example_robots_dir, share_dir
-    from ftc_ros.run.scenario import Scenario, load_params_file
+    from ftc_ros.params.files import load_params_file
+    from ftc_ros.run.scenario import Scenario
     from ftc_ros.run.simulator import simulate
     if example_robots_dir() is None:
         pytest.skip("example-robot-data is not installed")
@@ -199,7 +200,7 @@ def test_tune_writes_a_parameter_file_that_simulate_takes_unchanged_and_resumes(
                          timeout=300)
     assert res.returncode == 0, res.stderr
     assert "(0 trials already)" in res.stderr and out.with_suffix(".db").is_file()
-    from ftc_ros.run.scenario import load_params_file
+    from ftc_ros.params.files import load_params_file
     tuned = load_params_file(out)
     assert tuned["control_law"] == "ftsmc" and tuned["fault.enabled"] is True   # a complete parameter file
     sim = subprocess.run([sys.executable, "-m", "ftc_ros.cli", "simulate", "--params-file", str(out), "--law",
@@ -251,7 +252,8 @@ def test_a_panda_with_its_fingers_locked_runs_over_ros_bit_identical_to_simulate
 def test_every_law_stays_finite_on_the_panda_and_the_z1_with_their_tuned_gains(robot):
     """The shipped parameter files (the tuner's gains): no law diverges over 8 s with the fault at 5 s."""
     from ftc_ros.arm.resources import example_robots_dir, robot_params_file
-    from ftc_ros.run.scenario import Scenario, load_params_file
+    from ftc_ros.params.files import load_params_file
+    from ftc_ros.run.scenario import Scenario
     from ftc_ros.run.simulator import simulate
     if example_robots_dir() is None:
         pytest.skip("example-robot-data is not installed")
@@ -267,8 +269,8 @@ def test_every_law_can_be_configured_from_a_robots_parameter_file(robot):
     of its joint count for each law whose defaults do not fit (a variant took the paper's 3-joint k)."""
     from ftc_ros.arm.model import RobotModel
     from ftc_ros.arm.resources import example_robots_dir, robot_params_file, robot_urdf
+    from ftc_ros.params.files import load_params_file
     from ftc_ros.params.schema import check_controller, controller_defaults
-    from ftc_ros.run.scenario import load_params_file
     if example_robots_dir() is None:
         pytest.skip("example-robot-data is not installed")
     check_controller({**controller_defaults(), **load_params_file(robot_params_file(robot))},

@@ -6,10 +6,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from ftc_ros.arm.trajectory import Reference
 from ftc_ros.laws import LAWS, PAPER_LAWS, VARIANTS, make_law
 from ftc_ros.run.scenario import Scenario
 from ftc_ros.run.simulator import simulate
+from ftc_ros.wire.messages import Reference
 
 NOISE = {"sensor.enabled": True, "sensor.noise_sd": 0.001, "sensor.velocity_noise_sd": 0.01}
 

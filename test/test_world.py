@@ -5,7 +5,9 @@ import pytest
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from sensor_msgs.msg import JointState
 
-from ftc_ros.run.scenario import Scenario, load_params_file, saturation_from_params
+from ftc_ros.params.files import load_params_file
+from ftc_ros.params.objects import saturation_from_params
+from ftc_ros.run.scenario import Scenario
 from ftc_ros.run.simulator import simulate
 
 TX60L = [126.0, 47.0, 32.0]
@@ -177,7 +179,7 @@ def test_the_lockstep_link_delays_and_holds_deterministically():
 @pytest.mark.parametrize("name, value", [("link.state_drop", 1.5), ("link.command_delay", -0.001),
                                          ("link.state_delay_periods", -1), ("link.mode", "udp")])
 def test_a_bad_link_value_is_refused(name, value):
-    from ftc_ros.run.link import check_link
+    from ftc_ros.params.link import check_link
     with pytest.raises(ValueError, match=name):
         check_link({name: value})
 

@@ -9,21 +9,13 @@ moving ones to /tf for every state, stamped with the state's stamp.
 from __future__ import annotations
 
 import xml.etree.ElementTree as ET
-from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 import pinocchio as pin
 
-
-@dataclass(frozen=True)
-class Transform:
-    """One parent -> child transform: translation (3,) in m, rotation quaternion (x, y, z, w)."""
-
-    parent: str
-    child: str
-    translation: tuple[float, float, float]
-    rotation: tuple[float, float, float, float]
+from ..wire.messages import order_by_name
+from ..wire.tfmsg import TfEncoder, Transform
 
 
 def urdf_joints(urdf: str | Path, xml: str | None = None) -> list[tuple[str, str, str, str]]:
@@ -80,3 +72,24 @@ class LinkPoses:
         """Placement of ``link`` in the model's root frame at q (for checking a chain of transforms)."""
         pin.framesForwardKinematics(self.model, self.data, np.asarray(q, float))
         return self.data.oMf[self.model.getFrameId(link)].copy()
+
+
+class TfDeriver:
+    """The link poses of the URDF a /robot_description carries, at each /joint_states (a JointStateView):
+    what the recorder and the live view derive /tf from."""
+
+    def __init__(self):
+        self.poses: LinkPoses | None = None
+        self.encoder: TfEncoder | None = None
+        self.names: list[str] = []
+        self.pending: list[tuple[bytes, int, int]] = []   # /joint_states received before /robot_description
+
+    def start(self, urdf_xml: str) -> None:
+        self.poses = LinkPoses(xml=urdf_xml)
+        self.encoder = TfEncoder([(parent, child) for parent, child, _, _ in self.poses.moving])
+        self.names = [str(n) for n in self.poses.model.names[1:]]
+
+    def encode(self, msg) -> bytes | None:
+        """/tf of one state; None when its joints are not the URDF's."""
+        q = order_by_name(msg.name, msg.position, self.names)
+        return None if q is None else self.encoder.encode(msg.stamp_ns, self.poses.moving_poses(q))

@@ -17,7 +17,7 @@ from typing import Any
 
 import numpy as np
 
-from ..params.rules import (
+from ..rules import (
     Param,
     ParamError,
     Rule,

@@ -9,14 +9,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-
-@dataclass(frozen=True)
-class Reference:
-    """One sample of the reference: positions, velocities, accelerations, shape (n,) each."""
-
-    q: np.ndarray
-    qd: np.ndarray
-    qdd: np.ndarray
+from ..wire.messages import Reference
 
 
 @dataclass(frozen=True)

@@ -16,7 +16,7 @@ import yaml
 from mcap.exceptions import McapError
 from mcap.reader import make_reader
 
-from ..results.metrics import RunSeries
+from ..run.series import RunSeries
 from ..wire.cdr import CdrError, parse_joint_state, parse_joint_trajectory
 from ..wire.messages import ReferenceBook, order_by_name
 from ..wire.timebase import ns_to_seconds

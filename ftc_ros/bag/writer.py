@@ -16,7 +16,7 @@ from pathlib import Path
 import yaml
 from mcap.writer import CompressionType, Writer
 
-from .schema import schema_text
+from ..wire.msgdefs import schema_text
 
 INFINITE = {"sec": 9223372036, "nsec": 854775807}
 DEFAULT_CHUNK_BYTES = 128 * 1024

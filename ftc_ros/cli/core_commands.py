@@ -11,6 +11,7 @@ import yaml
 from ..arm.engines import ENGINES
 from ..arm.resources import robot_params_file, robot_urdf
 from ..laws import LAWS, PAPER_LAWS
+from ..params.files import load_params_file
 from ..params.schema import check_known, check_params_file
 from ..results import provenance
 from ..results.ensemble import perturbed_params, spread
@@ -18,13 +19,13 @@ from ..results.tables import metrics_markdown, number, table2_markdown
 from ..run.batch import BATCH_SIZE, groups, simulate_many
 from ..run.bench import run_core_bench
 from ..run.executor import execute
-from ..run.scenario import Scenario, load_params_file
+from ..run.scenario import Scenario
 from ..run.simulator import SimResult
 from ..studies.runner import dask_client, plot_study, run_study, summary_markdown, wall_summary
 from ..studies.study import event_texts, load_study, parse_study, study_size
 from ..wire import jsonio
 from .argtypes import integer, real, writable_dir
-from .bench_ros import run_ros_bench
+from .bench_ros import memory_rows, run_ros_bench
 from .overrides import apply_overrides, parse_overrides
 
 
@@ -323,7 +324,6 @@ def cmd_bench(args) -> int:
     if args.what in ("ros", "all"):
         print(run_ros_bench(realtime_s=args.realtime, plot=Path(args.plot) if args.plot else None))
     if args.what == "memory":
-        from .bench_ros import memory_rows
         print("\n".join(memory_rows(args.minutes * 60.0)))
     return 0
 

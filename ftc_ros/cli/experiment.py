@@ -20,11 +20,12 @@ import yaml
 from ..arm.resources import default_params_file, default_urdf, robot_params_file, robot_urdf
 from ..bag.reader import BagError, read_run
 from ..laws import LAWS, PAPER_LAWS
+from ..params.files import load_params_file
 from ..params.schema import check_params_file
 from ..results import provenance
 from ..results.report import write_report
 from ..results.tables import table2_markdown
-from ..run.scenario import Scenario, load_params_file
+from ..run.scenario import Scenario
 from ..run.simulator import divergence
 from ..studies.study import event_texts
 from ..wire import jsonio

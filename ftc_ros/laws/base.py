@@ -14,7 +14,7 @@ from typing import Any, ClassVar
 import numpy as np
 
 from ..arm.model import RobotModel
-from ..arm.trajectory import Reference
+from ..wire.messages import Reference
 
 SAT_MODES = ("clip", "boundary_layer")
 

@@ -17,7 +17,7 @@ from typing import Any
 
 import numpy as np
 
-from ..params.rules import Param, at_least, boolean
+from ..rules import Param, at_least, boolean
 
 SOURCES = {"d_hat": "observer", "zeta_hat": "nn"}
 #: ``detection.*`` of /controller, declared here with the detector (folded into its schema).

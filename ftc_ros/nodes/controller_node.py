@@ -26,8 +26,8 @@ from trajectory_msgs.msg import JointTrajectory
 from ..arm.model import RobotModel
 from ..arm.resources import robot_urdf
 from ..laws import gains_for, law_class
-from ..params.rules import check
 from ..params.schema import CONTROLLER_READ_ONLY, CONTROLLER_RULES, check_controller, controller_defaults, node_params
+from ..rules import check
 from ..run.controller_run import ControllerRun
 from ..run.scenario import events_from_params
 from ..run.timeline import Timeline

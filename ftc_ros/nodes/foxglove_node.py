@@ -31,10 +31,12 @@ from rclpy.parameter import parameter_value_to_python
 from rclpy.parameter_client import AsyncParameterClient
 from rclpy.serialization import deserialize_message
 
-from ..params.rules import check
+from ..arm.kinematics import TfDeriver
 from ..params.schema import FOXGLOVE_DEFAULTS, FOXGLOVE_RULES, node_params
+from ..rules import check
 from ..wire.cdr import header_stamp_ns, parse_joint_state
-from ..wire.tfmsg import TfDeriver, encode_tf, parse_string, schema_for
+from ..wire.live_server import LiveServer
+from ..wire.tfmsg import encode_tf, parse_string, schema_for
 from ..wire.topics import DERIVED_TOPICS, LATCHED_TOPICS, RUN_TOPICS
 from .common import Inbox, declare_all, get_message, node_main
 
@@ -84,9 +86,7 @@ class FoxgloveNode(Node):
         get = lambda n: self.get_parameter(n).value  # noqa: E731
         check(FOXGLOVE_RULES, {n: get(n) for n in DEFAULTS})   # every value against its rule, one message format
         try:
-            import websockets  # noqa: F401
-
-            from ..wire.live_server import LiveServer
+            import websockets  # noqa: F401 - the optional dependency (extra live)
         except ImportError:
             raise ValueError("foxglove_node needs the websockets package: pip install 'ftc_ros[live]' "
                              "(./scripts/setup-venv installs it)") from None

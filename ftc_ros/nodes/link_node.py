@@ -17,8 +17,9 @@ from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from sensor_msgs.msg import JointState
 
+from ..params.link import check_link
 from ..params.schema import link_defaults, node_params
-from ..run.link import LockstepLink, RealtimeLink, check_link
+from ..run.link import LockstepLink, RealtimeLink
 from ..wire.cdr import CdrError, parse_joint_state
 from .common import COMMAND_QOS, STATE_QOS, accept, declare_all, merged_with, node_main, refuse, to_stamp
 

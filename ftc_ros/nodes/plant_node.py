@@ -25,8 +25,8 @@ from rosgraph_msgs.msg import Clock as ClockMsg
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray, Header
 
-from ..params.rules import check
 from ..params.schema import PLANT_READ_ONLY, PLANT_RULES, check_plant, node_params, plant_defaults
+from ..rules import check
 from ..run.machine import measure_ceiling
 from ..run.plant_run import LockstepGate, Phase, PlantRun
 from ..run.scenario import Scenario, plant_change

@@ -27,15 +27,16 @@ from rclpy.parameter_client import AsyncParameterClient
 from rclpy.serialization import deserialize_message
 from std_msgs.msg import Header
 
+from ..arm.kinematics import TfDeriver
 from ..bag.completeness import Tally, holes, run_completeness, run_status_values
 from ..bag.reindex import recoverable
 from ..bag.writer import BagWriter
-from ..params.rules import check
 from ..params.schema import RECORDER_DEFAULTS, RECORDER_RULES, node_params
 from ..results.provenance import collect, sha256
+from ..rules import check
 from ..wire import jsonio, yamlio
 from ..wire.cdr import header_stamp_ns, parse_joint_state
-from ..wire.tfmsg import TfDeriver, encode_tf, parse_string, tf_schema_text, tf_type_hash
+from ..wire.tfmsg import encode_tf, parse_string, tf_schema_text, tf_type_hash
 from ..wire.topics import DERIVED_TOPICS, LATCHED_TOPICS, RECORDER_PROGRESS, RUN_TOPICS
 from .common import PROGRESS_QOS, Inbox, declare_all, node_main, to_stamp
 

@@ -19,9 +19,9 @@ from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 from ..arm.model import RobotModel
 from ..arm.resources import robot_urdf
 from ..arm.trajectory import window_periods
-from ..params.rules import check
+from ..params.objects import trajectory_from_params
 from ..params.schema import TRAJECTORY_RULES, check_trajectory, node_params, trajectory_defaults
-from ..run.scenario import trajectory_from_params
+from ..rules import check
 from ..wire.timebase import ns_to_seconds, ns_to_stamp, seconds_to_ns
 from .common import (
     CLOCK_QOS,

@@ -1,6 +1,6 @@
 """Every node's parameters, declared once, without ROS: one table per node.
 
-Each row is a :class:`~ftc_ros.params.rules.Param`: the default (or :data:`FROM_FILE`, the packaged
+Each row is a :class:`~ftc_ros.rules.Param`: the default (or :data:`FROM_FILE`, the packaged
 config/paper.yaml's value: the paper's scenario), the rule (meaning, unit, what is allowed) and
 whether it is read-only; whatever is not read-only may change while running, under the same rule.
 From these tables come: the nodes' declarations (type from the default, description, read-only),
@@ -9,10 +9,10 @@ From these tables come: the nodes' declarations (type from the default, descript
 recorder, the live view and the link), the names ``--set``, ``--event`` and study files may use,
 and their types. Parameters owned by a model are declared next to it and folded in here: the
 encoders' ``sensor.*`` (:mod:`ftc_ros.arm.sensors`), the link's ``link.*``
-(:mod:`ftc_ros.run.link`), ``detection.*`` (:mod:`ftc_ros.laws.detection`) and each law's gains
+(:mod:`ftc_ros.params.link`), ``detection.*`` (:mod:`ftc_ros.laws.detection`) and each law's gains
 (its dataclass, :mod:`ftc_ros.laws.base`; a law found through the ``ftc_ros.laws`` entry points
 that the file does not mention gets its gains' own defaults). Every refusal is one
-:class:`~ftc_ros.params.rules.ParamError`.
+:class:`~ftc_ros.rules.ParamError`.
 """
 
 from __future__ import annotations
@@ -27,24 +27,14 @@ from typing import Any
 
 from ..arm.engines import ENGINES, mujoco_available
 from ..arm.faults import FAULT_KINDS
+from ..arm.resources import EXAMPLE_ROBOTS
 from ..arm.sensors import PARAMS as SENSOR_PARAMS
 from ..arm.sensors import sensor_from_params
 from ..laws import LAWS, GainError, gains_for, law_class
 from ..laws.detection import PARAMS as DETECTION_PARAMS
-from ..run.events import EventError
-from ..run.link import PARAMS as LINK_PARAMS
-from ..run.plant_run import SafeRange
-from ..run.scenario import (
-    fault_from_params,
-    load_params_file,
-    params_file_sections,
-    trajectory_from_params,
-    uncertainty_from_params,
-)
-from ..wire.messages import INTERFACES, CommandInterface
-from ..wire.topics import RUN_TOPICS
-from .rules import (
+from ..rules import (
     FROM_FILE,
+    EventError,
     Param,
     ParamError,
     Rule,
@@ -54,7 +44,6 @@ from .rules import (
     choice,
     cpu_list,
     described,
-    existing_file_or_empty,
     finite_vector,
     integer_at_least,
     integer_in,
@@ -62,8 +51,32 @@ from .rules import (
     seconds_in,
     strings,
     text,
-    topic_list,
 )
+from ..wire.messages import INTERFACES, CommandInterface
+from ..wire.topics import RUN_TOPICS
+from .files import load_params_file, params_file_sections
+from .link import PARAMS as LINK_PARAMS
+from .objects import fault_from_params, trajectory_from_params, uncertainty_from_params
+
+
+def existing_file_or_empty(doc: str = "") -> Rule:
+    """A URDF path that exists, a robot name of example-robot-data, or empty (the packaged arm)."""
+    return Rule(f"the path of an existing URDF, a robot name ({', '.join(EXAMPLE_ROBOTS)}: example-robot-data), "
+                "or empty: the packaged arm",
+                lambda x: isinstance(x, str) and (x == "" or x in EXAMPLE_ROBOTS or Path(x).is_file()), doc)
+
+
+def topic_list(doc: str = "") -> Rule:
+    """A list of the run's topics (:data:`ftc_ros.wire.topics.RUN_TOPICS`)."""
+    return Rule(f"a list of the run's topics ({', '.join(RUN_TOPICS)})",
+                lambda x: isinstance(x, (list, tuple)) and all(t in RUN_TOPICS for t in x), doc)
+
+
+#: The safety brake's defaults (:class:`ftc_ros.run.plant_run.SafeRange`): how far past a URDF limit an arm may
+#: be, and how many times its velocity limit, before the brake holds it.
+POSITION_MARGIN = math.pi   # rad beyond a joint limit
+VELOCITY_FACTOR = 10.0      # times a URDF velocity limit
+
 
 # ----- shared rows ---------------------------------------------------------------------------------
 PRIORITY = integer_in(0, 99, "SCHED_FIFO priority of the process in realtime runs (as ros2_control's); a lockstep run "
@@ -183,9 +196,9 @@ PLANT: dict[str, Param] = {
                                             "missed period under the held command"), read_only=True),
     "summary_file": Param("", text("write the run summary (JSON) here, every wall second and at the end; empty: "
                                    "none"), read_only=True),
-    "safety.position_margin": Param(SafeRange.POSITION_MARGIN, at_least(
+    "safety.position_margin": Param(POSITION_MARGIN, at_least(
         0.0, "brake when a joint passes its URDF limit by more than this", "rad", strict=True)),
-    "safety.velocity_factor": Param(SafeRange.VELOCITY_FACTOR, at_least(
+    "safety.velocity_factor": Param(VELOCITY_FACTOR, at_least(
         1.0, "brake when a joint's speed exceeds this times its URDF limit")),
     "wait_for_recorder": Param(True, boolean("lockstep: do not run more than recorder_lead periods ahead of a "
                                              "recorder on the graph (/recorder/progress): every message of the run "
@@ -605,7 +618,7 @@ def check_type(name: str, value: Any, default: Any) -> None:
 
 def check_events(events) -> None:
     """Each scheduled event names a parameter its node declares, that may change while running,
-    with a value of its type (the values themselves: :func:`ftc_ros.run.scenario.check_event_values`)."""
+    with a value of its type (the values themselves: :func:`ftc_ros.run.scenario.events_from_params`)."""
     for e in events:
         params = node_params(e.node)
         defaults = params.defaults()

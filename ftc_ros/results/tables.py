@@ -5,7 +5,7 @@ from __future__ import annotations
 import math
 
 from ..laws import LAW_TITLES
-from .paper import TABLE2
+from ..params.paper import TABLE2
 
 
 def number(x, fmt: str = ".3e") -> str:

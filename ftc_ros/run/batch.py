@@ -26,11 +26,10 @@ from collections.abc import Callable, Sequence
 import numpy as np
 
 from ..arm.plant import PlantBatch
-from ..arm.trajectory import Reference
 from ..laws import ControlLaw, gains_for, law_class, make_law
 from ..laws.base import is_batchable
 from ..laws.detection import detector_for
-from ..wire.messages import Command
+from ..wire.messages import Command, Reference
 from ..wire.timebase import ns_to_seconds
 from .controller_run import ControllerRun
 from .plant_run import PlantRun

@@ -10,7 +10,11 @@ import time
 
 import numpy as np
 
+from ..arm.model import RobotModel
+from ..arm.resources import default_urdf, robot_urdf
 from ..laws import LAWS, PAPER_LAWS, make_law
+from ..native import NativeIntegrator
+from .batch import simulate_batch
 from .scenario import Scenario
 from .simulator import sample_count, simulate
 
@@ -75,9 +79,6 @@ def plant_period_parts_us(repeat: int) -> dict[str, float] | None:
 def batched_rk4_us(repeat: int, rows: int = 32, robots: tuple = (None, "panda")) -> dict[str, float]:
     """The compiled RK4 of one control period alone (``advance_batch``: no fault table, no law), per row
     of a batch of ``rows``, on each engine's stage evaluation, for the Table 1 arm and the Panda."""
-    from ..arm.model import RobotModel
-    from ..arm.resources import default_urdf, robot_urdf
-    from ..native import NativeIntegrator
     out = {}
     for robot in robots:
         model = RobotModel(robot_urdf(robot) if robot else default_urdf())
@@ -102,7 +103,6 @@ def batch_rows(duration: float, size: int = 32, engines: tuple[str, ...] = ("pin
     """Cost per run of a batch of ``size`` draws (the paper's fault at drawn onsets, as a study's) against
     a single ``simulate`` of the same scenario, per paper law and engine, measured side by side; the
     last column: a single run on the reference engine against a batched run on the last engine."""
-    from .batch import simulate_batch
     rows = [f"| law ({duration:g} s, 1 ms) | engine | single `simulate`, s | batch of {size}, s per run | "
             "per row-period, us | single / batched | reference single / this batched |",
             "| --- | --- | --- | --- | --- | --- | --- |"]
@@ -130,7 +130,6 @@ def batch_size_rows(sizes=(1, 4, 8, 16, 32, 64), duration: float = 1.0, law: str
                     engines: tuple[str, ...] = ("pinocchio", "serial")) -> list[str]:
     """us per row-period of ``simulate_batch`` for each batch size (the first B of max(sizes) draws of the
     fault onset), beside a single ``simulate``, per engine: where a bigger batch stops paying."""
-    from .batch import simulate_batch
     periods = sample_count(duration, 1e-3)
     rows = [f"| `{law}`, us per row-period ({duration:g} s runs) | single `simulate` | "
             + " | ".join(f"B = {b}" for b in sizes) + " |", "| --- " * (len(sizes) + 2) + "|"]

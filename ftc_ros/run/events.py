@@ -24,14 +24,11 @@ from typing import Any
 
 import yaml
 
+from ..rules import EventError
 from ..wire import yamlio
 from ..wire.timebase import seconds_to_ns
 
 EVENT_NODES = ("/plant", "/controller", "/trajectory")
-
-
-class EventError(ValueError):
-    """An event that cannot be scheduled, with the reason."""
 
 
 @dataclass(frozen=True)

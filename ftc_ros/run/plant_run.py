@@ -42,6 +42,7 @@ from enum import StrEnum
 import numpy as np
 
 from ..arm.plant import Plant
+from ..params.schema import POSITION_MARGIN, VELOCITY_FACTOR
 from ..wire.messages import Command
 from ..wire.timebase import ns_to_seconds, seconds_to_ns
 
@@ -66,8 +67,8 @@ class SafeRange:
     lower: np.ndarray
     upper: np.ndarray
     velocity: np.ndarray
-    POSITION_MARGIN = float(np.pi)   # rad beyond a joint limit
-    VELOCITY_FACTOR = 10.0           # times a URDF velocity limit
+    POSITION_MARGIN = POSITION_MARGIN   # declared with safety.position_margin (params.schema)
+    VELOCITY_FACTOR = VELOCITY_FACTOR
 
     @classmethod
     def from_limits(cls, lower, upper, velocity, position_margin: float = POSITION_MARGIN,

@@ -13,16 +13,15 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..arm.trajectory import Reference
 from ..laws import ControlLaw, make_law
 from ..params.schema import CONTROLLER_EXTRA
-from ..results.metrics import RunSeries
-from ..wire.messages import Command
+from ..wire.messages import Command, Reference
 from ..wire.timebase import ns_to_seconds
 from .controller_run import ControllerRun
 from .events import ParamEvent, Schedule
 from .plant_run import PlantRun
 from .scenario import Scenario, plant_change, run_end
+from .series import RunSeries
 
 
 @dataclass

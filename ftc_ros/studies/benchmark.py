@@ -34,8 +34,10 @@ from typing import Any
 import numpy as np
 
 from ..arm.resources import robot_params_file, robot_urdf, share_dir
+from ..laws import LAW_TITLES
+from ..params.files import load_params_file
 from ..run.executor import execute
-from ..run.scenario import Scenario, load_params_file
+from ..run.scenario import Scenario
 from ..wire import jsonio, yamlio
 from .runner import Progress, batches, read_table, write_table
 from .study import Refused, Study, parse_study, run_id, simulate_configurations
@@ -255,7 +257,6 @@ def plot_benchmark(result: dict[str, Any], out: Path) -> list[Path]:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from ..laws import LAW_TITLES
     scenarios = [s["name"] for s in result["scenarios"]]
     laws = [r["law"] for r in result["ranking"]["overall"]]
     names = [LAW_TITLES.get(law, law) for law in laws]

@@ -24,8 +24,9 @@ from typing import Any
 import yaml
 
 from ..laws import law_class
+from ..params.objects import per_joint
 from ..run.batch import simulate_many
-from ..run.scenario import Scenario, per_joint
+from ..run.scenario import Scenario
 from .study import parse_study, run_parameters
 
 DIVERGED = 1.0e3          # rad^2: worse than any run that stays in the sane range

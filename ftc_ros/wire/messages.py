@@ -11,7 +11,15 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..arm.trajectory import Reference
+
+@dataclass(frozen=True)
+class Reference:
+    """One sample of the reference: positions, velocities, accelerations, shape (n,) each."""
+
+    q: np.ndarray
+    qd: np.ndarray
+    qdd: np.ndarray
+
 
 
 class CommandError(ValueError):

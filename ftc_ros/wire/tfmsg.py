@@ -12,11 +12,10 @@ import copy
 import hashlib
 import json
 import struct
+from dataclasses import dataclass
 
-from ..arm.kinematics import LinkPoses, Transform
-from ..bag.schema import SEPARATOR, _share_dirs, msg_text, schema_text
 from .cdr import CdrWriter
-from .messages import order_by_name
+from .msgdefs import SEPARATOR, msg_text, schema_text, share_dirs
 from .timebase import ns_to_stamp
 
 TF_TYPE = "tf2_msgs/msg/TFMessage"
@@ -24,6 +23,16 @@ TF_MSG = "geometry_msgs/TransformStamped[] transforms\n"
 STRING_TYPE = "std_msgs/msg/String"
 _TF_DEPS = [("geometry_msgs", "TransformStamped"), ("std_msgs", "Header"), ("builtin_interfaces", "Time"),
             ("geometry_msgs", "Transform"), ("geometry_msgs", "Vector3"), ("geometry_msgs", "Quaternion")]
+
+
+@dataclass(frozen=True)
+class Transform:
+    """One parent -> child transform: translation (3,) in m, rotation quaternion (x, y, z, w)."""
+
+    parent: str
+    child: str
+    translation: tuple[float, float, float]
+    rotation: tuple[float, float, float, float]
 
 
 def tf_schema_text() -> str:
@@ -46,7 +55,7 @@ def _rihs01(description: dict) -> str:
 
 def tf_type_hash() -> str:
     """The RIHS01 hash of tf2_msgs/msg/TFMessage, from geometry_msgs' own type description."""
-    for share in _share_dirs():
+    for share in share_dirs():
         path = share / "geometry_msgs" / "msg" / "TransformStamped.json"
         if path.is_file():
             stamped = json.loads(path.read_text())["type_description_msg"]
@@ -113,24 +122,3 @@ def parse_string(data: bytes) -> str:
     end = "<" if data[1] & 1 else ">"
     (size,) = struct.unpack_from(end + "I", data, 4)
     return bytes(data[8:8 + size - 1]).decode()
-
-
-class TfDeriver:
-    """The link poses of the URDF a /robot_description carries, at each /joint_states (a JointStateView):
-    what the recorder and the live view derive /tf from."""
-
-    def __init__(self):
-        self.poses: LinkPoses | None = None
-        self.encoder: TfEncoder | None = None
-        self.names: list[str] = []
-        self.pending: list[tuple[bytes, int, int]] = []   # /joint_states received before /robot_description
-
-    def start(self, urdf_xml: str) -> None:
-        self.poses = LinkPoses(xml=urdf_xml)
-        self.encoder = TfEncoder([(parent, child) for parent, child, _, _ in self.poses.moving])
-        self.names = [str(n) for n in self.poses.model.names[1:]]
-
-    def encode(self, msg) -> bytes | None:
-        """/tf of one state; None when its joints are not the URDF's."""
-        q = order_by_name(msg.name, msg.position, self.names)
-        return None if q is None else self.encoder.encode(msg.stamp_ns, self.poses.moving_poses(q))

@@ -3,10 +3,10 @@
 import numpy as np
 import pytest
 
-from ftc_ros.arm.trajectory import Reference
 from ftc_ros.laws import LAWS, GainError, make_law
 from ftc_ros.run.scenario import Scenario
 from ftc_ros.run.simulator import simulate
+from ftc_ros.wire.messages import Reference
 
 
 def test_the_entry_point_registers_the_law():

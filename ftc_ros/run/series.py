@@ -1,4 +1,5 @@
-"""Tracking metrics: the paper's Table 2 MSE, and the peaking after the fault onset.
+"""A run as a record (:class:`RunSeries`: what a simulated run and a run read from a bag both offer) and
+its tracking metrics: the paper's Table 2 MSE, and the peaking after the fault onset.
 
 Arrays: t shape (N,), e shape (N, n) with e = q_d - q sampled every control period.
 """
@@ -10,7 +11,7 @@ from types import MappingProxyType
 
 import numpy as np
 
-from .paper import paper_differences
+from ..params.paper import paper_differences
 
 PEAK_WINDOW_S = 0.5
 

@@ -1,4 +1,9 @@
-"""Numbers printed in the paper, for comparison only (never targets)."""
+"""The paper's scenario: the numbers it printed, for comparison only (never targets), and when a run's
+parameters are that scenario (:func:`paper_differences`)."""
+
+import numpy as np
+
+from .files import load_params_file
 
 #: Table 2, MSE per joint (rad^2), by our law name.
 TABLE2 = {
@@ -21,7 +26,6 @@ PAPER_OFF = {"actuator.saturate": False, "sensor.enabled": False, "robot_descrip
 
 def _same(ours, paper) -> bool:
     """Equal as configured values (a one-element gain list stands for every joint; 2 == joint2)."""
-    import numpy as np
     if isinstance(paper, str) or isinstance(ours, str):
         return str(ours) == str(paper) or f"joint{ours}" == str(paper)
     if isinstance(paper, bool) or isinstance(ours, bool):
@@ -40,7 +44,6 @@ def paper_differences(law: str, params: dict, duration_s: float | None = None, e
     ``params``: the run's flat parameters; ``duration_s``: its sampled span; ``events``: changes made
     while it ran (``{"t", "node", "name", "value"}``), each of which makes it another experiment.
     """
-    from ..run.scenario import load_params_file
     ref = load_params_file()
     reasons = []
     if law not in TABLE2:

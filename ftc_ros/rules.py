@@ -1,12 +1,13 @@
-"""The vocabulary of parameters: a rule, a declared parameter, and the one refusal.
+"""The vocabulary of parameters, at the ground of the package: a rule, a declared parameter, the refusals.
 
 A :class:`Rule` says what is allowed in words (the text of the refusal) and checks a value; a
 :class:`Param` is one declared parameter (default, rule, read-only). Every refusal of a value, by
 any node, ``simulate`` or a study, is a :class:`ParamError`: ``parameter NAME = VALUE is not
-allowed: NAME must be ALLOWED``. The declarations themselves are in :mod:`ftc_ros.params.schema`
-(one table per node), and next to the models they configure where those own them (the encoder
-model's ``sensor.*`` in :mod:`ftc_ros.arm.sensors`, the link's in :mod:`ftc_ros.run.link`, fault
-detection's in :mod:`ftc_ros.laws.detection`, each law's gains in its dataclass).
+allowed: NAME must be ALLOWED``; a scheduled change that cannot happen is an :class:`EventError`. The
+declarations themselves are in :mod:`ftc_ros.params.schema` (one table per node), and next to the
+models they configure where those own them (the encoder model's ``sensor.*`` in
+:mod:`ftc_ros.arm.sensors`, fault detection's in :mod:`ftc_ros.laws.detection`, each law's gains in
+its dataclass). This module imports nothing of the package: every layer may use it.
 """
 
 from __future__ import annotations
@@ -14,11 +15,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable, Iterable
 from dataclasses import dataclass
-from pathlib import Path
 from typing import Any
-
-from ..arm.resources import EXAMPLE_ROBOTS
-from ..wire.topics import RUN_TOPICS
 
 
 class ParamError(ValueError):
@@ -27,6 +24,10 @@ class ParamError(ValueError):
     def __init__(self, name: str, value: Any, allowed: str):
         self.name, self.value, self.allowed = name, value, allowed
         super().__init__(f"parameter {name} = {value!r} is not allowed: {name} must be {allowed}")
+
+
+class EventError(ValueError):
+    """A scheduled change (``--event``, ``events:``) that is malformed or names what cannot change."""
 
 
 @dataclass(frozen=True)
@@ -118,13 +119,6 @@ def text(doc: str = "") -> Rule:
     return Rule("a string", lambda x: isinstance(x, str), doc)
 
 
-def existing_file_or_empty(doc: str = "") -> Rule:
-    """A URDF path that exists, a robot name of example-robot-data, or empty (the packaged arm)."""
-    return Rule(f"the path of an existing URDF, a robot name ({', '.join(EXAMPLE_ROBOTS)}: example-robot-data), "
-                "or empty: the packaged arm",
-                lambda x: isinstance(x, str) and (x == "" or x in EXAMPLE_ROBOTS or Path(x).is_file()), doc)
-
-
 def finite_vector(doc: str = "", unit: str = "") -> Rule:
     """A non-empty list of finite numbers (its length is checked against the joints where they are known)."""
     return Rule("a list of finite numbers, one per joint",
@@ -142,12 +136,6 @@ def check(rules: dict[str, Rule], flat: dict[str, Any], names: Iterable[str] | N
         rule = rules.get(name)
         if rule is not None and name in flat and not rule.check(flat[name]):
             raise ParamError(name, flat[name], rule.allowed)
-
-
-def topic_list(doc: str = "") -> Rule:
-    """A list of the run's topics (:data:`ftc_ros.wire.topics.RUN_TOPICS`)."""
-    return Rule(f"a list of the run's topics ({', '.join(RUN_TOPICS)})",
-                lambda x: isinstance(x, (list, tuple)) and all(t in RUN_TOPICS for t in x), doc)
 
 
 def seconds_in(lo: float, hi: float, doc: str) -> Rule:

@@ -18,7 +18,7 @@ PRIMITIVES = {"bool", "byte", "char", "float32", "float64", "int8", "uint8", "in
 SEPARATOR = "=" * 80
 
 
-def _share_dirs() -> list[Path]:
+def share_dirs() -> list[Path]:
     dirs = [Path(p) / "share" for p in os.environ.get("AMENT_PREFIX_PATH", "").split(os.pathsep) if p]
     return dirs + [Path(sys.prefix) / "share"]
 
@@ -26,11 +26,11 @@ def _share_dirs() -> list[Path]:
 @cache
 def msg_text(pkg: str, name: str) -> str:
     """The ``.msg`` text of ``pkg/msg/name``."""
-    for share in _share_dirs():
+    for share in share_dirs():
         path = share / pkg / "msg" / f"{name}.msg"
         if path.is_file():
             return path.read_text()
-    raise FileNotFoundError(f"{pkg}/msg/{name}.msg not found under {[str(d) for d in _share_dirs()]}")
+    raise FileNotFoundError(f"{pkg}/msg/{name}.msg not found under {[str(d) for d in share_dirs()]}")
 
 
 def _field_types(text: str, pkg: str) -> list[tuple[str, str]]:
