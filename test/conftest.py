@@ -1,6 +1,53 @@
-"""Shared fixtures: the packaged arm and the paper's scenario."""
+"""Shared fixtures (the packaged arm, an isolated ROS graph) and the test tiers.
+
+A test that starts a process or a ROS graph is marked ``process``, found from its source and the
+sources of the fixtures and module helpers it uses (the ``graph`` fixture, ``subprocess``, a
+launcher); ``./scripts/test --quick`` runs the others (``-m "not process"``).
+"""
+
+import inspect
+import re
 
 import pytest
+
+#: What starts a process or a graph, in a test's source or a helper's it calls.
+STARTS = re.compile(r"\bgraph\b|subprocess|Popen|GraphRunner|\bcli\(|experiment\(|run_loop\(|rclpy\.init|"
+                    r"start_node\(")
+
+
+def _source(obj) -> str:
+    try:
+        return inspect.getsource(obj)
+    except (OSError, TypeError):
+        return ""
+
+
+def _helpers(module, source: str, seen: set[str]) -> list[str]:
+    """The sources of the module's own functions that ``source`` calls, and of those they call."""
+    out = []
+    for name in set(re.findall(r"\b([A-Za-z_]\w*)\(", source)) - seen:
+        fn = getattr(module, name, None)
+        if inspect.isfunction(fn) and fn.__module__ == module.__name__:
+            seen.add(name)
+            text = _source(fn)
+            out += [text, *_helpers(module, text, seen)]
+    return out
+
+
+def _starts_processes(item) -> bool:
+    if "graph" in getattr(item, "fixturenames", ()):
+        return True
+    sources = [_source(getattr(item, "function", None))]
+    for defs in getattr(item, "_fixtureinfo").name2fixturedefs.values():
+        sources += [_source(d.func) for d in defs if d.baseid]   # the project's fixtures, not pytest's
+    sources += _helpers(item.module, "\n".join(sources), set()) if getattr(item, "module", None) else []
+    return any(STARTS.search(s) for s in sources)
+
+
+def pytest_collection_modifyitems(config, items):
+    for item in items:
+        if _starts_processes(item):
+            item.add_marker(pytest.mark.process)
 
 from ftc_ros.arm.model import RobotModel
 from ftc_ros.arm.resources import default_urdf

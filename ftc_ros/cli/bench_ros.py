@@ -428,7 +428,7 @@ def realtime_variant_rows(domain: int, tmp: Path) -> list[str]:
     return rows
 
 
-def memory_rows(seconds: float = 600.0, settle: float = 60.0) -> list[str]:
+def memory_rows(seconds: float = 600.0, settle: float = 60.0, recorder_args: tuple[str, ...] = ()) -> list[str]:
     """RSS of every node over a realtime run with the recorder: after ``settle`` s (imports, discovery,
     the first chunks) against the end; no node may hold per-message state for the whole run."""
     samples: list = []
@@ -438,7 +438,7 @@ def memory_rows(seconds: float = 600.0, settle: float = 60.0) -> list[str]:
             print(f"memory: a {seconds:g} s realtime run with the recorder, RSS every 5 s ...", file=sys.stderr,
                   flush=True)
             run_loop(lease.domain, Path(tmp), "nn_stsmc", seconds, ["-p", "mode:=realtime"], record=True,
-                     rss=samples)
+                     rss=samples, recorder_args=list(recorder_args))
     finally:
         lease.release()
     base = next((s for t, s in samples if t >= settle), samples[-1][1])

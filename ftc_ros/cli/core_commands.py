@@ -313,7 +313,7 @@ def cmd_bench(args) -> int:
     import platform
     if args.what == "doc":
         from .perfdoc import write_doc
-        path = write_doc(Path(args.out), args.against, args.duration or 20.0, args.repeat, args.realtime)
+        path = write_doc(Path(args.out), args.against, args.duration or 20.0, args.repeat, args.realtime, args.minutes)
         print(f"wrote {path}", file=sys.stderr)
         return 0
     print(f"`ftc-ros bench {' '.join(sys.argv[2:])}` on {platform.machine()}, {multiprocessing.cpu_count()} cores, "
@@ -324,6 +324,8 @@ def cmd_bench(args) -> int:
     if args.what in ("ros", "all"):
         print(run_ros_bench(realtime_s=args.realtime, plot=Path(args.plot) if args.plot else None))
     if args.what == "memory":
+        if not args.minutes > 0:
+            raise ValueError("bench memory needs --minutes > 0")
         print("\n".join(memory_rows(args.minutes * 60.0)))
     return 0
 
@@ -377,7 +379,8 @@ def register(sub) -> None:
                         "(lockstep, realtime, recorder, replay); all: both; doc: both, the machine's figures and "
                         "core beside --against's, written to --out; memory: every node's RSS over a long realtime "
                         "run with the recorder (--minutes) (default core)")
-    p.add_argument("--minutes", type=real(), default=10.0, help="memory: minutes of the realtime run (default 10)")
+    p.add_argument("--minutes", type=real(strict=False), default=10.0,
+                   help="memory, doc: minutes of the memory benchmark's realtime run (default 10; doc: 0 skips it)")
     p.add_argument("--out", default="docs/performance.md", help="doc: the page to write (default docs/performance.md)")
     p.add_argument("--against", metavar="REV", help="doc: also run `bench core` at this commit (a git worktree) and "
                                                      "put the two side by side")

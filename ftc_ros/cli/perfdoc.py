@@ -158,9 +158,10 @@ def _head() -> str:
     return (res.stdout.strip() or "this checkout") + (" + uncommitted changes" if dirty else "")
 
 
-def write_doc(out: Path, against: str | None, duration: float, repeat: int, realtime: float) -> Path:
+def write_doc(out: Path, against: str | None, duration: float, repeat: int, realtime: float,
+              memory_minutes: float = 10.0) -> Path:
     """Run everything and write the page; returns its path."""
-    from .bench_ros import run_ros_bench
+    from .bench_ros import memory_rows, run_ros_bench
     command = "ftc-ros bench doc" + (f" --against {against}" if against else "") + (
         f" --out {out}" if str(out) != "docs/performance.md" else "")
     started = datetime.now(UTC)
@@ -185,6 +186,11 @@ def write_doc(out: Path, against: str | None, duration: float, repeat: int, real
         plot = out.with_name("performance-realtime.png")
         lines += ["## The ROS graph: `ftc-ros bench ros`", "",
                   run_ros_bench(realtime_s=realtime, plot=plot if realtime > 0 else None), ""]
+    if memory_minutes > 0:
+        lines += ["## Memory over a long run: `ftc-ros bench memory`", "",
+                  "Every node's resident memory over a realtime run with the recorder, from the end of the first "
+                  "minute (imports, discovery, the first chunks) to the end: no node may hold per-message state "
+                  "for the whole run.", "", *memory_rows(memory_minutes * 60.0), ""]
     elapsed = (datetime.now(UTC) - started).total_seconds()
     lines += [f"The command took {elapsed / 60:.1f} min."]
     out.write_text("\n".join(lines) + "\n")
