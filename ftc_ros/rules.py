@@ -71,6 +71,11 @@ def number(doc: str = "", unit: str = "") -> Rule:
     return Rule("a finite number", _number, doc, unit)
 
 
+def positive(doc: str = "", unit: str = "") -> Rule:
+    """A finite number > 0 (no upper bound)."""
+    return Rule("a number > 0", lambda x: _number(x) and x > 0, doc, unit)
+
+
 def nonnegative(doc: str = "", unit: str = "") -> Rule:
     """A finite number >= 0 (no upper bound)."""
     return Rule("a finite number >= 0", lambda x: _number(x) and x >= 0, doc, unit)

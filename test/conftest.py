@@ -10,6 +10,9 @@ import re
 
 import pytest
 
+from ftc_ros.arm.model import RobotModel
+from ftc_ros.arm.resources import default_urdf
+
 #: What starts a process or a graph, in a test's source or a helper's it calls.
 STARTS = re.compile(r"\bgraph\b|subprocess|Popen|GraphRunner|\bcli\(|experiment\(|run_loop\(|rclpy\.init|"
                     r"start_node\(")
@@ -38,7 +41,7 @@ def _starts_processes(item) -> bool:
     if "graph" in getattr(item, "fixturenames", ()):
         return True
     sources = [_source(getattr(item, "function", None))]
-    for defs in getattr(item, "_fixtureinfo").name2fixturedefs.values():
+    for defs in item._fixtureinfo.name2fixturedefs.values():
         sources += [_source(d.func) for d in defs if d.baseid]   # the project's fixtures, not pytest's
     sources += _helpers(item.module, "\n".join(sources), set()) if getattr(item, "module", None) else []
     return any(STARTS.search(s) for s in sources)
@@ -49,8 +52,6 @@ def pytest_collection_modifyitems(config, items):
         if _starts_processes(item):
             item.add_marker(pytest.mark.process)
 
-from ftc_ros.arm.model import RobotModel
-from ftc_ros.arm.resources import default_urdf
 
 
 @pytest.fixture(scope="session")

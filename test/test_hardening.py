@@ -129,7 +129,8 @@ def test_a_second_publisher_of_commands_stops_the_arm_and_never_steers_it(graph)
     graph.wait_for(lambda: from_stamp(states[-1].header.stamp) > frozen + 1_000_000_000, 60, "the loop resumed")
     q = np.array([m.position for m in list(states)])
     assert np.all(np.abs(q) < 2.0), np.abs(q).max()   # the reference stays within 1 rad
-    assert "2 publishers of commands (/controller, /test_observer)" in graph.logs()   # said who is there
+    plant_log = next(Path(p.log_path).read_text() for k, p in graph.procs.items() if k.startswith("plant"))
+    assert "2 publishers of commands (/controller, /test_observer)" in plant_log   # said who is there
 
 
 def test_an_absurd_command_holds_the_arm_in_a_sane_range(graph):
@@ -258,9 +259,7 @@ def test_a_full_disk_stops_the_recorder_with_an_error_and_keeps_what_it_wrote(gr
     res = cli("reindex", str(bag), env=graph.env)
     assert res.returncode == 0 and int(said.group(1)) == int(re.search(r": (\d+) messages on", res.stdout).group(1))
     assert read_run(bag).samples > 100
-    short = cli("report", str(bag), env=graph.env)   # it ended before the run: refused unless --allow-gaps
-    assert short.returncode == 2 and re.search(r"the bag holds \d+\.\d+ of 20\.000 s of the run", short.stderr)
-    assert cli("report", str(bag), "--allow-gaps", env=graph.env).returncode == 0
+    assert cli("report", str(bag), env=graph.env).returncode == 0   # a run until stopped: no end to fall short of
 
 
 @pytest.mark.parametrize("content", [b"", b"garbage, not a bag at all", b"\x89MCAP0\r\n\x01\x02\x03"])

@@ -141,14 +141,15 @@ def test_killed_controller_brakes_the_plant_and_restart_resumes(graph):
     graph.wait_for(lambda: from_stamp(states[-1].header.stamp) > braked_at + 200_000_000, 10, "states while braked")
     held = [m for m in list(states) if braked_at < from_stamp(m.header.stamp) <= braked_at + 200_000_000]
     assert len(held) > 20 and all(v == 0.0 for m in held for v in m.velocity)  # held still
-    restarted = time.monotonic()
+    # the killed controller stays matched until its DDS lease ends (Fast DDS: about 20 s); a controller
+    # started meanwhile would be a second publisher, and would run against a held arm (its law winding
+    # up): the replacement starts once the plant sees no publisher of commands
+    graph.wait_for(lambda: status_values(status[-1]).get("plant: run/command_publishers") == "0", 90,
+                   "the killed controller gone from DDS")
     m = len(states)
     graph.start("controller_node", *SIM, "-p", "control_law:=aftc_stsmc")
-    # the killed controller stays matched until its DDS lease ends: two publishers meanwhile, so the plant
-    # takes no command (one owner) and the arm stays held; then the restarted one drives it
     graph.wait_for(lambda: any(any(v != 0.0 for v in s.velocity) for s in list(states)[m:]), 60,
                    "the arm following the reference again")
-    print(f"resumed {time.monotonic() - restarted:.1f} s after the restart")
     graph.wait_for(lambda: status_values(status[-1]).get("plant: run/brake") == "false", 30, "brake release")
     assert np.all(np.isfinite([v for m in states for v in m.position]))
 

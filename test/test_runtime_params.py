@@ -16,7 +16,7 @@ from ftc_ros.run.scenario import Scenario
 from ftc_ros.run.simulator import simulate
 
 T_EVENT = 0.1
-BASE = {"duration": 0.4, "fault.onset": 0.05}   # the paper's fault (joint 2) acts within the run
+BASE = {"duration": 0.3, "fault.onset": 0.05}   # the paper's fault (joint 2) acts within the run
 
 #: What makes a group of parameters matter (on top of BASE), by name prefix: the second fault and the
 #: encoders are off in the paper's scenario, saturation needs limits the run meets, the brake's range
@@ -172,9 +172,14 @@ def test_the_parameters_of_the_ros_loop_change_it_while_running(graph):
     graph.wait_for(lambda: from_stamp(states[-1].header.stamp) > mark + 500_000_000, 60, "0.5 s more")
     assert 15 < per_sim_second(signals, mark) < 25, per_sim_second(signals, mark)   # 1 kHz / 50
     assert graph.set_params("/controller", publish_signals=False)[0].successful
-    mark = from_stamp(states[-1].header.stamp)   # the controller stops from the state after the answer
-    graph.wait_for(lambda: from_stamp(states[-1].header.stamp) > mark + 300_000_000, 60, "0.3 s more")
-    assert not [m for m in list(signals) if from_stamp(m.header.stamp) > mark + 100_000_000]
+
+    def newest(box):
+        return max(from_stamp(m.header.stamp) for m in list(box))
+    mark = newest(states)   # what was in flight arrives meanwhile (the loop may run ahead of this test)
+    graph.wait_for(lambda: newest(states) > mark + 500_000_000, 60, "0.5 s more")
+    last, mark = newest(signals), newest(states)
+    graph.wait_for(lambda: newest(states) > mark + 500_000_000, 60, "0.5 s more")
+    assert newest(signals) == last and last < mark   # none since
     assert graph.set_params("/plant", max_real_time_factor=0.5)[0].successful   # half real time
     t0, s0 = time.monotonic(), from_stamp(states[-1].header.stamp)
     graph.wait_for(lambda: from_stamp(states[-1].header.stamp) > s0 + 1_000_000_000, 60, "1 s of sim time")

@@ -316,15 +316,16 @@ def fault_onset(params: dict, events: list[dict]) -> float | None:
     return float(onset) if enabled and onset is not None else None
 
 
-_DECODERS: dict[int, object] = {}
+_DECODERS: dict[tuple[str, bytes], object] = {}
 
 
 def decode(schema, data: bytes):
     """A message decoded through its own schema (``mcap_ros2``), for the types we have no CDR reader of."""
     from mcap_ros2.decoder import DecoderFactory
-    if schema.id not in _DECODERS:
-        _DECODERS[schema.id] = DecoderFactory().decoder_for("cdr", schema)
-    return _DECODERS[schema.id](data)
+    key = (schema.name, bytes(schema.data))   # a schema id is per file: two bags may give one id two types
+    if key not in _DECODERS:
+        _DECODERS[key] = DecoderFactory().decoder_for("cdr", schema)
+    return _DECODERS[key](data)
 
 
 def parameter_value(v):

@@ -26,7 +26,7 @@ from pathlib import Path
 from typing import Any
 
 from ..arm.engines import ENGINES, mujoco_available
-from ..arm.faults import FAULT_KINDS
+from ..arm.faults import FAULT_KINDS, SIGNAL_FORMS, TIME_ORIGINS
 from ..arm.resources import EXAMPLE_ROBOTS
 from ..arm.sensors import PARAMS as SENSOR_PARAMS
 from ..arm.sensors import sensor_from_params
@@ -47,6 +47,8 @@ from ..rules import (
     finite_vector,
     integer_at_least,
     integer_in,
+    number,
+    positive,
     rules_of,
     seconds_in,
     strings,
@@ -107,50 +109,50 @@ COMMAND_INTERFACE: dict[str, Param] = {
                     read_only=True),
 }
 
+#: A fault signal's parts (``fault.rho.*``, ``fault.bias.*``, and fault2's): (rule, meaning, unit).
 _SIGNAL = {
-    "form": ("sine, constant or ramp", "value(t) = offset + amplitude sin(omega (t - t0) + phase); offset; or "
-                                       "offset + amplitude min(1, max(0, (t - t0) / ramp_time))", ""),
-    "offset": ("a finite number", "offset of the signal", ""),
-    "amplitude": ("a finite number", "amplitude of the signal", ""),
-    "omega": ("a finite number", "angular frequency of the signal", "rad/s"),
-    "phase": ("a finite number", "phase of the signal", "rad"),
-    "time_origin": ("absolute or onset", "t0 of the signal: 0 (absolute) or the fault's onset", ""),
-    "ramp_time": ("a number > 0", "form ramp: the time the signal takes from offset to offset + amplitude", "s"),
+    "form": (lambda doc, unit: choice(SIGNAL_FORMS, doc), "value(t) = offset + amplitude sin(omega (t - t0) + "
+             "phase); offset; or offset + amplitude min(1, max(0, (t - t0) / ramp_time))", ""),
+    "offset": (number, "offset of the signal", ""),
+    "amplitude": (number, "amplitude of the signal", ""),
+    "omega": (number, "angular frequency of the signal", "rad/s"),
+    "phase": (number, "phase of the signal", "rad"),
+    "time_origin": (lambda doc, unit: choice(TIME_ORIGINS, doc), "t0 of the signal: 0 (absolute) or the fault's "
+                    "onset", ""),
+    "ramp_time": (positive, "form ramp: the time the signal takes from offset to offset + amplitude", "s"),
 }
 #: A second fault slot's defaults (``fault2.*``, not in the paper's file): off, Eq. 2 with nothing in it.
 _FAULT2_DEFAULTS = {"enabled": False, "joint": "", "onset": 0.0, "form": "constant", "offset": 0.0, "amplitude": 0.0,
                     "omega": 0.0, "phase": 0.0, "time_origin": "absolute", "ramp_time": 1.0}
 #: The actuator fault (Eq. 2, 55) and the uncertainty (Eq. 46): checked by building them.
 FAULT: dict[str, Param] = {
-    "fault.enabled": Param(FROM_FILE, described("true or false", "the actuator fault of Eq. 2 on or off")),
+    "fault.enabled": Param(FROM_FILE, boolean("the actuator fault of Eq. 2 on or off")),
     "fault.joint": Param(FROM_FILE, described("a joint name of the URDF (joint2) or its 1-based number",
                                               "the faulty joint")),
-    "fault.onset": Param(FROM_FILE, described("a finite number", "time t_f from which the fault acts (Eq. 55)", "s")),
+    "fault.onset": Param(FROM_FILE, number("time t_f from which the fault acts (Eq. 55)", "s")),
     "fault.kind": Param("actuator", choice(FAULT_KINDS, "actuator: the loss of effectiveness and bias of Eq. 2 "
                                                         "(fault.rho, fault.bias); locked (not in the paper): a brake "
                                                         "holds the joint at its position from the first control "
                                                         "period at or after the onset, the others move on")),
-    **{f"fault.{part}.{key}": Param(FROM_FILE if key != "ramp_time" else 1.0,
-                                    described(allowed, f"{what}: {doc}", unit))
+    **{f"fault.{part}.{key}": Param(FROM_FILE if key != "ramp_time" else 1.0, rule(f"{what}: {doc}", unit))
        for part, what in (("rho", "loss of effectiveness rho(t) of Eq. 2, < 1"), ("bias", "bias f(t) of Eq. 2 [Nm]"))
-       for key, (allowed, doc, unit) in _SIGNAL.items()},
-    "fault2.enabled": Param(False, described("true or false", "a second actuator fault (or lock) on another joint, "
-                                                          "at the same time as fault.* (not in the paper)")),
+       for key, (rule, doc, unit) in _SIGNAL.items()},
+    "fault2.enabled": Param(False, boolean("a second actuator fault (or lock) on another joint, at the same time as "
+                                           "fault.* (not in the paper)")),
     "fault2.joint": Param("", described("a joint name of the URDF, not fault.joint's (empty: none, while "
                                         "fault2.enabled is false)", "the second faulty joint")),
-    "fault2.onset": Param(0.0, described("a finite number", "time from which the second fault acts", "s")),
+    "fault2.onset": Param(0.0, number("time from which the second fault acts", "s")),
     "fault2.kind": Param("actuator", choice(FAULT_KINDS, "as fault.kind, for the second fault")),
     "fault2.onset_mode": Param("absolute", choice(("absolute", "relative"), "as fault.onset_mode, for the second "
                                                                           "fault")),
-    **{f"fault2.{part}.{key}": Param(_FAULT2_DEFAULTS[key], described(allowed, f"{what}: {doc}", unit))
+    **{f"fault2.{part}.{key}": Param(_FAULT2_DEFAULTS[key], rule(f"{what}: {doc}", unit))
        for part, what in (("rho", "second fault's rho(t), < 1"), ("bias", "second fault's bias f(t) [Nm]"))
-       for key, (allowed, doc, unit) in _SIGNAL.items()},
-    "uncertainty.enabled": Param(FROM_FILE, described("true or false", "the uncertainty Xi of Eq. 46 on or off")),
-    "uncertainty.coulomb": Param(FROM_FILE, described("a list of finite numbers, one per joint",
-                                                      "Coulomb friction of Eq. 46: Xi_i += coulomb_i sgn(q_i)", "Nm")),
-    "uncertainty.viscous": Param(FROM_FILE, described("a list of finite numbers, one per joint",
-                                                      "viscous friction of Eq. 46: Xi_i += viscous_i q_dot_i",
-                                                      "Nm s/rad")),
+       for key, (rule, doc, unit) in _SIGNAL.items()},
+    "uncertainty.enabled": Param(FROM_FILE, boolean("the uncertainty Xi of Eq. 46 on or off")),
+    "uncertainty.coulomb": Param(FROM_FILE, finite_vector("Coulomb friction of Eq. 46: Xi_i += coulomb_i sgn(q_i)",
+                                                          "Nm")),
+    "uncertainty.viscous": Param(FROM_FILE, finite_vector("viscous friction of Eq. 46: Xi_i += viscous_i q_dot_i",
+                                                          "Nm s/rad")),
 }
 
 # ----- /plant ---------------------------------------------------------------------------------------
@@ -244,11 +246,9 @@ CONTROLLER: dict[str, Param] = {
 TRAJECTORY: dict[str, Param] = {
     "control_period": Param(FROM_FILE, at_least(0.0, "spacing of the reference samples", "s", strict=True),
                             read_only=True),
-    "trajectory.amplitude": Param(FROM_FILE, described("a list of finite numbers, one per joint",
-                                                       "A of Eq. 45 per joint", "rad"), read_only=True),
-    "trajectory.omega": Param(FROM_FILE, described("a finite number", "omega of Eq. 45", "rad/s"), read_only=True),
-    "trajectory.offset": Param(FROM_FILE, described("a list of finite numbers, one per joint",
-                                                    "c of Eq. 45 per joint", "rad"), read_only=True),
+    "trajectory.amplitude": Param(FROM_FILE, finite_vector("A of Eq. 45 per joint", "rad"), read_only=True),
+    "trajectory.omega": Param(FROM_FILE, number("omega of Eq. 45", "rad/s"), read_only=True),
+    "trajectory.offset": Param(FROM_FILE, finite_vector("c of Eq. 45 per joint", "rad"), read_only=True),
     "horizon": Param(0.2, at_least(0.0, "seconds of reference in each /reference message", "s", strict=True),
                      read_only=True),
     "robot_description_file": URDF,
@@ -277,7 +277,9 @@ RECORDER: dict[str, Param] = {
     "batch_period": Param(0.05, seconds_in(0.0, 10.0, "wall s between drains of the queues"), read_only=True),
     "flush_period": Param(0.5, seconds_in(0.0, 10.0, "wall s between writes of the chunk in progress to disk (what "
                                                      "a kill may lose)"), read_only=True),
-    "queue_depth": Param(5000, integer_at_least(1, "messages each topic's reliable queue holds between drains"),
+    "queue_depth": Param(1000, integer_at_least(1, "messages each topic's reliable queue holds between drains (1 s "
+                                                   "at 1 kHz; lockstep needs recorder_lead; a deeper queue lets the "
+                                                   "graph's DDS histories grow: docs/performance-notes.md, Memory)"),
                          read_only=True),
 }
 

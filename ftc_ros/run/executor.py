@@ -55,6 +55,8 @@ def execute(fn: Callable[..., Any], items: Iterable[tuple], jobs: int = 0, clien
 def _ignore_sigint() -> None:
     """A worker leaves Ctrl-C to the parent, which stops the pool (:func:`_stop_pool`)."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+    for sig in (signal.SIGTERM, signal.SIGHUP):   # the parent's Ctrl-C-like handlers are not a worker's:
+        signal.signal(sig, signal.SIG_DFL)       # the parent terminates it, quietly
 
 
 def _stop_pool(pool: ProcessPoolExecutor) -> None:
