@@ -113,8 +113,9 @@ def test_a_second_publisher_of_commands_stops_the_arm_and_never_steers_it(graph)
     is matched no command is applied (time stands still, the arm is held); once it leaves the loop resumes."""
     states, status, ctrl, _ = start_loop(graph, "nn_stsmc")
     evil = graph.publisher("/joint_commands", JointState)
-    graph.wait_for(lambda: run_values(status).get("plant: run/command_publishers") == "2", 30, "two publishers")
-    assert "no command applied until one remains" in status[-1].status[1].message
+    graph.wait_for(lambda: any("no command applied until one remains" in a.status[1].message
+                               and "(/controller, /test_observer)" in a.status[1].message for a in list(status)),
+                   30, "/fault_status saying who is there")
     frozen = from_stamp(states[-1].header.stamp)
     frame = f"/controller#{ctrl.pid}"
     for _ in range(200):
@@ -129,8 +130,6 @@ def test_a_second_publisher_of_commands_stops_the_arm_and_never_steers_it(graph)
     graph.wait_for(lambda: from_stamp(states[-1].header.stamp) > frozen + 1_000_000_000, 60, "the loop resumed")
     q = np.array([m.position for m in list(states)])
     assert np.all(np.abs(q) < 2.0), np.abs(q).max()   # the reference stays within 1 rad
-    plant_log = next(Path(p.log_path).read_text() for k, p in graph.procs.items() if k.startswith("plant"))
-    assert "2 publishers of commands (/controller, /test_observer)" in plant_log   # said who is there
 
 
 def test_an_absurd_command_holds_the_arm_in_a_sane_range(graph):

@@ -21,7 +21,7 @@ from ..wire.cdr import CdrError, parse_joint_state, parse_joint_trajectory
 from ..wire.messages import ReferenceBook, order_by_name
 from ..wire.timebase import ns_to_seconds
 from ..wire.topics import DERIVED_TOPICS, SIGNAL_TOPICS
-from .completeness import Tally, disagreement, holes, run_completeness, run_status_values
+from .completeness import STAMPED, Tally, disagreement, holes, run_completeness, run_status_values
 
 TOPIC_TO_SIGNAL = {f"/controller/{v}": k for k, v in SIGNAL_TOPICS.items()}
 MCAP_MAGIC = b"\x89MCAP0\r\n"
@@ -109,6 +109,20 @@ def iter_messages(bag: str | Path, topics: list[str] | None = None):
     for path in bag_files(bag):
         with open(path, "rb") as f:
             yield from make_reader(f).iter_messages(topics=topics, log_time_order=True)
+
+
+def topic_counts(bag: str | Path) -> dict[str, int]:
+    """Messages per topic, from each file's summary (the statistics the MCAP writer counted as it wrote)."""
+    out: dict[str, int] = defaultdict(int)
+    for path in bag_files(bag):
+        with open(path, "rb") as f:
+            summary = make_reader(f).get_summary()
+        if summary is None or summary.statistics is None:
+            continue
+        for cid, count in summary.statistics.channel_message_counts.items():
+            if cid in summary.channels:
+                out[summary.channels[cid].topic] += count
+    return dict(out)
 
 
 def read_metadata(bag: str | Path) -> dict[str, dict[str, str]]:
@@ -218,12 +232,17 @@ def read_run(bag: str | Path) -> BagRun:
     truth: dict[int, tuple] = {}   # /plant/true_joint_states (recorded when sensor.* is on)
     declared: dict[str, dict] = {}   # node -> values declared at its start (its initial parameters)
     plant_pending: list = []   # /plant parameter events waiting for the state they act on
-    tally, last_status = Tally(), None   # completeness counted again from the messages themselves
+    # completeness counted again from the file: the stamps of the topics whose count is known, from
+    # their messages; every other topic's count from the files' summaries (the derived /tf is not read)
+    tally, last_status = Tally(), None
     wanted = {"/joint_states", "/plant/true_joint_states", "/reference", "/parameter_events", *TOPIC_TO_SIGNAL}
+    read = wanted | set(STAMPED) | {"/fault_status"}
+    for topic, count in topic_counts(path).items():
+        if topic not in read and topic not in DERIVED_TOPICS:
+            tally.messages[topic] = count
     # one pass over every split of the bag, in order
-    for schema, channel, message in iter_messages(path):
-        if channel.topic not in DERIVED_TOPICS:   # the recorder's own /tf: not part of its count
-            tally.add(channel.topic, message.data)
+    for schema, channel, message in iter_messages(path, sorted(read)):
+        tally.add(channel.topic, message.data)
         if channel.topic == "/fault_status":
             last_status = (schema, message.data)
         if channel.topic not in wanted:
