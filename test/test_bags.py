@@ -1,6 +1,7 @@
 """Record, replay and report: MCAP bags written as rosbag2 writes them."""
 
 import json
+import re
 import signal
 import subprocess
 import sys
@@ -307,7 +308,8 @@ def test_report_counts_again_and_refuses_a_bag_whose_record_lies(recorded, tmp_p
     _rewrite_bag(out / "aftc_stsmc" / "bag", tmp_path / "changed", every_50th_state_dropped)
     res = _report(tmp_path / "changed")
     assert res.returncode == 2 and "Traceback" not in res.stderr, res.stderr
-    assert "/joint_states: the record says 1501 messages, the bag holds 1471" in res.stderr
+    said = re.search(r"/joint_states: the record says (\d+) messages, the bag holds (\d+)", res.stderr)
+    assert said and int(said.group(1)) - int(said.group(2)) == len(seen) // 50 == 30, res.stderr   # re-sends count
     assert "changed after it was recorded" in res.stderr
 
 
