@@ -178,6 +178,11 @@ class PlantRun:
         """Count a command that could not be decoded or checked (the caller says why)."""
         self.counts["refused"] += 1
 
+    @property
+    def contest_reason(self) -> str:
+        """The brake's reason while more than one publisher of commands is matched."""
+        return f"{len(self.contested_by)} publishers of commands, none followed"
+
     def contest(self, publishers: list[str]) -> None:
         """The publishers of the command topic now (from the graph). More than one: no command is
         applied until one remains and ``source_timeout`` (lockstep) / ``command_timeout`` (realtime)
@@ -187,8 +192,9 @@ class PlantRun:
             if not self.contested_by:
                 self.on_event("error", f"{len(publishers)} publishers of commands ({', '.join(publishers)}): no "
                                        "command is applied until one remains (the arm is held)")
+                self.contested_by = list(publishers)
                 if self.phase is not Phase.WAITING:   # before the first command nothing moves anyway
-                    self.hold(f"{len(publishers)} publishers of commands, none followed")
+                    self.hold(self.contest_reason)
             self.contested_by = list(publishers)
             self.last_command_wall = -float("inf")   # realtime: the brake from the next period on
         elif self.contested_by:
@@ -332,7 +338,7 @@ class PlantRun:
             due = 1
         for _ in range(due):
             if self.contested_by:
-                self.hold(f"{len(self.contested_by)} publishers of commands, none followed")
+                self.hold(self.contest_reason)
                 self.plant.hold()
             elif now - self.last_command_wall > self.command_timeout:
                 self.hold(f"no command for over {self.command_timeout * 1e3:.0f} ms")
