@@ -13,7 +13,7 @@ its dataclass). This module imports nothing of the package: every layer may use 
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Iterable
+from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -21,9 +21,14 @@ from typing import Any
 class ParamError(ValueError):
     """A parameter value that is not allowed: names the parameter, the value and what is allowed."""
 
-    def __init__(self, name: str, value: Any, allowed: str):
+    def __init__(self, name: str, value: Any, allowed: str, message: str | None = None):
         self.name, self.value, self.allowed = name, value, allowed
-        super().__init__(f"parameter {name} = {value!r} is not allowed: {name} must be {allowed}")
+        super().__init__(message or f"parameter {name} = {value!r} is not allowed: {name} must be {allowed}")
+
+
+def unknown_param(name: str, message: str) -> ParamError:
+    """The refusal of a name no node (or not this node) declares; ``message`` names the closest ones."""
+    return ParamError(name, None, "a declared parameter", message)
 
 
 class EventError(ValueError):
@@ -38,6 +43,7 @@ class Rule:
     check: Callable[[Any], bool]
     doc: str = ""
     unit: str = ""
+    types: str = ""   # the record's type where the default's does not say it all (a joint: str | int)
 
 
 @dataclass(frozen=True)
@@ -49,6 +55,17 @@ class Param:
     default: Any
     rule: Rule
     read_only: bool = False
+
+
+@dataclass(frozen=True)
+class Cross:
+    """A rule over several parameters of one node, or over one and the robot: the ``names`` it reads,
+    what it ``requires`` (in words: ``param describe`` and the parameter tables list it under each
+    name) and its ``test(values, joint_names)``, which raises a :class:`ParamError` naming the value."""
+
+    names: tuple[str, ...]
+    requires: str
+    test: Callable[[Mapping[str, Any], Sequence[str]], Any]
 
 
 #: The default of a parameter whose value the packaged config/paper.yaml holds (the paper's scenario).
@@ -95,12 +112,6 @@ def integer_in(lo: int, hi: int, doc: str = "") -> Rule:
     """An integer in lo..hi (a bool is not one)."""
     return Rule(f"an integer in {lo}..{hi}", lambda x: isinstance(x, int) and not isinstance(x, bool)
                 and lo <= x <= hi, doc)
-
-
-def described(allowed: str, doc: str, unit: str = "") -> Rule:
-    """A parameter checked by building the core object it describes (a fault, the uncertainty, the
-    trajectory: :mod:`ftc_ros.run.scenario`), which refuses it with a :class:`ParamError`."""
-    return Rule(allowed, lambda _x: True, doc, unit)
 
 
 def integer_at_least(lo: int, doc: str = "") -> Rule:

@@ -183,7 +183,7 @@ def test_a_law_that_does_not_declare_batchable_runs_alone():
     assert batch_key(scenario) is not None
     LAWS["mine"] = Mine
     try:
-        scenario.law_name = "mine"
+        scenario = Scenario.from_params({**scenario.params, "control_law": "mine"}, scenario.model)
         assert batch_key(scenario) is None and "batchable" in batch_problem([scenario, scenario])
     finally:
         del LAWS["mine"]

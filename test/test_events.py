@@ -12,9 +12,9 @@ import numpy as np
 import pytest
 
 from ftc_ros.bag.reader import read_run
+from ftc_ros.params.events import ParamEvent, Schedule, parse_event, parse_events
 from ftc_ros.params.schema import check_events
 from ftc_ros.rules import EventError
-from ftc_ros.run.events import ParamEvent, Schedule, parse_event, parse_events
 from ftc_ros.run.scenario import Scenario
 from ftc_ros.run.simulator import simulate
 

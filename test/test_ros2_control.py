@@ -44,16 +44,16 @@ def test_joint_states_are_taken_by_name_extra_joints_ignored():
 
 
 def test_ros2_control_commands_follow_the_joints_parameter():
-    iface = CommandInterface.from_params({"command_interface": "ros2_control", "joints": ORDER}, NAMES)
+    iface = CommandInterface.of("ros2_control", "", ORDER, NAMES)
     assert iface.topic == "/effort_controller/commands" and iface.joints == tuple(ORDER)
     tau = np.array([10.0, 20.0, 30.0])   # model order
     assert iface.array(tau) == [30.0, 10.0, 20.0]
     assert command_from_array(iface.array(tau), iface.joints, NAMES).tau.tolist() == tau.tolist()
-    assert CommandInterface.from_params({"joints": [""]}, NAMES).joints == tuple(NAMES)   # default: the model's
-    assert CommandInterface.from_params({}, NAMES).topic == "/joint_commands"
+    assert CommandInterface.of("joint_state", "", [""], NAMES).joints == tuple(NAMES)   # default: the model's
+    assert CommandInterface.of("joint_state", "", [""], NAMES).topic == "/joint_commands"
     for bad in (["joint1", "joint2"], ["joint1", "joint1", "joint3"], ["joint1", "joint2", "finger"]):
         with pytest.raises(ValueError, match="joints must be the robot's controlled joints"):
-            CommandInterface.from_params({"command_interface": "ros2_control", "joints": bad}, NAMES)
+            CommandInterface.of("ros2_control", "", bad, NAMES)
     for data in ([1.0, 2.0], [1.0, float("nan"), 2.0]):
         with pytest.raises(CommandError):
             command_from_array(data, ORDER, NAMES)

@@ -9,6 +9,7 @@ from __future__ import annotations
 import dataclasses
 import math
 from abc import ABC, abstractmethod
+from collections.abc import Callable, Mapping
 from typing import Any, ClassVar
 
 import numpy as np
@@ -106,19 +107,42 @@ class RemarkGains:
                                                                 "doc": "Remark 2: clip (Eq. 54) or boundary_layer"})
 
 
+#: A gain's rule (its field's ``metadata["rule"]``): the test of its values and the words of a refusal.
+GAIN_RULES: dict[str, tuple[Callable[[np.ndarray], np.ndarray], str]] = {
+    "positive": (lambda v: v > 0, "> 0"),
+    "nonnegative": (lambda v: v >= 0, ">= 0"),
+    "unit_open": (lambda v: (v > 0) & (v < 1), "in (0, 1)"),
+    "unit_halfopen": (lambda v: (v >= 0) & (v < 1), "in [0, 1)"),
+    "order": (lambda v: (v >= 1) & (v <= 12) & (v == np.round(v)), "an integer in 1..12"),
+}
+
+
 def _check_rule(name: str, values: np.ndarray, rule: str) -> None:
     if not np.all(np.isfinite(values)):
         raise GainError(f"{name} must be finite, got {values.tolist()}")
-    checks = {
-        "positive": (lambda v: v > 0, "> 0"),
-        "nonnegative": (lambda v: v >= 0, ">= 0"),
-        "unit_open": (lambda v: (v > 0) & (v < 1), "in (0, 1)"),
-        "unit_halfopen": (lambda v: (v >= 0) & (v < 1), "in [0, 1)"),
-        "order": (lambda v: (v >= 1) & (v <= 12) & (v == np.round(v)), "an integer in 1..12"),
-    }
-    ok, text = checks[rule]
+    ok, text = GAIN_RULES[rule]
     if not np.all(ok(values)):
         raise GainError(f"{name} must be {text}, got {values.tolist()}")
+
+
+def gain_allowed(meta: Mapping[str, Any]) -> str:
+    """What a gain with field metadata ``meta`` may hold, in words (its declaration's ``allowed``)."""
+    if meta["rule"] == "choice":
+        return "one of " + ", ".join(meta["choices"])
+    shape = "per joint (a list, or one value for every joint)" if meta["vector"] else "a scalar"
+    return f"{shape}, {GAIN_RULES[meta['rule']][1]}"
+
+
+def gain_ok(meta: Mapping[str, Any], raw: Any) -> bool:
+    """Whether ``raw`` is a value the gain with metadata ``meta`` allows (the joints' count aside:
+    :func:`build_gains` checks a vector's length against the arm); the same tests as :func:`build_gains`."""
+    if meta["rule"] == "choice":
+        return raw in meta["choices"]
+    items = raw if isinstance(raw, (list, tuple)) and meta["vector"] else [raw]
+    if not items or any(isinstance(v, bool) or not isinstance(v, (int, float)) for v in items):
+        return False
+    values = np.asarray(items, dtype=float)
+    return bool(np.all(np.isfinite(values)) and np.all(GAIN_RULES[meta["rule"]][0](values)))
 
 
 def build_gains(cls: type, prefix: str, flat: dict[str, Any], n: int):

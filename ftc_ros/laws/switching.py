@@ -62,7 +62,7 @@ class LawSwitcher:
         on the running law, as the controller node and ``simulate`` both do it: a new ``control_law``
         is switched to (blended); a gain of the active law rebuilds it keeping its state; ``build(name,
         flat)`` makes a law. Returns ``"switch"``, ``"gains"`` or None (nothing to do for the law)."""
-        self.blend_time = float(flat.get("switch_blend_time", self.blend_time))
+        self.blend_time = float(flat["switch_blend_time"])
         target, active = flat["control_law"], self.active.name
         if target == active and not any(n.startswith(active + ".") for n in names):
             return None

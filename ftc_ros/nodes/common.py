@@ -23,8 +23,8 @@ from rclpy.parameter import Parameter
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 from rclpy.signals import SignalHandlerOptions
 
+from ..params.events import Schedule, parse_events
 from ..params.schema import ROS_BUILTIN, check_type, known_parameters, unknown_message
-from ..run.events import Schedule, parse_events
 from ..run.signals import die_with_parent, stop_on_signals
 from ..wire.timebase import ns_to_seconds, ns_to_stamp, stamp_ns
 
@@ -264,7 +264,7 @@ def get_message(type_name: str):
 
 
 class EventPlayer:
-    """A node's share of the scheduled changes (its ``events`` parameter, :mod:`ftc_ros.run.events`),
+    """A node's share of the scheduled changes (its ``events`` parameter, :mod:`ftc_ros.params.events`),
     applied through the node's own parameter services when sim time reaches them: checked by its
     rules, recorded on /parameter_events, exactly as ``ros2 param set`` would."""
 

@@ -26,13 +26,20 @@ from trajectory_msgs.msg import JointTrajectory
 from ..arm.model import RobotModel
 from ..arm.resources import robot_urdf
 from ..laws import gains_for, law_class
-from ..params.schema import CONTROLLER_READ_ONLY, CONTROLLER_RULES, check_controller, controller_defaults, node_params
+from ..params.schema import (
+    CONTROLLER_READ_ONLY,
+    CONTROLLER_RULES,
+    check_controller,
+    command_interface,
+    controller_defaults,
+    node_params,
+)
 from ..rules import check
 from ..run.controller_run import ControllerRun
 from ..run.scenario import events_from_params
 from ..run.timeline import Timeline
 from ..wire.cdr import CdrError, JointStateEncoder, JointStateView, parse_joint_state, parse_joint_trajectory
-from ..wire.messages import CommandInterface, missing_joints, order_by_name
+from ..wire.messages import missing_joints, order_by_name
 from ..wire.topics import SIGNAL_TOPICS
 from .common import (
     LATEST_QOS,
@@ -75,7 +82,7 @@ class ControllerNode(Node):
         self.run = ControllerRun(self.names, flat, self.build_law)   # the law, its switch, guard, detection
         self.pending: JointStateView | None = None
         self.last_warn = 0.0
-        self.iface = CommandInterface.from_params(flat, self.names)
+        self.iface = command_interface(flat, self.names)
         self.states_refused, self.state_problem = 0, ""
         kind = JointState if self.iface.kind == "joint_state" else Float64MultiArray
         self.pub_cmd = self.create_publisher(kind, self.iface.topic, STATE_QOS)

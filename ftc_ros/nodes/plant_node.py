@@ -25,7 +25,7 @@ from rosgraph_msgs.msg import Clock as ClockMsg
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray, Header
 
-from ..params.schema import PLANT_READ_ONLY, PLANT_RULES, check_plant, node_params, plant_defaults
+from ..params.schema import PLANT_READ_ONLY, PLANT_RULES, check_plant, command_interface, node_params, plant_defaults
 from ..rules import check
 from ..run.machine import measure_ceiling
 from ..run.plant_run import LockstepGate, Phase, PlantRun
@@ -33,7 +33,7 @@ from ..run.scenario import Scenario, plant_change
 from ..run.timeline import Timeline
 from ..wire import jsonio
 from ..wire.cdr import CdrError, JointStateEncoder, parse_joint_state
-from ..wire.messages import CommandError, CommandInterface, command_from, command_from_array
+from ..wire.messages import CommandError, command_from, command_from_array
 from ..wire.timebase import seconds_to_ns
 from ..wire.topics import RECORDER_PROGRESS
 from .common import (
@@ -118,7 +118,7 @@ class PlantNode(Node):
         self.pub_true = self.create_publisher(JointState, "/plant/true_joint_states", STATE_QOS)
         self.sensor, self.measured = self.scenario.sensor, NOT_MEASURED
         self.pub_status = self.create_publisher(DiagnosticArray, "/fault_status", STATE_QOS)
-        self.iface = CommandInterface.from_params(flat, self.names)
+        self.iface = command_interface(flat, self.names)
         matched = SubscriptionEventCallbacks(matched=lambda _info: self.note_publishers())   # one owner, at once
         if self.iface.kind == "ros2_control":   # as a JointGroupEffortController takes them: no stamp
             self.create_subscription(Float64MultiArray, self.iface.topic, self.on_command_array, COMMAND_QOS,

@@ -6,6 +6,8 @@ the values are flattened to the names the nodes declare (``fault.rho.amplitude``
 
 from __future__ import annotations
 
+import copy
+from functools import lru_cache
 from pathlib import Path
 from typing import Any
 
@@ -59,3 +61,18 @@ def load_params_file(path: str | Path | None = None, node: str | None = None) ->
     for name in ([node] if node else RUN_NODES):
         flat.update(sections.get("/" + name.strip("/"), {}))
     return flat
+
+
+@lru_cache(maxsize=1)
+def _packaged() -> dict[str, Any]:
+    return load_params_file()
+
+
+def packaged_params() -> dict[str, Any]:
+    """The packaged config/paper.yaml, flat (the defaults marked FROM_FILE): read once per process, a copy."""
+    return copy.deepcopy(_packaged())
+
+
+def packaged_value(name: str) -> Any:
+    """One value of the packaged config/paper.yaml (a copy)."""
+    return copy.deepcopy(_packaged()[name])

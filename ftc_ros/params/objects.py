@@ -11,7 +11,7 @@ from typing import Any
 
 import numpy as np
 
-from ..arm.faults import FAULT_KINDS, ActuatorFault, FaultError, FaultSet, JointLock, Signal, joint_index
+from ..arm.faults import ActuatorFault, FaultError, FaultSet, JointLock, Signal, joint_index
 from ..arm.model import RobotModel
 from ..arm.trajectory import CosineTrajectory
 from ..arm.uncertainty import Uncertainty
@@ -59,13 +59,8 @@ def fault_from_params(flat: dict[str, Any], joint_names: list[str], now: float =
 
 def _slot(flat: dict[str, Any], slot: str, joint_names: list[str], now: float):
     """One slot's (actuator fault, lock): each None unless the slot is enabled as that kind."""
-    mode = flat.get(f"{slot}.onset_mode", "absolute")
-    if mode not in ("absolute", "relative"):
-        raise ParamError(f"{slot}.onset_mode", mode, "one of absolute, relative")
-    raw_onset = flat.get(f"{slot}.onset", 0.0)
-    if isinstance(raw_onset, bool) or not isinstance(raw_onset, (int, float)):
-        raise ParamError(f"{slot}.onset", raw_onset, "a number")
-    onset = float(raw_onset) + (now if mode == "relative" else 0.0)
+    mode = flat.get(f"{slot}.onset_mode", "absolute")   # its values: the slot's rules (params.schema)
+    onset = float(flat.get(f"{slot}.onset", 0.0)) + (now if mode == "relative" else 0.0)
     enabled = bool(flat.get(f"{slot}.enabled", False))
     raw_joint = flat.get(f"{slot}.joint", joint_names[0] if slot == "fault" else "")
     if raw_joint == "":   # fault2's default: no joint named, allowed only while the slot is off
@@ -74,8 +69,6 @@ def _slot(flat: dict[str, Any], slot: str, joint_names: list[str], now: float):
         raw_joint = joint_names[0]
     joint = joint_index(raw_joint, joint_names)
     kind = flat.get(f"{slot}.kind", "actuator")
-    if kind not in FAULT_KINDS:
-        raise ParamError(f"{slot}.kind", kind, "one of " + ", ".join(FAULT_KINDS))
     rho, bias = signal_from_params(flat, f"{slot}.rho"), signal_from_params(flat, f"{slot}.bias")
     try:
         fault = ActuatorFault(joint=joint, onset=onset, rho=rho, bias=bias)

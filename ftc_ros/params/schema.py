@@ -31,9 +31,11 @@ from ..arm.resources import EXAMPLE_ROBOTS
 from ..arm.sensors import PARAMS as SENSOR_PARAMS
 from ..arm.sensors import sensor_from_params
 from ..laws import LAWS, GainError, gains_for, law_class
+from ..laws.base import gain_allowed, gain_ok
 from ..laws.detection import PARAMS as DETECTION_PARAMS
 from ..rules import (
     FROM_FILE,
+    Cross,
     EventError,
     Param,
     ParamError,
@@ -43,7 +45,6 @@ from ..rules import (
     check,
     choice,
     cpu_list,
-    described,
     finite_vector,
     integer_at_least,
     integer_in,
@@ -53,10 +54,12 @@ from ..rules import (
     seconds_in,
     strings,
     text,
+    unknown_param,
 )
 from ..wire.messages import INTERFACES, CommandInterface
 from ..wire.topics import RUN_TOPICS
-from .files import load_params_file, params_file_sections
+from .events import parse_event
+from .files import packaged_params, params_file_sections
 from .link import PARAMS as LINK_PARAMS
 from .objects import fault_from_params, trajectory_from_params, uncertainty_from_params
 
@@ -66,6 +69,27 @@ def existing_file_or_empty(doc: str = "") -> Rule:
     return Rule(f"the path of an existing URDF, a robot name ({', '.join(EXAMPLE_ROBOTS)}: example-robot-data), "
                 "or empty: the packaged arm",
                 lambda x: isinstance(x, str) and (x == "" or x in EXAMPLE_ROBOTS or Path(x).is_file()), doc)
+
+
+def event_list(doc: str = "") -> Rule:
+    """A list of ``T:NODE:NAME=VALUE`` strings, each well formed (:func:`~ftc_ros.params.events.parse_event`;
+    whether NAME may change and VALUE is allowed: :func:`check_events`); an empty string is none."""
+    def ok(x: Any) -> bool:
+        if not isinstance(x, (list, tuple)) or not all(isinstance(e, str) for e in x):
+            return False
+        try:
+            [parse_event(e) for e in x if e]
+        except EventError:
+            return False
+        return True
+    return Rule("a list of T:NODE:NAME=VALUE strings (e.g. 12.0:/controller:control_law=aftc_stsmc)", ok, doc)
+
+
+def joint_ref(doc: str = "", empty: bool = False) -> Rule:
+    """A joint by URDF name or 1-based number (which joints the robot has: the faults' cross rule)."""
+    words = "a joint name of the URDF (joint2) or its 1-based number" + (" (empty: none)" if empty else "")
+    return Rule(words, lambda x: (isinstance(x, str) and (empty or x != ""))
+                or (isinstance(x, int) and not isinstance(x, bool) and x >= 1), doc, types="str | int")
 
 
 def topic_list(doc: str = "") -> Rule:
@@ -90,8 +114,7 @@ AFFINITY = Param([-1], cpu_list("CPUs every thread of the process may run on (as
                                 "cpu_affinity), set at start; [-1]: the operating system's choice (ftc-ros "
                                 "experiment --pin: the lockstep ping-pong on one CPU, the recorder on another)"),
                  read_only=True)
-EVENTS = Param([""], described("a list of T:NODE:NAME=VALUE strings",
-                               "changes scheduled at sim times (--event): the node applies its own at the first "
+EVENTS = Param([""], event_list("changes scheduled at sim times (--event): the node applies its own at the first "
                                "control period whose time is >= T"), read_only=True)
 
 #: How commands travel, on /controller and /plant alike (:class:`~ftc_ros.wire.messages.CommandInterface`).
@@ -127,8 +150,7 @@ _FAULT2_DEFAULTS = {"enabled": False, "joint": "", "onset": 0.0, "form": "consta
 #: The actuator fault (Eq. 2, 55) and the uncertainty (Eq. 46): checked by building them.
 FAULT: dict[str, Param] = {
     "fault.enabled": Param(FROM_FILE, boolean("the actuator fault of Eq. 2 on or off")),
-    "fault.joint": Param(FROM_FILE, described("a joint name of the URDF (joint2) or its 1-based number",
-                                              "the faulty joint")),
+    "fault.joint": Param(FROM_FILE, joint_ref("the faulty joint")),
     "fault.onset": Param(FROM_FILE, number("time t_f from which the fault acts (Eq. 55)", "s")),
     "fault.kind": Param("actuator", choice(FAULT_KINDS, "actuator: the loss of effectiveness and bias of Eq. 2 "
                                                         "(fault.rho, fault.bias); locked (not in the paper): a brake "
@@ -139,8 +161,7 @@ FAULT: dict[str, Param] = {
        for key, (rule, doc, unit) in _SIGNAL.items()},
     "fault2.enabled": Param(False, boolean("a second actuator fault (or lock) on another joint, at the same time as "
                                            "fault.* (not in the paper)")),
-    "fault2.joint": Param("", described("a joint name of the URDF, not fault.joint's (empty: none, while "
-                                        "fault2.enabled is false)", "the second faulty joint")),
+    "fault2.joint": Param("", joint_ref("the second faulty joint", empty=True)),
     "fault2.onset": Param(0.0, number("time from which the second fault acts", "s")),
     "fault2.kind": Param("actuator", choice(FAULT_KINDS, "as fault.kind, for the second fault")),
     "fault2.onset_mode": Param("absolute", choice(("absolute", "relative"), "as fault.onset_mode, for the second "
@@ -331,7 +352,7 @@ def law_defaults(name: str) -> dict[str, Any]:
 def controller_table() -> dict[str, Param]:
     """/controller's table: ``control_law``, every registered law's gains (the packaged values, in
     the file's order, then the law's own defaults), then :data:`CONTROLLER`."""
-    packaged = load_params_file()
+    packaged = packaged_params()
     law = Param(FROM_FILE, Rule("one of " + ", ".join(LAWS), lambda x: x in LAWS,
                                 "the active control law (changeable at run time)"))
     gains: dict[str, Param] = {}
@@ -339,8 +360,7 @@ def controller_table() -> dict[str, Param]:
         own = law_defaults(name)
         keys = [k for k in packaged if k in own] + [k for k in own if k not in packaged]
         for key in keys:
-            rule = _gain_rule(key) or described("", "")
-            gains[key] = Param(packaged[key] if key in packaged else own[key], rule)
+            gains[key] = Param(packaged[key] if key in packaged else own[key], gain_rule(key))
     return {"control_law": law, "control_period": CONTROLLER["control_period"], **gains,
             **{k: v for k, v in CONTROLLER.items() if k != "control_period"}}
 
@@ -351,7 +371,7 @@ def resolve_defaults(table: dict[str, Param]) -> dict[str, Any]:
     out = {}
     for name, p in table.items():
         if p.default == FROM_FILE:
-            packaged = load_params_file() if packaged is None else packaged
+            packaged = packaged_params() if packaged is None else packaged
             out[name] = packaged[name]
         else:
             out[name] = p.default
@@ -385,7 +405,7 @@ class NodeParams:
         table = self.table()
         defaults = resolve_defaults(table) if defaults is None else defaults
         if name not in table:
-            raise ValueError(unknown_message(name, table, f"/{self.node}"))
+            raise unknown_param(name, unknown_message(name, table, f"/{self.node}"))
         p, value = table[name], defaults[name]
         return {"node": f"/{self.node}", "name": name, "type": _type_name(value), "default": value,
                 "read_only": p.read_only, "doc": p.rule.doc, "unit": p.rule.unit, "allowed": p.rule.allowed}
@@ -416,8 +436,8 @@ def node_params(node: str) -> NodeParams:
     ``/foxglove`` (with or without the slash)."""
     name = node.strip("/")
     if name not in NODES:
-        raise ValueError(f"no parameters known for node {node!r}; nodes: /plant, /controller, /trajectory, /link, "
-                         "/recorder, /foxglove")
+        raise ParamError("node", node, "a node of ftc_ros", f"no parameters known for node {node!r}; nodes: "
+                         + ", ".join(f"/{n}" for n in NODES))
     return NODES[name]
 
 
@@ -445,26 +465,96 @@ PLANT_READ_ONLY = NODES["plant"].read_only
 CONTROLLER_READ_ONLY = tuple(name for name, p in CONTROLLER.items() if p.read_only)
 
 
+# ----- the rules over several parameters ------------------------------------------------------------
+def _step_within_period(flat, _joints) -> None:
+    if flat["integration_step"] > flat["control_period"]:
+        raise ParamError("integration_step", flat["integration_step"], "<= control_period")
+
+
+def _engine_installed(flat, _joints) -> None:
+    if flat["engine"] == "mujoco" and not mujoco_available():
+        raise ParamError("engine", "mujoco", "pinocchio here: the mujoco package is not installed (pip install "
+                         "mujoco; ./scripts/setup-venv installs it)")
+
+
+def _mjcf_exists(flat, _joints) -> None:
+    if flat["mjcf_file"] and not Path(flat["mjcf_file"]).is_file():
+        raise ParamError("mjcf_file", flat["mjcf_file"], "the path of an existing MJCF file, or empty")
+
+
+def _interface_fits_mode(flat, _joints) -> None:
+    if flat["command_interface"] == "ros2_control" and flat.get("mode", "realtime") == "lockstep":
+        raise ParamError("command_interface", "ros2_control", "joint_state when mode is lockstep (a ros2_control "
+                         "command carries no stamp to pair with its state: use mode realtime)")
+
+
+def _one_per_joint(name: str) -> Cross:
+    def test(flat, joints) -> None:
+        if len(flat[name]) != len(joints):
+            raise ParamError(name, flat[name], f"{len(joints)} values, one per joint")
+    return Cross((name,), "one value per joint of the robot", test)
+
+
+def command_interface(flat: dict[str, Any], joint_names: Iterable[str]) -> CommandInterface:
+    """How commands travel, from a node's ``command_interface``, ``command_topic`` and ``joints``."""
+    return CommandInterface.of(flat["command_interface"], flat["command_topic"], flat["joints"], list(joint_names))
+
+
+def _joints_of_robot(flat, joints) -> None:
+    command_interface(flat, joints)
+
+
+#: Rules over several /plant parameters (or one and the robot), checked at start-up and on every change.
+PLANT_CROSS = (
+    Cross(("integration_step", "control_period"), "integration_step <= control_period", _step_within_period),
+    Cross(("engine",), "mujoco only where the mujoco package is installed", _engine_installed),
+    Cross(("mjcf_file",), "an existing file, or empty", _mjcf_exists),
+    Cross(("command_interface", "mode"), "ros2_control only in mode realtime", _interface_fits_mode),
+    Cross(("joints", "command_interface"), "the robot's controlled joints, each once", _joints_of_robot),
+    _one_per_joint("initial_positions"),
+    Cross(tuple(n for n in PLANT if n.startswith("sensor.")), "one value per joint or one for all (the encoder "
+          "model of arm/sensors.py)", lambda flat, joints: sensor_from_params(flat, list(joints))),
+    Cross(tuple(n for n in FAULT if n.startswith(("fault.", "fault2."))),
+          "fault.joint and fault2.joint joints of the robot, not the same one while both are enabled; "
+          "fault2.joint named when fault2.enabled; rho(t) < 1 (Eq. 2)",
+          lambda flat, joints: fault_from_params(flat, list(joints))),
+    Cross(("uncertainty.coulomb", "uncertainty.viscous"), "one value per joint or one for all (Eq. 46)",
+          lambda flat, joints: uncertainty_from_params(flat, len(joints))),
+)
+#: Rules over several /controller parameters: the command interface's joints (the gains: :func:`check_controller`).
+CONTROLLER_CROSS = (
+    Cross(("joints", "command_interface"), "the robot's controlled joints, each once", _joints_of_robot),
+)
+
+
+def _horizon_covers(flat, _joints) -> None:
+    if flat["horizon"] < 2 * flat["control_period"]:
+        raise ParamError("horizon", flat["horizon"], f">= 2 control periods ({2 * flat['control_period']:g} s)")
+
+
+TRAJECTORY_CROSS = (
+    Cross(("horizon", "control_period"), "horizon >= 2 control periods", _horizon_covers),
+    Cross(("trajectory.amplitude", "trajectory.offset"), "one value per joint or one for all (Eq. 45)",
+          lambda flat, joints: trajectory_from_params(flat, len(joints))),
+)
+CROSS: dict[str, tuple[Cross, ...]] = {"plant": PLANT_CROSS, "controller": CONTROLLER_CROSS,
+                                       "trajectory": TRAJECTORY_CROSS}
+
+
+def check_cross(node: str, flat: dict[str, Any], joint_names: Iterable[str]) -> None:
+    """Every rule over several of ``node``'s parameters (``flat``: all of them) for the robot's joints."""
+    joints = list(joint_names)
+    for rule in CROSS.get(node, ()):
+        rule.test(flat, joints)
+
+
 # ----- the checks -----------------------------------------------------------------------------------
 def check_plant(flat: dict[str, Any], joint_names: list[str], names: Iterable[str] | None = None,
                 now: float = 0.0) -> tuple:
-    """Every /plant value (or those in ``names``); returns the (faults, uncertainty) they describe."""
+    """Every /plant value (or those in ``names``) and every rule over several (:data:`PLANT_CROSS`);
+    returns the (faults, uncertainty) they describe."""
     check(PLANT_RULES, flat, names)
-    sensor_from_params(flat, joint_names)   # refused even while switched off
-    if flat.get("integration_step", 0) > flat.get("control_period", math.inf):
-        raise ParamError("integration_step", flat["integration_step"], "<= control_period")
-    if flat.get("engine") == "mujoco" and not mujoco_available():
-        raise ParamError("engine", "mujoco", "pinocchio here: the mujoco package is not installed (pip install "
-                         "mujoco; ./scripts/setup-venv installs it)")
-    if flat.get("mjcf_file") and not Path(flat["mjcf_file"]).is_file():
-        raise ParamError("mjcf_file", flat["mjcf_file"], "the path of an existing MJCF file, or empty")
-    if flat.get("command_interface") == "ros2_control" and flat.get("mode", "lockstep") == "lockstep":
-        raise ParamError("command_interface", "ros2_control", "joint_state when mode is lockstep (a ros2_control "
-                         "command carries no stamp to pair with its state: use mode realtime)")
-    if "joints" in flat:
-        CommandInterface.from_params(flat, joint_names)
-    if "initial_positions" in flat and len(flat["initial_positions"]) != len(joint_names):
-        raise ParamError("initial_positions", flat["initial_positions"], f"{len(joint_names)} values, one per joint")
+    check_cross("plant", flat, joint_names)
     return fault_from_params(flat, joint_names, now=now), uncertainty_from_params(flat, len(joint_names))
 
 
@@ -473,8 +563,8 @@ def check_controller(flat: dict[str, Any], n: int, names: Iterable[str] | None =
     """Every /controller value: the rules above, the law's name, every law's gains and (given the
     robot's ``joint_names``) the command interface's joints."""
     check(CONTROLLER_RULES, flat, names)
-    if joint_names is not None and "joints" in flat:
-        CommandInterface.from_params(flat, joint_names)
+    if joint_names is not None:
+        check_cross("controller", flat, joint_names)
     law = flat.get("control_law")
     if law not in LAWS:
         raise ParamError("control_law", law, f"a known control law; valid laws: {', '.join(LAWS)}")
@@ -482,15 +572,13 @@ def check_controller(flat: dict[str, Any], n: int, names: Iterable[str] | None =
         try:
             gains_for(name, flat, n)
         except GainError as exc:
-            raise ValueError(f"refused: {exc}") from None
+            raise ParamError(name, None, "gains its rules allow", f"refused: {exc}") from None
 
 
 def check_trajectory(flat: dict[str, Any], n: int) -> None:
     """Every /trajectory value: the rules above and the Eq. 45 shape they describe."""
     check(TRAJECTORY_RULES, flat)
-    if flat["horizon"] < 2 * flat["control_period"]:
-        raise ParamError("horizon", flat["horizon"], f">= 2 control periods ({2 * flat['control_period']:g} s)")
-    trajectory_from_params(flat, n)
+    check_cross("trajectory", flat, [str(i) for i in range(n)])
 
 
 # ----- names and types ------------------------------------------------------------------------------
@@ -519,8 +607,8 @@ def check_params_file(path: str | Path | None) -> None:
         known = set(defaults) | set(ROS_BUILTIN)
         for name, value in flat.items():
             if name not in known:
-                raise ValueError(f"{label}: section {section}: "
-                                 + unknown_message(name, known, "any node" if section == "/**" else section))
+                raise unknown_param(name, f"{label}: section {section}: "
+                                    + unknown_message(name, known, "any node" if section == "/**" else section))
             if name in defaults:
                 try:
                     check_type(name, value, defaults[name])
@@ -550,21 +638,12 @@ def _type_name(value: Any) -> str:
     return type(value).__name__
 
 
-def _gain_rule(name: str) -> Rule | None:
-    """A law's gain described from its dataclass field (meaning, per joint or scalar, rule)."""
+def gain_rule(name: str) -> Rule:
+    """A law's gain ``LAW.GAIN`` declared from its dataclass field: meaning, shape (per joint or scalar) and
+    the executable test of :func:`ftc_ros.laws.base.gain_ok`, which :func:`~ftc_ros.laws.base.build_gains` shares."""
     law, _, gain = name.partition(".")
-    if law not in LAWS:
-        return None
-    for f in dataclasses.fields(LAWS[law].Gains):
-        if f.name == gain:
-            meta = f.metadata
-            rule = meta.get("rule", "")
-            words = {"positive": "> 0", "nonnegative": ">= 0", "unit_open": "in (0, 1)",
-                     "unit_halfopen": "in [0, 1)", "order": "an integer in 1..12",
-                     "choice": "one of " + ", ".join(meta.get("choices", ()))}.get(rule, rule)
-            shape = "per joint (a list, or one value for every joint)" if meta.get("vector") else "a scalar"
-            return described(f"{shape}, {words}", f"{law}: {meta.get('doc', '')}")
-    return None
+    meta = next(f.metadata for f in dataclasses.fields(LAWS[law].Gains) if f.name == gain)
+    return Rule(gain_allowed(meta), lambda x: gain_ok(meta, x), f"{law}: {meta.get('doc', '')}")
 
 
 def unknown_message(name: str, known: Iterable[str], where: str = "ftc_ros") -> str:
@@ -581,7 +660,7 @@ def check_known(names: Iterable[str], values: dict[str, Any] | None = None) -> N
     defaults = all_defaults() if values else {}
     for name in names:
         if name not in known:
-            raise ValueError(unknown_message(name, known) + " (see `ftc-ros param describe NODE NAME`)")
+            raise unknown_param(name, unknown_message(name, known) + " (see `ftc-ros param describe NODE NAME`)")
         if values and name in defaults:
             check_type(name, values[name], defaults[name])
 

@@ -13,6 +13,8 @@ from typing import Any
 
 import numpy as np
 
+from ..params.record import value_in
+
 PERTURBATION = 1e-14    # rad: the size of a rounding error of q(0)
 PRINTED_PRECISION = 5e-4   # relative: half a unit in the 4th significant digit of "1.234e-09"
 SEED = 2024
@@ -21,7 +23,7 @@ SEED = 2024
 def perturbed_params(flat: dict[str, Any], runs: int, n: int, seed: int = SEED,
                      perturbation: float = PERTURBATION) -> list[dict[str, Any]]:
     """``runs`` copies of ``flat`` with ``initial_positions`` moved by seeded N(0, perturbation^2)."""
-    q0 = np.asarray(flat.get("initial_positions", [0.0] * n), float)
+    q0 = np.asarray(value_in(flat, "initial_positions"), float)
     out = []
     for k in range(runs):
         d = np.random.default_rng([seed, k]).normal(0.0, perturbation, size=q0.shape)

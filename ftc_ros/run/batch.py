@@ -44,7 +44,7 @@ BATCH_SIZE = 32
 
 def _alone(s: Scenario) -> str | None:
     """Why ``s`` runs alone whatever the others are (None: it can share a batch)."""
-    if str(s.params.get("engine", "pinocchio")) == "mujoco":
+    if s.plant_params.engine == "mujoco":
         return "the MuJoCo engine (batches run on the compiled step)"
     if s.events:
         return "scheduled events (a batch runs one configuration from start to end)"
@@ -62,10 +62,10 @@ def _alone(s: Scenario) -> str | None:
 def _shared(s: Scenario) -> dict:
     """What the rows of one batch must have in common, by name."""
     gains = gains_for(s.law_name, s.params, s.model.n)
-    return {"law": s.law_name, "engine": str(s.params.get("engine", "pinocchio")), "robot": s.model.urdf_digest,
+    return {"law": s.law_name, "engine": s.plant_params.engine, "robot": s.model.urdf_digest,
             "duration": s.duration, "control_period": s.control_period, "integration_step": s.integration_step,
-            "max_effort": float(s.params.get("max_effort", 1e6)),
-            "payload_scale (the plants' arms)": float(s.params.get("payload_scale", 1.0)),
+            "max_effort": s.controller_params.max_effort,
+            "payload_scale (the plants' arms)": s.plant_params.payload_scale,
             "gains": tuple((f.name, repr(np.asarray(getattr(gains, f.name)).tolist()))
                            for f in dataclasses.fields(gains))}
 

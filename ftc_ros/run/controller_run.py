@@ -39,8 +39,6 @@ from ..laws.switching import LawSwitcher
 from ..wire.messages import ReferenceBook
 from ..wire.timebase import ns_to_seconds
 
-DEFAULT_MAX_EFFORT = 1.0e6   # Nm: the controller node's default (node_params.CONTROLLER_EXTRA)
-DEFAULT_BLEND_S = 0.1
 MAX_GAP_PERIODS = 10   # the longest time a step integrates over, in control periods
 
 
@@ -90,8 +88,7 @@ class ControllerRun:
         self.names, self.build, self.detect = list(joint_names), build, detect
         self.flat = dict(flat)
         first = law or build(str(flat["control_law"]), self.flat)
-        self.switcher = LawSwitcher(first, float(flat.get("switch_blend_time", DEFAULT_BLEND_S)
-                                                 if blend_time is None else blend_time))
+        self.switcher = LawSwitcher(first, float(flat["switch_blend_time"] if blend_time is None else blend_time))
         self.reference = ReferenceBook(self.names)
         self.answered: Answer | None = None
         self.newest_ns: int | None = None   # the newest state stepped on
@@ -101,9 +98,9 @@ class ControllerRun:
         self._read(self.flat)
 
     def _read(self, flat: dict[str, Any]) -> None:
-        self.max_effort = float(flat.get("max_effort", DEFAULT_MAX_EFFORT))
-        self.publish_signals = bool(flat.get("publish_signals", True))
-        self.decimation = max(1, int(flat.get("signal_decimation", 10)))
+        self.max_effort = float(flat["max_effort"])
+        self.publish_signals = bool(flat["publish_signals"])
+        self.decimation = int(flat["signal_decimation"])
 
     @property
     def law(self) -> ControlLaw:

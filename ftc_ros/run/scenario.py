@@ -21,12 +21,13 @@ from ..arm.resources import robot_urdf
 from ..arm.sensors import SensorModel, sensor_from_params
 from ..arm.trajectory import CosineTrajectory
 from ..arm.uncertainty import Uncertainty
+from ..params.events import ParamEvent, parse_events
 from ..params.files import load_params_file
 from ..params.objects import fault_from_params, saturation_from_params, trajectory_from_params, uncertainty_from_params
-from ..params.schema import check_controller, check_events, check_plant
+from ..params.records import ControllerParams, LinkParams, PlantParams, TrajectoryParams
+from ..params.schema import URDF, check_controller, check_events, check_plant
 from ..rules import EventError
 from ..wire.timebase import seconds_to_ns
-from .events import ParamEvent, parse_events
 from .link import LockstepLink, link_from_params
 from .plant_run import PlantRun, SafeRange
 
@@ -37,10 +38,9 @@ class Scenario:
 
     params: dict[str, Any]
     model: RobotModel
-    law_name: str
-    duration: float
-    control_period: float
-    integration_step: float
+    plant_params: PlantParams
+    controller_params: ControllerParams | None = None
+    trajectory_params: TrajectoryParams | None = None
     faults: FaultSet = field(default_factory=FaultSet)
     uncertainty: Uncertainty | None = None
     trajectory: CosineTrajectory | None = None
@@ -49,30 +49,51 @@ class Scenario:
     link: LockstepLink | None = None
     events: list[ParamEvent] = field(default_factory=list)
 
+    @property
+    def law_name(self) -> str:
+        """The control law the run starts with (``control_law``; empty for the plant's own scenario)."""
+        return self.controller_params.control_law if self.controller_params else ""
+
+    @property
+    def duration(self) -> float:
+        return self.plant_params.duration
+
+    @property
+    def control_period(self) -> float:
+        return self.plant_params.control_period
+
+    @property
+    def integration_step(self) -> float:
+        return self.plant_params.integration_step
+
     @classmethod
     def from_params(cls, flat: dict[str, Any], model: RobotModel | None = None,
                     event_node: str | None = None) -> Scenario:
-        """The run ``flat`` describes; its ``events`` are checked (``event_node``: only that node's
-        values, as a node that holds only its own parameters checks them)."""
-        model = model or RobotModel(robot_urdf(flat.get("robot_description_file")))
-        n = model.n
-        q0 = np.asarray(flat.get("initial_positions", [0.0] * n), float)
-        if q0.shape != (n,):
-            raise ValueError(f"initial_positions needs {n} values, got {q0.size}")
+        """The run ``flat`` describes, every node's values checked as its node checks them (its records:
+        :mod:`ftc_ros.params.records`), its ``events`` too. ``event_node``: the scenario of that node alone
+        (the plant node's: only /plant's values and events, as a node that holds only its own checks them)."""
+        urdf = flat["robot_description_file"] if "robot_description_file" in flat else URDF.default
+        model = model or RobotModel(robot_urdf(urdf))
+        joints, n = model.joint_names, model.n
+        plant = PlantParams.build(flat, joints)
+        controller = ControllerParams.build(flat, joints) if event_node in (None, "/controller") else None
+        # the plant declares no trajectory.*: the paper's reference (the packaged default) fits only 3 joints
+        wants_reference = event_node is None and (n == 3 or "trajectory.amplitude" in flat)
+        reference = TrajectoryParams.build(flat, joints) if wants_reference else None
+        link = LinkParams.build(flat) if event_node is None else None
+        params = {**flat, **plant.flat()}
+        for record in (controller, reference, link):
+            params.update(record.flat() if record is not None else {})
         return cls(
-            params=dict(flat), model=model,
-            law_name=str(flat.get("control_law", "nn_stsmc")),
-            duration=float(flat.get("duration", 20.0)),
-            control_period=float(flat.get("control_period", 1e-3)),
-            integration_step=float(flat.get("integration_step", 1e-4)),
-            faults=fault_from_params(flat, model.joint_names),
-            uncertainty=uncertainty_from_params(flat, n),
-            # the plant needs none (it declares no trajectory.*): the paper's reference fits only 3 joints
-            trajectory=(trajectory_from_params(flat, n) if n == 3 or "trajectory.amplitude" in flat else None),
-            q0=q0,
-            sensor=sensor_from_params(flat, model.joint_names),
-            link=link_from_params(flat),
-            events=events_from_params(flat, model, event_node),
+            params=params, model=model, plant_params=plant, controller_params=controller,
+            trajectory_params=reference,
+            faults=fault_from_params(params, joints),
+            uncertainty=uncertainty_from_params(params, n),
+            trajectory=trajectory_from_params(params, n) if reference is not None else None,
+            q0=np.asarray(plant.initial_positions, float),
+            sensor=sensor_from_params(params, joints),
+            link=link_from_params(params),
+            events=events_from_params(params, model, event_node),
         )
 
     @classmethod
@@ -89,10 +110,9 @@ class Scenario:
 
     def make_plant(self) -> Plant:
         """The plant of this scenario (its engine, faults, uncertainty, q(0) and saturation)."""
+        p = self.plant_params
         plant = Plant(self.model, self.faults, self.uncertainty, self.control_period, self.integration_step,
-                      q0=self.q0, engine=str(self.params.get("engine", "pinocchio")),
-                      mjcf_path=self.params.get("mjcf_file") or None,
-                      payload_scale=float(self.params.get("payload_scale", 1.0)))
+                      q0=self.q0, engine=p.engine, mjcf_path=p.mjcf_file or None, payload_scale=p.payload_scale)
         plant.set_saturation(saturation_from_params(self.params, self.model))
         return plant
 
@@ -102,8 +122,7 @@ def safe_range_from(flat: dict[str, Any], model: RobotModel) -> SafeRange:
     ``safety.velocity_factor``."""
     m = model.model
     return SafeRange.from_limits(m.lowerPositionLimit, m.upperPositionLimit, m.velocityLimit,
-                                 float(flat.get("safety.position_margin", SafeRange.POSITION_MARGIN)),
-                                 float(flat.get("safety.velocity_factor", SafeRange.VELOCITY_FACTOR)))
+                                 float(flat["safety.position_margin"]), float(flat["safety.velocity_factor"]))
 
 
 @dataclass
@@ -163,10 +182,10 @@ def events_from_params(flat: dict[str, Any], model: RobotModel, node: str | None
     """The scheduled changes of ``events`` (``T:NODE:NAME=VALUE`` strings), checked before the run:
     names, types, and every value against its node's rules as it would be when applied (in time
     order, each on top of the ones before). ``node``: only that node's values (a node checks its own)."""
-    events = parse_events([e for e in flat.get("events", []) or [] if e])
+    events = parse_events([e for e in flat["events"] if e])
     check_events(events)
-    period = float(flat.get("control_period", 0.001))
-    duration = run_end(float(flat.get("duration", 0.0) or 0.0), period, events)
+    period = float(flat["control_period"])
+    duration = run_end(float(flat["duration"]), period, events)
     for e in events:   # the last control period starts at duration - Ts: a later event would never happen
         if duration > 0 and seconds_to_ns(e.t) > seconds_to_ns(duration) - seconds_to_ns(period):
             raise EventError(f"--event {e.text()}: the run ends at t = {duration:g} s (its last control period "

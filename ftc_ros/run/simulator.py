@@ -14,11 +14,10 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..laws import ControlLaw, make_law
-from ..params.schema import CONTROLLER_EXTRA
+from ..params.events import ParamEvent, Schedule
 from ..wire.messages import Command, Reference
 from ..wire.timebase import ns_to_seconds
 from .controller_run import ControllerRun
-from .events import ParamEvent, Schedule
 from .plant_run import PlantRun
 from .scenario import Scenario, plant_change, run_end
 from .series import RunSeries
@@ -107,9 +106,9 @@ def simulate(scenario: Scenario, law: ControlLaw | None = None,
     first_law = law.name
     schedule = Schedule([*scenario.events, *(ParamEvent(t, "/controller", "control_law", name)
                                              for t, name in switches)])
-    # the parameters as events change them; a law switch blends as the controller node's does by default
-    flat = {"switch_blend_time": blend_time if switches else CONTROLLER_EXTRA["switch_blend_time"],
-            **scenario.params, "control_law": first_law}
+    # the parameters as events change them; a law switch blends over switch_blend_time, as the controller
+    # node's does, and a switch of ``switches`` over ``blend_time``
+    flat = {**scenario.params, "control_law": first_law, **({"switch_blend_time": blend_time} if switches else {})}
     # detection online, as the controller node diagnoses (started over at a law switch or a detection.* change)
     controller = ControllerRun(scenario.model.joint_names, flat, build, law=law, blend_time=blend_time)
     plant = scenario.make_plant()
@@ -210,7 +209,7 @@ def store(signals: dict[str, np.ndarray], name: str, k: int, total: int, value) 
 
 def _apply_events(due: list[ParamEvent], t: float, flat: dict, scenario: Scenario, controller: ControllerRun,
                   run: PlantRun, sensor, log: list[dict]):
-    """Scheduled changes of this period, as the nodes apply them (:mod:`ftc_ros.run.events`): the
+    """Scheduled changes of this period, as the nodes apply them (:mod:`ftc_ros.params.events`): the
     controller's through :meth:`ControllerRun.change`, the plant's through
     :func:`~ftc_ros.run.scenario.plant_change`; returns the encoder model from now on."""
     for node in ("/plant", "/controller"):

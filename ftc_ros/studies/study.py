@@ -42,9 +42,10 @@ import yaml
 from ..arm.model import RobotModel
 from ..arm.resources import robot_urdf
 from ..laws import LAWS, PAPER_LAWS
+from ..params.events import parse_events
+from ..params.record import value_in
 from ..params.schema import all_defaults, check_events, check_type, known_parameters, unknown_message
 from ..run.batch import simulate_many
-from ..run.events import parse_events
 from ..run.scenario import Scenario
 from ..run.simulator import SimResult
 from ..wire import yamlio
@@ -239,9 +240,9 @@ def run_parameters(base: dict[str, Any], config: dict[str, Any], n: int) -> dict
     for name, value in config["values"].items():
         if name == "uncertainty.scale":
             for key in ("uncertainty.coulomb", "uncertainty.viscous"):
-                flat[key] = (np.broadcast_to(np.asarray(flat.get(key, [0.0]), float), (n,)) * value).tolist()
+                flat[key] = (np.broadcast_to(np.asarray(value_in(flat, key), float), (n,)) * value).tolist()
         elif name == "initial_error":
-            q0 = np.asarray(flat.get("initial_positions", [0.0] * n), float)
+            q0 = np.asarray(value_in(flat, "initial_positions"), float)
             flat["initial_positions"] = (q0 + value).tolist()
         else:
             flat[name] = value

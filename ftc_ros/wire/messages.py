@@ -11,6 +11,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..rules import ParamError
+
 
 @dataclass(frozen=True)
 class Reference:
@@ -47,15 +49,15 @@ class CommandInterface:
     order: tuple[int, ...]
 
     @classmethod
-    def from_params(cls, flat: dict, controlled: Sequence[str]) -> CommandInterface:
-        """From the parameters; ``controlled``: the robot's controlled joints, in the model's order.
-        Raises ValueError (in the parameters' words) for joints that are not those."""
-        kind = flat.get("command_interface", "joint_state")
-        topic = flat.get("command_topic") or DEFAULT_TOPICS.get(kind, "/joint_commands")
-        joints = tuple(j for j in flat.get("joints", []) or [] if j) or tuple(controlled)
+    def of(cls, kind: str, topic: str, joints: Sequence[str], controlled: Sequence[str]) -> CommandInterface:
+        """From the parameters ``command_interface``, ``command_topic`` (empty: the kind's) and ``joints``
+        (empty: the model's order); ``controlled``: the robot's controlled joints, in the model's order.
+        Raises a :class:`~ftc_ros.rules.ParamError` for joints that are not those."""
+        topic = topic or DEFAULT_TOPICS[kind]
+        joints = tuple(j for j in joints if j) or tuple(controlled)
         if sorted(joints) != sorted(controlled):
-            raise ValueError(f"parameter joints = {list(joints)!r} is not allowed: joints must be the robot's "
-                             f"controlled joints {list(controlled)}, each once, in any order")
+            raise ParamError("joints", list(joints), f"the robot's controlled joints {list(controlled)}, each once, "
+                             "in any order")
         return cls(kind, topic, joints, tuple(list(controlled).index(j) for j in joints))
 
     def array(self, tau: np.ndarray) -> list[float]:
