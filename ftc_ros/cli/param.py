@@ -127,7 +127,7 @@ def _describe_offline(args) -> int:
     unit = f" [{d['unit']}]" if d["unit"] else ""
     print(f"Parameter name: {d['name']}\n  Type: {d['type']}\n  Description: {d['doc']}{unit}\n"
           f"  Allowed: {d['allowed']}\n  Default: {d['default']!r}\n  Constraints:\n"
-          f"    Read only: {str(d['read_only']).lower()}")
+          f"    Read only: {str(d['read_only']).lower()}" + "".join(f"\n    Also: {a}" for a in d["also"]))
     return 0
 
 

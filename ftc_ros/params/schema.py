@@ -407,8 +407,10 @@ class NodeParams:
         if name not in table:
             raise unknown_param(name, unknown_message(name, table, f"/{self.node}"))
         p, value = table[name], defaults[name]
+        also = [c.requires for c in CROSS.get(self.node, ()) if name in c.names]
         return {"node": f"/{self.node}", "name": name, "type": _type_name(value), "default": value,
-                "read_only": p.read_only, "doc": p.rule.doc, "unit": p.rule.unit, "allowed": p.rule.allowed}
+                "read_only": p.read_only, "doc": p.rule.doc, "unit": p.rule.unit, "allowed": p.rule.allowed,
+                "also": also}
 
     def docs(self) -> dict[str, str]:
         """One help line per parameter: meaning [unit]; allowed; read-only."""
@@ -417,7 +419,8 @@ class NodeParams:
             d = self.describe(name, defaults)
             unit = f" [{d['unit']}]" if d["unit"] else ""
             ro = "; read-only" if d["read_only"] else ""
-            out[name] = f"{d['doc']}{unit}; {d['allowed']}{ro}".strip("; ")
+            also = "".join(f"; also {a}" for a in d["also"])
+            out[name] = f"{d['doc']}{unit}; {d['allowed']}{also}{ro}".strip("; ")
         return out
 
 

@@ -265,9 +265,9 @@ def settings_id(base: dict[str, Any]) -> str:
 
 def settings_columns(base: dict[str, Any]) -> dict[str, Any]:
     """The settings a reader of the table wants to see beside each row (and their digest)."""
-    return {"settings": settings_id(base), "duration": base.get("duration"),
-            "control_period": base.get("control_period"), "robot": base.get("robot_description_file") or "",
-            "events": json.dumps([e for e in base.get("events", []) if e])}
+    return {"settings": settings_id(base), "duration": value_in(base, "duration"),
+            "control_period": value_in(base, "control_period"), "robot": value_in(base, "robot_description_file"),
+            "events": json.dumps([e for e in value_in(base, "events") if e])}
 
 
 def study_size(study: Study) -> int:
