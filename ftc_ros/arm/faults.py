@@ -13,6 +13,15 @@ with no torque, which moves freely under gravity and may stay refused): the join
 zero from the first control period that starts at or after the onset, the arm moves on with the
 other joints, and the motor's torque on the locked joint goes into the brake
 (:meth:`ftc_ros.arm.plant.Plant.advance`).
+
+A *free-swinging joint* (``fault.kind: free``; not in the paper: a broken transmission or a motor
+whose drive cut out) delivers no torque at all from the onset: Eq. 2 with rho = 1 and f = 0, which
+Eq. 2's own faults may not reach (above), as a kind of its own. Its joint moves under gravity,
+friction and the other joints' coupling.
+
+An *intermittent* fault (``fault.intermittent.period`` P > 0, ``duty`` d; not in the paper: a loose
+connector) acts only in the windows onset + k P <= t < onset + (k + d) P and delivers the command
+between them; P = 0 (the default) is Eq. 55's permanent fault.
 """
 
 from __future__ import annotations
@@ -24,7 +33,8 @@ from typing import Any
 import numpy as np
 
 SIGNAL_FORMS = ("constant", "sine", "ramp")
-FAULT_KINDS = ("actuator", "locked")   # fault.kind: Eq. 2's actuator fault, or a brake holding the joint
+#: fault.kind: Eq. 2's actuator fault, a free-swinging joint (no torque at all), or a brake holding the joint.
+FAULT_KINDS = ("actuator", "free", "locked")
 TIME_ORIGINS = ("absolute", "onset")
 
 
@@ -94,11 +104,20 @@ class ActuatorFault:
     onset: float
     rho: Signal = field(default_factory=Signal)
     bias: Signal = field(default_factory=Signal)
+    period: float = 0.0   # intermittent: the windows' period (0: permanent, Eq. 55)
+    duty: float = 1.0     # intermittent: the share of each period the fault acts, in (0, 1]
+    free: bool = False    # a free-swinging joint: no torque (rho = 1, f = 0), ``free_joint``
 
     def __post_init__(self):
         if not math.isfinite(self.onset):
             raise FaultError(f"fault onset must be finite, got {self.onset}")
-        if self.rho.upper_bound() >= 1.0:
+        if not (math.isfinite(self.period) and self.period >= 0 and 0 < self.duty <= 1):
+            raise FaultError(f"intermittent windows need period >= 0 and duty in (0, 1], got {self.period}, "
+                             f"{self.duty}")
+        if self.free:
+            if self.rho != Signal("constant", 1.0) or self.bias != Signal():
+                raise FaultError("a free joint delivers no torque: rho = 1 and no bias (free_joint)")
+        elif self.rho.upper_bound() >= 1.0:
             raise FaultError(
                 f"loss of effectiveness rho reaches {self.rho.upper_bound():g} >= 1: that is a "
                 "lock-in-place fault, which the paper excludes (Section 2.2: no redundant actuator); "
@@ -106,12 +125,19 @@ class ActuatorFault:
             )
 
     def active(self, t: float) -> bool:
-        """Whether the fault acts at time t (t >= onset, Eq. 55)."""
-        return t >= self.onset
+        """Whether the fault acts at time t (t >= onset, Eq. 55; inside a window when intermittent)."""
+        return t >= self.onset and (self.period == 0 or (t - self.onset) % self.period < self.duty * self.period)
+
+    def acting(self, times: np.ndarray) -> np.ndarray:
+        """:meth:`active` at each of ``times``."""
+        on = times >= self.onset
+        if self.period > 0:
+            on &= np.mod(times - self.onset, self.period) < self.duty * self.period
+        return on
 
     def apply(self, t: float, tau: np.ndarray, out: np.ndarray) -> None:
         """Write tau_t of Eq. 2 into ``out`` (which already holds ``tau``) for this joint."""
-        if t >= self.onset:
+        if self.active(t):
             j = self.joint
             out[j] = (1.0 - self.rho(t, self.onset)) * tau[j] + self.bias(t, self.onset)
 
@@ -160,10 +186,10 @@ class FaultSet:
             if times[-1] < f.onset:   # times ascend: the fault is not on yet
                 continue
             j = f.joint
-            if times[0] >= f.onset:
+            if times[0] >= f.onset and f.period == 0:
                 out[:, j] = (1.0 - f.rho.values(times, f.onset)) * tau[j] + f.bias.values(times, f.onset)
             else:
-                on = times >= f.onset
+                on = f.acting(times)
                 out[on, j] = (1.0 - f.rho.values(times[on], f.onset)) * tau[j] + f.bias.values(times[on], f.onset)
         return out
 
@@ -184,6 +210,7 @@ class FaultSet:
             rows.append({
                 "joint": f.joint, "active": on, "onset": f.onset,
                 "rho": f.rho(t, f.onset) if on else 0.0, "bias": f.bias(t, f.onset) if on else 0.0,
+                **({"kind": "free"} if f.free else {}), **({"period": f.period, "duty": f.duty} if f.period else {}),
             })
         for lock in self.locks:
             rows.append({"joint": lock.joint, "active": lock.active(t), "onset": lock.onset, "kind": "locked"})
@@ -195,6 +222,11 @@ class FaultSet:
 
     def __bool__(self) -> bool:
         return bool(self.faults or self.locks)
+
+
+def free_joint(joint: int, onset: float, period: float = 0.0, duty: float = 1.0) -> ActuatorFault:
+    """A free-swinging joint from ``onset``: Eq. 2 with rho = 1, f = 0 (delivered torque exactly 0)."""
+    return ActuatorFault(joint, onset, Signal("constant", 1.0), Signal(), period, duty, free=True)
 
 
 def paper_fault(joint: int = 1, onset: float = 5.0) -> ActuatorFault:
@@ -229,6 +261,9 @@ class BatchFaults:
         self.rows = np.array([r for r, _ in entries], int)
         self.joints = np.array([f.joint for _, f in entries], int)
         self.onset = np.array([f.onset for _, f in entries], float)
+        self.period = np.array([f.period for _, f in entries], float)
+        self.duty = np.array([f.duty for _, f in entries], float)
+        self.intermittent = bool(np.any(self.period > 0))
         self.rho = _SignalArrays([f.rho for _, f in entries], self.onset)
         self.bias = _SignalArrays([f.bias for _, f in entries], self.onset)
 
@@ -243,7 +278,12 @@ class BatchFaults:
         rows, joints, onset = self.rows[live], self.joints[live], self.onset[live]
         commanded = tau[rows, joints][:, None]
         value = (1.0 - self.rho.values(times, live)) * commanded + self.bias.values(times, live)
-        out[rows, :, joints] = np.where(times[None, :] >= onset[:, None], value, commanded)
+        on = times[None, :] >= onset[:, None]
+        if self.intermittent:
+            period, duty = self.period[live, None], self.duty[live, None]
+            since = np.mod(times[None, :] - onset[:, None], np.where(period > 0, period, 1.0))
+            on &= (period == 0) | (since < duty * period)
+        out[rows, :, joints] = np.where(on, value, commanded)
         return out
 
 

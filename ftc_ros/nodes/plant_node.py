@@ -264,17 +264,18 @@ class PlantNode(Node):
             fault.level, fault.message = DiagnosticStatus.OK, "no fault configured"
         for r in rows:
             joint = self.names[r["joint"]]
-            locked = r.get("kind") == "locked"
+            kind = r.get("kind", "actuator")
             if r["active"]:
                 fault.level = DiagnosticStatus.WARN
-                fault.message = (f"{joint} locked by its brake" if locked else
-                                 f"fault active on {joint}: rho={r['rho']:.4g}, bias={r['bias']:.4g} Nm")
+                fault.message = {"locked": f"{joint} locked by its brake",
+                                 "free": f"{joint} swings free: no torque"}.get(
+                    kind, f"fault active on {joint}: rho={r['rho']:.4g}, bias={r['bias']:.4g} Nm")
             else:
                 fault.level = DiagnosticStatus.OK
-                fault.message = f"{'lock' if locked else 'fault'} armed on {joint}, onset at t={r['onset']:g} s"
+                fault.message = f"{'lock' if kind == 'locked' else 'fault'} armed on {joint}, onset at t={r['onset']:g} s"
             fault.values += [KeyValue(key=k, value=v) for k, v in (
                 ("joint", joint), ("active", str(r["active"]).lower()), ("onset", f"{r['onset']:.9g}"),
-                ("kind", "locked" if locked else "actuator"),
+                ("kind", kind),
                 ("rho", f"{r.get('rho', 0.0):.9g}"), ("bias", f"{r.get('bias', 0.0):.9g}"))]
         fault.values.append(KeyValue(key="uncertainty", value="on" if self.plant.uncertainty is not None else "off"))
         return fault

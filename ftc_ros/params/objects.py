@@ -6,12 +6,13 @@ torque limits, the reference (Eq. 45). Building one is how its parameters are ch
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from typing import Any
 
 import numpy as np
 
-from ..arm.faults import ActuatorFault, FaultError, FaultSet, JointLock, Signal, joint_index
+from ..arm.faults import ActuatorFault, FaultError, FaultSet, JointLock, Signal, free_joint, joint_index
 from ..arm.model import RobotModel
 from ..arm.trajectory import CosineTrajectory
 from ..arm.uncertainty import Uncertainty
@@ -75,11 +76,19 @@ def _slot(flat: dict[str, Any], slot: str, joint_names: list[str], now: float):
     except FaultError as exc:
         raise FaultError(f"{slot}.rho (form {rho.form}, offset {rho.offset:g}, amplitude {rho.amplitude:g}) "
                          f"is not allowed: {exc}") from None
+    period = float(flat.get(f"{slot}.intermittent.period", 0.0))
+    duty = float(flat.get(f"{slot}.intermittent.duty", 0.5))
+    try:
+        windows = ActuatorFault(joint, onset, period=period, duty=duty)
+    except FaultError as exc:
+        raise ParamError(f"{slot}.intermittent.duty", duty, f"in (0, 1] ({exc})") from None
     if not enabled:
         return None, None
     if kind == "locked":   # a brake holds the joint from the onset; rho and bias do not apply
         return None, JointLock(joint, onset)
-    return fault, None
+    if kind == "free":   # no torque from the onset; rho and bias do not apply
+        return free_joint(joint, onset, windows.period, windows.duty), None
+    return dataclasses.replace(fault, period=windows.period, duty=windows.duty), None
 
 
 def uncertainty_from_params(flat: dict[str, Any], n: int) -> Uncertainty | None:

@@ -19,7 +19,7 @@ SCENARIO_NAMES = ("control_period", "integration_step", "initial_positions", "du
 #: Options beyond the paper's world, with the value that leaves the paper's scenario as it is
 #: (torque limits, encoder faults, the lossy link, another robot).
 PAPER_OFF = {"actuator.saturate": False, "sensor.enabled": False, "robot_description_file": "", "fault2.enabled": False,
-             "payload_scale": 1.0,
+             "payload_scale": 1.0, "fault.kind": "actuator", "fault.intermittent.period": 0.0,
              "link.state_delay_periods": 0, "link.command_delay_periods": 0, "link.state_drop": 0.0,
              "link.command_drop": 0.0}
 

@@ -29,10 +29,17 @@ class PlantParams(NodeRecord):
     fault_onset: float
     """``fault.onset``: time t_f from which the fault acts (Eq. 55) [s]"""
     fault_kind: str
-    """``fault.kind``: actuator: the loss of effectiveness and bias of Eq. 2 (fault.rho, fault.bias); locked (not
-    in the paper): a brake holds the joint at its position from the first control period at or after the onset,
-    the others move on
+    """``fault.kind``: actuator: the loss of effectiveness and bias of Eq. 2 (fault.rho, fault.bias); free (not in
+    the paper): the joint gets no torque at all from the onset and swings under gravity (rho = 1, f = 0;
+    fault.rho and fault.bias do not apply); locked (not in the paper): a brake holds the joint at its position
+    from the first control period at or after the onset, the others move on
     """
+    fault_intermittent_period: float
+    """``fault.intermittent.period``: intermittent fault (not in the paper): it acts in the windows onset + k
+    period <= t < onset + (k + duty) period; 0: permanent (Eq. 55) [s]
+    """
+    fault_intermittent_duty: float
+    """``fault.intermittent.duty``: intermittent fault: the share of each period it acts (> 0)"""
     fault_rho_form: str
     """``fault.rho.form``: loss of effectiveness rho(t) of Eq. 2, < 1: value(t) = offset + amplitude sin(omega (t -
     t0) + phase); offset; or offset + amplitude min(1, max(0, (t - t0) / ramp_time))
@@ -81,6 +88,10 @@ class PlantParams(NodeRecord):
     """``fault2.onset``: time from which the second fault acts [s]"""
     fault2_kind: str
     """``fault2.kind``: as fault.kind, for the second fault"""
+    fault2_intermittent_period: float
+    """``fault2.intermittent.period``: as fault.intermittent.period, for the second fault [s]"""
+    fault2_intermittent_duty: float
+    """``fault2.intermittent.duty``: as fault.intermittent.duty, for the second fault"""
     fault2_onset_mode: str
     """``fault2.onset_mode``: as fault.onset_mode, for the second fault"""
     fault2_rho_form: str

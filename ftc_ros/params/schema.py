@@ -49,6 +49,7 @@ from ..rules import (
     integer_at_least,
     integer_in,
     number,
+    number_in,
     positive,
     rules_of,
     seconds_in,
@@ -153,9 +154,17 @@ FAULT: dict[str, Param] = {
     "fault.joint": Param(FROM_FILE, joint_ref("the faulty joint")),
     "fault.onset": Param(FROM_FILE, number("time t_f from which the fault acts (Eq. 55)", "s")),
     "fault.kind": Param("actuator", choice(FAULT_KINDS, "actuator: the loss of effectiveness and bias of Eq. 2 "
-                                                        "(fault.rho, fault.bias); locked (not in the paper): a brake "
+                                                        "(fault.rho, fault.bias); free (not in the paper): the joint "
+                                                        "gets no torque at all from the onset and swings under "
+                                                        "gravity (rho = 1, f = 0; fault.rho and fault.bias do not "
+                                                        "apply); locked (not in the paper): a brake "
                                                         "holds the joint at its position from the first control "
                                                         "period at or after the onset, the others move on")),
+    "fault.intermittent.period": Param(0.0, at_least(0.0, "intermittent fault (not in the paper): it acts in the "
+                                                          "windows onset + k period <= t < onset + (k + duty) "
+                                                          "period; 0: permanent (Eq. 55)", "s", hi=1e6)),
+    "fault.intermittent.duty": Param(0.5, number_in(0.0, 1.0, "intermittent fault: the share of each period it acts "
+                                                              "(> 0)")),
     **{f"fault.{part}.{key}": Param(FROM_FILE if key != "ramp_time" else 1.0, rule(f"{what}: {doc}", unit))
        for part, what in (("rho", "loss of effectiveness rho(t) of Eq. 2, < 1"), ("bias", "bias f(t) of Eq. 2 [Nm]"))
        for key, (rule, doc, unit) in _SIGNAL.items()},
@@ -164,6 +173,9 @@ FAULT: dict[str, Param] = {
     "fault2.joint": Param("", joint_ref("the second faulty joint", empty=True)),
     "fault2.onset": Param(0.0, number("time from which the second fault acts", "s")),
     "fault2.kind": Param("actuator", choice(FAULT_KINDS, "as fault.kind, for the second fault")),
+    "fault2.intermittent.period": Param(0.0, at_least(0.0, "as fault.intermittent.period, for the second fault",
+                                                       "s", hi=1e6)),
+    "fault2.intermittent.duty": Param(0.5, number_in(0.0, 1.0, "as fault.intermittent.duty, for the second fault")),
     "fault2.onset_mode": Param("absolute", choice(("absolute", "relative"), "as fault.onset_mode, for the second "
                                                                           "fault")),
     **{f"fault2.{part}.{key}": Param(_FAULT2_DEFAULTS[key], rule(f"{what}: {doc}", unit))
@@ -519,7 +531,7 @@ PLANT_CROSS = (
           "model of arm/sensors.py)", lambda flat, joints: sensor_from_params(flat, list(joints))),
     Cross(tuple(n for n in FAULT if n.startswith(("fault.", "fault2."))),
           "fault.joint and fault2.joint joints of the robot, not the same one while both are enabled; "
-          "fault2.joint named when fault2.enabled; rho(t) < 1 (Eq. 2)",
+          "fault2.joint named when fault2.enabled; rho(t) < 1 (Eq. 2); an intermittent fault's duty > 0",
           lambda flat, joints: fault_from_params(flat, list(joints))),
     Cross(("uncertainty.coulomb", "uncertainty.viscous"), "one value per joint or one for all (Eq. 46)",
           lambda flat, joints: uncertainty_from_params(flat, len(joints))),
