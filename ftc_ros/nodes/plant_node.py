@@ -272,7 +272,8 @@ class PlantNode(Node):
                     kind, f"fault active on {joint}: rho={r['rho']:.4g}, bias={r['bias']:.4g} Nm")
             else:
                 fault.level = DiagnosticStatus.OK
-                fault.message = f"{'lock' if kind == 'locked' else 'fault'} armed on {joint}, onset at t={r['onset']:g} s"
+                what = "lock" if kind == "locked" else "fault"
+                fault.message = f"{what} armed on {joint}, onset at t={r['onset']:g} s"
             fault.values += [KeyValue(key=k, value=v) for k, v in (
                 ("joint", joint), ("active", str(r["active"]).lower()), ("onset", f"{r['onset']:.9g}"),
                 ("kind", kind),
