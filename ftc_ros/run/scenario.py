@@ -185,7 +185,8 @@ def events_from_params(flat: dict[str, Any], model: RobotModel, node: str | None
     events = parse_events([e for e in flat["events"] if e])
     check_events(events)
     period = float(flat["control_period"])
-    duration = run_end(float(flat["duration"]), period, events)
+    # the run's end is the plant's: a node that does not hold its duration (the controller) checks no end
+    duration = run_end(float(flat["duration"]) if "duration" in flat else 0.0, period, events)
     for e in events:   # the last control period starts at duration - Ts: a later event would never happen
         if duration > 0 and seconds_to_ns(e.t) > seconds_to_ns(duration) - seconds_to_ns(period):
             raise EventError(f"--event {e.text()}: the run ends at t = {duration:g} s (its last control period "
