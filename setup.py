@@ -43,6 +43,7 @@ setup(
         (f"share/{PACKAGE}/foxglove", glob("foxglove/*.json")),
         (f"share/{PACKAGE}/benchmark/suite-v1", glob("benchmark/suite-v1/*.yaml")),
         (f"share/{PACKAGE}/benchmark/suite-v2", glob("benchmark/suite-v2/*.yaml")),
+        (f"share/{PACKAGE}/benchmark/suite-v3", glob("benchmark/suite-v3/*.yaml")),
         # `ros2 run` looks in <prefix>/lib/<pkg>/; a wheel ignores setup.cfg's
         # install_scripts, so the node launchers travel as data files (see conventions.md).
         (f"lib/{PACKAGE}", [f"ftc_ros/entry/{name}" for name in NODES]),
@@ -55,8 +56,8 @@ setup(
         "test": ["pytest", "ruff", "wheel", "rosbags", "hypothesis", "websockets"],
         # the live view (foxglove_node): a server of Foxglove's WebSocket protocol on websockets
         "live": ["websockets"],
-        # studies: Dask clusters, Optuna tuning, Parquet tables, another robot, progress bars
-        "studies": ["dask[distributed]", "optuna", "pyarrow", "example-robot-data", "tqdm"],
+        # studies: Dask clusters, Optuna tuning, Parquet tables, another robot, progress bars, the benchmark's paired tests
+        "studies": ["dask[distributed]", "optuna", "pyarrow", "example-robot-data", "tqdm", "scipy"],
         # Eigen's headers for the compiled plant step (ftc_ros/native); pin brings Pinocchio's
         "native": ["cmeel-eigen"],
         # the plant's second engine (plant_node -p engine:=mujoco, --engine mujoco)

@@ -46,12 +46,18 @@ def simulate_digests() -> dict:
     return out
 
 
+#: The columns of a suite-v2 row as it ran (issue 28 adds failed, chatter, the limits' and detection's: not digested).
+V2_COLUMNS = {"id", "scenario", "law", "k", "error", "refused", "diverged", "mse", "peak_after", "settling_s",
+              "rms_torque", "tv_per_s", "saturated_s", "detect_delay_s", "isolated"}
+
+
 def suite_digests(draws: int = 2, duration: float = 4.0) -> dict:
-    from ftc_ros.studies.benchmark import default_suite, load_suite, run_benchmark
-    suite = load_suite(default_suite(), draws, duration)
+    from ftc_ros.arm.resources import share_dir
+    from ftc_ros.studies.benchmark import load_suite, run_benchmark
+    suite = load_suite(share_dir() / "benchmark" / "suite-v2", draws, duration)
     result = run_benchmark(suite, list(LAWS), 0, None, table=None, suite_name="suite-v2")
     rows = sorted(result["runs"], key=lambda r: (r["scenario"], r["law"], r.get("k", 0)))
-    keep = [{k: v for k, v in r.items() if k not in ("wall_s", "worker", "wall_time_s")} for r in rows]
+    keep = [{k: v for k, v in r.items() if k in V2_COLUMNS or k.startswith("p.")} for r in rows]
     return {"rows": len(keep), "digest": hashlib.sha256(json.dumps(keep, sort_keys=True, default=str).encode())
             .hexdigest()[:16]}
 

@@ -74,19 +74,6 @@ def test_every_law_meets_the_same_draws_and_the_cells_have_the_contract_shape(tm
     assert "resuming: 12 of 12 runs already in" in capsys.readouterr().err
 
 
-def test_the_ranking_marks_overlaps_and_averages_the_ranks():
-    def c(law, scenario, mean, lo, hi):
-        return {"law": law, "scenario": scenario, "metrics": {"mse": {"mean": mean, "ci95": [lo, hi]}}}
-    cells = [c("a", "s1", 1.0, 0.9, 1.1), c("b", "s1", 1.05, 1.0, 1.2), c("c", "s1", 5.0, 4.0, 6.0),
-             c("a", "s2", 3.0, 2.0, 4.0), c("b", "s2", 1.0, 0.5, 1.5), c("c", "s2", None, None, None)]
-    r = ranking(cells)
-    s1 = r["per_scenario"]["s1"]
-    assert [o["law"] for o in s1] == ["a", "b", "c"] and s1[0]["overlaps_next"] and not s1[1]["overlaps_next"]
-    assert [o["law"] for o in r["per_scenario"]["s2"]] == ["b", "a", "c"]   # all diverged: last
-    assert r["overall"] == [{"law": "a", "mean_rank": 1.5}, {"law": "b", "mean_rank": 1.5},
-                            {"law": "c", "mean_rank": 3.0}]
-
-
 def test_the_bootstrap_interval_holds_the_mean_and_narrows_with_more_runs():
     rng = np.random.default_rng(0)
     small, large = rng.normal(1.0, 0.2, 10), rng.normal(1.0, 0.2, 400)
@@ -120,7 +107,8 @@ def test_a_law_that_cannot_be_configured_is_refused_not_diverged():
     rows = [{"refused": True, "diverged": False, "mse": None}] * 2 + [
         {"refused": False, "diverged": False, "mse": 1.0}, {"refused": False, "diverged": True, "mse": 5.0}]
     c = cell(rows)
-    assert c["n"] == 2 and c["refused"] == 2 and c["diverged_rate"] == 0.5 and c["mse"]["mean"] == 1.0
+    assert c["n"] == 4 and c["refused"] == 2 and c["diverged_rate"] == 0.5 and c["mse"]["mean"] == 1.0   # n: every draw
+    assert c["failures"]["count"] == 1   # a row without "failed" (an older table): its divergence
 
 
 def test_the_engine_option_reaches_every_run_and_its_id(tmp_path):

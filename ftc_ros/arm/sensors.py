@@ -8,6 +8,12 @@ on (the noise from t = 0, as a real encoder's): Gaussian noise of ``sensor.noise
 last one it had). The draws of sample k come from a generator seeded with (``sensor.seed``, k):
 the same in ``ftc-ros simulate`` and over ROS in lockstep, and independent of everything else.
 The plant's true state is kept apart: the metrics use the truth.
+
+Velocity (``sensor.velocity``): ``measured`` (the true q_dot, with its own noise: a tachometer or
+the drive's estimate) or ``differentiated`` (not in the paper): the backward difference of the
+reported positions over the control period, (q_k - q_{k-1}) / Ts, as a controller that reads only an
+encoder computes it; with ``sensor.resolution`` (rad per count, 0: none) the positions are quantised
+first. A 1e-4 rad noise then becomes about sqrt(2) 1e-4 / Ts = 0.14 rad/s of velocity noise at 1 kHz.
 """
 
 from __future__ import annotations
@@ -23,6 +29,7 @@ from ..rules import (
     Rule,
     boolean,
     check,
+    choice,
     integer_at_least,
     nonnegative,
     number,
@@ -31,7 +38,9 @@ from ..rules import (
 )
 from .faults import joint_index
 
-KEYS = ("enabled", "joint", "onset", "noise_sd", "velocity_noise_sd", "bias", "drift", "stuck", "dropout", "seed")
+KEYS = ("enabled", "joint", "onset", "noise_sd", "velocity_noise_sd", "bias", "drift", "stuck", "dropout", "seed",
+        "velocity", "resolution")
+VELOCITY_MODELS = ("measured", "differentiated")
 _JOINT = Rule("a joint name, its 1-based number, or all",
               lambda x: isinstance(x, (str, int)) and not isinstance(x, bool), "the joints the encoder model acts on")
 #: ``sensor.*`` of /plant, declared here with the model they configure (folded into the plant's schema).
@@ -47,6 +56,11 @@ PARAMS: dict[str, Param] = {
     "sensor.stuck": Param(False, boolean("from the onset, q frozen at its value then (q_dot 0)")),
     "sensor.dropout": Param(0.0, probability("a sample lost: the controller keeps the last one")),
     "sensor.seed": Param(0, integer_at_least(0, "seed of the draws (sample k: generator (seed, k))")),
+    "sensor.velocity": Param("measured", choice(VELOCITY_MODELS, "measured: q_dot as the plant has it, with "
+                                                "velocity_noise_sd; differentiated: (q_k - q_k-1) / control_period "
+                                                "of the reported positions (an encoder alone)")),
+    "sensor.resolution": Param(0.0, nonnegative("encoder resolution: the positions quantised to this step "
+                                                "(0: not quantised)", "rad")),
 }
 DEFAULTS = {name: p.default for name, p in PARAMS.items()}
 
@@ -64,6 +78,9 @@ class SensorModel:
     stuck: bool = False
     dropout: float = 0.0
     seed: int = 0
+    velocity: str = "measured"
+    resolution: float = 0.0
+    period: float = 0.001   # the control period: the differentiated velocity's step
 
     def __post_init__(self):
         self.reset()
@@ -72,6 +89,7 @@ class SensorModel:
         """Nothing frozen, no last sample: a new run."""
         self.frozen: tuple[np.ndarray, np.ndarray] | None = None
         self.last: tuple[np.ndarray, np.ndarray] | None = None
+        self.previous_q: np.ndarray | None = None   # differentiated: the last sample's reported positions
 
     def measure(self, k: int, t: float, q: np.ndarray, qd: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """(q, q_dot) as measured at sample k; call once per sample, in order."""
@@ -84,6 +102,8 @@ class SensorModel:
             mq[m] += self.noise_sd * noise_q[m]
         if self.velocity_noise_sd:
             mqd[m] += self.velocity_noise_sd * noise_qd[m]
+        if self.resolution:
+            mq[m] = np.round(mq[m] / self.resolution) * self.resolution
         if t >= self.onset:
             mq[m] += self.bias + self.drift * (t - self.onset)
             mqd[m] += self.drift
@@ -91,6 +111,10 @@ class SensorModel:
                 if self.frozen is None:
                     self.frozen = (mq.copy(), np.zeros(n))
                 mq[m], mqd[m] = self.frozen[0][m], self.frozen[1][m]
+        if self.velocity == "differentiated":
+            previous = mq if self.previous_q is None else self.previous_q
+            mqd[m] = (mq[m] - previous[m]) / self.period
+            self.previous_q = mq.copy()
         if self.last is not None and lost < self.dropout:
             mq[m], mqd[m] = self.last[0][m], self.last[1][m]   # this sample did not arrive: the last one stays
         self.last = (mq.copy(), mqd.copy())
@@ -115,4 +139,6 @@ def sensor_from_params(flat: dict[str, Any], joint_names: list[str]) -> SensorMo
     if not p["enabled"]:
         return None
     return SensorModel(mask, float(p["onset"]), float(p["noise_sd"]), float(p["velocity_noise_sd"]),
-                       float(p["bias"]), float(p["drift"]), bool(p["stuck"]), float(p["dropout"]), int(p["seed"]))
+                       float(p["bias"]), float(p["drift"]), bool(p["stuck"]), float(p["dropout"]), int(p["seed"]),
+                       str(p["velocity"]), float(p["resolution"]),
+                       **({"period": float(flat["control_period"])} if p["velocity"] == "differentiated" else {}))

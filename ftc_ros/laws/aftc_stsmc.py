@@ -139,6 +139,7 @@ class AftcStsmcAntiWindup(AftcStsmc):
 
     batchable = True   # written on (..., n) arrays: test/test_batch.py
     name = "aftc_stsmc_aw"
+    base_law = "aftc_stsmc"
     title = "AFTC S-TSMC, anti-windup"
     equations = "Eq. 49-52 + conditional integration (Astrom and Rundqwist 1989)"
     Gains = AftcAntiWindupGains

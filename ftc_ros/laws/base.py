@@ -215,6 +215,8 @@ class ControlLaw(ABC):
     equations: ClassVar[str]
     Gains: ClassVar[type]
     batchable: ClassVar[bool] = False
+    #: A variant names the law it modifies: the benchmark shows it in that law's group, not as a rank of its own.
+    base_law: ClassVar[str | None] = None
     batch: tuple[int, ...] = ()
 
     def __init__(self, model: RobotModel, gains, ts: float):

@@ -113,6 +113,7 @@ class NnStsmcRobust(NnStsmc):
 
     batchable = True   # written on (..., n) arrays: test/test_batch.py
     name = "nn_stsmc_robust"
+    base_law = "nn_stsmc"
     title = "NN-S-TSMC, robust adaptation"
     equations = "Eq. 27-37 + leakage and dead zone (Ioannou and Sun 1996)"
     Gains = NnRobustGains

@@ -228,6 +228,12 @@ class PlantParams(NodeRecord):
     """``sensor.dropout``: a sample lost: the controller keeps the last one"""
     sensor_seed: int
     """``sensor.seed``: seed of the draws (sample k: generator (seed, k))"""
+    sensor_velocity: str
+    """``sensor.velocity``: measured: q_dot as the plant has it, with velocity_noise_sd; differentiated: (q_k -
+    q_k-1) / control_period of the reported positions (an encoder alone)
+    """
+    sensor_resolution: float
+    """``sensor.resolution``: encoder resolution: the positions quantised to this step (0: not quantised) [rad]"""
     command_interface: str
     """``command_interface``: joint_state: sensor_msgs/JointState on /joint_commands, effort by name, stamped with
     the state it answers (lockstep needs it); ros2_control: std_msgs/Float64MultiArray in the order of joints,

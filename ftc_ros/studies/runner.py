@@ -37,7 +37,8 @@ def read_table(path: Path) -> list[dict[str, Any]]:
         return [_typed(r) for r in csv.DictReader(f)]
 
 
-TEXT_COLUMNS = ("id", "law", "worker", "error", "settings", "robot", "events", "scenario")
+TEXT_COLUMNS = ("id", "law", "worker", "error", "settings", "robot", "events", "scenario", "protocol", "suite",
+                "gains_digest", "commit", "package_version", "failed_reason")
 
 
 def _typed(row: dict[str, str]) -> dict[str, Any]:
@@ -47,6 +48,8 @@ def _typed(row: dict[str, str]) -> dict[str, Any]:
             out[k] = v
         elif v in ("True", "False"):
             out[k] = v == "True"
+        elif v == "":   # a metric a run does not define (never settled, no onset): written empty
+            out[k] = None
         else:
             try:
                 out[k] = int(v) if v.lstrip("-").isdigit() else float(v)

@@ -1,0 +1,121 @@
+"""suite-v3: the frozen protocol, the failure criterion, the paired statistics, the absolute score and
+``benchmark compare`` (a law run alone against published rows; two protocols never mixed)."""
+
+import math
+
+import numpy as np
+import pytest
+
+from ftc_ros.arm.resources import share_dir
+from ftc_ros.studies.benchmark import BenchmarkError, cell, compare, leaderboard, load_suite, ranking
+from ftc_ros.studies.protocol import Failure, ProtocolError, load_protocol
+from ftc_ros.studies.runner import write_table
+from ftc_ros.studies.score import draw_ratio, overall_scores
+from ftc_ros.studies.stats import draw_ranks, holm, midranks, nemenyi_cd, outcome_matrix, wilson
+
+V3 = share_dir() / "benchmark" / "suite-v3"
+
+
+def test_the_packaged_protocol_pins_what_a_result_depends_on():
+    p = load_protocol(V3)
+    assert p.suite == "suite-v3" and p.plant == {"engine": "pinocchio", "control_period": 0.001,
+                                                 "integration_step": 0.0001, "duration": 10.0}
+    assert p.limits[""] == [126.0, 47.0, 32.0] and len(p.limits["ur5"]) == 6
+    p.check_robot("")   # the packaged URDF is the pinned one
+    assert load_protocol(share_dir() / "benchmark" / "suite-v2") is None   # v1 and v2 stay as they ran
+    gains = {"k": [1.0]}
+    assert p.run_id("s", "ftsmc", 0, {"x": 1}, gains) != p.run_id("s", "ftsmc", 0, {"x": 1}, {"k": [2.0]})
+
+
+def test_a_protocol_refuses_a_changed_urdf_and_a_pinned_setting_overridden(tmp_path):
+    (tmp_path / "protocol.yaml").write_text((V3 / "protocol.yaml").read_text().replace(
+        "6810abc0361b22f2", "0000000000000000"))
+    (tmp_path / "01_paper.yaml").write_text((V3 / "01_paper.yaml").read_text())
+    with pytest.raises(ProtocolError, match="the protocol pins"):
+        load_suite(tmp_path, 2, None)
+    with pytest.raises(BenchmarkError, match="pins the duration and the engine"):
+        load_suite(V3, 2, 3.0)
+
+
+def test_the_failure_criterion_is_the_errors_stretch_the_brake_or_a_non_finite_state():
+    f = Failure(0.1, 0.5)
+    t = np.arange(0, 2.0, 0.001)
+    e = np.zeros((t.size, 2))
+    assert f.failed(t, e, braked=False) == (False, "")
+    e[500:900, 0] = 0.2    # 0.4 s above: not yet
+    assert not f.failed(t, e, braked=False)[0]
+    e[500:1100, 0] = 0.2   # 0.6 s above
+    assert f.failed(t, e, braked=False)[0]
+    assert f.failed(t, np.zeros((t.size, 2)), braked=True) == (True, "the safety brake held the arm")
+    e[3, 1] = math.nan
+    assert f.failed(t, e, braked=False) == (True, "a non-finite state")
+
+
+def test_wilson_holds_at_zero_and_one_and_midranks_tie_failures():
+    lo, hi = wilson(0, 30)
+    assert lo == 0.0 and 0.10 < hi < 0.12          # the rule of three's neighbourhood
+    assert wilson(30, 30)[1] == pytest.approx(1.0) and wilson(0, 0) == (None, None)
+    assert midranks(np.array([3.0, np.inf, 1.0, np.inf])).tolist() == [2.0, 3.5, 1.0, 3.5]
+    out = outcome_matrix({"a": [1.0, 5.0], "b": [2.0, 1.0]}, {"a": [False, True], "b": [False, False]})
+    assert draw_ranks(out).tolist() == [[1.0, 2.0], [2.0, 1.0]]   # a's failure ranks below b's survivor
+
+
+def test_holm_and_the_critical_difference_match_their_references():
+    adjusted = holm({("a", "b"): 0.01, ("a", "c"): 0.04, ("b", "c"): 0.03})
+    assert adjusted == {("a", "b"): 0.03, ("b", "c"): 0.06, ("a", "c"): 0.06}
+    # Demsar (2006), Table 5: q_0.05 = 3.164 for k = 10; CD = q sqrt(k (k + 1) / (6 N)), N = 14
+    assert nemenyi_cd(10, 14) == pytest.approx(3.164 * math.sqrt(110 / 84), abs=2e-3)
+
+
+def test_the_score_is_absolute_adding_a_law_changes_no_other_score():
+    def rows(law, mses, failed=()):
+        return [{"law": law, "scenario": "s", "k": k, "mse": m, "failed": k in failed, "refused": False}
+                for k, m in enumerate(mses)]
+    scoring = {"reference_law": "ref", "metrics": {"mse": 1.0}, "cap": 2.0}
+    base = rows("ref", [1e-4, 1e-4, 1e-4]) + rows("a", [1e-5, 1e-5, 1e-3], failed={2})
+    one = overall_scores(base, scoring)["laws"]
+    two = overall_scores(base + rows("b", [1e-6, 1e-6, 1e-6]), scoring)["laws"]
+    assert one["a"] == two["a"] and one["ref"]["score"] == 0.0
+    assert one["a"]["score"] == pytest.approx((-1 - 1 + 2) / 3)   # a failure counts +cap
+    assert draw_ratio(None, True, 1.0, True, 2.0) == 0.0 and draw_ratio(1.0, False, None, True, 2.0) == -2.0
+
+
+def _rows(law, mses, failed=(), scenario="s"):
+    return [{"id": f"{law}-{scenario}-{k}", "law": law, "scenario": scenario, "k": k, "mse": m,
+             "failed": k in failed, "diverged": False, "refused": False, "settling_s": None, "peak_after": 0.1}
+            for k, m in enumerate(mses)]
+
+
+def test_a_cell_counts_every_draw_and_labels_survivor_metrics():
+    c = cell(_rows("a", [1.0, 2.0, 3.0, 4.0], failed={3}))
+    assert c["n"] == 4 and c["failures"]["count"] == 1 and c["failures"]["rate"] == 0.25
+    assert c["mse"]["n"] == 3 and c["mse"]["over"] == "survivors" and c["mse"]["mean"] == 2.0
+    assert c["not_settled"] == 3   # censored: counted, not dropped
+
+
+def test_the_ranking_is_paired_and_variants_take_no_rank_slot():
+    rows = []
+    for s in ("s1", "s2", "s3"):
+        rows += _rows("ftsmc", [1.0] * 8, scenario=s) + _rows("nn_stsmc", [0.5] * 8, scenario=s)
+        rows += _rows("nn_stsmc_robust", [0.5] * 8, scenario=s) + _rows("pd_gravity", [2.0] * 8, failed={0}, scenario=s)
+    r = ranking(rows, ["s1", "s2", "s3"], ["ftsmc", "nn_stsmc", "nn_stsmc_robust", "pd_gravity"])
+    order = [o["law"] for o in r["per_scenario"]["s1"]["order"]]
+    assert order[-1] == "pd_gravity" and r["overall"]["laws"] == ["ftsmc", "nn_stsmc", "pd_gravity"]
+    pair = next(p for p in r["per_scenario"]["s1"]["pairs"] if {p["a"], p["b"]} == {"nn_stsmc", "nn_stsmc_robust"})
+    assert pair["indistinguishable"]
+    assert {"statistic", "p"} <= set(r["overall"]["friedman"]) and r["overall"]["critical_difference"] > 0
+
+
+def test_compare_builds_the_leaderboard_of_results_files_and_refuses_two_protocols(tmp_path):
+    a, b = _rows("ftsmc", [1.0] * 4), _rows("nn_stsmc", [0.5] * 4)
+    for r in a + b:
+        r["protocol"], r["suite"] = "p1", "mine"
+    write_table(tmp_path / "a.csv", a)
+    write_table(tmp_path / "b.csv", b)
+    result = compare([tmp_path / "a.csv", tmp_path / "b.csv", tmp_path / "a.csv"])   # a row counts once
+    assert [c["n"] for c in result["cells"]] == [4, 4]
+    assert result["cells"] == leaderboard(result["runs"], result["scenarios"], ["ftsmc", "nn_stsmc"], "mine")["cells"]
+    other = [{**r, "protocol": "p2"} for r in b]
+    write_table(tmp_path / "c.csv", other)
+    with pytest.raises(BenchmarkError, match="2 protocols"):
+        compare([tmp_path / "a.csv", tmp_path / "c.csv"])
