@@ -9,7 +9,7 @@ import sys
 
 import numpy as np
 
-from ftc_ros.studies.benchmark import bootstrap_ci, default_suite, load_suite, ranking, run_benchmark
+from ftc_ros.studies.benchmark import bootstrap_ci, default_suite, load_suite, run_benchmark
 
 SCENARIOS = {
     "a_fault.yaml": """name: fault
