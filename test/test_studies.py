@@ -322,3 +322,19 @@ def test_ctrl_c_stops_a_pooled_study_at_once_and_keeps_its_finished_rows(tmp_pat
     assert proc.returncode == 130 and err.rstrip().endswith("ftc-ros sweep: interrupted"), err[-2000:]
     assert "Traceback" not in err and done <= rows() < 1000
     assert left_behind(marker) == []   # no worker
+
+
+def test_tune_with_a_seed_gives_the_same_best_gains_twice(tmp_path):
+    """--seed seeds the sampler too: two new studies with the same seed and budget find the same gains."""
+    pytest.importorskip("optuna")
+    from ftc_ros.params.files import load_params_file
+    found = []
+    for name, seed in (("a", 7), ("b", 7), ("c", 8)):
+        out = tmp_path / f"{name}.yaml"
+        res = subprocess.run([sys.executable, "-m", "ftc_ros.cli", "tune", "--law", "ftsmc", "--trials", "4", "--seed",
+                              str(seed), "--duration", "0.2", "--out", str(out)], capture_output=True, text=True,
+                             timeout=300)
+        assert res.returncode == 0, res.stderr
+        assert f"# Sampler: TPE seeded {seed}; budget: 4 trials" in out.read_text()
+        found.append({k: v for k, v in load_params_file(out).items() if k.startswith("ftsmc.")})
+    assert found[0] == found[1] and found[0] != found[2]

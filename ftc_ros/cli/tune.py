@@ -43,7 +43,7 @@ def cmd_tune(args) -> int:
     settings = settings_id({**base, "scenarios": args.scenarios, "seed": args.seed})   # what changes a trial's value
     name = args.study or (f"{args.law}-{'paper' if args.scenarios <= 0 else f'mc{args.scenarios}-seed{args.seed}'}"
                           f"-{settings}")
-    study = open_study(name, storage)
+    study = open_study(name, storage, args.seed)
     kept = study.user_attrs.get("settings")
     if kept is not None and kept != settings:   # e.g. --duration 0.5 on a study made with --duration 1
         raise ValueError(f"study {name!r} in {storage} was made with other settings (duration, control period, "
@@ -68,7 +68,8 @@ def cmd_tune(args) -> int:
     gains = gains_of(best.params, space)
     header = (f"Tuned by: {provenance.command_line(program='ftc-ros')}\nOptuna study {name!r} in {storage}: "
               f"best of {len(study.trials)} trials, trial {best.number}, objective {best.value:.6e} (mean MSE sum "
-              f"over {len(scenario_set)} scenario(s), rad^2)")
+              f"over {len(scenario_set)} scenario(s), rad^2)\nSampler: TPE seeded {args.seed}; budget: {args.trials} "
+              f"trials this run, {len(study.trials)} in the study")
     out = Path(args.out)
     out.parent.mkdir(parents=True, exist_ok=True)
     out.write_text(parameter_file(Path(args.params_file) if args.params_file else default_params_file(), args.law,
@@ -115,6 +116,8 @@ def register(sub) -> None:
     p.add_argument("--scenarios", type=integer(0), default=0, metavar="K",
                    help="robust tuning: K seeded Monte Carlo fault draws (joint, onset, rho, bias) instead of the "
                         "paper's scenario (default 0: the paper's)")
-    p.add_argument("--seed", type=integer(0), default=0, help="seed of the scenario draws (default 0)")
+    p.add_argument("--seed", type=integer(0), default=0, help="seed of the sampler and of the scenario draws "
+                                                              "(default 0): the same seed and --trials on a new study "
+                                                              "give the same best gains")
     add_scenario_options(p, ensemble=False)
     p.set_defaults(func=cmd_tune)

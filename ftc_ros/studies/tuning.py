@@ -150,12 +150,14 @@ def objective_factory(law: str, base: dict[str, Any], space, scenario_set: list[
     return objective
 
 
-def open_study(name: str, storage: str):
-    """The Optuna study ``name`` in ``storage`` (created, or resumed); a clear error when unreachable."""
+def open_study(name: str, storage: str, seed: int | None = None):
+    """The Optuna study ``name`` in ``storage`` (created, or resumed); a clear error when unreachable. The TPE
+    sampler is seeded with ``seed``: the same seed and budget on a new study give the same trials (a resumed
+    study's sampler starts again from the seed, so its later trials differ from an uninterrupted run's)."""
     import optuna
     try:
         return optuna.create_study(study_name=name, storage=storage, direction="minimize", load_if_exists=True,
-                                   sampler=optuna.samplers.TPESampler(seed=None))
+                                   sampler=optuna.samplers.TPESampler(seed=seed))
     except Exception as exc:  # noqa: BLE001 - sqlalchemy and the drivers raise their own types
         raise ValueError(f"cannot open the Optuna storage {storage!r}: {type(exc).__name__}: "
                          f"{str(exc).splitlines()[0][:300]}") from None
