@@ -16,7 +16,9 @@ NOISE = {"sensor.enabled": True, "sensor.noise_sd": 0.001, "sensor.velocity_nois
 
 def test_the_variants_are_registered_apart_from_the_papers_laws():
     names = [cls.name for cls in VARIANTS]
-    assert names == ["aftc_stsmc_aw", "nn_stsmc_robust"] and all(n in LAWS and n not in PAPER_LAWS for n in names)
+    assert names == ["aftc_stsmc_aw", "nn_stsmc_robust", "pftc_stsmc_bl"]
+    assert all(n in LAWS and n not in PAPER_LAWS for n in names)
+    assert [LAWS[n].base_law for n in names] == ["aftc_stsmc", "nn_stsmc", "pftc_stsmc"]   # the benchmark's groups
 
 
 def test_at_their_neutral_settings_they_are_the_papers_laws_bit_for_bit():
@@ -41,3 +43,22 @@ def test_the_robust_network_survives_the_encoder_noise_the_papers_diverges_on():
     paper = simulate(Scenario.paper("nn_stsmc", duration=10.0, **NOISE)).verdict()
     robust = simulate(Scenario.paper("nn_stsmc_robust", duration=10.0, **NOISE)).verdict()
     assert paper["diverged"] and not robust["diverged"] and robust["mse_sum"] < 1e-2
+
+
+def test_the_boundary_layer_relay_is_the_literal_one_outside_it_and_stops_the_chatter():
+    """tau2 = w S / max(||S||, phi): outside the layer Eq. 19's unit-vector relay; in the paper's scenario
+    the torque increment no longer changes sign almost every sample (the literal law's period-2 cycle)."""
+    literal, layered = make_law("pftc_stsmc", _arm()), make_law("pftc_stsmc_bl", _arm(), {"pftc_stsmc_bl.phi": 0.5})
+    s, w = np.array([[0.6, 0.8, 0.0]]), np.array([[10.0]])
+    norm = np.linalg.norm(s, axis=-1)[..., None]
+    assert np.array_equal(literal.relay(s, norm, w), layered.relay(s, norm, w))        # ||S|| = 1 >= phi
+    assert np.allclose(layered.relay(0.1 * s, 0.1 * norm, w), 10.0 * 0.1 * s / 0.5)    # inside: w S / phi
+    flips = []
+    for law in ("pftc_stsmc", "pftc_stsmc_bl"):
+        d = np.diff(simulate(Scenario.paper(law, duration=3.0)).tau_cmd, axis=0)
+        flips.append(np.mean(d[1:] * d[:-1] < 0))
+    assert flips[0] > 0.5 and flips[1] < 0.05
+
+
+def _arm():
+    return Scenario.paper("pftc_stsmc", duration=0.1).model

@@ -27,7 +27,7 @@ from .ftsmc import Ftsmc
 from .ndob_ct import NdobComputedTorque
 from .nn_stsmc import NnStsmc, NnStsmcRobust
 from .pd_gravity import PdGravity
-from .pftc_stsmc import PftcStsmc
+from .pftc_stsmc import PftcStsmc, PftcStsmcBoundary
 from .super_twisting import SuperTwisting
 
 ENTRY_POINT_GROUP = "ftc_ros.laws"
@@ -36,7 +36,7 @@ PAPER: tuple[type[ControlLaw], ...] = (Ftsmc, AftcStsmc, PftcStsmc, NnStsmc)
 #: Baselines from outside the paper (each module cites its source); run when named, or with "all".
 BASELINES: tuple[type[ControlLaw], ...] = (ComputedTorque, PdGravity, SuperTwisting, NdobComputedTorque)
 #: Robustified variants of the paper's laws, named apart (the paper's stay as printed).
-VARIANTS: tuple[type[ControlLaw], ...] = (AftcStsmcAntiWindup, NnStsmcRobust)
+VARIANTS: tuple[type[ControlLaw], ...] = (AftcStsmcAntiWindup, NnStsmcRobust, PftcStsmcBoundary)
 BUILTIN: tuple[type[ControlLaw], ...] = PAPER + BASELINES + VARIANTS
 PAPER_LAWS: tuple[str, ...] = tuple(cls.name for cls in PAPER)
 LAW_TITLES = {

@@ -45,7 +45,37 @@ class PftcStsmc(SynchronousLaw):
         norm_s = norm(st.s)[..., None]   # per run of a batch: shape (..., 1)
         bound = g.a0 + g.a1 * norm(q) + g.a2 * dot(qd, qd) + g.gamma * norm(nominal)
         w = (bound / (1.0 - g.gamma))[..., None]
-        moving = norm_s > 0.0   # S = 0: tau2 = 0 (the division is by 1 there, and thrown away)
-        tau2 = np.where(moving, st.s * (w / np.where(moving, norm_s, 1.0)), 0.0)
+        tau2 = self.relay(st.s, norm_s, w)
         self._signals = {"e": st.e, "eps": st.eps, "S": st.s, "tau2": tau2}
         return nominal + tau2
+
+    def relay(self, s: np.ndarray, norm_s: np.ndarray, w: np.ndarray) -> np.ndarray:
+        """Eq. 19's unit-vector relay tau2 = w S / ||S|| (0 at S = 0), as printed."""
+        moving = norm_s > 0.0   # S = 0: tau2 = 0 (the division is by 1 there, and thrown away)
+        return np.where(moving, s * (w / np.where(moving, norm_s, 1.0)), 0.0)
+
+
+@dataclass(frozen=True)
+class PftcBoundaryGains(PftcStsmcGains):
+    """Eq. 19's gains and the boundary layer's width."""
+
+    phi: float = scalar_field(0.8, rule="positive", doc="boundary layer of the relay: tau2 = w S / max(||S||, phi); "
+                                                        "0.8: Remark 2's own bound for sign(S)")
+
+
+class PftcStsmcBoundary(PftcStsmc):
+    """PFTC S-TSMC with Eq. 19's relay inside a boundary layer (not the paper's printed law; the paper
+    says chattering was mitigated with saturation, Remark 2, without saying how for tau2): tau2 =
+    w S / max(||S||, phi), the unit-vector relay outside ||S|| >= phi and a linear gain w / phi inside
+    (Slotine and Li, *Applied Nonlinear Control*, 1991, Sec. 7.3). Reported beside the literal law."""
+
+    batchable = True   # written on (..., n) arrays: test/test_batch.py
+    name = "pftc_stsmc_bl"
+    base_law = "pftc_stsmc"
+    title = "PFTC S-TSMC, boundary-layer relay"
+    equations = "Eq. 11-20 + a boundary layer on Eq. 19 (Slotine and Li 1991)"
+    Gains = PftcBoundaryGains
+
+    def relay(self, s, norm_s, w):
+        """tau2 = w S / max(||S||, phi)."""
+        return s * (w / np.maximum(norm_s, self.gains.phi))
