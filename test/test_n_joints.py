@@ -35,7 +35,8 @@ def test_each_law_tracks_on_a_four_joint_arm(arm4, law):
                  "uncertainty.coulomb": [0.1] * 4, "uncertainty.viscous": [0.1] * 4,
                  "fault.joint": "j3", "fault.onset": 1.5, "fault.bias.amplitude": 5.0,
                  "ftsmc.k1": [60.0] * 4, "aftc_stsmc.k1": [60.0] * 4, "pftc_stsmc.k": [60.0] * 4,
-                 "nn_stsmc.k": [60.0] * 4, "aftc_stsmc_aw.k1": [60.0] * 4, "nn_stsmc_robust.k": [60.0] * 4})
+                 "nn_stsmc.k": [60.0] * 4, "aftc_stsmc_aw.k1": [60.0] * 4, "nn_stsmc_robust.k": [60.0] * 4,
+                 "pftc_stsmc_bl.k": [60.0] * 4})
     r = simulate(Scenario.from_params(flat, model=arm4))
     assert r.q.shape == (3001, 4) and np.all(np.isfinite(r.q))
     assert np.abs(r.e[(r.t > 1.0) & (r.t < 1.5)]).max() < 0.5 * np.abs(r.e[0]).max()   # decays before the fault

@@ -263,18 +263,31 @@ def test_every_law_stays_finite_on_the_panda_and_the_z1_with_their_tuned_gains(r
         assert not verdict["diverged"], (robot, law, verdict)
 
 
+#: Laws added after suite-v2: the robots' files of config/ stay as v1 and v2 read them (their run ids digest the
+#: files' values), so these have no gains there; on another arm they are refused when chosen, never a crash.
+NEWER_THAN_THE_ROBOT_FILES = {"pftc_stsmc_bl"}
+
+
 @pytest.mark.parametrize("robot", ["ur5", "panda", "z1"])
 def test_every_law_can_be_configured_from_a_robots_parameter_file(robot):
-    """The controller checks every registered law's gains at start-up: a robot's file must carry gains
-    of its joint count for each law whose defaults do not fit (a variant took the paper's 3-joint k)."""
+    """A robot's file carries gains of its joint count for each law whose defaults do not fit (a variant
+    took the paper's 3-joint k); a law without them is refused when chosen, naming the gain."""
     from ftc_ros.arm.model import RobotModel
     from ftc_ros.arm.resources import example_robots_dir, robot_params_file, robot_urdf
+    from ftc_ros.laws import LAWS
     from ftc_ros.params.files import load_params_file
-    from ftc_ros.params.schema import check_controller, controller_defaults
+    from ftc_ros.params.records import ControllerParams
+    from ftc_ros.rules import ParamError
     if example_robots_dir() is None:
         pytest.skip("example-robot-data is not installed")
-    check_controller({**controller_defaults(), **load_params_file(robot_params_file(robot))},
-                     RobotModel(robot_urdf(robot)).n)
+    model = RobotModel(robot_urdf(robot))
+    flat = load_params_file(robot_params_file(robot))
+    for law in LAWS:
+        if law in NEWER_THAN_THE_ROBOT_FILES:
+            with pytest.raises(ParamError, match=f"{law}.* must have {model.n} values"):
+                ControllerParams.build({**flat, "control_law": law}, model.joint_names)
+        else:
+            ControllerParams.build({**flat, "control_law": law}, model.joint_names)
 
 
 def test_a_study_takes_the_scenario_options_of_the_command_line(tmp_path):

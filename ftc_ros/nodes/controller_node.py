@@ -73,7 +73,8 @@ class ControllerNode(Node):
         flat = merged_with(self, self.defaults, [])
         check(CONTROLLER_RULES, flat)
         self.model = RobotModel(robot_urdf(flat["robot_description_file"]))
-        check_controller(flat, self.model.n, joint_names=self.model.joint_names)
+        given = {name.partition(".")[0] for name, value in flat.items() if value != self.defaults.get(name)}
+        check_controller(flat, self.model.n, joint_names=self.model.joint_names, laws=given)   # not others' defaults
         events_from_params(flat, self.model, "/controller")   # a bad schedule: refused at start
         self.events = EventPlayer(self, flat["events"])
         self.names = self.model.joint_names

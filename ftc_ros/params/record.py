@@ -47,14 +47,17 @@ def value_in(flat: Mapping[str, Any], name: str) -> Any:
 
 
 def check_node(node: str, flat: dict[str, Any], joint_names: Iterable[str], names: Iterable[str] | None = None,
-               now: float = 0.0) -> None:
+               now: float = 0.0, given: Iterable[str] | None = None) -> None:
     """Every check of ``node``'s parameters (``flat``: all of them; ``names``: the one-value rules of only
-    these; the rules over several always run): the start-up check and a change's are this one."""
+    these; the rules over several always run): the start-up check and a change's are this one. /controller:
+    the active law's gains and those of the laws ``given`` (or ``names``) name, not an inactive law's
+    defaults (which may be for another arm)."""
     joints = list(joint_names)
     if node == "plant":
         schema.check_plant(flat, joints, names, now=now)
     elif node == "controller":
-        schema.check_controller(flat, len(joints), names, joints)
+        named = list(given if given is not None else (names if names is not None else flat))
+        schema.check_controller(flat, len(joints), names, joints, laws={n.partition(".")[0] for n in named})
     elif node == "trajectory":
         schema.check_trajectory(flat, len(joints))
     else:
@@ -112,7 +115,7 @@ class NodeRecord:
         table, joints = cls.declared(), list(joint_names)
         flat = {name: values[name] if name in values else cls._default(name, p, len(joints))
                 for name, p in table.items()}
-        check_node(cls.NODE, flat, joints, now=now)
+        check_node(cls.NODE, flat, joints, now=now, given=[n for n in table if n in values])
         return cls._of(flat)
 
     @classmethod

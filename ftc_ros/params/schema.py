@@ -574,16 +574,22 @@ def check_plant(flat: dict[str, Any], joint_names: list[str], names: Iterable[st
 
 
 def check_controller(flat: dict[str, Any], n: int, names: Iterable[str] | None = None,
-                     joint_names: list[str] | None = None) -> None:
-    """Every /controller value: the rules above, the law's name, every law's gains and (given the
-    robot's ``joint_names``) the command interface's joints."""
+                     joint_names: list[str] | None = None, laws: Iterable[str] | None = None) -> None:
+    """Every /controller value: the rules above, the law's name, the gains of the active law and of every
+    law in ``laws`` (default: of every law a name in ``names`` belongs to; every law when both are None)
+    against the arm's ``n`` joints, and (given the robot's ``joint_names``) the command interface's joints.
+    An inactive law's gains are checked when they are given or set, not its defaults, which may be for
+    another arm (a law with no gains for this robot is refused when it is chosen)."""
+    names = None if names is None else list(names)
     check(CONTROLLER_RULES, flat, names)
     if joint_names is not None:
         check_cross("controller", flat, joint_names)
     law = flat.get("control_law")
     if law not in LAWS:
         raise ParamError("control_law", law, f"a known control law; valid laws: {', '.join(LAWS)}")
-    for name in LAWS:   # inactive laws too: a bad gain is refused when it is set, not when it is used
+    if laws is None:
+        laws = LAWS if names is None else {name.partition(".")[0] for name in names}
+    for name in [law, *(x for x in laws if x in LAWS and x != law)]:   # a bad gain: refused when set, not used
         try:
             gains_for(name, flat, n)
         except GainError as exc:
