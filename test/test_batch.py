@@ -156,15 +156,24 @@ def test_groups_keep_equal_keys_together_in_near_equal_parts():
     assert all(len({keys[i] for i in g}) == 1 for g in out)
 
 
+def _perfdoc():
+    """scripts/perfdoc.py (developer tooling, not in the package)."""
+    import importlib.util
+    from pathlib import Path
+    spec = importlib.util.spec_from_file_location("perfdoc", Path(__file__).resolve().parents[1] / "scripts/perfdoc.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module.comparison, module.table_values, module.in_machine_units
+
+
 def test_the_performance_page_compares_rows_both_versions_print():
-    from ftc_ros.cli.perfdoc import comparison, table_values
+    comparison, table_values, in_machine_units = _perfdoc()
     old = "| item | us per call |\n| --- | --- |\n| plant period | 43.1 |\n| control step `ftsmc` | 15.0 |\n"
     new = old.replace("43.1", "21.55") + "| a new row | 3.0 |\n| `nn_stsmc` | 0.543 | 0.187 | 37.4 | 2.9x |\n"
     assert table_values(new) == {"plant period": 21.55, "control step `ftsmc`": 15.0, "a new row": 3.0,
                                  "`nn_stsmc`": 0.543}
     rows = comparison(old, new, "abc", "def")
     assert rows[2] == "| plant period | 43.10 | 21.55 | 0.50 |" and len(rows) == 4
-    from ftc_ros.cli.perfdoc import in_machine_units
     scaled = in_machine_units(old, numpy_op_ns=431.0).splitlines()
     assert scaled[0].endswith("in `np.add` of this run |") and scaled[2] == "| plant period | 43.1 | 100 |"
 

@@ -12,10 +12,9 @@ PACKAGE = Path(__file__).resolve().parents[1] / "ftc_ros"
 LAYERS = ("rules", "wire", "native", "arm", "laws", "params", "run", "results", "bag", "studies", "nodes", "cli",
           "entry")
 #: Imports inside a function, each for a reason the README names: matplotlib (figures), rclpy (the
-#: nodes' QoS in a bench), Optuna (tuning), the developer's perfdoc (git worktrees).
+#: nodes' QoS in a bench), Optuna (tuning).
 LAZY = {("cli.core_commands", "results.figures"), ("results.report", "results.figures"),
-        ("cli.bench_ros", "nodes.common"), ("cli.tune", "studies.tuning"), ("cli.core_commands", "cli.perfdoc"),
-        ("cli.perfdoc", "native"), ("cli.perfdoc", "cli.bench_ros")}
+        ("cli.bench_ros", "nodes.common"), ("cli.tune", "studies.tuning")}
 
 
 def modules() -> dict[str, Path]:

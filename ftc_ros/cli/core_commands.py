@@ -308,14 +308,9 @@ def cmd_sweep(args) -> int:
 
 
 def cmd_bench(args) -> int:
-    """``ftc-ros bench core|ros|all|doc``: the benchmarks, ratios measured side by side in one run; ``doc``
-    writes docs/performance.md from one run of all of them (:mod:`ftc_ros.cli.perfdoc`)."""
+    """``ftc-ros bench core|ros|all|memory``: the benchmarks, ratios measured side by side in one run
+    (docs/performance.md, from all of them: ``python scripts/perfdoc.py``, developer tooling)."""
     import platform
-    if args.what == "doc":
-        from .perfdoc import write_doc
-        path = write_doc(Path(args.out), args.against, args.duration or 20.0, args.repeat, args.realtime, args.minutes)
-        print(f"wrote {path}", file=sys.stderr)
-        return 0
     print(f"`ftc-ros bench {' '.join(sys.argv[2:])}` on {platform.machine()}, {multiprocessing.cpu_count()} cores, "
           f"Python {platform.python_version()}\n")
     if args.what in ("core", "all"):
@@ -374,16 +369,13 @@ def register(sub) -> None:
     p = sub.add_parser("bench", help="benchmarks: the core (us per step) and the ROS loop (steps/s, latency)",
                        description="Benchmarks, printed as markdown tables with every ratio measured side by side "
                                    "in one run (docs/performance.md has the latest output).")
-    p.add_argument("what", nargs="?", choices=["core", "ros", "all", "doc", "memory"], default="core",
+    p.add_argument("what", nargs="?", choices=["core", "ros", "all", "memory"], default="core",
                    help="core: plant period, control steps, scenario steps/s, batches; ros: the DDS graph "
-                        "(lockstep, realtime, recorder, replay); all: both; doc: both, the machine's figures and "
-                        "core beside --against's, written to --out; memory: every node's RSS over a long realtime "
-                        "run with the recorder (--minutes) (default core)")
+                        "(lockstep, realtime, recorder, replay); all: both; memory: every node's RSS over a long "
+                        "realtime run with the recorder (--minutes) (default core). docs/performance.md: "
+                        "python scripts/perfdoc.py")
     p.add_argument("--minutes", type=real(strict=False), default=10.0,
-                   help="memory, doc: minutes of the memory benchmark's realtime run (default 10; doc: 0 skips it)")
-    p.add_argument("--out", default="docs/performance.md", help="doc: the page to write (default docs/performance.md)")
-    p.add_argument("--against", metavar="REV", help="doc: also run `bench core` at this commit (a git worktree) and "
-                                                     "put the two side by side")
+                   help="memory: minutes of the memory benchmark's realtime run (default 10)")
     p.add_argument("--realtime", type=real(strict=False), default=60.0, help="seconds of the realtime run (0: skip)")
     p.add_argument("--duration", type=real(), help="scenario length for the steps/s figure (default 20)")
     p.add_argument("--repeat", type=integer(1), default=2000, help="steps timed per micro-benchmark")

@@ -8,6 +8,7 @@ appended as they finish (CSV) so nothing finished is lost to an interruption.
 from __future__ import annotations
 
 import csv
+import gzip
 import json
 import math
 import multiprocessing
@@ -33,7 +34,8 @@ def read_table(path: Path) -> list[dict[str, Any]]:
     if path.suffix == ".parquet":
         import pyarrow.parquet as pq
         return pq.read_table(path).to_pylist()
-    with path.open(newline="") as f:
+    opener = gzip.open if path.name.endswith(".gz") else open   # a published results file is compressed
+    with opener(path, "rt", newline="") as f:
         return [_typed(r) for r in csv.DictReader(f)]
 
 
@@ -68,7 +70,8 @@ def write_table(path: Path, rows: list[dict[str, Any]]) -> None:
         pq.write_table(pa.Table.from_pylist([{c: r.get(c) for c in columns} for r in rows]), path)
         return
     tmp = path.with_suffix(path.suffix + ".tmp")
-    with tmp.open("w", newline="") as f:
+    opener = gzip.open if path.name.endswith(".gz") else open
+    with opener(tmp, "wt", newline="") as f:
         writer = csv.DictWriter(f, columns)
         writer.writeheader()
         writer.writerows(rows)

@@ -1,4 +1,7 @@
-"""``ftc-ros bench doc``: docs/performance.md regenerated from one command.
+"""docs/performance.md regenerated from one command (developer tooling: it builds git worktrees, so it
+lives here, not in the installed package)::
+
+    python scripts/perfdoc.py [--against REV] [--out docs/performance.md] [--minutes 10] [--realtime 60]
 
 The page is the output of one run on one machine: the machine's own figures first (CPU, cores,
 load, versions, and two reference speeds measured in the same run, a pure-Python loop and a
@@ -23,7 +26,8 @@ from pathlib import Path
 
 import numpy as np
 
-from ..run.bench import run_core_bench
+from ftc_ros.cli.bench_ros import memory_rows, run_ros_bench
+from ftc_ros.run.bench import run_core_bench
 
 NOTES = "performance-notes.md"
 
@@ -161,8 +165,7 @@ def _head() -> str:
 def write_doc(out: Path, against: str | None, duration: float, repeat: int, realtime: float,
               memory_minutes: float = 10.0) -> Path:
     """Run everything and write the page; returns its path."""
-    from .bench_ros import memory_rows, run_ros_bench
-    command = "ftc-ros bench doc" + (f" --against {against}" if against else "") + (
+    command = "python scripts/perfdoc.py" + (f" --against {against}" if against else "") + (
         f" --out {out}" if str(out) != "docs/performance.md" else "")
     started = datetime.now(UTC)
     head = _head()
@@ -195,3 +198,23 @@ def write_doc(out: Path, against: str | None, duration: float, repeat: int, real
     lines += [f"The command took {elapsed / 60:.1f} min."]
     out.write_text("\n".join(lines) + "\n")
     return out
+
+
+def main() -> int:
+    """The command line: run everything and write the page."""
+    import argparse
+    p = argparse.ArgumentParser(description="Regenerate docs/performance.md from one run on this machine.")
+    p.add_argument("--out", default="docs/performance.md", help="the page to write")
+    p.add_argument("--against", metavar="REV", help="also run `ftc-ros bench core` at this commit (a git worktree)")
+    p.add_argument("--duration", type=float, default=20.0, help="scenario length for the steps/s figure")
+    p.add_argument("--repeat", type=int, default=2000, help="steps timed per micro-benchmark")
+    p.add_argument("--realtime", type=float, default=60.0, help="seconds of the realtime run (0: skip)")
+    p.add_argument("--minutes", type=float, default=10.0, help="minutes of the memory run (0: skip)")
+    args = p.parse_args()
+    path = write_doc(Path(args.out), args.against, args.duration, args.repeat, args.realtime, args.minutes)
+    print(f"wrote {path}", file=sys.stderr)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
