@@ -1,6 +1,7 @@
 """Record, replay and report: MCAP bags written as rosbag2 writes them."""
 
 import json
+import os
 import re
 import signal
 import subprocess
@@ -14,10 +15,12 @@ import yaml
 from mcap.reader import make_reader
 from mcap.stream_reader import StreamReader
 from mcap_ros2.reader import read_ros2_messages
-from rosgraph import left_behind, marked_env
+from rosgraph import left_behind, marked_env, marked_processes
 from sensor_msgs.msg import JointState
+from std_msgs.msg import Header
 
 from ftc_ros.bag.reader import read_metadata, read_run
+from ftc_ros.nodes.common import from_stamp
 from ftc_ros.run.scenario import Scenario
 from ftc_ros.run.simulator import simulate
 
@@ -155,6 +158,7 @@ def test_play_replays_a_whole_bag_and_skips_types_not_installed(recorded, graph)
 def _recorder_with_publisher(graph, tmp_path, chunk_size):
     rec = graph.start("recorder_node", "-p", f"output:={tmp_path / 'b'}", "-p", f"chunk_size:={chunk_size}",
                       "-p", "parameter_nodes:=['/nobody']")
+    progress = graph.watch("/recorder/progress", Header)   # the newest /joint_states the recorder has written
     pub = graph.publisher("/joint_states", JointState)
     graph.wait_for(lambda: pub.get_subscription_count() >= 1, 20, "recorder subscription")
     for k in range(3000):
@@ -162,8 +166,9 @@ def _recorder_with_publisher(graph, tmp_path, chunk_size):
         msg.header.stamp.sec, msg.header.stamp.nanosec = divmod(k * 1_000_000, 10**9)
         pub.publish(msg)
         if k % 20 == 0:
-            time.sleep(0.01)   # about 2,000 messages/s: the lockstep loop's rate
-    time.sleep(1.0)
+            time.sleep(0.01)   # the publisher's pace, about 2,000 messages/s: the lockstep loop's rate
+    last = 2999 * 1_000_000
+    graph.wait_for(lambda: progress and from_stamp(progress[-1].stamp) >= last, 60, "the recorder to write them all")
     return rec
 
 
@@ -194,11 +199,19 @@ def test_sigkill_leaves_a_readable_file_up_to_the_last_chunk(graph, tmp_path):
 
 
 def test_experiment_with_a_crashing_child_fails_and_leaves_no_process(tmp_path):
+    """A node that dies during the run (its configuration is checked before any starts, so the death is
+    made here: the controller SIGKILLed once it runs) ends the experiment non-zero, naming it, and leaves
+    no process behind."""
     env, marker = marked_env()
-    res = experiment(tmp_path, "--laws", "ftsmc", "--duration", "1", "--set", "ftsmc.lam=[0.6, 0.6]", env=env,
-                     timeout=120)
-    assert res.returncode != 0
-    assert "controller_node" in res.stderr and "exit code 2" in res.stderr and "ftsmc.lam" in res.stderr
+    proc = subprocess.Popen([sys.executable, "-m", "ftc_ros.cli", "experiment", "--out", str(tmp_path), "--laws",
+                             "ftsmc", "--duration", "600"], stderr=subprocess.PIPE, text=True, env=env)
+    deadline = time.monotonic() + 120
+    while not (found := marked_processes(marker, "controller_node")):
+        assert time.monotonic() < deadline and proc.poll() is None, "no controller started"
+        time.sleep(0.1)
+    os.kill(found[0], signal.SIGKILL)
+    _, err = proc.communicate(timeout=120)
+    assert proc.returncode != 0 and "controller_node" in err, err[-2000:]
     assert left_behind(marker) == []
 
 

@@ -206,19 +206,22 @@ def test_experiment_names_a_killed_node_and_leaves_no_process(tmp_path):
 
 # ----- bags -------------------------------------------------------------------------------------
 def test_a_killed_recorder_loses_at_most_a_second_and_reindex_makes_the_bag_whole(graph, tmp_path):
+    """What a SIGKILL costs, in sim time: the loop is paced at most at wall speed (max_real_time_factor 1)
+    and gated by the recorder (recorder_lead periods), so the unflushed tail is at most flush_period
+    (0.5 s) + recorder_lead (0.2 s) of sim time whatever the load; a busy machine only slows sim time."""
     bag = tmp_path / "bag"
     rec = graph.start("recorder_node", "-p", f"output:={bag}")
     states = graph.watch("/joint_states", JointState)
-    graph.start_loop("ftsmc", observers=2, duration=0.0)
+    graph.start_loop("ftsmc", observers=2, duration=0.0, plant=("-p", "max_real_time_factor:=1.0"))
     graph.wait_for(lambda: len(states) > 1500, 60, "the recorded loop to run")
     # the recorder writes each node's parameters into the bag as soon as it has fetched them (the law's
     # name among them); under load that fetch can take longer than 1500 states: wait for it, as a user
     # would see it in the log, so that the kill tests what a killed recording keeps
     graph.wait_for(lambda: "stored the parameters of /controller" in Path(rec.log_path).read_text(), 60,
                    "the recorder to store /controller's parameters")
-    killed_wall = time.time_ns()
     rec.send_signal(signal.SIGKILL)
     rec.wait()
+    seen = from_stamp(states[-1].header.stamp)   # the newest state on the graph once the recorder is dead
     with pytest.raises(BagError, match="ftc-ros reindex"):
         check_bag(bag)
     report = cli("report", str(bag), env=graph.env)
@@ -229,9 +232,11 @@ def test_a_killed_recorder_loses_at_most_a_second_and_reindex_makes_the_bag_whol
     run = read_run(bag)   # Table 2 from the rescued bag
     assert run.samples > 1000 and run.law == "ftsmc"
     from mcap.reader import make_reader
+    from mcap_ros2.decoder import DecoderFactory
     with open(next(bag.glob("*.mcap")), "rb") as f:
-        last = max(m.log_time for _, _, m in make_reader(f).iter_messages(topics=["/joint_states"]))
-    assert killed_wall - last < 1_000_000_000, (killed_wall - last) / 1e9
+        kept = make_reader(f, decoder_factories=[DecoderFactory()]).iter_decoded_messages(topics=["/joint_states"])
+        last = max(from_stamp(msg.header.stamp) for _, _, _, msg in kept)
+    assert seen - last < 1_000_000_000, f"{(seen - last) / 1e9:.3f} s of sim time lost"
     from rosbags.highlevel import AnyReader
     from rosbags.typesys import Stores, get_typestore
     with AnyReader([bag], default_typestore=get_typestore(Stores.ROS2_JAZZY)) as reader:

@@ -127,10 +127,12 @@ def test_parameters_from_foxglove_go_through_the_nodes_own_checks(graph):
     client = LiveClient(f"ws://127.0.0.1:{port}", [])
     assert client.connected.wait(30), graph.logs()
 
-    def values():
-        client.send({"op": "getParameters", "parameterNames": [], "id": f"g{time.monotonic()}"})
-        time.sleep(0.5)
-        got = [m for m in client.json if m["op"] == "parameterValues"]
+    def values():   # the answer to this request (its id): waited for, not slept on
+        request = f"g{time.monotonic()}"
+        client.send({"op": "getParameters", "parameterNames": [], "id": request})
+        graph.wait_for(lambda: any(m["op"] == "parameterValues" and m.get("id") == request for m in client.json),
+                       30, "the parameters' answer")
+        got = [m for m in client.json if m["op"] == "parameterValues" and m.get("id") == request]
         return {p["name"]: p.get("value") for m in got for p in m["parameters"]}
 
     def status(text):

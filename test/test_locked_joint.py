@@ -61,5 +61,5 @@ def test_the_lock_is_the_same_on_mujoco():
 def test_a_fault_kind_is_checked():
     names = ["joint1", "joint2", "joint3"]
     assert fault_from_params({"fault.enabled": True, **LOCK}, names).locks == (JointLock(1, 0.5),)
-    with pytest.raises(ParamError, match="fault.kind must be one of actuator, locked"):   # its one rule
+    with pytest.raises(ParamError, match="fault.kind must be one of actuator, free, locked"):   # its one rule
         PlantParams.build({"fault.enabled": True, "fault.kind": "frozen"}, names)

@@ -154,7 +154,9 @@ def plant_allows(name, value, current) -> bool:
         "safety.position_margin": lambda: 0 < v <= 1e9,
         "safety.velocity_factor": lambda: 1 <= v <= 1e9, "fault.onset_mode": lambda: v in ("absolute", "relative"),
         "fault.enabled": lambda: True, "uncertainty.enabled": lambda: True, "fault.joint": lambda: v in JOINTS,
-        "fault.onset": lambda: fin(v), "fault.kind": lambda: v in ("actuator", "locked"),
+        "fault.onset": lambda: fin(v), "fault.kind": lambda: v in ("actuator", "free", "locked"),
+        "fault.intermittent.period": lambda: fin(v) and 0 <= v <= 1e6,
+        "fault.intermittent.duty": lambda: fin(v) and 0 < v <= 1,
         "uncertainty.coulomb": lambda: len(v) in (1, 3) and all(fin(x) for x in v),
         "actuator.saturate": lambda: True,
         "actuator.effort_limits": lambda: len(v) in (1, 3) and all(fin(x) and 0 <= x <= 1e9 for x in v),
@@ -166,7 +168,9 @@ def plant_allows(name, value, current) -> bool:
     }
     if name in ("fault2.enabled", "fault2.joint"):
         return second_fault_ok(merged)
-    second = {"fault2.onset": lambda: fin(v), "fault2.kind": lambda: v in ("actuator", "locked"),
+    second = {"fault2.onset": lambda: fin(v), "fault2.kind": lambda: v in ("actuator", "free", "locked"),
+              "fault2.intermittent.period": lambda: fin(v) and 0 <= v <= 1e6,
+              "fault2.intermittent.duty": lambda: fin(v) and 0 < v <= 1,
               "fault2.onset_mode": lambda: v in ("absolute", "relative")}
     if name in simple:
         return simple[name]()

@@ -1,7 +1,6 @@
 """The ROS 2 graph: real node processes on a real DDS graph (own ROS_DOMAIN_ID per test)."""
 
 import math
-import time
 
 import numpy as np
 import pytest
@@ -136,7 +135,8 @@ def test_killed_controller_brakes_the_plant_and_restart_resumes(graph):
         return [a for a in list(status) if status_values(a).get("plant: run/brake") == "true"
                 and "no command" in a.status[1].message and from_stamp(a.header.stamp) >= killed_at]
     graph.wait_for(brake_reports, 10, "brake report")
-    time.sleep(0.5)   # the brake stays on from the kill on; an earlier hiccup's brake may have come and gone
+    first = from_stamp(brake_reports()[0].header.stamp)   # the brake stays on from the kill on: still on 0.3 s later
+    graph.wait_for(lambda: from_stamp(brake_reports()[-1].header.stamp) >= first + 300_000_000, 30, "the brake held")
     braked_at = from_stamp(brake_reports()[-1].header.stamp)
     graph.wait_for(lambda: from_stamp(states[-1].header.stamp) > braked_at + 200_000_000, 10, "states while braked")
     held = [m for m in list(states) if braked_at < from_stamp(m.header.stamp) <= braked_at + 200_000_000]

@@ -35,6 +35,8 @@ NAME_CONTEXT = {f"{slot}.{part}.ramp_time": {f"{slot}.{part}.form": "ramp", f"{s
                 for slot in ("fault", "fault2") for part in ("rho", "bias")}
 NAME_CONTEXT.update({"sensor.stuck": {"sensor.stuck": False}, "fault.onset_mode": {"fault.onset": 0.15},
                      "fault2.onset_mode": {"fault2.onset": 0.15}})
+NAME_CONTEXT.update({f"{slot}.intermittent.duty": {f"{slot}.intermittent.period": 0.05}   # windows to shape
+                     for slot in ("fault", "fault2")})
 #: A valid other value for the strings (a number is scaled, a bool flipped, a list scaled element-wise).
 OTHER = {"fault.kind": "locked", "fault2.kind": "locked", "fault.onset_mode": "relative",
          "fault2.onset_mode": "relative", "fault.joint": "joint3", "fault2.joint": "joint3", "sensor.joint": "joint2",
@@ -159,7 +161,8 @@ def test_the_parameters_of_the_ros_loop_change_it_while_running(graph):
     graph.wait_for(lambda: states and from_stamp(states[-1].header.stamp) > 200_000_000, 60, "the run started")
 
     def per_sim_second(box, since_ns):
-        stamps = [from_stamp(m.clock if hasattr(m, "clock") else m.header.stamp) for m in list(box)]
+        # one per stamp: a state the plant re-sent (unanswered under load) is answered, and signalled, again
+        stamps = sorted({from_stamp(m.clock if hasattr(m, "clock") else m.header.stamp) for m in list(box)})
         later = [s for s in stamps if s > since_ns]
         return len(later) / max((max(later) - min(later)) / 1e9, 1e-9) if len(later) > 2 else 0.0
 

@@ -103,7 +103,6 @@ def test_the_same_study_runs_on_a_dask_cluster_with_identical_results(tmp_path):
         while not sched_file.exists():
             assert time.monotonic() < deadline, "no dask scheduler"
             time.sleep(0.2)
-        time.sleep(0.5)
         address = json.loads(sched_file.read_text())["address"]
         procs.append(subprocess.Popen([str(dask), "worker", "--scheduler-file", str(sched_file), "--nworkers", "1",
                                        "--nthreads", "1", "--no-dashboard"], stdout=subprocess.DEVNULL,
