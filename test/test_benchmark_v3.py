@@ -119,3 +119,9 @@ def test_compare_builds_the_leaderboard_of_results_files_and_refuses_two_protoco
     write_table(tmp_path / "c.csv", other)
     with pytest.raises(BenchmarkError, match="2 protocols"):
         compare([tmp_path / "a.csv", tmp_path / "c.csv"])
+
+
+def test_a_law_without_gains_for_the_robot_has_an_id_and_is_refused():
+    from ftc_ros.studies.protocol import effective_gains
+    assert "refused" in effective_gains("pftc_stsmc_bl", {}, 6)   # 3-joint defaults on a 6-joint arm
+    assert "refused" not in effective_gains("pftc_stsmc_bl", {}, 3)

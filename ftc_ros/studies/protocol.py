@@ -98,8 +98,13 @@ class Protocol:
 
 
 def effective_gains(law: str, flat: dict[str, Any], n: int) -> dict[str, Any]:
-    """A law's gains as it runs them (the files' values over its code defaults), as plain values."""
-    gains = gains_for(law, flat, n)
+    """A law's gains as it runs them (the files' values over its code defaults), as plain values; a law that
+    cannot be configured for this arm (no gains of its joint count): the reason, under ``refused`` (its run
+    is refused, and its id says why)."""
+    try:
+        gains = gains_for(law, flat, n)
+    except ValueError as exc:
+        return {"refused": str(exc)}
     return {f.name: np.asarray(getattr(gains, f.name)).tolist() for f in dataclasses.fields(gains)}
 
 
