@@ -138,7 +138,7 @@ def test_parameters_from_foxglove_go_through_the_nodes_own_checks(graph):
     def status(text):
         return lambda: any(m["op"] == "status" and text in m["message"] for m in client.json)
     graph.wait_for(lambda: values().get("/controller.control_law") == "nn_stsmc", 30, "the parameters listed")
-    assert "/plant.fault.onset" in values()
+    graph.wait_for(lambda: "/plant.fault.onset" in values(), 30, "the plant's parameters listed too")
     client.send({"op": "setParameters", "parameters": [{"name": "/controller.control_law", "value": "pid"}],
                  "id": "s1"})
     graph.wait_for(status("valid laws"), 20, "the refusal's reason")

@@ -164,6 +164,7 @@ def plant_allows(name, value, current) -> bool:
         "sensor.onset": lambda: fin(v), "sensor.bias": lambda: fin(v), "sensor.drift": lambda: fin(v),
         "sensor.noise_sd": lambda: fin(v) and v >= 0, "sensor.velocity_noise_sd": lambda: fin(v) and v >= 0,
         "sensor.dropout": lambda: fin(v) and 0 <= v <= 1, "sensor.seed": lambda: v >= 0,
+        "sensor.velocity": lambda: v in ("measured", "differentiated"), "sensor.resolution": lambda: fin(v) and v >= 0,
         "uncertainty.viscous": lambda: len(v) in (1, 3) and all(fin(x) for x in v),
     }
     if name in ("fault2.enabled", "fault2.joint"):

@@ -38,7 +38,8 @@ NAME_CONTEXT.update({"sensor.stuck": {"sensor.stuck": False}, "fault.onset_mode"
 NAME_CONTEXT.update({f"{slot}.intermittent.duty": {f"{slot}.intermittent.period": 0.05}   # windows to shape
                      for slot in ("fault", "fault2")})
 #: A valid other value for the strings (a number is scaled, a bool flipped, a list scaled element-wise).
-OTHER = {"fault.kind": "locked", "fault2.kind": "locked", "fault.onset_mode": "relative",
+OTHER = {"sensor.velocity": "differentiated",
+         "fault.kind": "locked", "fault2.kind": "locked", "fault.onset_mode": "relative",
          "fault2.onset_mode": "relative", "fault.joint": "joint3", "fault2.joint": "joint3", "sensor.joint": "joint2",
          "fault.rho.form": "constant", "fault.bias.form": "constant", "fault2.rho.form": "constant",
          "fault2.bias.form": "constant", "control_law": "ftsmc", "sensor.seed": 7,
