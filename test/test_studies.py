@@ -350,3 +350,19 @@ def test_tune_with_a_seed_gives_the_same_best_gains_twice(tmp_path):
         assert f"# Sampler: TPE seeded {seed}; budget: 4 trials" in out.read_text()
         found.append({k: v for k, v in load_params_file(out).items() if k.startswith("ftsmc.")})
     assert found[0] == found[1] and found[0] != found[2]
+
+
+def test_tune_on_the_training_suite_under_its_protocol(tmp_path):
+    """--training: the scenarios the benchmark never scores, under suite-v3's protocol (duration, limits)."""
+    pytest.importorskip("optuna")
+    from ftc_ros.arm.resources import share_dir
+    from ftc_ros.studies.tuning import training_set
+    training = share_dir() / "benchmark" / "suite-v3" / "training"
+    flats, protocol = training_set(training, "ftsmc", 1)
+    assert protocol.suite == "suite-v3" and len(flats) >= 5 and all(f["duration"] == 10.0 for f in flats)
+    assert len({f["trajectory.omega"] for f in flats}) >= 4   # other references than Eq. 45's
+    out = tmp_path / "t.yaml"
+    res = subprocess.run([sys.executable, "-m", "ftc_ros.cli", "tune", "--law", "ftsmc", "--trials", "2", "--training",
+                          str(training), "--draws", "1", "--out", str(out)], capture_output=True, text=True, timeout=600)
+    assert res.returncode == 0, res.stderr[-2000:]
+    assert "over 5 scenario(s)" in res.stderr and "ftsmc-training-" in res.stderr

@@ -27,6 +27,7 @@ def cmd_tune(args) -> int:
         parameter_file,
         scenarios,
         search_space,
+        training_set,
     )
     try:
         import optuna
@@ -35,14 +36,19 @@ def cmd_tune(args) -> int:
     base = scenario_params(args, args.law)
     n = Scenario.from_params(base).model.n
     space = search_space(args.law, base, n)
-    scenario_set = scenarios(base, args.law, args.scenarios, args.seed, n)
+    protocol = None
+    if args.training:   # the same objective for every law: the training suite, its protocol's failures and limits
+        scenario_set, protocol = training_set(Path(args.training), args.law, args.draws)
+    else:
+        scenario_set = scenarios(base, args.law, args.scenarios, args.seed, n)
     if Path(args.out).is_dir():
         raise ValueError(f"--out {args.out} is a directory; tune writes a parameter file there")
     writable_dir(str(Path(args.out).parent), "--out's directory")   # before any trial
     storage = args.storage or f"sqlite:///{Path(args.out).with_suffix('.db')}"
-    settings = settings_id({**base, "scenarios": args.scenarios, "seed": args.seed})   # what changes a trial's value
-    name = args.study or (f"{args.law}-{'paper' if args.scenarios <= 0 else f'mc{args.scenarios}-seed{args.seed}'}"
-                          f"-{settings}")
+    settings = settings_id({**base, "scenarios": args.scenarios, "seed": args.seed,   # what changes a trial's value
+                            **({"training": [sorted(f.items()) for f in scenario_set]} if args.training else {})})
+    kind = "training" if args.training else ("paper" if args.scenarios <= 0 else f"mc{args.scenarios}-seed{args.seed}")
+    name = args.study or f"{args.law}-{kind}-{settings}"
     study = open_study(name, storage, args.seed)
     kept = study.user_attrs.get("settings")
     if kept is not None and kept != settings:   # e.g. --duration 0.5 on a study made with --duration 1
@@ -62,7 +68,7 @@ def cmd_tune(args) -> int:
               f"{f', {trial.value:.3e}' if trial.value is not None else ''}; best {best:.3e}" if best is not None
               else f"  trial {trial.number}: {trial.state.name.lower()}", file=sys.stderr, flush=True)
     with stop_after_trial_on_ctrl_c(study):
-        study.optimize(objective_factory(args.law, base, space, scenario_set), n_trials=args.trials,
+        study.optimize(objective_factory(args.law, base, space, scenario_set, protocol), n_trials=args.trials,
                        callbacks=[progress])
     best = study.best_trial
     gains = gains_of(best.params, space)
@@ -116,6 +122,10 @@ def register(sub) -> None:
     p.add_argument("--scenarios", type=integer(0), default=0, metavar="K",
                    help="robust tuning: K seeded Monte Carlo fault draws (joint, onset, rho, bias) instead of the "
                         "paper's scenario (default 0: the paper's)")
+    p.add_argument("--training", metavar="DIR", help="tune on a training suite (benchmark/suite-v3/training: scenarios "
+                                                     "the benchmark never scores) under its suite's protocol: "
+                                                     "failures cost 1e3, torque penalised beyond the real limits")
+    p.add_argument("--draws", type=integer(1), default=2, help="--training: draws per training scenario (default 2)")
     p.add_argument("--seed", type=integer(0), default=0, help="seed of the sampler and of the scenario draws "
                                                               "(default 0): the same seed and --trials on a new study "
                                                               "give the same best gains")

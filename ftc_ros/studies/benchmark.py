@@ -147,7 +147,8 @@ def load_suite(directory: Path, draws: int | None, duration: float | None,
                engine: str | None = None) -> list[BenchScenario]:
     """Every ``*.yaml`` of ``directory`` but the protocol, in name order (:func:`load_scenario`);
     ``draws`` None: the protocol's (10 without one)."""
-    protocol = load_protocol(Path(directory))
+    protocol = load_protocol(Path(directory)) or (load_protocol(Path(directory).parent)   # a training set: its suite's
+                                                   if Path(directory).name == "training" else None)
     if protocol is not None and (duration is not None or engine):
         raise BenchmarkError(f"{directory}: its protocol pins the duration and the engine (--duration, --engine "
                              "are for suites without one)")

@@ -108,30 +108,52 @@ def scenarios(base: dict[str, Any], law: str, count: int, seed: int, n: int) -> 
     return [run_parameters(base, c, n) for c in study.configurations()]
 
 
+def training_set(directory: Path, law: str, draws: int) -> tuple[list[dict[str, Any]], Any]:
+    """The runs of a training suite (``benchmark/suite-v3/training``: scenario files the benchmark never
+    scores, under its suite's protocol) for ``law``: ``draws`` per scenario; and the protocol."""
+    from .benchmark import load_suite
+    suite = load_suite(Path(directory), draws, None)
+    flats = []
+    for s in suite:
+        s.study.laws = [law]
+        flats += [run_parameters(s.base, c, len(s.joint_names)) for c in s.study.configurations()]
+    return flats, suite[0].protocol
+
+
 def cost(flat: dict[str, Any]) -> tuple[float, dict]:
     """The objective of one scenario and what it measured."""
     return costs([flat])[0]
 
 
-def costs(flats: list[dict[str, Any]]) -> list[tuple[float, dict]]:
+def costs(flats: list[dict[str, Any]], protocol=None) -> list[tuple[float, dict]]:
     """The objective of each scenario (simulated as one batch where they can share it, each row equal to
-    its single run) and what it measured; a configuration the law refuses raises ValueError."""
+    its single run) and what it measured; a configuration the law refuses raises ValueError. Under a
+    ``protocol`` (tuning on its training suite) a failed run (its criterion) costs DIVERGED and the torque
+    penalty is against the real actuators' limits it pins, not the URDF's."""
     scenarios = [Scenario.from_params(flat) for flat in flats]
-    return [_cost(result) for result in simulate_many(scenarios)]
+    return [_cost(result, protocol) for result in simulate_many(scenarios)]
 
 
-def _cost(result) -> tuple[float, dict]:
+def _cost(result, protocol=None) -> tuple[float, dict]:
     if isinstance(result, Exception):   # the numerics gave out
         return DIVERGED, {"diverged": True, "error": str(result)[:200]}
     verdict = result.verdict()
     mse, excess = verdict["mse_sum"], verdict["effort_excess"]
     if verdict["diverged"]:
         return DIVERGED, {"diverged": True}
+    if protocol is not None:
+        robot = str(result.params.get("robot_description_file") or "")
+        failed, why = protocol.failure.failed(result.t, result.e, braked=False)
+        if failed:
+            return DIVERGED, {"diverged": False, "failed": why}
+        limits = protocol.limits.get(robot)
+        if limits:
+            excess = float((abs(result.tau_cmd) / limits).max() - 1.0)
     penalty = 1.0 + EFFORT_PENALTY * max(0.0, excess)
     return mse * penalty, {"mse": mse, "effort_excess": excess, "diverged": False}
 
 
-def objective_factory(law: str, base: dict[str, Any], space, scenario_set: list[dict[str, Any]]):
+def objective_factory(law: str, base: dict[str, Any], space, scenario_set: list[dict[str, Any]], protocol=None):
     """Optuna's objective: a trial's gains -> the mean over the scenarios of Table 2's MSE summed over joints,
     plus the effort penalty; a divergence costs DIVERGED. The scenarios of a trial run as one batch; what
     each measured is a user attribute of the trial."""
@@ -140,7 +162,7 @@ def objective_factory(law: str, base: dict[str, Any], space, scenario_set: list[
     def objective(trial) -> float:
         gains = suggest(trial, space)
         try:
-            measured = costs([{**flat, **gains} for flat in scenario_set])
+            measured = costs([{**flat, **gains} for flat in scenario_set], protocol)
         except ValueError as exc:   # gains the law refuses (a rule the space did not know): infeasible
             trial.set_user_attr("refused", str(exc))
             raise optuna.TrialPruned(f"refused: {exc}") from None
