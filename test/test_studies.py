@@ -362,7 +362,8 @@ def test_tune_on_the_training_suite_under_its_protocol(tmp_path):
     assert protocol.suite == "suite-v3" and len(flats) >= 5 and all(f["duration"] == 10.0 for f in flats)
     assert len({f["trajectory.omega"] for f in flats}) >= 4   # other references than Eq. 45's
     out = tmp_path / "t.yaml"
-    res = subprocess.run([sys.executable, "-m", "ftc_ros.cli", "tune", "--law", "ftsmc", "--trials", "2", "--training",
-                          str(training), "--draws", "1", "--out", str(out)], capture_output=True, text=True, timeout=600)
+    res = subprocess.run([sys.executable, "-m", "ftc_ros.cli", "tune", "--law", "ftsmc", "--trials", "2",
+                          "--training", str(training), "--draws", "1", "--out", str(out)], capture_output=True,
+                         text=True, timeout=600)
     assert res.returncode == 0, res.stderr[-2000:]
     assert "over 5 scenario(s)" in res.stderr and "ftsmc-training-" in res.stderr
