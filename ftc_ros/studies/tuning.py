@@ -27,6 +27,7 @@ from ..laws import law_class
 from ..params.objects import per_joint
 from ..run.batch import simulate_many
 from ..run.scenario import Scenario
+from .benchmark import load_suite
 from .study import parse_study, run_parameters
 
 DIVERGED = 1.0e3          # rad^2: worse than any run that stays in the sane range
@@ -111,7 +112,6 @@ def scenarios(base: dict[str, Any], law: str, count: int, seed: int, n: int) -> 
 def training_set(directory: Path, law: str, draws: int) -> tuple[list[dict[str, Any]], Any]:
     """The runs of a training suite (``benchmark/suite-v3/training``: scenario files the benchmark never
     scores, under its suite's protocol) for ``law``: ``draws`` per scenario; and the protocol."""
-    from .benchmark import load_suite
     suite = load_suite(Path(directory), draws, None)
     flats = []
     for s in suite:
