@@ -339,3 +339,17 @@ def test_a_bag_that_ends_before_its_run_says_how_much_it_holds(recorded, tmp_pat
     assert allowed.returncode == 0, allowed.stderr
     import json
     assert json.loads(allowed.stdout)["runs"][0]["samples"] == 1001
+
+
+def test_report_has_the_runs_detections_and_they_equal_simulates(recorded):
+    """The controller's detections, read back from the bag's /controller/diagnostics, are simulate's."""
+    out, _ = recorded
+    run = read_run(out / "aftc_stsmc" / "bag")
+    sim = simulate(Scenario.paper("aftc_stsmc", duration=DURATION, **{"fault.onset": ONSET}))
+    assert sim.detections, "the paper's fault is detected"
+    keys = ("joint", "t", "source")
+    assert [{k: d[k] for k in keys} for d in run.detections] == [{k: d[k] for k in keys} for d in sim.detections]
+    report = subprocess.run([sys.executable, "-m", "ftc_ros.cli", "report", str(out / "aftc_stsmc" / "bag"), "--json"],
+                            capture_output=True, text=True, timeout=120)
+    assert report.returncode == 0, report.stderr
+    assert json.loads(report.stdout)["runs"][0]["detections"] == [{k: d[k] for k in keys} for d in sim.detections]

@@ -156,6 +156,7 @@ class BagRun(RunSeries):
     events: list = field(default_factory=list)
     lost: list = field(default_factory=list)   # what the bag misses (check_complete), for the table's notes
     recount: dict = field(default_factory=dict)   # completeness counted from the messages (run_completeness)
+    detections: list = field(default_factory=list)   # the controller's, from /controller/diagnostics
 
     @property
     def provenance(self) -> dict:
@@ -236,7 +237,8 @@ def read_run(bag: str | Path) -> BagRun:
     # their messages; every other topic's count from the files' summaries (the derived /tf is not read)
     tally, last_status = Tally(), None
     wanted = {"/joint_states", "/plant/true_joint_states", "/reference", "/parameter_events", *TOPIC_TO_SIGNAL}
-    read = wanted | set(STAMPED) | {"/fault_status"}
+    read = wanted | set(STAMPED) | {"/fault_status", DIAGNOSTICS}
+    found: dict[tuple, dict] = {}   # the controller's detections, over every /controller/diagnostics message
     for topic, count in topic_counts(path).items():
         if topic not in read and topic not in DERIVED_TOPICS:
             tally.messages[topic] = count
@@ -245,6 +247,9 @@ def read_run(bag: str | Path) -> BagRun:
         tally.add(channel.topic, message.data)
         if channel.topic == "/fault_status":
             last_status = (schema, message.data)
+        if channel.topic == DIAGNOSTICS:
+            for d in detections_in(decode(schema, message.data)):
+                found.setdefault((d["joint"], d["t"], d["source"]), d)
         if channel.topic not in wanted:
             continue
         counts[channel.topic] += 1
@@ -304,7 +309,30 @@ def read_run(bag: str | Path) -> BagRun:
     by_node = {f"/{n}": node_parameters(meta, n) for n in ("plant", "trajectory", "controller")}
     return BagRun(str(bag), law, names, ns_to_seconds(np.array(stamps)), arr(0), arr(1), q_ref, arr(2),
                   fault_onset(params, events), signals, signal_times, meta, dict(counts), params, events,
-                  recount=run_completeness(tally, run_values, by_node))
+                  recount=run_completeness(tally, run_values, by_node),
+                  detections=sorted(found.values(), key=lambda d: (d["t"], d["joint"])))
+
+
+#: Where the controller says what it detected (``ControllerNode.publish_detections``).
+DIAGNOSTICS = "/controller/diagnostics"
+
+
+def detections_in(array) -> list[dict]:
+    """The detections one /controller/diagnostics message lists (``detection<i>.joint``, ``.t``, ``.source``,
+    ``.residual`` of its "controller: fault detection" status): each detection is in every later message of
+    the same law's detector, so a run's are the union over its messages."""
+    out = []
+    for status in array.status:
+        if status.name != "controller: fault detection":
+            continue
+        values = {kv.key: kv.value for kv in status.values}
+        for i in range(len(values)):
+            if f"detection{i}.joint" not in values:
+                break
+            out.append({"joint": values[f"detection{i}.joint"], "t": float(values[f"detection{i}.t"]),
+                        "source": values[f"detection{i}.source"],
+                        "residual": float(values[f"detection{i}.residual"])})
+    return out
 
 
 def node_parameters(meta: dict, node: str) -> dict:
