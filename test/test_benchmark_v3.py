@@ -114,6 +114,8 @@ def test_compare_builds_the_leaderboard_of_results_files_and_refuses_two_protoco
     write_table(tmp_path / "b.csv", b)
     result = compare([tmp_path / "a.csv", tmp_path / "b.csv", tmp_path / "a.csv"])   # a row counts once
     assert [c["n"] for c in result["cells"]] == [4, 4]
+    from ftc_ros.studies.benchmark import leaderboard_markdown
+    assert "(n = 4)" in leaderboard_markdown(result, "cmd")   # an interval from 4 runs says so
     assert result["cells"] == leaderboard(result["runs"], result["scenarios"], ["ftsmc", "nn_stsmc"], "mine")["cells"]
     other = [{**r, "protocol": "p2"} for r in b]
     write_table(tmp_path / "c.csv", other)

@@ -43,16 +43,8 @@ def ros():
 
 
 def _build(ros, cls):
-    import rclpy.node as rn
-    original = rn.Node.__init__
-
-    def init(self, name, **kw):   # the nodes call super().__init__(name): give them the test's context
-        original(self, name, context=ros, **kw)
-    rn.Node.__init__ = init
-    try:
-        return cls()
-    finally:
-        rn.Node.__init__ = original
+    """A node in the test's context: every node takes rclpy.node.Node's keyword arguments (NodeOptions)."""
+    return cls(context=ros)
 
 
 def _node_fixture(class_path: str, doc: str = ""):

@@ -61,7 +61,7 @@ def register(sub) -> None:
     p = sub.add_parser("benchmark", help="the FTC benchmark: a suite of scenarios, every law, a leaderboard",
                        description="Run every law on every scenario of a suite, on the same seeded draws; per cell "
                                    "the failures (Wilson interval) and, over the runs that did not fail, the MSE "
-                                   "with a 95 %% bootstrap interval, peak error, settling time, RMS torque, chatter, "
+                                   "with a 95 % bootstrap interval, peak error, settling time, RMS torque, chatter, "
                                    "time over the real limits and detection; paired ranks and tests per scenario, "
                                    "Friedman and Nemenyi overall, an absolute score under the suite's protocol. "
                                    "Writes leaderboard.md, benchmark.json, runs.csv (the results file: every run; a "

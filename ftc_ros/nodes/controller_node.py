@@ -65,8 +65,8 @@ def controller_docs() -> dict[str, str]:
 class ControllerNode(Node):
     """The /controller node."""
 
-    def __init__(self):
-        super().__init__("controller")
+    def __init__(self, **kwargs):
+        super().__init__("controller", **kwargs)   # NodeOptions: context, parameter_overrides, ...
         self.defaults = controller_defaults()
         declare_all(self, self.defaults, CONTROLLER_READ_ONLY,
                     controller_docs())

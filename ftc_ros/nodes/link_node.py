@@ -27,8 +27,8 @@ from .common import COMMAND_QOS, STATE_QOS, accept, declare_all, merged_with, no
 class LinkNode(Node):
     """The /link node."""
 
-    def __init__(self):
-        super().__init__("link")
+    def __init__(self, **kwargs):
+        super().__init__("link", **kwargs)   # NodeOptions: context, parameter_overrides, ...
         self.defaults = link_defaults()
         declare_all(self, self.defaults, ("control_period", "link.mode"), node_params("link").docs())
         flat = merged_with(self, self.defaults, [])

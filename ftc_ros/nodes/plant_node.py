@@ -78,8 +78,8 @@ def plant_docs() -> dict[str, str]:
 class PlantNode(Node):
     """The /plant node."""
 
-    def __init__(self):
-        super().__init__("plant")
+    def __init__(self, **kwargs):
+        super().__init__("plant", **kwargs)   # NodeOptions: context, parameter_overrides, ...
         self.defaults = plant_defaults()
         declare_all(self, self.defaults, READ_ONLY, plant_docs())
         flat = merged_with(self, self.defaults, [])

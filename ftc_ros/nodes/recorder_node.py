@@ -70,8 +70,8 @@ def _qos_dict(q) -> dict:
 class RecorderNode(Node):
     """The /recorder node."""
 
-    def __init__(self):
-        super().__init__("recorder")
+    def __init__(self, **kwargs):
+        super().__init__("recorder", **kwargs)   # NodeOptions: context, parameter_overrides, ...
         declare_all(self, DEFAULTS, tuple(DEFAULTS), recorder_docs())
         get = lambda n: self.get_parameter(n).value  # noqa: E731
         out = get("output") or time.strftime("bag_%Y_%m_%d-%H_%M_%S")

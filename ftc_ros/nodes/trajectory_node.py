@@ -41,8 +41,8 @@ def trajectory_docs() -> dict[str, str]:
 class TrajectoryNode(Node):
     """The /trajectory node."""
 
-    def __init__(self):
-        super().__init__("trajectory")
+    def __init__(self, **kwargs):
+        super().__init__("trajectory", **kwargs)   # NodeOptions: context, parameter_overrides, ...
         self.defaults = trajectory_defaults()
         declare_all(self, self.defaults, tuple(self.defaults), trajectory_docs())
         flat = merged_with(self, self.defaults, [])

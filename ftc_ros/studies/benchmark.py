@@ -522,11 +522,16 @@ def plot_cd(overall: dict[str, Any], path: Path, suite: str) -> Path:
     return path
 
 
+#: An interval from fewer runs than this is marked as such in the leaderboard (a bootstrap of 2 runs is no interval).
+FEW_RUNS = 10
+
+
 def _fmt(stat: dict | None) -> str:
     if not stat or stat["mean"] is None:
         return "n/a"
     lo, hi = stat["ci95"]
-    return f"{stat['mean']:.3g} [{lo:.3g}, {hi:.3g}]"
+    few = f" (n = {stat['n']})" if stat.get("n", FEW_RUNS) < FEW_RUNS else ""
+    return f"{stat['mean']:.3g} [{lo:.3g}, {hi:.3g}]{few}"
 
 
 def _rate(failures: dict) -> str:
@@ -588,7 +593,8 @@ def leaderboard_markdown(result: dict[str, Any], command: str) -> str:
         lines += ["", f"Paired over {per['draws']} draws (Wilcoxon signed-rank, Holm-corrected, 5 %): "
                   + ("indistinguishable: " + ", ".join(same) if same else "every pair separated") + "."]
     lines += ["", "Metrics are over the runs that did not fail (the protocol's criterion), labelled so; a failed "
-              "run ranks below every run of its draw that did not fail. `(never)`: runs that never settled."]
+              "run ranks below every run of its draw that did not fail. `(never)`: runs that never settled. "
+              f"`(n = K)`: an interval from fewer than {FEW_RUNS} runs, indicative only."]
     return "\n".join(lines) + "\n"
 
 

@@ -277,4 +277,5 @@ def _value(v):
 def wall_summary(rows: list[dict[str, Any]], started: float) -> str:
     """Wall time and runs per second of a study, per worker."""
     busy = sum(float(r.get("wall_time_s") or 0) for r in rows)
-    return f"{len(rows)} runs, {busy:.0f} s of simulation, {time.monotonic() - started:.0f} s wall"
+    return (f"{len(rows)} runs, {busy:.0f} s of the workers' wall time summed over the runs, "
+            f"{time.monotonic() - started:.0f} s wall")
