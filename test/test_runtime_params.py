@@ -5,12 +5,14 @@ on /fault_status or in the plant's summary."""
 
 from __future__ import annotations
 
+import dataclasses
 import functools
 import json
 
 import numpy as np
 import pytest
 
+from ftc_ros.laws import LAWS
 from ftc_ros.params.schema import node_params
 from ftc_ros.run.scenario import Scenario
 from ftc_ros.run.simulator import simulate
@@ -37,6 +39,9 @@ NAME_CONTEXT.update({"sensor.stuck": {"sensor.stuck": False}, "fault.onset_mode"
                      "fault2.onset_mode": {"fault2.onset": 0.15}})
 NAME_CONTEXT.update({f"{slot}.intermittent.duty": {f"{slot}.intermittent.period": 0.05}   # windows to shape
                      for slot in ("fault", "fault2")})
+#: The laws with Remark 2's switching gains (delta, sat_mode): from their gains' declarations.
+SWITCHING_LAWS = [law for law, cls in LAWS.items()
+                  if {"delta", "sat_mode"} <= {f.name for f in dataclasses.fields(cls.Gains)}]
 #: A valid other value for the strings (a number is scaled, a bool flipped, a list scaled element-wise).
 OTHER = {"sensor.velocity": "differentiated",
          "fault.kind": "locked", "fault2.kind": "locked", "fault.onset_mode": "relative",
@@ -45,11 +50,9 @@ OTHER = {"sensor.velocity": "differentiated",
          "fault2.bias.form": "constant", "control_law": "ftsmc", "sensor.seed": 7,
          "safety.velocity_factor": 1.0,   # tighter: the wild fault's arm meets it sooner
          # state-dependent gains: Eq. 54's clip acts only where |S| > delta, the anti-windup only at its limit
-         **{f"{law}.delta": 1e-9 for law in ("ftsmc", "aftc_stsmc", "pftc_stsmc", "nn_stsmc", "aftc_stsmc_aw",
-                                             "nn_stsmc_robust")},
+         **{f"{law}.delta": 1e-9 for law in SWITCHING_LAWS},
          "aftc_stsmc_aw.torque_limit": [1.0],
-         **{f"{law}.sat_mode": ("clip", "boundary_layer") for law in ("ftsmc", "aftc_stsmc", "pftc_stsmc", "nn_stsmc",
-                                                                       "aftc_stsmc_aw", "nn_stsmc_robust")},
+         **{f"{law}.sat_mode": ("clip", "boundary_layer") for law in SWITCHING_LAWS},
          **{f"{slot}.{part}.time_origin": ("absolute", "onset") for slot in ("fault", "fault2")
             for part in ("rho", "bias")}}
 #: Parameters that act on the ROS loop only (what a message does, how often, how long to wait):
