@@ -35,7 +35,7 @@ def cmd_benchmark(args) -> int:
           "runs", file=sys.stderr, flush=True)
     out = Path(args.out)
     result = run_benchmark(suite, laws, args.jobs, client, table=out / "runs.csv", suite_name=suite_dir.name)
-    _write(result, out, args)
+    _write(result, out, args, runs=True)
     return 0
 
 
@@ -47,11 +47,11 @@ def _compare(files: list[Path], args) -> int:
     return 0
 
 
-def _write(result: dict, out: Path, args) -> None:
+def _write(result: dict, out: Path, args, runs: bool = False) -> None:
     command = "ftc-ros " + " ".join(shlex.quote(a) for a in sys.argv[1:]) if sys.argv[1:] else "ftc-ros benchmark"
     write_outputs(result, out, command)
-    print(f"leaderboard: {out / 'leaderboard.md'} (runs: {out / 'runs.csv'}, plots: ranks.png, mse.png, cd.png)",
-          file=sys.stderr)
+    where = f"runs: {out / 'runs.csv'}, " if runs else ""
+    print(f"leaderboard: {out / 'leaderboard.md'} ({where}plots: ranks.png, mse.png, cd.png)", file=sys.stderr)
     if args.json:
         print(jsonio.dumps({k: v for k, v in result.items() if k != "runs"}))
 
