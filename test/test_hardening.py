@@ -21,6 +21,7 @@ from diagnostic_msgs.msg import DiagnosticArray
 from rosgraph import left_behind, marked_env, marked_processes
 from sensor_msgs.msg import JointState
 
+from ftc_ros.arm.resources import share_dir
 from ftc_ros.bag.reader import BagError, check_bag, read_run
 from ftc_ros.nodes import NODES as NODE_MODULES
 from ftc_ros.nodes.common import from_stamp
@@ -513,7 +514,8 @@ def test_unparsable_values_and_unwritable_outputs_are_one_line_before_any_work(t
     a_file = tmp_path / "a_file"
     a_file.write_text("x")
     for args in (["sweep", "--laws", "ftsmc", "--grid", "fault.onset=3,5", "--duration", "0.2"],
-                 ["benchmark", "--laws", "ftsmc", "--draws", "1", "--duration", "0.2"]):
+                 ["benchmark", "--suite", str(share_dir() / "benchmark" / "suite-v2"), "--laws", "ftsmc", "--draws",
+                  "1", "--duration", "0.2"]):   # v2: a suite without a protocol takes --duration
         one_line_refusal(cli(*args, "--out", str(a_file)), "is a file")
         one_line_refusal(cli(*args, "--out", "/proc/ftc_ros/out"), "cannot write there")
 

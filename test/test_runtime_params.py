@@ -175,8 +175,10 @@ def test_the_parameters_of_the_ros_loop_change_it_while_running(graph):
     graph.wait_for(lambda: from_stamp(states[-1].header.stamp) > mark + 500_000_000, 60, "0.5 s more")
     assert 80 < per_sim_second(clock, mark) < 120, per_sim_second(clock, mark)
     assert graph.set_params("/controller", signal_decimation=50)[0].successful
-    mark = from_stamp(states[-1].header.stamp) + 50_000_000
-    graph.wait_for(lambda: from_stamp(states[-1].header.stamp) > mark + 500_000_000, 60, "0.5 s more")
+    # from 0.3 s of sim time after the newest state this test has seen (under load it sees them late: the
+    # loop is ahead of it, and states before the change would count at the old rate)
+    mark = from_stamp(states[-1].header.stamp) + 300_000_000
+    graph.wait_for(lambda: from_stamp(states[-1].header.stamp) > mark + 700_000_000, 60, "0.7 s more")
     assert 15 < per_sim_second(signals, mark) < 25, per_sim_second(signals, mark)   # 1 kHz / 50
     assert graph.set_params("/controller", publish_signals=False)[0].successful
 

@@ -65,9 +65,12 @@ class Terminated(KeyboardInterrupt):
 
 def interrupt_on_terminate() -> None:
     """In the main thread: SIGTERM and SIGHUP raise :class:`Terminated` where SIGINT raises
-    KeyboardInterrupt, so ``timeout``, ``kill`` and a closed terminal stop a command as Ctrl-C does."""
+    KeyboardInterrupt, so ``timeout``, ``kill`` and a closed terminal stop a command as Ctrl-C does. The
+    three are unblocked first: a blocked signal mask is inherited from whatever started the command (a
+    thread of another program that blocks them), and a stop signal held pending forever is no stop."""
     if threading.current_thread() is not threading.main_thread():
         return
+    signal.pthread_sigmask(signal.SIG_UNBLOCK, {signal.SIGINT, signal.SIGTERM, signal.SIGHUP})
 
     def handler(signum, _frame):
         raise Terminated(signum)
