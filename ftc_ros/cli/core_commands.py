@@ -192,8 +192,9 @@ def cmd_simulate(args) -> int:
             sys.argv, parse_overrides(args.set), args.params_file, program="ftc-ros",
             urdf=robot_urdf(param_sets[0].get("robot_description_file")))}))
         return wrong_runs_exit("simulate", summaries)
+    engines = ", ".join(dict.fromkeys(str(r.params["engine"]) for r in results))
     print(f"Table 2 (MSE, rad^2): ours from `ftc-ros simulate`, {summaries[0]['samples']} samples, "
-          f"{summaries[0]['duration_s']:g} s")
+          f"{summaries[0]['duration_s']:g} s, engine {engines}")
     print(table2_markdown(summaries))
     if any("peak_abs_error_after_onset" in s for s in summaries):
         print()
