@@ -190,6 +190,8 @@ def test_the_parameters_of_the_ros_loop_change_it_while_running(graph):
     graph.wait_for(lambda: newest(states) > mark + 500_000_000, 60, "0.5 s more")
     assert newest(signals) == last and last < mark   # none since
     assert graph.set_params("/plant", max_real_time_factor=0.5)[0].successful   # half real time
+    start = from_stamp(states[-1].header.stamp) + 500_000_000   # the states seen late before it are in by then
+    graph.wait_for(lambda: from_stamp(states[-1].header.stamp) > start, 60, "0.5 s of sim time at half speed")
     t0, s0 = time.monotonic(), from_stamp(states[-1].header.stamp)
     graph.wait_for(lambda: from_stamp(states[-1].header.stamp) > s0 + 1_000_000_000, 60, "1 s of sim time")
     assert time.monotonic() - t0 >= 1.9   # 1 s of sim time took at least 2 s of wall time
