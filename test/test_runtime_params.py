@@ -193,5 +193,5 @@ def test_the_parameters_of_the_ros_loop_change_it_while_running(graph):
     start = from_stamp(states[-1].header.stamp) + 500_000_000   # the states seen late before it are in by then
     graph.wait_for(lambda: from_stamp(states[-1].header.stamp) > start, 60, "0.5 s of sim time at half speed")
     t0, s0 = time.monotonic(), from_stamp(states[-1].header.stamp)
-    graph.wait_for(lambda: from_stamp(states[-1].header.stamp) > s0 + 1_000_000_000, 60, "1 s of sim time")
-    assert time.monotonic() - t0 >= 1.9   # 1 s of sim time took at least 2 s of wall time
+    graph.wait_for(lambda: from_stamp(states[-1].header.stamp) > s0 + 2_000_000_000, 60, "2 s of sim time")
+    assert time.monotonic() - t0 >= 3.0   # 2 s of sim time took 4 s of wall time (a late view of them: < 1 s)
