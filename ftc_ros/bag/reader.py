@@ -237,19 +237,20 @@ def read_run(bag: str | Path) -> BagRun:
     # their messages; every other topic's count from the files' summaries (the derived /tf is not read)
     tally, last_status = Tally(), None
     wanted = {"/joint_states", "/plant/true_joint_states", "/reference", "/parameter_events", *TOPIC_TO_SIGNAL}
-    read = wanted | set(STAMPED) | {"/fault_status", DIAGNOSTICS}
+    read = wanted | set(STAMPED) | {"/fault_status"}
     found: dict[tuple, dict] = {}   # the controller's detections, over every /controller/diagnostics message
     for topic, count in topic_counts(path).items():
         if topic not in read and topic not in DERIVED_TOPICS:
             tally.messages[topic] = count
     # one pass over every split of the bag, in order
-    for schema, channel, message in iter_messages(path, sorted(read)):
+    for schema, channel, message in iter_messages(path, sorted(read | {DIAGNOSTICS})):
+        if channel.topic == DIAGNOSTICS:   # read for the detections; its count is the summaries' (above)
+            for d in detections_in(decode(schema, message.data)):
+                found.setdefault((d["joint"], d["t"], d["source"]), d)
+            continue
         tally.add(channel.topic, message.data)
         if channel.topic == "/fault_status":
             last_status = (schema, message.data)
-        if channel.topic == DIAGNOSTICS:
-            for d in detections_in(decode(schema, message.data)):
-                found.setdefault((d["joint"], d["t"], d["source"]), d)
         if channel.topic not in wanted:
             continue
         counts[channel.topic] += 1
