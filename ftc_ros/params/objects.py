@@ -6,7 +6,6 @@ torque limits, the reference (Eq. 45). Building one is how its parameters are ch
 
 from __future__ import annotations
 
-import dataclasses
 import math
 from typing import Any
 
@@ -71,24 +70,22 @@ def _slot(flat: dict[str, Any], slot: str, joint_names: list[str], now: float):
     joint = joint_index(raw_joint, joint_names)
     kind = flat.get(f"{slot}.kind", "actuator")
     rho, bias = signal_from_params(flat, f"{slot}.rho"), signal_from_params(flat, f"{slot}.bias")
+    period = float(flat.get(f"{slot}.intermittent.period", 0.0))
+    duty = float(flat.get(f"{slot}.intermittent.duty", 0.5))
+    if not 0 < duty <= 1:   # the windows' own rule (ActuatorFault checks it too, in its words)
+        raise ParamError(f"{slot}.intermittent.duty", duty, "in (0, 1]: an intermittent fault acts part of each period")
     try:
-        fault = ActuatorFault(joint=joint, onset=onset, rho=rho, bias=bias)
+        fault = ActuatorFault(joint=joint, onset=onset, rho=rho, bias=bias, period=period, duty=duty)
     except FaultError as exc:
         raise FaultError(f"{slot}.rho (form {rho.form}, offset {rho.offset:g}, amplitude {rho.amplitude:g}) "
                          f"is not allowed: {exc}") from None
-    period = float(flat.get(f"{slot}.intermittent.period", 0.0))
-    duty = float(flat.get(f"{slot}.intermittent.duty", 0.5))
-    try:
-        windows = ActuatorFault(joint, onset, period=period, duty=duty)
-    except FaultError as exc:
-        raise ParamError(f"{slot}.intermittent.duty", duty, f"in (0, 1] ({exc})") from None
     if not enabled:
         return None, None
     if kind == "locked":   # a brake holds the joint from the onset; rho and bias do not apply
         return None, JointLock(joint, onset)
     if kind == "free":   # no torque from the onset; rho and bias do not apply
-        return free_joint(joint, onset, windows.period, windows.duty), None
-    return dataclasses.replace(fault, period=windows.period, duty=windows.duty), None
+        return free_joint(joint, onset, period, duty), None
+    return fault, None
 
 
 def uncertainty_from_params(flat: dict[str, Any], n: int) -> Uncertainty | None:

@@ -347,7 +347,6 @@ PLANT_RULES, TRAJECTORY_RULES, CONTROLLER_RULES = rules_of(PLANT), rules_of(TRAJ
 RECORDER_RULES, FOXGLOVE_RULES = rules_of(RECORDER), rules_of(FOXGLOVE)
 RECORDER_DEFAULTS = {name: p.default for name, p in RECORDER.items()}
 FOXGLOVE_DEFAULTS = {name: p.default for name, p in FOXGLOVE.items()}
-CONTROLLER_EXTRA = {name: p.default for name, p in CONTROLLER.items() if p.default != FROM_FILE}
 
 
 def law_defaults(name: str) -> dict[str, Any]:

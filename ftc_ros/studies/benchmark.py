@@ -50,7 +50,7 @@ from ..wire import jsonio, yamlio
 from .protocol import Failure, Protocol, effective_gains, gains_digest, load_protocol
 from .runner import Progress, batches, read_table, write_table
 from .score import overall_scores
-from .stats import block_ranks, draw_ranks, friedman, outcome_matrix, pairwise, wilson
+from .stats import draw_ranks, friedman, midranks, outcome_matrix, pairwise, wilson
 from .study import Refused, Study, parse_study, run_id, simulate_configurations
 
 SUITE = "suite-v3"
@@ -334,7 +334,7 @@ def ranking(rows: list[dict[str, Any]], scenarios: list[str], laws: list[str], a
                          "pairs": pairwise(outcomes, ran, alpha) if len(ran) > 1 else []}
         base_ran, base_out = _scenario_outcomes(rows, scenario, bases)
         if base_ran == bases and base_out.shape[0]:
-            blocks.append(block_ranks(draw_ranks(base_out).mean(axis=0)))
+            blocks.append(midranks(draw_ranks(base_out).mean(axis=0)))   # the scenario's ranks of the laws
     overall: dict[str, Any] = {"laws": bases, "blocks": len(blocks)}
     if len(blocks) >= 2 and len(bases) >= 2:
         test = friedman(np.vstack(blocks))

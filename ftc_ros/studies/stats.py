@@ -124,8 +124,3 @@ def friedman(rank_table: np.ndarray) -> dict:
     p = float(f_dist.sf(ff, k - 1, (k - 1) * (n - 1))) if math.isfinite(ff) else 0.0
     return {"blocks": n, "laws": k, "chi2": float(chi2), "iman_davenport_f": float(ff), "p": p,
             "mean_ranks": [float(r) for r in mean], "critical_difference": nemenyi_cd(k, n)}
-
-
-def block_ranks(mean_draw_ranks: np.ndarray) -> np.ndarray:
-    """A scenario's ranks of the laws from their mean per-draw ranks (ties at mid-ranks)."""
-    return midranks(mean_draw_ranks)
