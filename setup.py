@@ -54,7 +54,7 @@ setup(
     extras_require={
         "sim": ["numpy", "pin", "pyyaml", "mcap", "mcap-ros2-support", "matplotlib"],
         "ros-wheels": ["ros-jazzy-rclpy[fastrtps]", "ros-jazzy-common-interfaces", "ros-jazzy-rosgraph-msgs"],
-        "test": ["pytest", "pytest-xdist", "ruff", "wheel", "rosbags", "hypothesis", "websockets"],
+        "test": ["pytest", "pytest-xdist", "py-spy", "ruff", "wheel", "rosbags", "hypothesis", "websockets"],
         # the live view (foxglove_node): a server of Foxglove's WebSocket protocol on websockets
         "live": ["websockets"],
         # studies: Dask clusters, Optuna tuning, Parquet tables, another robot, progress bars, the benchmark's paired tests

@@ -6,7 +6,12 @@ launcher); ``./scripts/test --quick`` runs the others (``-m "not process"``).
 """
 
 import inspect
+import os
 import re
+import shutil
+import subprocess
+import sys
+from pathlib import Path
 
 import pytest
 
@@ -66,3 +71,50 @@ def graph(tmp_path):
     g = Graph(tmp_path)
     yield g
     g.close()
+
+
+def _descendants(pid: int) -> list[int]:
+    """Every live process below ``pid`` (from /proc), children before their own children."""
+    parents: dict[int, list[int]] = {}
+    for entry in os.listdir("/proc"):
+        if entry.isdigit():
+            try:
+                stat = open(f"/proc/{entry}/stat").read()
+            except OSError:
+                continue
+            parents.setdefault(int(stat.rsplit(")", 1)[1].split()[1]), []).append(int(entry))
+    found, todo = [], [pid]
+    while todo:
+        kids = parents.get(todo.pop(0), [])
+        found += kids
+        todo += kids
+    return found
+
+
+def _stacks(pids: list[int], limit: int = 8) -> str:
+    """Every thread's stack (Python and native) of each process, by py-spy; "" without it."""
+    spy = shutil.which("py-spy") or str(Path(sys.executable).with_name("py-spy"))
+    if not Path(spy).exists():
+        return ""
+    dumps = []
+    for pid in pids[:limit]:
+        try:
+            cmd = open(f"/proc/{pid}/cmdline").read().replace("\0", " ")[:300]
+            res = subprocess.run([spy, "dump", "--native", "--pid", str(pid)], capture_output=True, text=True,
+                                 timeout=30)
+            dumps.append(f"--- {pid}: {cmd}\n{res.stdout}{res.stderr}")
+        except (OSError, subprocess.TimeoutExpired) as exc:
+            dumps.append(f"--- {pid}: {exc}")
+    return "\n".join(dumps)
+
+
+@pytest.hookimpl(wrapper=True)
+def pytest_runtest_makereport(item, call):
+    """A failed test whose processes are still running (a hang: a timeout expired) gets their stacks in
+    its report, so a failure seen once in a whole-suite run says where they were."""
+    report = yield
+    if report.failed and call.when == "call":
+        text = _stacks(_descendants(os.getpid()))
+        if text:
+            report.sections.append(("stacks of the processes still running", text))
+    return report

@@ -312,3 +312,23 @@ def test_joint_commands_fields(fresh_plant, data):
         arr = np.asarray(effort, float)
         assert sorted(names) == sorted(JOINTS) and len(names) == 3 and arr.size == 3 and np.all(np.isfinite(arr))
         assert run.answered_ns == current
+
+
+@pytest.mark.parametrize("class_path, name, value", [
+    ("ftc_ros.nodes.plant_node:PlantNode", "uncertainty.coulomb", [1.0, 2.0]),
+    ("ftc_ros.nodes.controller_node:ControllerNode", "control_law", "no_such_law"),
+    ("ftc_ros.nodes.trajectory_node:TrajectoryNode", "trajectory.amplitude", [1.0, 2.0]),
+])
+def test_a_refused_start_up_destroys_the_node_it_made(ros, class_path, name, value):
+    """A constructor that refuses its parameters takes its rcl node with it (a participant's entity left
+    to the interpreter's exit can hang it there): the graph of the context no longer has the node."""
+    import importlib
+    module, cls_name = class_path.split(":")
+    cls = getattr(importlib.import_module(module), cls_name)
+    probe = rclpy.create_node("probe", context=ros)
+    try:
+        with pytest.raises(ValueError):
+            cls(context=ros, parameter_overrides=[Parameter(name, value=value)])
+        assert cls_name.lower().removesuffix("node") not in [n for n, _ in probe.get_node_names_and_namespaces()]
+    finally:
+        probe.destroy_node()

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import functools
 import gc
 import importlib
 import os
@@ -255,6 +256,24 @@ def run_node(factory: Callable[[], Node], argv: list[str] | None = None, executo
         if rclpy.ok():
             rclpy.shutdown()
     return code
+
+
+def destroyed_if_refused(init: Callable) -> Callable:
+    """For a node's ``__init__``: a constructor that raises (a refused parameter, say) destroys the
+    rcl node it has already made before the error goes on, rather than leaving the middleware's
+    participant to the interpreter's exit, where its destruction races rclpy's own teardown."""
+    @functools.wraps(init)
+    def wrapper(self: Node, *args, **kwargs) -> None:
+        try:
+            init(self, *args, **kwargs)
+        except BaseException:
+            try:
+                _ = self.handle   # raises while Node.__init__ itself did not finish: nothing to destroy
+            except AttributeError:
+                raise
+            self.destroy_node()
+            raise
+    return wrapper
 
 
 def get_message(type_name: str):

@@ -48,6 +48,7 @@ from .common import (
     EventPlayer,
     accept,
     declare_all,
+    destroyed_if_refused,
     merged_with,
     node_main,
     refuse,
@@ -65,6 +66,7 @@ def controller_docs() -> dict[str, str]:
 class ControllerNode(Node):
     """The /controller node."""
 
+    @destroyed_if_refused
     def __init__(self, **kwargs):
         super().__init__("controller", **kwargs)   # NodeOptions: context, parameter_overrides, ...
         self.defaults = controller_defaults()

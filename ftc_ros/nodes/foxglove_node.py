@@ -38,7 +38,7 @@ from ..wire.cdr import header_stamp_ns, parse_joint_state
 from ..wire.live_server import LiveServer
 from ..wire.tfmsg import encode_tf, parse_string, schema_for
 from ..wire.topics import DERIVED_TOPICS, LATCHED_TOPICS, RUN_TOPICS
-from .common import Inbox, declare_all, get_message, node_main
+from .common import Inbox, declare_all, destroyed_if_refused, get_message, node_main
 
 DEFAULTS = FOXGLOVE_DEFAULTS
 
@@ -80,6 +80,7 @@ def _done(reason: str | None) -> concurrent.futures.Future:
 class FoxgloveNode(Node):
     """The /foxglove node."""
 
+    @destroyed_if_refused
     def __init__(self, **kwargs):
         super().__init__("foxglove", **kwargs)
         declare_all(self, DEFAULTS, tuple(DEFAULTS), foxglove_docs())

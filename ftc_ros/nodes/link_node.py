@@ -21,12 +21,23 @@ from ..params.link import check_link
 from ..params.schema import link_defaults, node_params
 from ..run.link import LockstepLink, RealtimeLink
 from ..wire.cdr import CdrError, parse_joint_state
-from .common import COMMAND_QOS, STATE_QOS, accept, declare_all, merged_with, node_main, refuse, to_stamp
+from .common import (
+    COMMAND_QOS,
+    STATE_QOS,
+    accept,
+    declare_all,
+    destroyed_if_refused,
+    merged_with,
+    node_main,
+    refuse,
+    to_stamp,
+)
 
 
 class LinkNode(Node):
     """The /link node."""
 
+    @destroyed_if_refused
     def __init__(self, **kwargs):
         super().__init__("link", **kwargs)   # NodeOptions: context, parameter_overrides, ...
         self.defaults = link_defaults()

@@ -44,6 +44,7 @@ from .common import (
     accept,
     dds_hop_ms,
     declare_all,
+    destroyed_if_refused,
     from_stamp,
     merged_with,
     node_main,
@@ -78,6 +79,7 @@ def plant_docs() -> dict[str, str]:
 class PlantNode(Node):
     """The /plant node."""
 
+    @destroyed_if_refused
     def __init__(self, **kwargs):
         super().__init__("plant", **kwargs)   # NodeOptions: context, parameter_overrides, ...
         self.defaults = plant_defaults()

@@ -38,7 +38,7 @@ from ..wire import jsonio, yamlio
 from ..wire.cdr import header_stamp_ns, parse_joint_state
 from ..wire.tfmsg import encode_tf, parse_string, tf_schema_text, tf_type_hash
 from ..wire.topics import DERIVED_TOPICS, LATCHED_TOPICS, RECORDER_PROGRESS, RUN_TOPICS
-from .common import PROGRESS_QOS, Inbox, declare_all, node_main, to_stamp
+from .common import PROGRESS_QOS, Inbox, declare_all, destroyed_if_refused, node_main, to_stamp
 
 DEFAULTS = RECORDER_DEFAULTS
 
@@ -70,6 +70,7 @@ def _qos_dict(q) -> dict:
 class RecorderNode(Node):
     """The /recorder node."""
 
+    @destroyed_if_refused
     def __init__(self, **kwargs):
         super().__init__("recorder", **kwargs)   # NodeOptions: context, parameter_overrides, ...
         declare_all(self, DEFAULTS, tuple(DEFAULTS), recorder_docs())

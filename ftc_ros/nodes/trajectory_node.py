@@ -27,6 +27,7 @@ from .common import (
     CLOCK_QOS,
     REFERENCE_QOS,
     declare_all,
+    destroyed_if_refused,
     from_stamp,
     merged_with,
     node_main,
@@ -41,6 +42,7 @@ def trajectory_docs() -> dict[str, str]:
 class TrajectoryNode(Node):
     """The /trajectory node."""
 
+    @destroyed_if_refused
     def __init__(self, **kwargs):
         super().__init__("trajectory", **kwargs)   # NodeOptions: context, parameter_overrides, ...
         self.defaults = trajectory_defaults()
