@@ -53,7 +53,8 @@ setup(
     install_requires=["setuptools"],
     extras_require={
         "sim": ["numpy", "pin", "pyyaml", "mcap", "mcap-ros2-support", "matplotlib"],
-        "ros-wheels": ["ros-jazzy-rclpy[fastrtps]", "ros-jazzy-common-interfaces", "ros-jazzy-rosgraph-msgs"],
+        "ros-wheels": ["ros-jazzy-rclpy[fastrtps]", "ros-jazzy-common-interfaces", "ros-jazzy-rosgraph-msgs",
+                   "ros-jazzy-domain-coordinator"],
         "test": ["pytest", "pytest-xdist", "py-spy", "ruff", "wheel", "rosbags", "hypothesis", "websockets"],
         # the live view (foxglove_node): a server of Foxglove's WebSocket protocol on websockets
         "live": ["websockets"],

@@ -1,8 +1,9 @@
 """Test helper: an isolated ROS 2 graph of real node processes, and an observer node in this process.
 
 Every Graph reserves its own ROS_DOMAIN_ID through the project's graph runner
-(:class:`ftc_ros.cli.graph.DomainLease`: a lock file per domain, so tests and experiments that
-run at the same time never share one; discovery on localhost only). Waits are on conditions with
+(:class:`ftc_ros.cli.graph.DomainLease`: domain_coordinator's port and a lock file per domain, so
+tests, experiments and other packages' ROS tests that run at the same time never share one;
+discovery on localhost only). Waits are on conditions with
 deadlines, and a node that dies while a test waits fails it with the node's log.
 """
 

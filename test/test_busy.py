@@ -50,7 +50,7 @@ def simulate_mse(law: str, duration: float) -> dict:
 def test_a_domain_is_held_by_one_process_at_a_time(tmp_path, monkeypatch):
     monkeypatch.setenv("FTC_ROS_LOCK_DIR", str(tmp_path))
     first = DomainLease.reserve()
-    assert 1 <= first.domain <= 101
+    assert 1 <= first.domain <= 100
     with pytest.raises(DomainBusy, match=f"ROS_DOMAIN_ID {first.domain} is in use by another ftc_ros graph"):
         DomainLease.reserve(first.domain)
     others = [DomainLease.reserve() for _ in range(5)]
@@ -65,6 +65,39 @@ def test_a_domain_is_held_by_one_process_at_a_time(tmp_path, monkeypatch):
     assert again.domain == first.domain
     for lease in (again, *others):
         lease.release()
+
+
+def test_a_domain_is_reserved_through_domain_coordinator_as_ros_tests_reserve_theirs(tmp_path, monkeypatch):
+    """The lease holds domain_coordinator's port (another ROS test cannot take the domain), and a domain
+    another process holds through domain_coordinator (an other package's colcon test) is never picked."""
+    domain_coordinator = pytest.importorskip("domain_coordinator")
+    monkeypatch.setenv("FTC_ROS_LOCK_DIR", str(tmp_path))
+    ours = DomainLease.reserve()
+    with pytest.raises(RuntimeError):   # the port of our domain is bound: theirs is refused
+        with domain_coordinator.domain_id(selector=lambda: ours.domain):
+            pass
+    code = ("import sys, domain_coordinator\n"
+            "with domain_coordinator.domain_id() as d:\n print(d, flush=True)\n sys.stdin.read()\n")
+    others = [subprocess.Popen([sys.executable, "-c", code], stdin=subprocess.PIPE, stdout=subprocess.PIPE,
+                               text=True) for _ in range(3)]
+    try:
+        theirs = {int(p.stdout.readline()) for p in others}   # 3 domains held elsewhere, through the ports only
+        import ftc_ros.cli.graph as graph_module
+        window = range(min(theirs), max(theirs) + 4)   # theirs and a few more: the rest of 1-100 stays free
+        monkeypatch.setattr(graph_module, "DOMAINS", window)
+        leases = []
+        with pytest.raises(DomainBusy, match="domain_coordinator"):   # every domain left in the window, then none
+            while True:
+                leases.append(DomainLease.reserve())
+        assert leases and not theirs & {lease.domain for lease in leases} and ours.domain not in theirs
+        for lease in leases:
+            lease.release()
+    finally:
+        for p in others:
+            p.communicate("")
+    ours.release()
+    with domain_coordinator.domain_id(selector=lambda: ours.domain) as d:   # released: free for them again
+        assert d == ours.domain
 
 
 def test_the_users_domain_is_honoured_and_checked():

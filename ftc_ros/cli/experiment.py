@@ -223,7 +223,7 @@ def register(sub) -> None:
     p.add_argument("--params-file", help="ROS 2 parameter file for all nodes (default config/paper.yaml)")
     p.add_argument("--domain-id", type=integer(0, 232), default=None,
                    help="ROS_DOMAIN_ID of the run's graph (default: ROS_DOMAIN_ID when set, else a free domain "
-                        "in 1-101 reserved for this run)")
+                        "in 1-100 reserved for this run, as domain_coordinator reserves ROS tests' domains)")
     p.add_argument("--timeout", type=real(hi=1e7), default=900.0, help="wall seconds a run may take")
     p.add_argument("--set", action="append", metavar="NAME=VALUE",
                    help="a parameter for every node (-p NAME:=VALUE), e.g. --set fault.onset=2.0")

@@ -3,11 +3,13 @@
 Used by ``ftc-ros experiment``, ``ftc-ros bench`` and the tests (``test/rosgraph.py``):
 
 - **isolation**: a graph runs on a ``ROS_DOMAIN_ID`` no other participant uses. A
-  :class:`DomainLease` holds an exclusive ``flock`` on one file per domain (in
-  :func:`lock_dir`), taken atomically: two commands starting at once never pick the same
-  domain, and the lock goes with the process, even a killed one. A domain the user asked for
-  (``ROS_DOMAIN_ID`` in the environment, ``--domain-id``) is used as given, but is refused when
-  another ftc_ros graph holds it. Discovery stays on this host
+  :class:`DomainLease` holds two reservations of one domain: ROS's own, ``domain_coordinator``'s
+  (a TCP port bound per domain, system-wide, which ``ament_cmake_test``, launch_testing and
+  ``colcon test`` take too), and an exclusive ``flock`` on one file per domain (in
+  :func:`lock_dir`) that names the holder's command, so a refusal can say who has it. Both are
+  taken atomically and go with the process, even a killed one. A domain the user asked for
+  (``ROS_DOMAIN_ID`` in the environment, ``--domain-id``) is used as given (its port taken when
+  free), but is refused when another ftc_ros graph holds it. Discovery stays on this host
   (``ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST``).
 - **the ready handshake**: the recorder writes its ``ready_file`` once it sees the controller's
   and the trajectory's publishers, with the nodes it sees on the graph; only then does the plant
@@ -24,6 +26,7 @@ Used by ``ftc-ros experiment``, ``ftc-ros bench`` and the tests (``test/rosgraph
 
 from __future__ import annotations
 
+import contextlib
 import fcntl
 import json
 import os
@@ -40,9 +43,9 @@ from ..nodes import NODES
 from ..run.machine import cpu_busy, lockstep_cpus
 from ..run.signals import PARENT_ENV
 
-#: Domains a reservation picks from: 0 is every ROS user's default, and the ROS docs' safe
-#: range (no port clash with the host's ephemeral ports) ends at 101.
-DOMAINS = range(1, 102)
+#: Domains a reservation picks from: ``domain_coordinator``'s (1-100; 0 is every ROS user's
+#: default), inside the ROS docs' safe range (no port clash with the host's ephemeral ports, 0-101).
+DOMAINS = range(1, 101)
 MAX_DOMAIN = 232   # the highest id Fast DDS maps to ports at all (a requested id may be up to it)
 #: SIGINT order at the end of a run: the plant first (no new samples), the recorder last.
 STOP_ORDER = ("plant", "link", "controller", "trajectory", "foxglove")
@@ -71,13 +74,13 @@ def lock_dir() -> Path:
 class DomainLease:
     """One ROS_DOMAIN_ID held by this process until :meth:`release` (or the process ends)."""
 
-    def __init__(self, domain: int, fd: int | None, requested: bool):
-        self.domain, self.fd, self.requested = domain, fd, requested
+    def __init__(self, domain: int, fd: int | None, requested: bool, port: contextlib.ExitStack | None = None):
+        self.domain, self.fd, self.requested, self.port = domain, fd, requested, port
 
     @classmethod
     def reserve(cls, requested: int | None = None) -> DomainLease:
-        """Take ``requested`` (refused when another ftc_ros graph holds it), or the first free domain
-        of :data:`DOMAINS` from a random start."""
+        """Take ``requested`` (refused when another ftc_ros graph holds it), or the first domain of
+        :data:`DOMAINS` from a random start that is free for ROS's ``domain_coordinator`` and ours."""
         if requested is not None:
             if not 0 <= requested <= MAX_DOMAIN:
                 raise DomainBusy(f"ROS_DOMAIN_ID {requested} is out of range (0-{MAX_DOMAIN}; the safe range is 0-101)")
@@ -92,21 +95,28 @@ class DomainLease:
             lease = cls._try(DOMAINS[(start + i) % len(DOMAINS)], False)
             if lease is not None:
                 return lease
-        raise DomainBusy(f"every ROS_DOMAIN_ID in {DOMAINS.start}-{DOMAINS.stop - 1} is held by an ftc_ros graph "
-                         f"(lock files in {lock_dir()})")
+        raise DomainBusy(f"every ROS_DOMAIN_ID in {DOMAINS.start}-{DOMAINS.stop - 1} is held, by an ftc_ros graph "
+                         f"(lock files in {lock_dir()}) or through domain_coordinator by another ROS test")
 
     @classmethod
     def _try(cls, domain: int, requested: bool) -> DomainLease | None:
+        """Both reservations of ``domain``, or None (and neither) when one is taken; a requested
+        domain needs only ours (the user chose it knowingly)."""
+        port = coordinator_port(domain)
+        if port is None and not requested:
+            return None
         path = lock_dir() / f"domain-{domain}.lock"
         fd = os.open(path, os.O_RDWR | os.O_CREAT, 0o644)
         try:
             fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
         except BlockingIOError:
             os.close(fd)
+            if port is not None:
+                port.close()
             return None
         os.ftruncate(fd, 0)
         os.write(fd, f"{os.getpid()} {' '.join(sys.argv)[:200]}\n".encode())
-        return cls(domain, fd, requested)
+        return cls(domain, fd, requested, port)
 
     @classmethod
     def held(cls, domain: int) -> DomainLease:
@@ -114,13 +124,34 @@ class DomainLease:
         return cls(domain, None, True)
 
     def release(self) -> None:
-        """Give the domain back (the lock file is unlocked; the process exiting does it too)."""
+        """Give the domain back (the lock file is unlocked, the port closed; the process exiting does it too)."""
         if self.fd is not None:
             os.close(self.fd)   # closing the descriptor drops the flock
             self.fd = None
+        if self.port is not None:
+            self.port.close()
+            self.port = None
 
     def __repr__(self) -> str:
         return f"DomainLease({self.domain}{', requested' if self.requested else ''})"
+
+
+def coordinator_port(domain: int) -> contextlib.ExitStack | None:
+    """``domain`` reserved the way ROS's tests reserve one (``domain_coordinator``: a port bound per
+    domain, system-wide, for every user), held until the returned stack is closed; None when another
+    process holds it. Without the package (not a wheel of the core), ours alone decides."""
+    try:
+        import domain_coordinator
+    except ImportError:
+        return contextlib.ExitStack()
+    if not DOMAINS.start <= domain < DOMAINS.stop:   # outside its range: not its to coordinate
+        return contextlib.ExitStack()
+    stack = contextlib.ExitStack()
+    try:
+        stack.enter_context(domain_coordinator.domain_id(selector=lambda: domain))
+    except RuntimeError:   # its "Failed to get a unique ROS domain ID": the port is bound elsewhere
+        return None
+    return stack
 
 
 def _holder(domain: int) -> str:
