@@ -326,9 +326,14 @@ def test_a_refused_start_up_destroys_the_node_it_made(ros, class_path, name, val
     module, cls_name = class_path.split(":")
     cls = getattr(importlib.import_module(module), cls_name)
     probe = rclpy.create_node("probe", context=ros)
+    own = cls_name.lower().removesuffix("node")
+
+    def count() -> int:   # the module's other tests may hold a node of that name in this context
+        return [n for n, _ in probe.get_node_names_and_namespaces()].count(own)
     try:
+        before = count()
         with pytest.raises(ValueError):
             cls(context=ros, parameter_overrides=[Parameter(name, value=value)])
-        assert cls_name.lower().removesuffix("node") not in [n for n, _ in probe.get_node_names_and_namespaces()]
+        assert count() == before
     finally:
         probe.destroy_node()

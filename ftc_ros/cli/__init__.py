@@ -1,4 +1,4 @@
-"""``ftc-ros``: the project's command line (simulate, sweep, bench; experiment, report, play, param).
+"""``ftc-ros``: the project's command line (simulate, sweep, bench; experiment, report, play, param, lifecycle).
 
 Subcommands that need ROS import it lazily, so the in-process ones run without a ROS graph.
 """
@@ -16,6 +16,7 @@ ROS_COMMANDS = {
     "report": "ftc_ros.cli.report",
     "play": "ftc_ros.cli.play",
     "param": "ftc_ros.cli.param",
+    "lifecycle": "ftc_ros.cli.lifecycle",
     "reindex": "ftc_ros.bag.reindex",
 }
 

@@ -12,6 +12,7 @@ import sys
 from ..params.schema import node_params
 from ..wire import yamlio
 from .argtypes import real
+from .services import session, wait
 
 TYPE_NAMES = {1: "Boolean", 2: "Integer", 3: "Double", 4: "String", 5: "Byte array", 6: "Boolean array",
               7: "Integer array", 8: "Double array", 9: "String array"}
@@ -23,22 +24,13 @@ def _value_of(msg_value):
     return list(value) if not isinstance(value, (str, bool, int, float)) and value is not None else value
 
 
-def _client(node_name: str, timeout: float):
-    import rclpy
+def _client(helper, node_name: str, timeout: float):
+    """The node's parameter client, once its services answer (waited for up to ``timeout`` s)."""
     from rclpy.parameter_client import AsyncParameterClient
-    rclpy.init()
-    helper = rclpy.create_node("ftc_ros_param_client")
     client = AsyncParameterClient(helper, node_name)
     if not client.wait_for_services(timeout_sec=timeout):
         raise TimeoutError(f"node {node_name} not found (its parameter services did not answer in {timeout:g} s)")
-    return rclpy, helper, client
-
-
-def _wait(rclpy, helper, future, timeout: float):
-    rclpy.spin_until_future_complete(helper, future, timeout_sec=timeout)
-    if not future.done():
-        raise TimeoutError("the node did not answer in time")
-    return future.result()
+    return client
 
 
 def cmd_param(args) -> int:
@@ -48,30 +40,28 @@ def cmd_param(args) -> int:
         return _describe_offline(args)
     if args.action == "set" and args.value is not None:   # an unparsable value: one line, before any waiting
         args.parsed = yamlio.loads(args.value, f"param set {args.name}")
-    try:
-        rclpy, helper, client = _client(args.node, args.timeout)
-    except TimeoutError as exc:
-        if args.action == "describe":   # our own nodes can be described from the package
-            print(f"{exc}; described from the installed package instead", file=sys.stderr)
-            return _describe_offline(args)
-        print(str(exc), file=sys.stderr)
-        return 1
-    try:
-        return {"get": _get, "set": _set, "list": _list, "describe": _describe}[args.action](rclpy, helper, client,
-                                                                                            args)
-    except TimeoutError as exc:
-        print(str(exc), file=sys.stderr)
-        return 1
-    finally:
-        helper.destroy_node()
-        rclpy.shutdown()
+    with session("ftc_ros_param_client") as (rclpy, helper):
+        try:
+            client = _client(helper, args.node, args.timeout)
+        except TimeoutError as exc:
+            if args.action == "describe":   # our own nodes can be described from the package
+                print(f"{exc}; described from the installed package instead", file=sys.stderr)
+                return _describe_offline(args)
+            print(str(exc), file=sys.stderr)
+            return 1
+        try:
+            return {"get": _get, "set": _set, "list": _list, "describe": _describe}[args.action](rclpy, helper,
+                                                                                                client, args)
+        except TimeoutError as exc:
+            print(str(exc), file=sys.stderr)
+            return 1
 
 
 def _get(rclpy, helper, client, args) -> int:
     if not args.name:
         print("param get needs NAME", file=sys.stderr)
         return 2
-    res = _wait(rclpy, helper, client.get_parameters([args.name]), args.timeout)
+    res = wait(rclpy, helper, client.get_parameters([args.name]), args.timeout)
     value = res.values[0] if res.values else None
     if value is None or value.type == 0:
         print("Parameter not set.")
@@ -94,7 +84,7 @@ def _set(rclpy, helper, client, args) -> int:
     except (TypeError, ValueError) as exc:
         print(f"Setting parameter failed: cannot send {args.value!r}: {exc}")
         return 1
-    res = _wait(rclpy, helper, client.set_parameters([param]), args.timeout)
+    res = wait(rclpy, helper, client.set_parameters([param]), args.timeout)
     result = res.results[0]
     if result.successful:
         print("Set parameter successful")
@@ -108,7 +98,7 @@ def _describe(rclpy, helper, client, args) -> int:
     if not args.name:
         print("param describe needs NAME", file=sys.stderr)
         return 2
-    res = _wait(rclpy, helper, client.describe_parameters([args.name]), args.timeout)
+    res = wait(rclpy, helper, client.describe_parameters([args.name]), args.timeout)
     if not res.descriptors or res.descriptors[0].type == 0:
         print(f"Parameter not set: {args.name}")
         return 1
@@ -132,7 +122,7 @@ def _describe_offline(args) -> int:
 
 
 def _list(rclpy, helper, client, args) -> int:
-    res = _wait(rclpy, helper, client.list_parameters(), args.timeout)
+    res = wait(rclpy, helper, client.list_parameters(), args.timeout)
     for name in sorted(res.result.names):
         print(f"  {name}")
     return 0

@@ -18,7 +18,11 @@ import time
 import numpy as np
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from rclpy.clock import Clock, ClockType
-from rclpy.node import Node
+from rclpy.exceptions import ParameterException
+from rclpy.lifecycle import LifecycleNode, LifecycleState, TransitionCallbackReturn
+from rclpy.publisher import Publisher
+from rclpy.subscription import Subscription
+from rclpy.timer import Timer
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray, Header
 from trajectory_msgs.msg import JointTrajectory
@@ -63,8 +67,13 @@ def controller_docs() -> dict[str, str]:
     return node_params("controller").docs()
 
 
-class ControllerNode(Node):
-    """The /controller node."""
+class ControllerNode(LifecycleNode):
+    """The /controller node, a managed (lifecycle) node as ros2_control's controllers are:
+    unconfigured -> configure (model, law and parameters checked; a refusal leaves it unconfigured,
+    the reason logged) -> inactive (subscribed, reading references, commanding nothing: the plant
+    holds as it does without commands) -> activate (commands) -> deactivate (no command from the
+    next state on) -> cleanup (back to unconfigured). ``autostart`` (default true) takes the first
+    two transitions at start, so that a refusal is the start-up error it always was."""
 
     @destroyed_if_refused
     def __init__(self, **kwargs):
@@ -72,42 +81,116 @@ class ControllerNode(Node):
         self.defaults = controller_defaults()
         declare_all(self, self.defaults, CONTROLLER_READ_ONLY,
                     controller_docs())
-        flat = merged_with(self, self.defaults, [])
+        self.run: ControllerRun | None = None   # built at configure
+        self.active, self.refusal, self.timeline = False, "", None
+        self.made: list = []   # what configure created and cleanup destroys
+        self.add_on_set_parameters_callback(self.on_set_parameters)
+        if not self.get_parameter("autostart").value:
+            self.get_logger().info("unconfigured (autostart false): no command before "
+                                   "'ftc-ros lifecycle set /controller configure' and '... activate'")
+            return
+        if self.trigger_configure() != TransitionCallbackReturn.SUCCESS:
+            raise ValueError(self.refusal)
+        self.trigger_activate()
+
+    # ----- lifecycle ----------------------------------------------------------------------------
+    def on_configure(self, state: LifecycleState) -> TransitionCallbackReturn:
+        """Everything checked and built from the parameters; a refusal is logged (under autostart,
+        it is the start-up error) and leaves the node unconfigured."""
+        try:
+            self.configure(merged_with(self, self.defaults, []))
+        except (ValueError, OSError, ParameterException) as exc:
+            self.refusal = str(exc)
+            self.release()
+            if not self.get_parameter("autostart").value:
+                self.get_logger().error(f"configure refused: {exc}")
+            return TransitionCallbackReturn.FAILURE
+        return super().on_configure(state)
+
+    def on_activate(self, state: LifecycleState) -> TransitionCallbackReturn:
+        """Commands from the next state on; a law reactivated starts afresh from the current
+        parameters (its observer and integrators do not carry a stale state)."""
+        if self.was_active:
+            reference = self.run.reference
+            self.run = ControllerRun(self.names, merged_with(self, self.defaults, []), self.build_law)
+            self.run.reference = reference   # the windows already received still hold
+        self.active = self.was_active = True
+        self.get_logger().info(f"active: commanding with {self.run.law.name}")
+        return super().on_activate(state)
+
+    def on_deactivate(self, state: LifecycleState) -> TransitionCallbackReturn:
+        """No command from the next state on (the plant holds, as without a controller)."""
+        self.active, self.pending = False, None
+        self.get_logger().info("inactive: no commands")
+        return super().on_deactivate(state)
+
+    def on_cleanup(self, state: LifecycleState) -> TransitionCallbackReturn:
+        """Back to unconfigured: the law, publishers, subscriptions and timer destroyed."""
+        self.release()
+        return super().on_cleanup(state)
+
+    def on_shutdown(self, state: LifecycleState) -> TransitionCallbackReturn:
+        self.active = False
+        self.release()
+        return super().on_shutdown(state)
+
+    def destroy_node(self) -> None:
+        """The node and its lifecycle state machine (rclpy 7.1 leaves the machine, and with it the rcl
+        node, to the garbage collector: a node still on the graph after it was destroyed)."""
+        machine = getattr(self, "_state_machine", None)
+        super().destroy_node()
+        if machine is not None:
+            machine.destroy_when_not_in_use()
+
+    def configure(self, flat: dict) -> None:
+        """The checks and the parts of a configured controller (publishers, subscriptions, law)."""
         check(CONTROLLER_RULES, flat)
         self.model = RobotModel(robot_urdf(flat["robot_description_file"]))
         given = {name.partition(".")[0] for name, value in flat.items() if value != self.defaults.get(name)}
         check_controller(flat, self.model.n, joint_names=self.model.joint_names, laws=given)   # not others' defaults
-        events_from_params(flat, self.model, "/controller")   # a bad schedule: refused at start
+        events_from_params(flat, self.model, "/controller")   # a bad schedule: refused at configure
         self.events = EventPlayer(self, flat["events"])
         self.names = self.model.joint_names
         self.priority = int(flat["thread_priority"])   # taken once the plant is seen running realtime
         self.ts = float(flat["control_period"])
         self.run = ControllerRun(self.names, flat, self.build_law)   # the law, its switch, guard, detection
+        self.was_active = False
         self.pending: JointStateView | None = None
         self.last_warn = 0.0
         self.iface = command_interface(flat, self.names)
         self.states_refused, self.state_problem = 0, ""
         kind = JointState if self.iface.kind == "joint_state" else Float64MultiArray
-        self.pub_cmd = self.create_publisher(kind, self.iface.topic, STATE_QOS)
+        self.pub_cmd = self.create_lifecycle_publisher(kind, self.iface.topic, STATE_QOS)   # enabled when active
         self.array_msg = Float64MultiArray()
         self.pub_diag = self.create_publisher(DiagnosticArray, "/controller/diagnostics", STATE_QOS)
         self.last_stamp = 0
         # diagnostics as diagnostic_updater publishes them: on a change, and at 1 Hz of wall time
-        self.create_timer(1.0, self.publish_diagnosis, clock=Clock(clock_type=ClockType.STEADY_TIME))
+        timer = self.create_timer(1.0, self.publish_diagnosis, clock=Clock(clock_type=ClockType.STEADY_TIME))
         # header.frame_id names this sender: the plant follows one controller when several publish
         self.encoder = JointStateEncoder(self.names, f"{self.get_fully_qualified_name()}#{os.getpid()}")
         self.timeline = Timeline("controller")   # FTC_ROS_TIMELINE: where a lockstep step goes
         self.signal_pubs = {topic: self.create_publisher(JointState, f"/controller/{topic}", STATE_QOS)
                             for topic in SIGNAL_TOPICS.values()}   # all up front: a recorder sees them at once
         self.signal_msgs: dict[str, JointState] = {}
-        self.create_subscription(JointState, "/joint_states", self.on_state_bytes, LATEST_QOS, raw=True)
-        self.create_subscription(JointTrajectory, "/reference", self.on_reference, REFERENCE_QOS, raw=True)
+        subs = [self.create_subscription(JointState, "/joint_states", self.on_state_bytes, LATEST_QOS, raw=True),
+                self.create_subscription(JointTrajectory, "/reference", self.on_reference, REFERENCE_QOS, raw=True)]
         self.status_sub = self.create_subscription(DiagnosticArray, "/fault_status", self.on_plant_status, 10)
-        self.add_on_set_parameters_callback(self.on_set_parameters)
+        self.made = [self.pub_diag, timer, *self.signal_pubs.values(), *subs, self.status_sub]
         self.get_logger().info(f"control law {self.run.law.name} ({self.run.law.equations}), "
                                f"joints {self.names}, Ts = {self.ts} s, commands: {self.iface.kind} on "
                                f"{self.iface.topic}" + (f" in the order {list(self.iface.joints)}"
                                                         if self.iface.kind == "ros2_control" else ""))
+
+    def release(self) -> None:
+        """Destroy what :meth:`configure` made (nothing when it made nothing)."""
+        for entity in self.made:
+            destroy = {Publisher: self.destroy_publisher, Subscription: self.destroy_subscription,
+                       Timer: self.destroy_timer}[type(entity)]
+            destroy(entity)
+        if getattr(self, "pub_cmd", None) is not None:
+            self.destroy_lifecycle_publisher(self.pub_cmd)
+            self.pub_cmd = None
+        self.made, self.run, self.active = [], None, False
 
     def on_plant_status(self, msg: DiagnosticArray) -> None:
         """SCHED_FIFO (``thread_priority``) once the plant says it runs ``realtime``: a lockstep loop
@@ -118,6 +201,7 @@ class ControllerNode(Node):
                 if mode == "realtime":
                     set_thread_priority(self, self.priority)
                 self.destroy_subscription(self.status_sub)   # the plant's mode is read-only: once is enough
+                self.made.remove(self.status_sub)
                 return
 
     def build_law(self, name: str, flat: dict):
@@ -160,6 +244,8 @@ class ControllerNode(Node):
     def on_state(self, msg: JointStateView) -> None:
         """A state: its command from the run (:meth:`ControllerRun.update`), then the law's signals and
         any detection; a state without its reference waits for it."""
+        if not self.active:   # inactive: no law step, no command
+            return
         stamp = msg.stamp_ns
         if self.run.answered is not None and self.run.answered.stamp_ns == stamp:
             self.send_command(stamp, self.run.answered.tau)  # a re-sent state: answer again, do not step twice
@@ -260,7 +346,8 @@ class ControllerNode(Node):
 
     def close(self) -> None:
         """At the end: the timeline, when asked for (``FTC_ROS_TIMELINE``)."""
-        self.timeline.save()
+        if self.timeline is not None:
+            self.timeline.save()
 
     # ----- parameters ---------------------------------------------------------------------------
     def on_set_parameters(self, params):
@@ -270,6 +357,9 @@ class ControllerNode(Node):
         names = {p.name for p in params}
         flat = merged_with(self, self.defaults, params)
         try:
+            if self.run is None:   # unconfigured: each value by its rule; the rest is checked at configure
+                check(CONTROLLER_RULES, flat)
+                return accept()
             check_controller(flat, self.model.n, names, self.names)
         except ValueError as exc:
             return refuse(str(exc))

@@ -283,6 +283,10 @@ class ControllerParams(NodeRecord):
     start; [-1]: the operating system's choice (ftc-ros experiment --pin: the lockstep ping-pong on one CPU, the
     recorder on another)
     """
+    autostart: bool
+    """``autostart``: configure and activate at start (the lifecycle node's transitions, at once); false: start
+    unconfigured, commanding nothing until configured and activated (ftc-ros lifecycle set /controller ...)
+    """
     detection_enabled: bool
     """``detection.enabled``: fault detection from the law's estimate, on /controller/diagnostics"""
     detection_observer_threshold: float

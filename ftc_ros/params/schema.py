@@ -270,6 +270,10 @@ CONTROLLER: dict[str, Param] = {
                                              "one): publish nothing, say so", "Nm", strict=True)),
     "thread_priority": Param(50, PRIORITY, read_only=True),
     "cpu_affinity": AFFINITY,
+    "autostart": Param(True, boolean("configure and activate at start (the lifecycle node's transitions, "
+                                     "at once); false: start unconfigured, commanding nothing until "
+                                     "configured and activated (ftc-ros lifecycle set /controller ...)"),
+                       read_only=True),
     **DETECTION_PARAMS,
     **COMMAND_INTERFACE,
     "events": EVENTS,
