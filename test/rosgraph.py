@@ -94,7 +94,7 @@ class Graph:
             box.append(msg)
             if arrivals is not None:
                 arrivals.append(time.monotonic())
-        qos = REFERENCE_QOS if topic == "/reference" else OBSERVE_QOS   # late joiners get the latest windows
+        qos = REFERENCE_QOS if topic in ("/reference", "/tf_static") else OBSERVE_QOS   # late joiners: the latest
         with self.lock:
             self.node.create_subscription(msg_type, topic, on_message, qos)
         return box

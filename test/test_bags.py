@@ -134,11 +134,17 @@ def test_play_republishes_everything_in_order_with_timing(recorded, graph):
 
 
 def test_play_replays_a_whole_bag_and_skips_types_not_installed(recorded, graph):
-    """Every bag carries /tf (tf2_msgs), which the wheels lack: play says so in one line and plays the rest.
+    """Every bag carries /tf (tf2_msgs): where it is not installed, play says so in one line and plays the rest;
+    where it is (the set-up builds it), /tf is replayed too.
     It loops until this test has heard the bag's last state (its 1 s for discovery is no promise on a busy
     machine: a pass that ends before the player matched our subscriber reaches nobody), then stops on SIGINT."""
     bag = recorded[0] / "aftc_stsmc" / "bag"
     got = graph.watch("/joint_states", JointState)
+    try:   # built at set-up (interfaces/): then /tf and /tf_static are replayed with the rest
+        from tf2_msgs.msg import TFMessage
+        tf = graph.watch("/tf", TFMessage)
+    except ImportError:
+        tf = None
     proc = subprocess.Popen([sys.executable, "-m", "ftc_ros.cli", "play", str(bag), "--rate", "4", "--loop"],
                             env=graph.env, stderr=subprocess.PIPE, text=True)
     last = read_run(bag).t[-1]
@@ -149,10 +155,10 @@ def test_play_replays_a_whole_bag_and_skips_types_not_installed(recorded, graph)
         proc.send_signal(signal.SIGINT)
         _, err = proc.communicate(timeout=60)
     assert proc.returncode == 0 and "Traceback" not in err, err
-    try:
-        import tf2_msgs  # noqa: F401
-    except ImportError:
+    if tf is None:
         assert err.count("skipping /tf (tf2_msgs/msg/TFMessage)") == 1, err   # said once, not per pass
+    else:
+        assert "skipping" not in err and tf and {t.child_frame_id for t in tf[-1].transforms} >= {"link1", "link3"}
 
 
 def _recorder_with_publisher(graph, tmp_path, chunk_size):

@@ -276,6 +276,17 @@ def destroyed_if_refused(init: Callable) -> Callable:
     return wrapper
 
 
+def tf_on_graph() -> bool:
+    """Whether tf2_msgs is installed (a ROS install has it; here the set-up builds it: interfaces/):
+    then the plant publishes /tf and /tf_static, and the recorder and the live view take them from the
+    graph; without it they derive them from /joint_states and the URDF."""
+    try:
+        import tf2_msgs.msg  # noqa: F401
+    except ImportError:
+        return False
+    return True
+
+
 def get_message(type_name: str):
     """``pkg/msg/Type`` -> the generated Python class."""
     pkg, kind, name = type_name.split("/")

@@ -1,5 +1,6 @@
 """/robot_description and, where tf2_msgs is installed, /tf and /tf_static: what robot_state_publisher
-would publish for the plant's arm, computed with Pinocchio (:mod:`ftc_ros.arm.kinematics`)."""
+would publish for the plant's arm, computed with Pinocchio (:mod:`ftc_ros.arm.kinematics`). /tf goes
+out with /clock (``clock_period``, 100 Hz by default), stamped with the state's sim time."""
 
 from __future__ import annotations
 
@@ -27,6 +28,9 @@ class RobotDescription:
             from tf2_msgs.msg import TFMessage
         except ImportError:   # the PyPI wheels have no tf2_msgs: bags and the live view derive /tf themselves
             self.pub_tf = None
+            node.get_logger().info("tf2_msgs is not installed: no /tf or /tf_static on the graph (the recorder "
+                                   "and the live view derive them; scripts/setup-venv builds tf2_msgs where it "
+                                   "finds cmake and a compiler)")
             return
         self.TFMessage, self.TransformStamped = TFMessage, TransformStamped
         self.poses = LinkPoses(urdf)

@@ -3,7 +3,8 @@
 Like foxglove_bridge: every topic of the run is a channel with its ros2msg schema, its CDR bytes
 passed through as received (not re-encoded); ``/tf`` and ``/tf_static`` are derived from
 ``/joint_states`` and the URDF of ``/robot_description`` (robot_state_publisher's convention,
-Pinocchio forward kinematics), so the 3D panel draws the arm; the server's time is ``/clock``.
+Pinocchio forward kinematics), so the 3D panel draws the arm, or, where tf2_msgs is installed,
+passed through from the plant, the graph's one source of them; the server's time is ``/clock``.
 The server is :class:`~ftc_ros.wire.live_server.LiveServer` (``foxglove.websocket.v1`` and
 ``foxglove.sdk.v1``; an upgrade whose ``Origin`` is not in ``allowed_origins`` is refused).
 
@@ -38,7 +39,7 @@ from ..wire.cdr import header_stamp_ns, parse_joint_state
 from ..wire.live_server import LiveServer
 from ..wire.tfmsg import encode_tf, parse_string, schema_for
 from ..wire.topics import DERIVED_TOPICS, LATCHED_TOPICS, RUN_TOPICS
-from .common import Inbox, declare_all, destroyed_if_refused, get_message, node_main
+from .common import Inbox, declare_all, destroyed_if_refused, get_message, node_main, tf_on_graph
 
 DEFAULTS = FOXGLOVE_DEFAULTS
 
@@ -111,9 +112,11 @@ class FoxgloveNode(Node):
         for topic, type_name in DERIVED_TOPICS.items():
             self.channels[topic] = self._channel(topic, type_name)
         self.latched: dict[str, bytes] = {}
-        self.tf, self.sim_now = TfDeriver(), 0
-        self.inbox = Inbox(self, "foxglove_inbox", {t: RUN_TOPICS[t] for t in get("topics")}, get("queue_depth"),
-                           LATCHED_TOPICS, latched_depth=1)
+        graph_tf = tf_on_graph()   # with tf2_msgs, /tf and /tf_static come from the graph (the plant's)
+        self.tf, self.sim_now = (None if graph_tf else TfDeriver()), 0
+        topics = {t: RUN_TOPICS[t] for t in get("topics")} | (DERIVED_TOPICS if graph_tf else {})
+        self.inbox = Inbox(self, "foxglove_inbox", topics, get("queue_depth"), (*LATCHED_TOPICS, "/tf_static"),
+                           latched_depth=1)
         self.event_type = get_message("rcl_interfaces/msg/ParameterEvent")
         wall = Clock(clock_type=ClockType.STEADY_TIME)
         self.create_timer(float(get("drain_period")), self.drain, clock=wall)
@@ -141,13 +144,13 @@ class FoxgloveNode(Node):
                     self.sim_now = stamp
                     self.server.broadcast_time(stamp)
             log(self.channels[topic], data, self.sim_now)
-            if topic in LATCHED_TOPICS:
+            if topic in LATCHED_TOPICS or topic == "/tf_static":
                 self.latched[topic] = data
-            if topic == "/robot_description" and self.tf.poses is None:
+            if self.tf is not None and topic == "/robot_description" and self.tf.poses is None:
                 self.tf.start(parse_string(data))
                 self.latched["/tf_static"] = encode_tf(self.tf.poses.static_transforms(), self.sim_now)
                 log(self.channels["/tf_static"], self.latched["/tf_static"], self.sim_now)
-            elif topic == "/joint_states" and self.tf.poses is not None:
+            elif self.tf is not None and topic == "/joint_states" and self.tf.poses is not None:
                 tf = self.tf.encode(parse_joint_state(data))
                 if tf is not None:
                     log(self.channels["/tf"], tf, self.sim_now)

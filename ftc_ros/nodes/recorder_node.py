@@ -38,7 +38,7 @@ from ..wire import jsonio, yamlio
 from ..wire.cdr import header_stamp_ns, parse_joint_state
 from ..wire.tfmsg import encode_tf, parse_string, tf_schema_text, tf_type_hash
 from ..wire.topics import DERIVED_TOPICS, LATCHED_TOPICS, RECORDER_PROGRESS, RUN_TOPICS
-from .common import PROGRESS_QOS, Inbox, declare_all, destroyed_if_refused, node_main, to_stamp
+from .common import PROGRESS_QOS, Inbox, declare_all, destroyed_if_refused, node_main, tf_on_graph, to_stamp
 
 DEFAULTS = RECORDER_DEFAULTS
 
@@ -52,14 +52,6 @@ def recorder_docs() -> dict[str, str]:
 READY_SETTLE_S = 1.0
 #: Wall seconds after which an unanswered parameter request is sent again.
 PARAM_RETRY_S = 5.0
-
-
-def tf2_missing() -> bool:
-    try:
-        import tf2_msgs.msg  # noqa: F401
-    except ImportError:
-        return True
-    return False
 
 
 def _qos_dict(q) -> dict:
@@ -91,7 +83,8 @@ class RecorderNode(Node):
             raise ValueError(f"output {out}: cannot write a bag there ({exc.strerror or exc})") from None
         self.sim_time, self.sim_now = bool(get("use_sim_time")), 0
         self.wall = Clock(clock_type=ClockType.STEADY_TIME)   # timers on wall time: sim time may stand still
-        self.tf = TfDeriver() if tf2_missing() else None   # with tf2_msgs, /tf is recorded from the graph
+        graph_tf = tf_on_graph()   # with tf2_msgs, /tf and /tf_static are recorded from the graph (the plant's)
+        self.tf = None if graph_tf else TfDeriver()
         self.param_nodes = list(get("parameter_nodes"))
         self.params: dict[str, dict] = {}
         self.param_requests: dict[str, float] = {}   # node -> when its parameters were last asked for
@@ -99,8 +92,8 @@ class RecorderNode(Node):
         self.done, self.exit_code, self.failed = False, 0, None
         # The subscriptions live on a node that no executor waits on: nothing wakes per message;
         # drain() takes what the queues hold, every batch_period.
-        self.inbox = Inbox(self, "recorder_inbox", {t: RUN_TOPICS[t] for t in get("topics")}, get("queue_depth"),
-                           LATCHED_TOPICS)
+        topics = {t: RUN_TOPICS[t] for t in get("topics")} | (DERIVED_TOPICS if graph_tf else {})
+        self.inbox = Inbox(self, "recorder_inbox", topics, get("queue_depth"), (*LATCHED_TOPICS, "/tf_static"))
         # The lockstep plant runs at most recorder_lead periods ahead of what this says is written.
         self.pub_progress = self.create_publisher(Header, RECORDER_PROGRESS, PROGRESS_QOS)
         self.acked_ns, self.tally, self.last_run_status = -1, Tally(), None
