@@ -341,7 +341,8 @@ class GraphRunner:
         if recorder is not None:
             ready.unlink(missing_ok=True)
             self.start("recorder", "recorder_node", [*recorder, *sim, "-p", f"ready_file:={ready}", "-p",
-                                                     "ready_topics:=[/joint_commands, /reference]"])
+                                                     "ready_topics:=[/joint_commands, /reference]",
+                                                     "-p", "stop_when_done:=false"])   # stopped in order, last
         self.start("trajectory", "trajectory_node", [*common, *sim, *trajectory])
         self.start("controller", "controller_node", [*common, *sim, "-p", f"control_law:={law}", *controller])
         if recorder is not None:

@@ -287,6 +287,29 @@ def tf_on_graph() -> bool:
     return True
 
 
+class RunEndWatch:
+    """Says once in ``node``'s log when the plant's run is done (its ``plant: run`` status on
+    /fault_status turns ``done``), and again for each later run: the node stays up for the next plant."""
+
+    def __init__(self, node: Node):
+        from diagnostic_msgs.msg import DiagnosticArray
+        self.node, self.ended = node, False
+        self.sub = node.create_subscription(DiagnosticArray, "/fault_status", self.on_status, 10)
+
+    def on_status(self, msg) -> None:
+        for status in msg.status:
+            if status.name != "plant: run":
+                continue
+            values = {kv.key: kv.value for kv in status.values}
+            state = values.get("state")
+            if state == "done" and not self.ended:
+                self.ended = True
+                self.node.get_logger().info(f"the plant's run is done (t = {values.get('time', '?')} s); staying up "
+                                            "for the next run (Ctrl-C stops this node)")
+            elif state in ("waiting", "running"):
+                self.ended = False
+
+
 def get_message(type_name: str):
     """``pkg/msg/Type`` -> the generated Python class."""
     pkg, kind, name = type_name.split("/")

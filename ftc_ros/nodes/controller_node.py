@@ -50,6 +50,7 @@ from .common import (
     REFERENCE_QOS,
     STATE_QOS,
     EventPlayer,
+    RunEndWatch,
     accept,
     declare_all,
     destroyed_if_refused,
@@ -175,7 +176,8 @@ class ControllerNode(LifecycleNode):
         subs = [self.create_subscription(JointState, "/joint_states", self.on_state_bytes, LATEST_QOS, raw=True),
                 self.create_subscription(JointTrajectory, "/reference", self.on_reference, REFERENCE_QOS, raw=True)]
         self.status_sub = self.create_subscription(DiagnosticArray, "/fault_status", self.on_plant_status, 10)
-        self.made = [self.pub_diag, timer, *self.signal_pubs.values(), *subs, self.status_sub]
+        self.run_end = RunEndWatch(self)
+        self.made = [self.pub_diag, timer, *self.signal_pubs.values(), *subs, self.status_sub, self.run_end.sub]
         self.get_logger().info(f"control law {self.run.law.name} ({self.run.law.equations}), "
                                f"joints {self.names}, Ts = {self.ts} s, commands: {self.iface.kind} on "
                                f"{self.iface.topic}" + (f" in the order {list(self.iface.joints)}"

@@ -90,6 +90,8 @@ class RecorderNode(Node):
         self.param_requests: dict[str, float] = {}   # node -> when its parameters were last asked for
         self.param_clients: dict[str, AsyncParameterClient] = {}
         self.done, self.exit_code, self.failed = False, 0, None
+        self.stop_when_done, self.done_grace = bool(get("stop_when_done")), float(get("done_grace"))
+        self.run_ended: float | None = None   # wall time the plant said its run is done
         # The subscriptions live on a node that no executor waits on: nothing wakes per message;
         # drain() takes what the queues hold, every batch_period.
         topics = {t: RUN_TOPICS[t] for t in get("topics")} | (DERIVED_TOPICS if graph_tf else {})
@@ -150,12 +152,32 @@ class RecorderNode(Node):
             self.fail(exc)
             return
         self.acknowledge()
+        self.end_with_the_run()
+
+    def end_with_the_run(self) -> None:
+        """``stop_when_done``: once the plant's run is done and the bag holds every state of it (or
+        ``done_grace`` wall seconds later), stop: the bag is finished as on Ctrl-C, exit code 0."""
+        if not self.stop_when_done or self.run_ended is None or self.done:
+            return
+        report = self.run_completeness()
+        waited = time.monotonic() - self.run_ended
+        if (report["known"] and report["complete"]) or waited >= self.done_grace:
+            self.get_logger().info(f"the plant's run is done: finishing the bag and exiting "
+                                   f"({'complete' if report['complete'] else f'after {waited:.1f} s'}; "
+                                   "stop_when_done:=false records on)")
+            self.done = True
 
     def count(self, topic: str, data: bytes) -> None:
         """Tally what was written (:mod:`ftc_ros.bag.completeness`); keep the plant's last run status."""
         self.tally.add(topic, data)
         if topic == "/fault_status":
             self.last_run_status = data
+            values = run_status_values(deserialize_message(data, DiagnosticArray).status)
+            state = (values or {}).get("state")
+            if state == "done" and self.run_ended is None:
+                self.run_ended = time.monotonic()
+            elif state in ("waiting", "running"):   # a new run of a plant started again
+                self.run_ended = None
 
     def acknowledge(self) -> None:
         """Tell the plant the newest /joint_states written (/recorder/progress), when it moved on."""

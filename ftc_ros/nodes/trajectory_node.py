@@ -26,6 +26,7 @@ from ..wire.timebase import ns_to_seconds, ns_to_stamp, seconds_to_ns
 from .common import (
     CLOCK_QOS,
     REFERENCE_QOS,
+    RunEndWatch,
     declare_all,
     destroyed_if_refused,
     from_stamp,
@@ -57,6 +58,7 @@ class TrajectoryNode(Node):
         self.next_k = 0  # first sample index not yet published
         self.pub = self.create_publisher(JointTrajectory, "/reference", REFERENCE_QOS)
         self.create_subscription(ClockMsg, "/clock", self.on_clock, CLOCK_QOS)
+        self.run_end = RunEndWatch(self)
         self.publish_window()
 
     def on_clock(self, msg: ClockMsg) -> None:

@@ -406,6 +406,15 @@ class RecorderParams(NodeRecord):
     """``batch_period``: wall s between drains of the queues [s]"""
     flush_period: float
     """``flush_period``: wall s between writes of the chunk in progress to disk (what a kill may lose) [s]"""
+    stop_when_done: bool
+    """``stop_when_done``: finish the bag and exit once the plant says its run is done (state done on
+    /fault_status) and the states up to its last step are written, or after done_grace; false: record until
+    stopped (Ctrl-C)
+    """
+    done_grace: float
+    """``done_grace``: stop_when_done: wall s to wait after the plant's end for its last messages when the bag is
+    not yet complete [s]
+    """
     queue_depth: int
     """``queue_depth``: messages each topic's reliable queue holds between drains (1 s at 1 kHz; lockstep needs
     recorder_lead; a deeper queue lets the graph's DDS histories grow: docs/performance-notes.md, Memory)
