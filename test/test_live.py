@@ -228,3 +228,32 @@ def test_the_layout_is_shipped_and_names_only_topics_the_stack_publishes():
     panels = set(re.findall(r'"([A-Za-z0-9]+![a-z]+)"', json.dumps(layout["layout"])))
     assert panels == set(layout["configById"])   # every panel placed, none missing
     assert 'glob("foxglove/*.json")' in (root / "setup.py").read_text()   # installed to share/ftc_ros/foxglove
+
+
+def test_the_layout_is_generated_for_the_robot_that_runs(tmp_path):
+    """The shipped layout is the generator's output for the 3-DOF arm; a 6-joint robot gets 6 lines in every
+    per-joint plot (``ftc-ros layout --robot ur5``), the non-indexed panels unchanged."""
+    import json
+    import subprocess
+    import sys
+
+    from ftc_ros.results.layout import layout_for, template_path
+    shipped = json.loads(template_path().read_text())
+    assert layout_for(3) == shipped
+    six = layout_for(6)
+    for name, config in shipped["configById"].items():
+        if "paths" in config:
+            assert len(six["configById"][name]["paths"]) == 2 * len(config["paths"]), name
+    assert {p["value"] for p in six["configById"]["Plot!errors"]["paths"]} == {
+        f"/controller/tracking_error.position[{i}]" for i in range(6)}
+    assert six["layout"] == shipped["layout"] and six["configById"]["3D!arm"] == shipped["configById"]["3D!arm"]
+    from ftc_ros.arm.resources import robot_urdf
+    try:
+        robot_urdf("ur5")
+    except (FileNotFoundError, ValueError):
+        pytest.skip("example-robot-data (the studies extra) is not installed")
+    out = tmp_path / "ur5.json"
+    res = subprocess.run([sys.executable, "-m", "ftc_ros.cli", "layout", "--robot", "ur5", "--out", str(out)],
+                         capture_output=True, text=True, timeout=120)
+    assert res.returncode == 0 and "(6 joints)" in res.stderr, res.stderr
+    assert json.loads(out.read_text()) == six

@@ -5,6 +5,7 @@ Subcommands that need ROS import it lazily, so the in-process ones run without a
 
 from __future__ import annotations
 
+import os
 import sys
 
 from ..run.signals import Terminated, exit_code, interrupt_on_terminate
@@ -53,6 +54,9 @@ def main(argv: list[str] | None = None) -> int:
     interrupt_on_terminate()   # SIGTERM and SIGHUP stop a command as Ctrl-C does
     try:
         return int(args.func(args) or 0)
+    except BrokenPipeError:   # `ftc-ros ... | head`: the reader left; quiet, as SIGPIPE would end a C tool
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())   # no second error at exit's flush
+        return 141
     except (ValueError, OSError) as exc:   # a bad value, a missing file, a symlink loop, a full disk
         print(f"ftc-ros {args.command}: error: {exc}", file=sys.stderr)
         return 2

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 import multiprocessing
 import sys
 from pathlib import Path
@@ -9,12 +10,14 @@ from pathlib import Path
 import yaml
 
 from ..arm.engines import ENGINES
+from ..arm.model import RobotModel
 from ..arm.resources import robot_params_file, robot_urdf
 from ..laws import LAWS, PAPER_LAWS
 from ..params.files import load_params_file
 from ..params.schema import check_known, check_params_file
 from ..results import provenance
 from ..results.ensemble import perturbed_params, spread
+from ..results.layout import layout_for, write_layout
 from ..results.tables import metrics_markdown, number, table2_markdown
 from ..run.batch import BATCH_SIZE, groups, simulate_many
 from ..run.bench import run_core_bench
@@ -326,7 +329,23 @@ def cmd_bench(args) -> int:
     return 0
 
 
+def cmd_layout(args) -> int:
+    """``ftc-ros layout``: the Foxglove layout for a robot's joints (:mod:`ftc_ros.results.layout`)."""
+    n = RobotModel(robot_urdf(args.robot)).n
+    if args.out:
+        print(f"wrote {write_layout(n, Path(args.out))} ({n} joints)", file=sys.stderr)
+    else:
+        print(json.dumps(layout_for(n), indent=2))
+    return 0
+
+
 def register(sub) -> None:
+    p = sub.add_parser("layout", help="the Foxglove layout for a robot (its joints in every plot)",
+                       description="Write the live view's Foxglove layout (foxglove/ftc_ros.json) with one plot "
+                                   "line per joint of the robot, for Foxglove's Import layout.")
+    add_robot_option(p)
+    p.add_argument("--out", help="file to write (default: standard output)")
+    p.set_defaults(func=cmd_layout)
     p = sub.add_parser("simulate", help="the paper's scenario in one process (no ROS graph)",
                        description="Run the scenario of the parameter file (default: the paper's) in one process, "
                                    "with the same plant, laws and run rules as the ROS nodes (lockstep over ROS "

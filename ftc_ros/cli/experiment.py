@@ -17,12 +17,14 @@ from pathlib import Path
 
 import yaml
 
+from ..arm.model import RobotModel
 from ..arm.resources import default_params_file, default_urdf, robot_params_file, robot_urdf
 from ..bag.reader import BagError, read_run
 from ..laws import LAWS, PAPER_LAWS
 from ..params.files import load_params_file
 from ..params.schema import check_params_file
 from ..results import provenance
+from ..results.layout import write_layout
 from ..results.report import write_report
 from ..results.tables import table2_markdown
 from ..run.scenario import Scenario
@@ -165,8 +167,9 @@ def start_live_view(args, out: Path, lease: DomainLease) -> GraphRunner:
     except ChildFailed:
         viewer.close()
         raise
-    print(f"live view: open Foxglove, connect to ws://localhost:{args.port} (layout: share/ftc_ros/foxglove/"
-          "ftc_ros.json)", file=sys.stderr, flush=True)
+    layout = write_layout(RobotModel(robot_urdf(args.robot)).n, out / "foxglove_layout.json")   # this robot's joints
+    print(f"live view: open Foxglove, connect to ws://localhost:{args.port} (import the layout {layout})",
+          file=sys.stderr, flush=True)
     return viewer
 
 
