@@ -145,7 +145,8 @@ class RecorderNode(Node):
                 if topic not in self.bag.topics:
                     self.register(topic, type_name)
                 self.bag.write(topic, data, log_ns, sent)
-                self.count(topic, data)
+                if topic not in DERIVED_TOPICS:   # /tf is not the run's record, whether taken or derived
+                    self.count(topic, data)
                 if self.tf is not None:
                     self.derive(topic, data, log_ns, sent)
         except OSError as exc:
