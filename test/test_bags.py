@@ -256,7 +256,8 @@ def test_the_run_says_what_made_it(recorded):
 
 def test_the_bag_is_on_sim_time_and_carries_the_arm(recorded):
     """Log times are sim time (a 1.5 s run spans 1.5 s), /robot_description is in it, and /tf holds
-    robot_state_publisher's link poses of every recorded state (Pinocchio FK)."""
+    robot_state_publisher's link poses of the recorded states (Pinocchio FK): the plant's, at the clock's
+    rate, where tf2_msgs is installed; derived for every state where it is not."""
     from ftc_ros.arm.kinematics import LinkPoses
     from ftc_ros.arm.resources import default_urdf
     out, _ = recorded
@@ -275,9 +276,12 @@ def test_the_bag_is_on_sim_time_and_carries_the_arm(recorded):
             tfs[stamp.sec * 10**9 + stamp.nanosec] = m.ros_msg
         elif m.channel.topic == "/robot_description":
             described = m.ros_msg.data
-    assert described == default_urdf().read_text() and set(tfs) == set(positions)
+    from ftc_ros.nodes.common import tf_on_graph
+    # the plant's /tf (tf2_msgs built at set-up) goes out with /clock (every 10 ms); derived, with every state
+    expected = {s for s in positions if s % 10_000_000 == 0} if tf_on_graph() else set(positions)
+    assert described == default_urdf().read_text() and set(tfs) == expected
     poses = LinkPoses(default_urdf())
-    for stamp in sorted(positions)[::100]:
+    for stamp in sorted(tfs)[::10]:
         by_child = {t.child_frame_id: t for t in tfs[stamp].transforms}
         rel = poses.moving_transforms(positions[stamp])
         for t in rel:

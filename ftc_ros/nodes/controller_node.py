@@ -175,6 +175,7 @@ class ControllerNode(LifecycleNode):
         self.signal_msgs: dict[str, JointState] = {}
         subs = [self.create_subscription(JointState, "/joint_states", self.on_state_bytes, LATEST_QOS, raw=True),
                 self.create_subscription(JointTrajectory, "/reference", self.on_reference, REFERENCE_QOS, raw=True)]
+        self.mode_seen = False
         self.status_sub = self.create_subscription(DiagnosticArray, "/fault_status", self.on_plant_status, 10)
         self.run_end = RunEndWatch(self)
         self.made = [self.pub_diag, timer, *self.signal_pubs.values(), *subs, self.status_sub, self.run_end.sub]
@@ -197,13 +198,14 @@ class ControllerNode(LifecycleNode):
     def on_plant_status(self, msg: DiagnosticArray) -> None:
         """SCHED_FIFO (``thread_priority``) once the plant says it runs ``realtime``: a lockstep loop
         runs free, and real-time priority there only starves the recorder and the command line."""
+        if self.mode_seen:   # the plant's mode is read-only: once is enough
+            return
         for status in msg.status:
             mode = next((kv.value for kv in status.values if kv.key == "mode"), None)
             if status.name == "plant: run" and mode is not None:
                 if mode == "realtime":
                     set_thread_priority(self, self.priority)
-                self.destroy_subscription(self.status_sub)   # the plant's mode is read-only: once is enough
-                self.made.remove(self.status_sub)
+                self.mode_seen = True
                 return
 
     def build_law(self, name: str, flat: dict):
