@@ -14,6 +14,9 @@ from ..wire import yamlio
 from .argtypes import real
 from .services import session, wait
 
+#: How long ``describe`` looks for a running node before it describes one of ours from the package:
+#: a node started a moment ago is discovered within about 1-3 s here.
+DESCRIBE_WAIT_S = 3.0
 TYPE_NAMES = {1: "Boolean", 2: "Integer", 3: "Double", 4: "String", 5: "Byte array", 6: "Boolean array",
               7: "Integer array", 8: "Double array", 9: "String array"}
 
@@ -40,9 +43,10 @@ def cmd_param(args) -> int:
         return _describe_offline(args)
     if args.action == "set" and args.value is not None:   # an unparsable value: one line, before any waiting
         args.parsed = yamlio.loads(args.value, f"param set {args.name}")
+    wait_s = args.timeout if args.timeout is not None else (DESCRIBE_WAIT_S if args.action == "describe" else 10.0)
     with session("ftc_ros_param_client") as (rclpy, helper):
         try:
-            client = _client(helper, args.node, args.timeout)
+            client = _client(helper, args.node, wait_s)
         except TimeoutError as exc:
             if args.action == "describe":   # our own nodes can be described from the package
                 print(f"{exc}; described from the installed package instead", file=sys.stderr)
@@ -50,6 +54,7 @@ def cmd_param(args) -> int:
             print(str(exc), file=sys.stderr)
             return 1
         try:
+            args.timeout = wait_s
             return {"get": _get, "set": _set, "list": _list, "describe": _describe}[args.action](rclpy, helper,
                                                                                                 client, args)
         except TimeoutError as exc:
@@ -139,7 +144,9 @@ def register(sub) -> None:
     p.add_argument("name", nargs="?", help="parameter name, e.g. nn_stsmc.eta (get, set, describe)")
     p.add_argument("value", nargs="?", help="set: the value, parsed as YAML (6 is an integer, which a double "
                                             "parameter takes as 6.0; [1.0, 2.0] a double array)")
-    p.add_argument("--timeout", type=real(hi=1e6), default=10.0, help="seconds to wait for the node (default 10)")
+    p.add_argument("--timeout", type=real(hi=1e6), default=None,
+                   help=f"seconds to wait for the node (default 10; describe {DESCRIBE_WAIT_S:g}, then the package's "
+                        "own description of /plant, /controller and /trajectory)")
     p.add_argument("--offline", action="store_true", help="describe: from the installed package, without asking "
                                                           "a running node")
     p.set_defaults(func=cmd_param)

@@ -1,0 +1,57 @@
+"""docs/reproduction.md is generated (scripts/reproduction_page.py): the page equals its template rendered
+with the stored results, and the stored results are what the code gives today (two deterministic runs
+recomputed; the rest would take minutes: ``python scripts/reproduction_page.py --run``)."""
+
+from __future__ import annotations
+
+import importlib.util
+import json
+import re
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def page_module():
+    spec = importlib.util.spec_from_file_location("reproduction_page", ROOT / "scripts" / "reproduction_page.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def test_the_page_is_its_template_rendered_with_the_stored_results():
+    page = page_module()
+    res = json.loads(page.RESULTS.read_text())
+    want = page.render(page.TEMPLATE.read_text(), {**res, "derived": page.derived(res)})
+    assert page.PAGE.read_text() == want, "docs/reproduction.md is stale: run python scripts/reproduction_page.py"
+    assert "{{" not in want
+
+
+def test_the_template_types_no_result_a_placeholder_should_give():
+    """Outside the commands and parameters it names, the template's prose holds no measured number in
+    scientific notation: those come from the results."""
+    page = page_module()
+    prose = "\n".join(line for line in page.TEMPLATE.read_text().splitlines() if not line.startswith(("-", "`")))
+    prose = re.sub(r"\{\{[^}]*\}\}|`[^`]*`", "", prose)
+    assert re.findall(r"\d\.\d+e-?\d+", prose) == []
+
+
+@pytest.mark.parametrize("law", ["ftsmc", "pftc_stsmc"])
+def test_the_stored_results_are_what_the_code_gives(law):
+    from ftc_ros.run.scenario import Scenario
+    from ftc_ros.run.simulator import simulate
+    page = page_module()
+    stored = json.loads(page.RESULTS.read_text())["single"][law]["mse"]
+    fresh = simulate(Scenario.paper(law)).metrics()["mse"]
+    assert {j: f"{v:.4g}" for j, v in fresh.items()} == {j: f"{v:.4g}" for j, v in stored.items()}, \
+        "the code changed the numbers: python scripts/reproduction_page.py --run"
+
+
+def test_the_readmes_summary_quotes_the_stored_results():
+    page = page_module()
+    res = json.loads(page.RESULTS.read_text())
+    readme = " ".join((ROOT / "README.md").read_text().split())   # its line breaks do not matter
+    for words in page.readme_figures(res).values():
+        assert words in readme, f"README.md should say {words!r} (from docs/reproduction.json)"
