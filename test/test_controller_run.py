@@ -121,3 +121,19 @@ def test_a_run_that_skips_every_other_state_integrates_as_a_law_at_twice_the_per
         fixed = run_every(law, 0.001, 2, period=0.001)   # integrating one period per state, as before
         assert np.array_equal(skipping, designed), law
         assert not np.allclose(skipping, fixed, rtol=1e-6, atol=0), law   # the period matters to these laws
+
+
+def test_a_law_switched_in_during_the_fault_raises_no_false_alarm():
+    """AFTC switched in at 12 s, during the fault on joint 2: its observer starts from zero under a fault,
+    and its transient (and the blend's torque from the outgoing law) read as a disturbance on every joint.
+    Its detector arms after the blend and detection.settle_time: only joint 2 is then declared; without the
+    settle time joint 3 is too (the false alarm a user saw)."""
+    from ftc_ros.run.scenario import Scenario
+    from ftc_ros.run.simulator import simulate
+    switch = ["12.0:/controller:control_law=aftc_stsmc"]
+
+    def after_switch(**extra):
+        run = simulate(Scenario.paper("nn_stsmc", duration=12.5, events=switch, **extra))
+        return [(d["joint"], d["source"]) for d in run.detections if d["t"] >= 12.0]
+    assert after_switch() == [("joint2", "observer")]
+    assert ("joint3", "observer") in after_switch(**{"detection.settle_time": 0.0})

@@ -133,11 +133,15 @@ def test_every_other_writable_controller_parameter_changes_the_run(name):
     law = "aftc_stsmc" if name.startswith("detection.") and "nn_" not in name else "nn_stsmc"
     switch = ("0.2:/controller:control_law=ftsmc",) if name == "switch_blend_time" else ()
     if name.startswith("detection."):   # detections are the effect: the same rule over the run
+        # the settle time acts after a law switch: AFTC switched in during the fault
+        switch = ["0.35:/controller:control_law=aftc_stsmc"] if name == "detection.settle_time" else []
+        law = "nn_stsmc" if switch else law
         flat = {**setting(name, law), "duration": 1.0, "fault.onset": 0.3}
         value = flat.get(name, node_params("controller").defaults()[name])
-        base = simulate(Scenario.paper(law, **flat))
+        base = simulate(Scenario.paper(law, **{**flat, "events": switch}))
         new = 1e6 if name.endswith("_threshold") else other_value(name, value)   # a threshold no residual meets
-        changed = simulate(Scenario.paper(law, **{**flat, "events": [f"0.05:/controller:{name}={json.dumps(new)}"]}))
+        changed = simulate(Scenario.paper(law, **{**flat, "events": [f"0.05:/controller:{name}={json.dumps(new)}",
+                                                                     *switch]}))
         assert base.detections != changed.detections, (name, base.detections, changed.detections)
         return
     if name == "max_effort":   # below what the law asks: it refuses its own output

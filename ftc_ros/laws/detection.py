@@ -28,6 +28,10 @@ PARAMS: dict[str, Param] = {
     "detection.nn_threshold": Param(2.0, at_least(0.0, "NN-S-TSMC: |zeta_hat| above this is a fault", "Nm",
                                                   strict=True)),
     "detection.hold_time": Param(0.01, at_least(0.0, "for at least this long", "s", hi=3600.0)),
+    "detection.settle_time": Param(0.05, at_least(0.0, "after a law switch, the new law's detector arms once the "
+                                                       "blend is over and this long more has passed (its estimator "
+                                                       "starts from zero mid-run, and its transient is no fault)",
+                                                  "s", hi=3600.0)),
 }
 DEFAULTS = {name: p.default for name, p in PARAMS.items()}
 

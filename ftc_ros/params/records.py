@@ -295,6 +295,10 @@ class ControllerParams(NodeRecord):
     """``detection.nn_threshold``: NN-S-TSMC: |zeta_hat| above this is a fault [Nm]"""
     detection_hold_time: float
     """``detection.hold_time``: for at least this long [s]"""
+    detection_settle_time: float
+    """``detection.settle_time``: after a law switch, the new law's detector arms once the blend is over and this
+    long more has passed (its estimator starts from zero mid-run, and its transient is no fault) [s]
+    """
     command_interface: str
     """``command_interface``: joint_state: sensor_msgs/JointState on /joint_commands, effort by name, stamped with
     the state it answers (lockstep needs it); ros2_control: std_msgs/Float64MultiArray in the order of joints,

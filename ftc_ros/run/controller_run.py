@@ -93,6 +93,7 @@ class ControllerRun:
         self.answered: Answer | None = None
         self.newest_ns: int | None = None   # the newest state stepped on
         self.diagnosis: Diagnosis | None = None
+        self.armed_at = 0.0   # the diagnosis's start: a law switched in waits for its blend and settle_time
         self.steps = 0
         self.refused_outputs = 0
         self._read(self.flat)
@@ -161,11 +162,16 @@ class ControllerRun:
         return Outcome(stamp_ns, refused=why)
 
     def _detect(self, t: float) -> list[dict[str, Any]]:
+        """The active law's detections at ``t``. A law switched in mid-run is not diagnosed before its blend
+        is over and ``detection.settle_time`` more has passed: its estimator starts from zero, and while
+        the blend applies another law's torque, the gap reads as a disturbance on every joint."""
         law = self.law
         if self.diagnosis is None or self.diagnosis.law != law.name:
             found = detector_for(law.signals(), self.names, self.flat)
             self.diagnosis = Diagnosis(law.name, *found) if found else Diagnosis(law.name, None, None)
-        if self.diagnosis.detector is None:
+            blend = self.switcher.blend_time if self.switcher.outgoing is not None else 0.0
+            self.armed_at = t + blend + float(self.flat["detection.settle_time"]) if self.steps else t
+        if self.diagnosis.detector is None or t < self.armed_at - 1e-12:
             return []
         return self.diagnosis.detector.update(t, law.signals()[self.diagnosis.signal])
 
