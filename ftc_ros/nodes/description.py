@@ -6,6 +6,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import numpy as np
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 from std_msgs.msg import String
@@ -20,7 +21,7 @@ LATCHED = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE, history=Hi
 class RobotDescription:
     """Publishes the URDF once (transient local) and, with tf2_msgs, the link poses of each q."""
 
-    def __init__(self, node: Node, urdf: Path):
+    def __init__(self, node: Node, urdf: Path, joint_names: list[str] | None = None):
         self.node = node
         node.create_publisher(String, "/robot_description", LATCHED).publish(String(data=urdf.read_text()))
         try:
@@ -34,6 +35,10 @@ class RobotDescription:
             return
         self.TFMessage, self.TransformStamped = TFMessage, TransformStamped
         self.poses = LinkPoses(urdf)
+        urdf_joints = [str(n) for n in self.poses.model.names[1:]]
+        # the plant's q covers its controlled joints; the URDF's others (a gripper's) are locked at zero
+        self.slots = [urdf_joints.index(n) for n in (joint_names or urdf_joints)]
+        self.full_q = np.zeros(len(urdf_joints))
         self.pub_tf = node.create_publisher(TFMessage, "/tf", 100)
         static = node.create_publisher(TFMessage, "/tf_static", LATCHED)
         static.publish(self._message(self.poses.static_transforms(), 0))
@@ -52,4 +57,5 @@ class RobotDescription:
     def publish_tf(self, q, ns: int) -> None:
         """/tf at q, stamped ``ns`` (when tf2_msgs is installed)."""
         if self.pub_tf is not None:
-            self.pub_tf.publish(self._message(self.poses.moving_transforms(q), ns))
+            self.full_q[self.slots] = q
+            self.pub_tf.publish(self._message(self.poses.moving_transforms(self.full_q), ns))

@@ -146,7 +146,7 @@ class PlantNode(Node):
             f"{self.mode} plant, joints {self.names}, Ts = {self.scenario.control_period} s, "
             f"duration {flat['duration']} s, fault {'on' if self.plant.faults else 'off'}, "
             f"uncertainty {'on' if self.plant.uncertainty is not None else 'off'}")
-        self.description = RobotDescription(self, self.scenario.model.urdf_path)
+        self.description = RobotDescription(self, self.scenario.model.urdf_path, self.names)
         self.events = EventPlayer(self, flat["events"])
         self.try_first_publish()
 
