@@ -16,6 +16,7 @@ import os
 import shutil
 import subprocess
 import sys
+import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -100,6 +101,7 @@ def main(argv: list[str]) -> int:
         print(f"build_interfaces: {names} not built (no {' or '.join(missing)} here): /tf stays off the graph; "
               "the bags and the live view derive it", file=sys.stderr)
         return 0
+    started = time.monotonic()
     log_path = venv / ".ftc_ros-build" / "interfaces.log"
     log_path.parent.mkdir(parents=True, exist_ok=True)
     with open(log_path, "w") as log:
@@ -113,7 +115,7 @@ def main(argv: list[str]) -> int:
             print(f"build_interfaces: {names} not built ({exc}; see {log_path}): /tf stays off the graph; "
                   "the bags and the live view derive it", file=sys.stderr)
             return 0
-    print(f"build_interfaces: built {names} into {venv}", file=sys.stderr)
+    print(f"build_interfaces: built {names} into {venv} in {time.monotonic() - started:.0f} s", file=sys.stderr)
     return 0
 
 
