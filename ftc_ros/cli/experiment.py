@@ -207,7 +207,9 @@ def _report(args, bags, out, duration, params_file, overrides, record) -> int:
         add_ensembles(summaries, sets, args.ensemble, 2 * os.cpu_count())
     report = write_report(runs, summaries, out, "ftc_ros: the paper's experiment over ROS 2", record)
     (out / "table2.json").write_text(jsonio.dumps({"runs": summaries}))
-    print(f"\nTable 2 (MSE, rad^2), ours over ROS / paper ({summaries[0]['samples']} samples each):")
+    engines = ", ".join(dict.fromkeys(str(r.params.get("engine", "?")) for r in runs.values()))
+    print(f"\nTable 2 (MSE, rad^2), ours over ROS / paper ({summaries[0]['samples']} samples each, engine "
+          f"{engines}):")
     print(table2_markdown(summaries))
     print(f"\nbags, figures and {report} are under {out}/", file=sys.stderr)
     return wrong_runs_exit("experiment", summaries)
