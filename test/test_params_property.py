@@ -199,7 +199,7 @@ def controller_allows(name, value) -> bool:
               "publish_signals": lambda: True, "signal_decimation": lambda: v >= 1,
               "max_effort": lambda: 0 < v <= 1e9, "detection.enabled": lambda: True,
               "detection.observer_threshold": lambda: 0 < v <= 1e9, "detection.nn_threshold": lambda: 0 < v <= 1e9,
-              "detection.hold_time": lambda: 0 <= v <= 3600}
+              "detection.hold_time": lambda: 0 <= v <= 3600, "detection.settle_time": lambda: 0 <= v <= 3600}
     if name in simple:
         return simple[name]()
     law, gain = name.split(".", 1)

@@ -168,22 +168,18 @@ def test_the_parameters_of_the_ros_loop_change_it_while_running(graph):
     assert graph.set_params("/plant", wait_for_subscribers=1)[0].successful
     graph.wait_for(lambda: states and from_stamp(states[-1].header.stamp) > 200_000_000, 60, "the run started")
 
-    def per_sim_second(box, since_ns):
-        # one per stamp: a state the plant re-sent (unanswered under load) is answered, and signalled, again
+    def spaced(box, gap_ns: int, k: int = 5) -> bool:
+        """The newest ``k`` gaps between distinct stamps of ``box`` are all ``gap_ns`` (a change counts from the
+        loop's own time, which is ahead of this test's view under load: the newest samples tell, not a window)."""
         stamps = sorted({from_stamp(m.clock if hasattr(m, "clock") else m.header.stamp) for m in list(box)})
-        later = [s for s in stamps if s > since_ns]
-        return len(later) / max((max(later) - min(later)) / 1e9, 1e-9) if len(later) > 2 else 0.0
+        gaps = np.diff(stamps[-(k + 1):]) if len(stamps) > k else []
+        return len(gaps) == k and all(abs(g - gap_ns) < 500_000 for g in gaps)
 
-    assert graph.set_params("/plant", clock_period=0.01)[0].successful   # /clock at 100 Hz of sim time
-    mark = from_stamp(states[-1].header.stamp) + 50_000_000
-    graph.wait_for(lambda: from_stamp(states[-1].header.stamp) > mark + 500_000_000, 60, "0.5 s more")
-    assert 80 < per_sim_second(clock, mark) < 120, per_sim_second(clock, mark)
+    assert graph.get_param("/plant", "clock_period") == 0.01
+    assert graph.set_params("/plant", clock_period=0.02)[0].successful   # /clock at 50 Hz of sim time
+    graph.wait_for(lambda: spaced(clock, 20_000_000), 60, "/clock every 20 ms of sim time")
     assert graph.set_params("/controller", signal_decimation=50)[0].successful
-    # from 0.3 s of sim time after the newest state this test has seen (under load it sees them late: the
-    # loop is ahead of it, and states before the change would count at the old rate)
-    mark = from_stamp(states[-1].header.stamp) + 300_000_000
-    graph.wait_for(lambda: from_stamp(states[-1].header.stamp) > mark + 700_000_000, 60, "0.7 s more")
-    assert 15 < per_sim_second(signals, mark) < 25, per_sim_second(signals, mark)   # 1 kHz / 50
+    graph.wait_for(lambda: spaced(signals, 50_000_000), 60, "the signals every 50th step")   # 1 kHz / 50
     assert graph.set_params("/controller", publish_signals=False)[0].successful
 
     def newest(box):
