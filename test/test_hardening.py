@@ -248,11 +248,18 @@ def test_a_full_disk_stops_the_recorder_with_an_error_and_keeps_what_it_wrote(gr
     bag = tmp_path / "bag"
     limit = 400_000   # bytes a file may grow to (RLIMIT_FSIZE): a disk that fills up mid-run
     log = tmp_path / "rec.log"
-    with open(log, "w") as out:
+    ready = tmp_path / "recorder.ready"   # as the experiment does: the plant starts once the recorder has
+    with open(log, "w") as out:           # matched the controller and the trajectory (a busy machine's discovery
         rec = subprocess.Popen([sys.executable, "-m", NODE_MODULES["recorder_node"], "--ros-args", "-p",
-                                f"output:={bag}"], env=graph.env, stdout=out, stderr=subprocess.STDOUT,
+                                f"output:={bag}", "-p", f"ready_file:={ready}", "-p",   # must not put /reference
+                                "ready_topics:=[/joint_commands, /reference]"],        # after the full disk)
+                               env=graph.env, stdout=out, stderr=subprocess.STDOUT,
                                preexec_fn=lambda: resource.setrlimit(resource.RLIMIT_FSIZE, (limit, limit)))
-    states, _, _, plant = start_loop(graph, "ftsmc", "-p", "wait_for_subscribers:=3")   # + this test, + recorder
+    states = graph.watch("/joint_states", JointState)
+    graph.start("trajectory_node", "-p", "use_sim_time:=true")
+    graph.start("controller_node", "-p", "use_sim_time:=true", "-p", "control_law:=ftsmc")
+    graph.wait_for(ready.exists, 60, "the recorder to see the controller and the trajectory")
+    plant = graph.start("plant_node", "-p", "duration:=0.0", "-p", "wait_for_subscribers:=3")   # + this test, + rec
     assert rec.wait(timeout=60) == 1
     text = log.read_text()
     assert "cannot write" in text and "Traceback" not in text

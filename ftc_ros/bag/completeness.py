@@ -156,14 +156,20 @@ def run_status_values(statuses) -> dict[str, str] | None:
 
 
 def run_completeness(tally: Tally, run_values: dict[str, str] | None, params: dict[str, dict]) -> dict:
-    """:func:`completeness` from the plant's last ``plant: run`` status values (``steps``, ``mode``)
-    and the nodes' parameters by node name (``/plant``, ``/trajectory``, ``/controller``): what the
-    recorder stores at the end of its bag, and what ``report`` recounts from the bag's messages."""
+    """:func:`completeness` from the plant's last ``plant: run`` status values (``steps``, ``mode``,
+    ``state``) and the nodes' parameters by node name (``/plant``, ``/trajectory``, ``/controller``): what
+    the recorder stores at the end of its bag, and what ``report`` recounts from the bag's messages. A run
+    not done at the bag's end is expected up to the bag's newest state."""
     steps = int(run_values["steps"]) if run_values and "steps" in run_values else None
     mode = run_values.get("mode") if run_values else None
     plant, trajectory = params.get("/plant", {}), params.get("/trajectory", {})
     controller = params.get("/controller", {})
     period = plant.get("control_period") or controller.get("control_period")
+    newest = tally.newest.get("/joint_states")
+    if steps is not None and period and newest is not None and (run_values or {}).get("state") != "done":
+        # a recording that stopped while the run went on ends at its newest state: the states after it are
+        # not holes (a dead recorder's, or one stopped first); a run that is done must be there whole
+        steps = min(steps, int(round(newest / (period * 1e9))))
     window = window_periods(trajectory["horizon"], trajectory["control_period"]) if "horizon" in trajectory else 0
     return completeness(tally, steps, period, mode, window, int(controller.get("signal_decimation", 0)),
                         bool(controller.get("publish_signals")))
