@@ -164,6 +164,11 @@ class BagRun(RunSeries):
         return yaml.safe_load(self.metadata.get("ftc_ros", {}).get("provenance", "") or "{}") or {}
 
     @property
+    def engine(self) -> str:
+        """The plant's engine as the bag stored it ("unknown" for a bag from before it was recorded)."""
+        return str(self.params.get("engine", "unknown"))
+
+    @property
     def effort(self) -> np.ndarray:
         """The recorded /joint_states effort (the name of the message field): :attr:`tau_delivered`."""
         return self.tau_delivered

@@ -207,7 +207,7 @@ def _report(args, bags, out, duration, params_file, overrides, record) -> int:
         add_ensembles(summaries, sets, args.ensemble, 2 * os.cpu_count())
     report = write_report(runs, summaries, out, "ftc_ros: the paper's experiment over ROS 2", record)
     (out / "table2.json").write_text(jsonio.dumps({"runs": summaries}))
-    engines = ", ".join(dict.fromkeys(str(r.params.get("engine", "?")) for r in runs.values()))
+    engines = ", ".join(dict.fromkeys(r.engine for r in runs.values()))
     print(f"\nTable 2 (MSE, rad^2), ours over ROS / paper ({summaries[0]['samples']} samples each, engine "
           f"{engines}):")
     print(table2_markdown(summaries))

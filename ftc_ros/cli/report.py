@@ -34,7 +34,7 @@ def cmd_report(args) -> int:
     if args.json:
         print(jsonio.dumps({"runs": summaries}))
         return 0
-    engines = ", ".join(dict.fromkeys(str(r.params.get("engine", "?")) for r in runs.values()))
+    engines = ", ".join(dict.fromkeys(r.engine for r in runs.values()))
     print(f"Table 2 (MSE, rad^2) from the bags, engine {engines}:")
     print(table2_markdown(summaries))
     print()

@@ -32,7 +32,7 @@ def write_report(runs: dict, summaries: list[dict], out_dir: Path, title: str, r
     record = record if isinstance(record, dict) else {"command": record}
     figures = write_figures(runs, out_dir)
     lines = [f"# {title}", "", f"Made by `{record.get('command', '?')}`.", "", "## What ran", ""]
-    engines = [str(getattr(r, "params", {}).get("engine", "?")) for r in runs.values()]
+    engines = [r.engine for r in runs.values()]
     lines += [f"- **{s['title']}**: {s['samples']} samples, {s['duration_s']:g} s of sim time, engine {engine}, "
               f"from `{s['source']}`" for s, engine in zip(summaries, engines)]
     events = events_markdown(runs)
