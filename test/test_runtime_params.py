@@ -193,5 +193,7 @@ def test_the_parameters_of_the_ros_loop_change_it_while_running(graph):
     start = from_stamp(states[-1].header.stamp) + 500_000_000   # the states seen late before it are in by then
     graph.wait_for(lambda: from_stamp(states[-1].header.stamp) > start, 60, "0.5 s of sim time at half speed")
     t0, s0 = time.monotonic(), from_stamp(states[-1].header.stamp)
-    graph.wait_for(lambda: from_stamp(states[-1].header.stamp) > s0 + 2_000_000_000, 60, "2 s of sim time")
-    assert time.monotonic() - t0 >= 3.0   # 2 s of sim time took 4 s of wall time (a late view of them: < 1 s)
+    graph.wait_for(lambda: from_stamp(states[-1].header.stamp) > s0 + 4_000_000_000, 60, "4 s of sim time")
+    # 4 s of sim time take 8 s of wall time; this test's view of the states lags the loop under load (by up to
+    # 0.6 s of sim time, 1.2 s of wall, seen with the suite in two processes), so the bound leaves 3 s for it
+    assert time.monotonic() - t0 >= 5.0

@@ -91,7 +91,8 @@ class RecorderNode(Node):
         self.param_clients: dict[str, AsyncParameterClient] = {}
         self.done, self.exit_code, self.failed = False, 0, None
         self.stop_when_done, self.done_grace = bool(get("stop_when_done")), float(get("done_grace"))
-        self.run_ended: float | None = None   # wall time the plant said its run is done
+        self.run_ended: float | None = None   # wall time the plant said its run is done, or of the last state since
+        self.newest_at_end = -1   # the newest state written when run_ended was set
         # The subscriptions live on a node that no executor waits on: nothing wakes per message;
         # drain() takes what the queues hold, every batch_period.
         topics = {t: RUN_TOPICS[t] for t in get("topics")} | (DERIVED_TOPICS if graph_tf else {})
@@ -161,6 +162,9 @@ class RecorderNode(Node):
         if not self.stop_when_done or self.run_ended is None or self.done:
             return
         report = self.run_completeness()
+        newest = self.tally.newest.get("/joint_states", -1)
+        if newest != self.newest_at_end:   # states still arriving: the grace counts from the last of them
+            self.newest_at_end, self.run_ended = newest, time.monotonic()
         waited = time.monotonic() - self.run_ended
         if (report["known"] and report["complete"]) or waited >= self.done_grace:
             self.get_logger().info(f"the plant's run is done: finishing the bag and exiting "

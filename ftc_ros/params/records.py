@@ -416,8 +416,8 @@ class RecorderParams(NodeRecord):
     stopped (Ctrl-C)
     """
     done_grace: float
-    """``done_grace``: stop_when_done: wall s to wait after the plant's end for its last messages when the bag is
-    not yet complete [s]
+    """``done_grace``: stop_when_done: wall s without a new state, after the plant's end, before a bag that is not
+    complete is finished as it is [s]
     """
     queue_depth: int
     """``queue_depth``: messages each topic's reliable queue holds between drains (1 s at 1 kHz; lockstep needs

@@ -317,8 +317,9 @@ RECORDER: dict[str, Param] = {
     "stop_when_done": Param(True, boolean("finish the bag and exit once the plant says its run is done (state done "
                                           "on /fault_status) and the states up to its last step are written, or "
                                           "after done_grace; false: record until stopped (Ctrl-C)"), read_only=True),
-    "done_grace": Param(2.0, seconds_in(0.0, 3600.0, "stop_when_done: wall s to wait after the plant's end for its "
-                                                    "last messages when the bag is not yet complete"), read_only=True),
+    "done_grace": Param(2.0, seconds_in(0.0, 3600.0, "stop_when_done: wall s without a new state, after the "
+                                                    "plant's end, before a bag that is not complete is finished "
+                                                    "as it is"), read_only=True),
     "queue_depth": Param(1000, integer_at_least(1, "messages each topic's reliable queue holds between drains (1 s "
                                                    "at 1 kHz; lockstep needs recorder_lead; a deeper queue lets the "
                                                    "graph's DDS histories grow: docs/performance-notes.md, Memory)"),
