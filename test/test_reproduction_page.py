@@ -55,3 +55,23 @@ def test_the_readmes_summary_quotes_the_stored_results():
     readme = " ".join((ROOT / "README.md").read_text().split())   # its line breaks do not matter
     for words in page.readme_figures(res).values():
         assert words in readme, f"README.md should say {words!r} (from docs/reproduction.json)"
+
+
+def test_the_benchmark_page_was_made_from_the_published_results_file():
+    """docs/benchmark-v3/ (./scripts/benchmark-page) names the digest of the results file it was made
+    from, which must be the published one; docs/benchmark.md's count of runs and draws is the file's."""
+    import csv
+    import gzip
+    import hashlib
+    published = ROOT / "benchmark" / "suite-v3" / "results.csv.gz"
+    digest = hashlib.sha256(published.read_bytes()).hexdigest()
+    page = (ROOT / "docs" / "benchmark-v3" / "leaderboard.md").read_text()
+    assert f"sha256 `{digest}`" in page, "docs/benchmark-v3 is stale: run ./scripts/benchmark-page"
+    with gzip.open(published, "rt") as f:
+        rows = list(csv.DictReader(f))
+    cells: dict = {}
+    for r in rows:
+        cells.setdefault((r["law"], r["scenario"]), set()).add(r["k"])
+    draws = min(len(k) for k in cells.values())
+    prose = " ".join((ROOT / "docs" / "benchmark.md").read_text().split())
+    assert f"{len(rows):,} runs of n = {draws} draws per cell" in prose

@@ -550,6 +550,8 @@ def leaderboard_markdown(result: dict[str, Any], command: str) -> str:
     lines = [f"# FTC benchmark, {result['suite']}", "", f"Made by `{command}`."]
     if result.get("protocol"):
         lines += ["", f"Protocol digest `{result['protocol']}` (`benchmark/{result['suite']}/protocol.yaml`)."]
+    for source in result.get("sources", []):
+        lines += ["", f"From `{source['file']}` (sha256 `{source['sha256']}`), {len(result['runs']):,} runs."]
     lines += ["", "## Overall", ""]
     scores = (result.get("scores") or {}).get("laws", {})
     mean_ranks = {r["law"]: r["mean_rank"] for r in overall.get("mean_ranks", [])}
@@ -642,4 +644,7 @@ def compare(files: list[Path]) -> dict[str, Any]:
                                                                           if law in LAWS else 0, law))
     for r in rows:
         r["k"] = int(r["k"])
-    return leaderboard(rows, scenarios, laws, suite or "results", protocol)
+    result = leaderboard(rows, scenarios, laws, suite or "results", protocol)
+    result["sources"] = [{"file": Path(f).name, "sha256": hashlib.sha256(Path(f).read_bytes()).hexdigest()}
+                         for f in files]   # what the page was made from: a test compares the published file
+    return result
