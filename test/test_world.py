@@ -220,8 +220,9 @@ def test_in_realtime_the_link_delays_duplicates_and_the_plant_sees_it(graph, tmp
     assert plant.wait(timeout=120) == 0, graph.logs()
     s = json.loads(summary.read_text())
     assert s["latency_p50_ms"] > 4.0             # 2 ms each way, plus the jitter, plus the loop
-    commanded = s["steps"] - s["brake_steps"]    # periods with a command through the link (fewer on a busy machine)
-    assert s["duplicate"] > 0.1 * commanded > 10  # the link's copies (20 % of them), counted and never applied
+    # the link's copies, counted and never applied: the plant keeps the newest command only, so it sees the
+    # copies that reach it before the next command (quiet: about 100 in 3 s; two busy processes: 80 of 2329)
+    assert s["duplicate"] >= 10
     assert s["state"] == "done" and s["refused"] == 0
     # The brake held the arm until the first command came through the link; whether the loop then holds
     # 1 kHz is this machine's business (bench ros measures it), not this test's: not the whole run.
