@@ -12,7 +12,7 @@ from __future__ import annotations
 import os
 import threading
 import time
-from collections import defaultdict
+from collections import defaultdict, deque
 from pathlib import Path
 
 import rclpy
@@ -29,6 +29,8 @@ os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
 #: and busy with other work still meets them; only a condition that never comes fails.
 PATIENCE = float(os.environ.get("FTC_TEST_PATIENCE", "4"))
 OBSERVE_QOS = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_ALL)
+#: A view of the newest message only: its one-deep queue never holds a backlog (KEEP_ALL views lag under load).
+NEWEST_QOS = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST)
 
 
 class Graph:
@@ -97,6 +99,14 @@ class Graph:
         qos = REFERENCE_QOS if topic in ("/reference", "/tf_static") else OBSERVE_QOS   # late joiners: the latest
         with self.lock:
             self.node.create_subscription(msg_type, topic, on_message, qos)
+        return box
+
+    def watch_newest(self, topic: str, msg_type) -> deque:
+        """The newest message of ``topic`` as ``box[-1]`` (empty until one came): a measure of pace that a
+        backlog of this test's KEEP_ALL views does not delay by more than one turn of its executor."""
+        box = deque(maxlen=1)
+        with self.lock:
+            self.node.create_subscription(msg_type, topic, lambda msg: box.append(msg), NEWEST_QOS)
         return box
 
     def publisher(self, topic: str, msg_type):

@@ -265,7 +265,7 @@ def test_the_bag_is_on_sim_time_and_carries_the_arm(recorded):
     info = yaml.safe_load((bag / "metadata.yaml").read_text())["rosbag2_bagfile_information"]
     assert info["duration"]["nanoseconds"] == int(DURATION * 1e9)
     assert info["starting_time"]["nanoseconds_since_epoch"] == 0
-    positions, tfs, described = {}, {}, None
+    positions, tfs, clocks, described = {}, {}, set(), None
     for m in read_ros2_messages(str(bag / "bag_0.mcap")):
         if m.channel.topic == "/joint_states":
             stamp = m.ros_msg.header.stamp.sec * 10**9 + m.ros_msg.header.stamp.nanosec
@@ -276,10 +276,16 @@ def test_the_bag_is_on_sim_time_and_carries_the_arm(recorded):
             tfs[stamp.sec * 10**9 + stamp.nanosec] = m.ros_msg
         elif m.channel.topic == "/robot_description":
             described = m.ros_msg.data
+        elif m.channel.topic == "/clock":
+            clocks.add(m.ros_msg.clock.sec * 10**9 + m.ros_msg.clock.nanosec)
     from ftc_ros.nodes.common import tf_on_graph
-    # the plant's /tf (tf2_msgs built at set-up) goes out with /clock (every 10 ms); derived, with every state
-    expected = {s for s in positions if s % 10_000_000 == 0} if tf_on_graph() else set(positions)
-    assert described == default_urdf().read_text() and set(tfs) == expected
+    assert described == default_urdf().read_text()
+    if tf_on_graph():   # the plant's /tf (tf2_msgs built at set-up) goes out with each /clock: every 10 ms of sim
+        # time, and with a state re-sent when a busy machine left it unanswered for a while (the time, told again)
+        grid = {s for s in positions if s % 10_000_000 == 0}
+        assert (sorted(grid - set(tfs)), sorted(set(tfs) ^ clocks)) == ([], [])   # none missing, none alone
+    else:   # derived, with every state
+        assert (sorted(set(positions) - set(tfs)), sorted(set(tfs) - set(positions))) == ([], [])
     poses = LinkPoses(default_urdf())
     for stamp in sorted(tfs)[::10]:
         by_child = {t.child_frame_id: t for t in tfs[stamp].transforms}

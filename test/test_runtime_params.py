@@ -162,7 +162,8 @@ def test_the_parameters_of_the_ros_loop_change_it_while_running(graph):
     from ftc_ros.nodes.common import from_stamp
     clock, states = graph.watch("/clock", Clock), graph.watch("/joint_states", JointState)
     signals = graph.watch("/controller/tracking_error", JointState)
-    graph.start_loop("ftsmc", plant=("-p", "wait_for_subscribers:=9"), observers=3)   # never enough: it waits
+    now = graph.watch_newest("/joint_states", JointState)   # the pace, without the views' backlog
+    graph.start_loop("ftsmc", plant=("-p", "wait_for_subscribers:=9"), observers=4)   # never enough: it waits
     graph.wait_for(lambda: graph.get_param("/plant", "wait_for_subscribers") == 9, 60, "the plant up")
     assert not states or max(from_stamp(m.header.stamp) for m in list(states)) == 0   # waiting at t = 0
     assert graph.set_params("/plant", wait_for_subscribers=1)[0].successful
@@ -184,16 +185,15 @@ def test_the_parameters_of_the_ros_loop_change_it_while_running(graph):
 
     def newest(box):
         return max(from_stamp(m.header.stamp) for m in list(box))
-    mark = newest(states)   # what was in flight arrives meanwhile (the loop may run ahead of this test)
-    graph.wait_for(lambda: newest(states) > mark + 500_000_000, 60, "0.5 s more")
-    last, mark = newest(signals), newest(states)
-    graph.wait_for(lambda: newest(states) > mark + 500_000_000, 60, "0.5 s more")
-    assert newest(signals) == last and last < mark   # none since
+    # None since: sim time goes on a whole second past the newest signal (this test's views of the two topics
+    # may lag each other under load, so no mark of one is compared with the other; signals still going out
+    # every 50 ms would never fall a second behind the states)
+    graph.wait_for(lambda: newest(states) > newest(signals) + 1_000_000_000, 60, "1 s of states with no signal")
     assert graph.set_params("/plant", max_real_time_factor=0.5)[0].successful   # half real time
-    start = from_stamp(states[-1].header.stamp) + 500_000_000   # the states seen late before it are in by then
-    graph.wait_for(lambda: from_stamp(states[-1].header.stamp) > start, 60, "0.5 s of sim time at half speed")
-    t0, s0 = time.monotonic(), from_stamp(states[-1].header.stamp)
-    graph.wait_for(lambda: from_stamp(states[-1].header.stamp) > s0 + 4_000_000_000, 60, "4 s of sim time")
-    # 4 s of sim time take 8 s of wall time; this test's view of the states lags the loop under load (by up to
-    # 0.6 s of sim time, 1.2 s of wall, seen with the suite in two processes), so the bound leaves 3 s for it
+    start = from_stamp(now[-1].header.stamp) + 500_000_000   # the pace changed by then
+    graph.wait_for(lambda: from_stamp(now[-1].header.stamp) > start, 60, "0.5 s of sim time at half speed")
+    t0, s0 = time.monotonic(), from_stamp(now[-1].header.stamp)
+    graph.wait_for(lambda: from_stamp(now[-1].header.stamp) > s0 + 4_000_000_000, 60, "4 s of sim time")
+    # 4 s of sim time take 8 s of wall time; the newest-only view lags the loop by a turn of this test's
+    # executor at most, so the bound leaves 3 s for it (a loop at full speed takes well under 1 s here)
     assert time.monotonic() - t0 >= 5.0

@@ -5,6 +5,8 @@ and recorded from the graph into the bag."""
 import numpy as np
 import pytest
 from mcap.reader import make_reader
+from mcap_ros2.reader import read_ros2_messages
+from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
 
 from ftc_ros.arm.kinematics import LinkPoses
@@ -31,7 +33,7 @@ def pose_of(msg, link: str):
 def test_the_plant_publishes_tf_at_the_clocks_rate_and_tf_static_latched(graph, tmp_path, mode):
     tf = graph.watch("/tf", tf2.TFMessage)
     static = graph.watch("/tf_static", tf2.TFMessage)   # transient local: the plant's one message
-    states = graph.watch("/joint_states", JointState)
+    states, clock = graph.watch("/joint_states", JointState), graph.watch("/clock", Clock)
     bag = tmp_path / "bag"
     if mode == "lockstep":
         graph.start("recorder_node", "-p", f"output:={bag}", "-p", "use_sim_time:=true")
@@ -44,7 +46,11 @@ def test_the_plant_publishes_tf_at_the_clocks_rate_and_tf_static_latched(graph, 
         "link1", "link2", "link3"}
     by_stamp = {from_stamp(m.header.stamp): m for m in states}
     stamps = [from_stamp(m.transforms[0].header.stamp) for m in tf]
-    assert all(s % 10_000_000 == 0 for s in stamps), stamps[:5]   # clock_period 0.01 s: every 10th state
+    # with each /clock: clock_period 0.01 s, every 10th state, and a state re-sent (a busy machine's lockstep
+    # left it unanswered for a while, or realtime waits at t = 0): the time told again
+    off_grid = {s for s in stamps if s % 10_000_000}
+    graph.wait_for(lambda: clock and from_stamp(clock[-1].clock) >= max(stamps), 30, "the /clock messages")
+    assert off_grid <= {from_stamp(m.clock) for m in clock}, sorted(off_grid)[:5]
     poses, checked = LinkPoses(default_urdf()), 0
     for msg, stamp in zip(tf, stamps):
         if stamp in by_stamp:
@@ -57,4 +63,10 @@ def test_the_plant_publishes_tf_at_the_clocks_rate_and_tf_static_latched(graph, 
         with open(next(bag.glob("*.mcap")), "rb") as f:
             summary = make_reader(f).get_summary()
         counts = {summary.channels[c].topic: n for c, n in summary.statistics.channel_message_counts.items()}
-        assert counts["/tf_static"] == 1 and 45 <= counts["/tf"] <= 51 and counts["/joint_states"] >= 501
+        assert counts["/tf_static"] == 1 and counts["/tf"] >= 50 and counts["/joint_states"] >= 501
+        told = {"/tf": [], "/clock": []}
+        for m in read_ros2_messages(str(next(bag.glob("*.mcap"))), topics=list(told)):
+            told[m.channel.topic].append(from_stamp(m.ros_msg.clock if m.channel.topic == "/clock"
+                                                    else m.ros_msg.transforms[0].header.stamp))
+        first = told["/tf"][0]   # the recorder's /tf reader may match a message after its /clock reader
+        assert first <= 10_000_000 and told["/tf"] == [s for s in told["/clock"] if s >= first]   # one with each
