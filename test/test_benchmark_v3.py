@@ -127,3 +127,67 @@ def test_a_law_without_gains_for_the_robot_has_an_id_and_is_refused():
     from ftc_ros.studies.protocol import effective_gains
     assert "refused" in effective_gains("pftc_stsmc_bl", {}, 6)   # 3-joint defaults on a 6-joint arm
     assert "refused" not in effective_gains("pftc_stsmc_bl", {}, 3)
+
+
+def _tuned_suite(tmp_path, kp_scale: float = 2.0):
+    """suite-v3's protocol and two of its scenarios (the TX60L's and the UR5's) with a tuned set of
+    computed_torque for the TX60L only."""
+    import yaml
+
+    from ftc_ros.studies.tuning import gains_file
+    suite = tmp_path / "suite"
+    suite.mkdir()
+    for name in ("protocol.yaml", "01_paper.yaml", "10_ur5.yaml"):
+        (suite / name).write_text((V3 / name).read_text())
+    kp = yaml.safe_load((share_dir() / "config" / "paper.yaml").read_text())["/**"]["ros__parameters"].get(
+        "computed_torque", {}).get("kp", [400.0] * 3)
+    gains = {"computed_torque.kp": [kp_scale * float(v) for v in kp]}
+    (suite / "tuned" / "tx60l").mkdir(parents=True)
+    (suite / "tuned" / "tx60l" / "computed_torque.yaml").write_text(
+        gains_file("computed_torque", gains, "Tuned by: a test\nAt a search bound: computed_torque.kd (high)"))
+    return suite
+
+
+def test_a_tuned_entry_runs_the_suites_set_beside_the_printed_one_and_is_refused_where_there_is_none(tmp_path):
+    """``LAW@tuned``: the same draws at the suite's tuned gains (its own ids and gains digests, ``gains:
+    tuned``), refused with the reason on a robot without a set; ranked overall among tuned entries apart."""
+    from ftc_ros.cli.benchmark import entries
+    from ftc_ros.studies.benchmark import leaderboard_markdown, run_benchmark
+    suite_dir = _tuned_suite(tmp_path)
+    laws = entries(suite_dir, ["computed_torque", "pd_gravity"], "both", True)
+    assert laws == ["computed_torque", "computed_torque@tuned", "pd_gravity"]   # a tuned set exists for one
+    assert entries(suite_dir, ["pd_gravity"], "tuned", True) == ["pd_gravity@tuned"]
+    with pytest.raises(ValueError, match="a suite with a protocol"):
+        entries(suite_dir, ["computed_torque"], "both", False)
+    suite = load_suite(suite_dir, 2, None)
+    for s in suite:   # short runs: what is checked is which gains ran, not how well
+        s.base["duration"] = 0.2
+    result = run_benchmark(suite, laws, jobs=1, table=tmp_path / "runs.csv")
+    rows = {(r["scenario"], r["law"], r["k"]): r for r in result["runs"]}
+    printed, tuned = rows[("paper", "computed_torque", 0)], rows[("paper", "computed_torque@tuned", 0)]
+    assert (printed["gains"], tuned["gains"]) == ("printed", "tuned")
+    assert printed["id"] != tuned["id"] and printed["gains_digest"] != tuned["gains_digest"]
+    assert printed["mse"] != tuned["mse"] and printed["p.fault.onset"] == tuned["p.fault.onset"]   # paired draws
+    ur5 = rows[("ur5", "computed_torque@tuned", 1)]
+    assert ur5["refused"] is True and "no tuned gains of computed_torque for ur5" in ur5["error"]
+    assert rows[("ur5", "computed_torque", 1)]["refused"] is False
+    cells = {(c["scenario"], c["law"]): c for c in result["cells"]}
+    assert cells[("ur5", "computed_torque@tuned")]["n"] == 2 == cells[("ur5", "computed_torque@tuned")]["metrics"][
+        "refused"]
+    assert result["ranking"]["overall"]["laws"] == ["computed_torque", "pd_gravity"]
+    assert result["ranking"]["overall_tuned"]["laws"] == ["computed_torque@tuned"]
+    assert result["tuned_sets"] == [{"robot": "tx60l", "law": "computed_torque",
+                                     "file": "tuned/tx60l/computed_torque.yaml",
+                                     "at_bound": ["computed_torque.kd (high)"]}]
+    text = leaderboard_markdown(result, "cmd")
+    assert "| `computed_torque@tuned` |  | tuned |" in text and "`computed_torque.kd (high)`" in text
+    again = run_benchmark(load_suite(suite_dir, 2, None), laws, jobs=1, table=tmp_path / "runs.csv")
+    assert len(again["runs"]) == len(result["runs"])   # resumed: every row, refused ones too, found by its id
+
+
+def test_a_tuned_value_near_a_search_bound_is_flagged():
+    from ftc_ros.studies.tuning import at_bounds
+    space = {"law.k": ("log", 0.1, 10.0, 1.0), "law.v:x": ("scale", 0.1, 10.0, [1.0]),
+             "law.p": ("uniform", 0.05, 0.95, 0.5)}
+    assert at_bounds({"law.k": 9.9, "law.v:x:scale": 1.0, "law.p": 0.06}, space) == ["law.k (high)", "law.p (low)"]
+    assert at_bounds({"law.k": 1.0, "law.v:x:scale": 0.1, "law.p": 0.5}, space) == ["law.v:x (low)"]

@@ -8,6 +8,7 @@ import sys
 from pathlib import Path
 
 from ..studies.benchmark import compare, default_suite, load_suite, run_benchmark, write_outputs
+from ..studies.gainsets import PRINTED, TUNED, entry_name, parse_entry, tuned_laws
 from ..studies.runner import dask_client
 from ..wire import jsonio
 from .argtypes import integer, real, writable_dir
@@ -25,8 +26,8 @@ def cmd_benchmark(args) -> int:
             return 2
         return _compare([Path(f) for f in args.what[1:]], args)
     suite_dir = Path(args.suite) if args.suite else default_suite()
-    laws = resolve_laws(args.laws or ["all"])
     suite = load_suite(suite_dir, args.draws, args.duration, args.engine)   # every file checked before any run
+    laws = entries(suite_dir, args.laws or ["all"], args.gains, suite[0].protocol is not None)
     writable_dir(args.out, "--out")   # before any run
     client = dask_client(args.scheduler) if args.scheduler else None
     draws = suite[0].study.runs
@@ -37,6 +38,23 @@ def cmd_benchmark(args) -> int:
     result = run_benchmark(suite, laws, args.jobs, client, table=out / "runs.csv", suite_name=suite_dir.name)
     _write(result, out, args, runs=True)
     return 0
+
+
+def entries(suite_dir: Path, names: list[str], gains: str, protocol: bool) -> list[str]:
+    """The entries to run: each law at its printed gains and, with ``--gains tuned|both``, at the suite's tuned
+    set where it has one (``LAW@tuned``, :mod:`ftc_ros.studies.gainsets`); ``LAW@tuned`` may be named too."""
+    named = [parse_entry(n) for n in names]
+    laws = resolve_laws([law for law, _ in named])
+    tuned = set(tuned_laws(suite_dir))
+    out = []
+    for law, (_, given) in zip(laws, named):
+        if given == PRINTED and gains in ("printed", "both"):
+            out.append(law)
+        if given == TUNED or gains == "tuned" or (gains == "both" and law in tuned):   # --gains tuned: every law,
+            out.append(entry_name(law, TUNED))   # a scenario without its set refuses it and says why
+    if any(parse_entry(e)[1] == TUNED for e in out) and not protocol:
+        raise ValueError(f"{suite_dir}: tuned entries are for a suite with a protocol (suite-v3 on)")
+    return list(dict.fromkeys(out))
 
 
 def _compare(files: list[Path], args) -> int:
@@ -72,6 +90,10 @@ def register(sub) -> None:
                                                    "packaged suite-v3; suite-v1 and v2 beside it)")
     p.add_argument("--laws", nargs="+", help="laws to rank (default all registered: the paper's four, the "
                                              "baselines and the variants)")
+    p.add_argument("--gains", choices=("printed", "tuned", "both"), default="both",
+                   help="which gains each law runs: its printed (or packaged) ones, the suite's tuned set "
+                        "(tuned/ROBOT/LAW.yaml, scripts/tune-suite: shown as LAW@tuned), or both where a set exists "
+                        "(default both)")
     p.add_argument("--draws", type=integer(1, 100000), metavar="N", help="draws per scenario and law (default: the "
                                                                          "protocol's, 30 in suite-v3; 10 without one)")
     p.add_argument("--duration", type=real(hi=1e5), help="seconds of sim time per run (default: each scenario's; a "

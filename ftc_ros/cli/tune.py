@@ -20,7 +20,9 @@ from .core_commands import add_scenario_options, scenario_params
 def cmd_tune(args) -> int:
     """``ftc-ros tune``: Optuna over the law's gains; the best as a complete parameter file."""
     from ..studies.tuning import (
+        at_bounds,
         default_params,
+        gains_file,
         gains_of,
         objective_factory,
         open_study,
@@ -76,11 +78,16 @@ def cmd_tune(args) -> int:
               f"best of {len(study.trials)} trials, trial {best.number}, objective {best.value:.6e} (mean MSE sum "
               f"over {len(scenario_set)} scenario(s), rad^2)\nSampler: TPE seeded {args.seed}; budget: {args.trials} "
               f"trials this run, {len(study.trials)} in the study")
+    bounds = at_bounds(best.params, space)
+    header += f"\nAt a search bound: {', '.join(bounds) if bounds else 'none'}"
     out = Path(args.out)
     out.parent.mkdir(parents=True, exist_ok=True)
-    out.write_text(parameter_file(Path(args.params_file) if args.params_file else default_params_file(), args.law,
+    out.write_text(gains_file(args.law, gains, header) if args.gains_only else
+                   parameter_file(Path(args.params_file) if args.params_file else default_params_file(), args.law,
                                   gains, header))
     print(f"best objective {best.value:.4e} (trial {best.number}); gains written to {out}", file=sys.stderr)
+    if bounds:
+        print(f"at a search bound (the optimum may lie beyond it): {', '.join(bounds)}", file=sys.stderr)
     for key, value in gains.items():
         print(f"  {key}: {value}")
     return 0
@@ -125,6 +132,9 @@ def register(sub) -> None:
     p.add_argument("--training", metavar="DIR", help="tune on a training suite (benchmark/suite-v3/training: scenarios "
                                                      "the benchmark never scores) under its suite's protocol: "
                                                      "failures cost 1e3, torque penalised beyond the real limits")
+    p.add_argument("--gains-only", action="store_true",
+                   help="write the law's gains alone (a suite's tuned set, benchmark/suite-v3/tuned/ROBOT/LAW.yaml), "
+                        "not a complete parameter file")
     p.add_argument("--draws", type=integer(1), default=2, help="--training: draws per training scenario (default 2)")
     p.add_argument("--seed", type=integer(0), default=0, help="seed of the sampler and of the scenario draws "
                                                               "(default 0): the same seed and --trials on a new study "

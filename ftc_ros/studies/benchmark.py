@@ -32,6 +32,7 @@ A run the law cannot even be configured for (no gains for that robot) is *refuse
 from __future__ import annotations
 
 import hashlib
+import json
 import math
 import sys
 from dataclasses import dataclass
@@ -41,12 +42,23 @@ from typing import Any
 import numpy as np
 
 from ..arm.resources import robot_params_file, robot_urdf, share_dir
-from ..laws import LAW_TITLES, LAWS
+from ..laws import LAWS
 from ..params.files import load_params_file
 from ..results.provenance import git_commit, package_version
 from ..run.executor import execute
 from ..run.scenario import Scenario
 from ..wire import jsonio, yamlio
+from .gainsets import (
+    PRINTED,
+    TUNED,
+    entry_name,
+    entry_title,
+    parse_entry,
+    robot_key,
+    tuned_file,
+    tuned_gains,
+    tuned_sets,
+)
 from .protocol import Failure, Protocol, effective_gains, gains_digest, load_protocol
 from .runner import Progress, batches, read_table, write_table
 from .score import overall_scores
@@ -78,13 +90,34 @@ class BenchScenario:
     protocol: Protocol | None = None
     digest: str = ""
     limits: list[float] | None = None
+    robot: str = ""
+    directory: Path | None = None
 
-    def run_id(self, config: dict[str, Any]) -> str:
-        """A run's id: v1 and v2 as they ran (:func:`run_id`); under a protocol, :meth:`Protocol.run_id`."""
+    def run_id(self, config: dict[str, Any], base: dict[str, Any] | None = None) -> str:
+        """A run's id: v1 and v2 as they ran (:func:`run_id`); under a protocol, :meth:`Protocol.run_id` (over
+        ``base``, the scenario's parameters with an entry's tuned gains, where given)."""
         if self.protocol is None:
             return run_id(config, self.base)
-        gains = effective_gains(config["law"], {**self.base, **config["values"]}, len(self.joint_names))
+        gains = effective_gains(config["law"], {**(base or self.base), **config["values"]}, len(self.joint_names))
         return self.protocol.run_id(self.digest, config["law"], config["k"], config["values"], gains)
+
+    def refused_id(self, config: dict[str, Any], why: Refused) -> str:
+        """The id of a run refused before it could be configured (a tuned entry without its set)."""
+        gains = {"refused": str(why), "gains": config.get("gains", PRINTED)}
+        if self.protocol is None:
+            return hashlib.sha256(json.dumps([run_id(config, self.base), gains]).encode()).hexdigest()[:16]
+        return self.protocol.run_id(self.digest, config["law"], config["k"], config["values"], gains)
+
+    def entry_base(self, law: str, gains: str) -> dict[str, Any] | Refused:
+        """The parameters ``law`` runs with at ``gains``: the scenario's, with the suite's tuned set over them
+        (:mod:`ftc_ros.studies.gainsets`); a tuned entry without a set for this robot is refused."""
+        if gains == PRINTED:
+            return self.base
+        tuned = tuned_gains(self.directory, self.robot, law) if self.directory is not None else None
+        if tuned is None:
+            return Refused(f"no tuned gains of {law} for {robot_key(self.robot)} in this suite "
+                           f"({tuned_file(self.directory or Path('.'), self.robot, law)})")
+        return {**self.base, **tuned}
 
 
 def default_suite() -> Path:
@@ -140,7 +173,7 @@ def load_scenario(path: Path, draws: int, duration: float | None, engine: str | 
         raise BenchmarkError(f"{path}: score_exclude {excluded} names joints the robot does not have ({names})")
     return BenchScenario(str(doc["name"]), str(doc.get("description", "")), study, base,
                          [j for j in names if j not in excluded], names, protocol,
-                         hashlib.sha256(text.encode()).hexdigest()[:16], limits)
+                         hashlib.sha256(text.encode()).hexdigest()[:16], limits, robot, path.parent)
 
 
 def load_suite(directory: Path, draws: int | None, duration: float | None,
@@ -178,12 +211,15 @@ def batch_metrics(base: dict[str, Any], configs: list[dict[str, Any]], scored: l
 
 def _row_head(base, config, scenario: str, context: dict[str, Any]) -> dict[str, Any]:
     ids = context.get("ids", {})
-    head = {"id": ids.get(config["k"], run_id(config, base)), "scenario": scenario, "law": config["law"],
+    gains = config.get("gains", PRINTED)
+    head = {"id": ids.get(config["k"], run_id(config, base)), "scenario": scenario,
+            "law": entry_name(config["law"], gains),
             "k": config["k"], **{f"p.{k}": (jsonio.dumps(v) if isinstance(v, list) else v)
                                  for k, v in config["values"].items()}, "error": ""}
     if context.get("protocol"):
         head.update(context["protocol"])
         head["gains_digest"] = context.get("gains", {}).get(config["k"], "")
+        head["gains"] = gains
     return head
 
 
@@ -300,9 +336,10 @@ def cell(rows: list[dict[str, Any]], seed: int = 0) -> dict[str, Any]:
 
 
 def base_law(law: str) -> str:
-    """The law a variant modifies (itself for a law that is none)."""
-    cls = LAWS.get(law)
-    return getattr(cls, "base_law", None) or law
+    """The entry a variant's entry modifies (itself for a law that is none), at the same gains."""
+    name, gains = parse_entry(law)
+    cls = LAWS.get(name)
+    return entry_name(getattr(cls, "base_law", None) or name, gains)
 
 
 def _scenario_outcomes(rows: list[dict[str, Any]], scenario: str, laws: list[str]) -> tuple[list[str], np.ndarray]:
@@ -318,9 +355,11 @@ def _scenario_outcomes(rows: list[dict[str, Any]], scenario: str, laws: list[str
 
 def ranking(rows: list[dict[str, Any]], scenarios: list[str], laws: list[str], alpha: float = 0.05) -> dict[str, Any]:
     """Paired ranks: per scenario the mean per-draw rank by MSE (failures last, ties at mid-ranks) and the
-    Holm-corrected Wilcoxon tests between the laws; overall Friedman's test over the scenarios with
-    Nemenyi's critical difference, among the base laws (variants ranked in their base law's group)."""
-    per, blocks, bases = {}, [], [law for law in laws if base_law(law) == law]
+    Holm-corrected Wilcoxon tests between the entries (a law at printed and at tuned gains are two); overall
+    Friedman's test over the scenarios with Nemenyi's critical difference, among the base laws (variants
+    ranked in their base law's group) at one kind of gains: ``overall`` the printed, ``overall_tuned`` the
+    tuned entries (where there are any)."""
+    per = {}
     for scenario in scenarios:
         ran, outcomes = _scenario_outcomes(rows, scenario, laws)
         if outcomes.shape[0] == 0:
@@ -332,6 +371,18 @@ def ranking(rows: list[dict[str, Any]], scenarios: list[str], laws: list[str], a
                          "order": [{"law": ran[j], "mean_draw_rank": float(mean[j]), "rank": i + 1,
                                     "base_law": base_law(ran[j])} for i, j in enumerate(order)],
                          "pairs": pairwise(outcomes, ran, alpha) if len(ran) > 1 else []}
+    out: dict[str, Any] = {"per_scenario": per}
+    for gains, key in ((PRINTED, "overall"), (TUNED, "overall_tuned")):
+        bases = [law for law in laws if base_law(law) == law and parse_entry(law)[1] == gains]
+        if bases or gains == PRINTED:
+            out[key] = _overall(rows, scenarios, bases)
+    return out
+
+
+def _overall(rows: list[dict[str, Any]], scenarios: list[str], bases: list[str]) -> dict[str, Any]:
+    """Friedman's test and Nemenyi's critical difference among ``bases`` over the scenarios all of them ran."""
+    blocks = []
+    for scenario in scenarios:
         base_ran, base_out = _scenario_outcomes(rows, scenario, bases)
         if base_ran == bases and base_out.shape[0]:
             blocks.append(midranks(draw_ranks(base_out).mean(axis=0)))   # the scenario's ranks of the laws
@@ -344,18 +395,20 @@ def ranking(rows: list[dict[str, Any]], scenarios: list[str], laws: list[str], a
                         "mean_ranks": sorted(({"law": law, "mean_rank": r}
                                               for law, r in zip(bases, test["mean_ranks"])),
                                              key=lambda x: (x["mean_rank"], x["law"]))})
-    return {"per_scenario": per, "overall": overall}
+    return overall
 
 
-def _context(s: BenchScenario, configs: list[dict[str, Any]]) -> dict[str, Any]:
-    """What the rows of ``configs`` need besides the run: their ids, the failure criterion and limits, and
-    under a protocol its digest, the package version and commit (outside the digest) and the gains' digests."""
-    context: dict[str, Any] = {"ids": {c["k"]: s.run_id(c) for c in configs}, "limits": s.limits,
+def _context(s: BenchScenario, configs: list[dict[str, Any]], base: dict[str, Any] | None = None) -> dict[str, Any]:
+    """What the rows of ``configs`` (run over ``base``, default the scenario's) need besides the run: their ids,
+    the failure criterion and limits, and under a protocol its digest, the package version and commit (outside
+    the digest) and the gains' digests."""
+    base = base or s.base
+    context: dict[str, Any] = {"ids": {c["k"]: s.run_id(c, base) for c in configs}, "limits": s.limits,
                                "failure": s.protocol.failure if s.protocol else None}
     if s.protocol is not None:
         context["protocol"] = {"protocol": s.protocol.digest, "suite": s.protocol.suite,
                                "package_version": package_version(), "commit": git_commit() or ""}
-        context["gains"] = {c["k"]: gains_digest(effective_gains(c["law"], {**s.base, **c["values"]},
+        context["gains"] = {c["k"]: gains_digest(effective_gains(c["law"], {**base, **c["values"]},
                                                                  len(s.joint_names))) for c in configs}
     return context
 
@@ -373,17 +426,26 @@ def run_benchmark(suite: list[BenchScenario], laws: list[str], jobs: int = 0, cl
     if mixed:
         raise BenchmarkError(f"{table}: rows of another protocol ({', '.join(sorted(mixed))}): results of two "
                              "protocols do not compare (use another --out)")
+    refused: list[dict[str, Any]] = []   # tuned entries without a set for the scenario's robot: rows, no run
     for s in suite:
-        s.study.laws = list(laws)
-        configs = s.study.configurations()
-        mine = {id(c): s.run_id(c) for c in configs}
-        ids += list(mine.values())
-        missing = [c for c in configs if mine[id(c)] not in have]
-        count += len(missing)
-        todo += [(s.base, chunk, s.scored, s.name, _context(s, chunk)) for chunk in batches(missing, jobs)]
-    rows = [r for r in have.values()]
-    if count < len(ids):
-        print(f"resuming: {len(ids) - count} of {len(ids)} runs already in {table}", file=sys.stderr)
+        for gains in (PRINTED, TUNED):
+            entries = [law for law, g in map(parse_entry, laws) if g == gains]
+            for base, configs in _entry_configs(s, entries, gains):
+                if isinstance(base, Refused):
+                    context = {**_context(s, configs), "ids": {c["k"]: s.refused_id(c, base) for c in configs}}
+                    new = [r for r in (_metrics(s.base, c, base, s.scored, s.name, context) for c in configs)
+                           if r["id"] not in have]
+                    refused += new
+                    ids += list(context["ids"].values())
+                    continue
+                mine = {id(c): s.run_id(c, base) for c in configs}
+                ids += list(mine.values())
+                missing = [c for c in configs if mine[id(c)] not in have]
+                count += len(missing)
+                todo += [(base, chunk, s.scored, s.name, _context(s, chunk, base)) for chunk in batches(missing, jobs)]
+    rows = [r for r in have.values()] + refused
+    if count + len(refused) < len(ids):
+        print(f"resuming: {len(ids) - count - len(refused)} of {len(ids)} runs already in {table}", file=sys.stderr)
     progress = Progress(count, "benchmark")
     try:
         for _, done in execute(batch_metrics, todo, jobs, client):
@@ -398,8 +460,22 @@ def run_benchmark(suite: list[BenchScenario], laws: list[str], jobs: int = 0, cl
             write_table(table, rows)
     wanted = set(ids)
     rows = [r for r in rows if r["id"] in wanted]   # the table may hold other laws or more draws
-    return leaderboard(rows, [{"name": s.name, "description": s.description, "scored": s.scored} for s in suite],
-                       laws, suite_name, suite[0].protocol if suite else None)
+    result = leaderboard(rows, [{"name": s.name, "description": s.description, "scored": s.scored} for s in suite],
+                         laws, suite_name, suite[0].protocol if suite else None)
+    if suite and suite[0].directory is not None and any(parse_entry(law)[1] == TUNED for law in laws):
+        result["tuned_sets"] = tuned_sets(suite[0].directory)
+    return result
+
+
+def _entry_configs(s: BenchScenario, laws: list[str], gains: str):
+    """(base, configurations) of ``laws`` at ``gains`` on scenario ``s``: the printed laws together over the
+    scenario's parameters; each tuned law over its own (or its refusal)."""
+    def configs(names: list[str]) -> list[dict[str, Any]]:
+        s.study.laws = list(names)
+        return [{**c, "gains": gains} if gains != PRINTED else c for c in s.study.configurations()]
+    if gains == PRINTED:
+        return [(s.base, configs(laws))] if laws else []
+    return [(s.entry_base(law, gains), configs([law])) for law in laws]
 
 
 def leaderboard(rows: list[dict[str, Any]], scenarios: list[dict[str, Any]], laws: list[str], suite_name: str,
@@ -440,7 +516,7 @@ def plot_benchmark(result: dict[str, Any], out: Path) -> list[Path]:
 
     scenarios = [s["name"] for s in result["scenarios"]]
     laws = list(dict.fromkeys(c["law"] for c in result["cells"]))
-    names = [LAW_TITLES.get(law, law) for law in laws]
+    names = [entry_title(law) for law in laws]
     ranks = _per_scenario_ranks(result, laws, scenarios)
     fig, ax = plt.subplots(figsize=(1.0 + 0.9 * len(scenarios), 1.0 + 0.45 * len(laws)))
     im = ax.imshow(ranks, cmap="viridis_r", aspect="auto")
@@ -475,9 +551,10 @@ def plot_benchmark(result: dict[str, Any], out: Path) -> list[Path]:
     paths.append(out / "mse.png")
     fig.savefig(paths[1], dpi=150)
     plt.close(fig)
-    overall = result["ranking"]["overall"]
-    if "critical_difference" in overall:
-        paths.append(plot_cd(overall, out / "cd.png", result["suite"]))
+    for key, name in (("overall", "cd.png"), ("overall_tuned", "cd_tuned.png")):
+        overall = result["ranking"].get(key) or {}
+        if "critical_difference" in overall:
+            paths.append(plot_cd(overall, out / name, result["suite"] + (" (tuned gains)" if key != "overall" else "")))
     return paths
 
 
@@ -502,7 +579,7 @@ def plot_cd(overall: dict[str, Any], path: Path, suite: str) -> Path:
     for i, r in enumerate(ranks):
         y = -0.6 - i * 0.6
         ax.plot([r["mean_rank"], r["mean_rank"]], [0, y], color="gray", lw=0.8)
-        ax.text(r["mean_rank"] + 0.05, y, f"{LAW_TITLES.get(r['law'], r['law'])} ({r['mean_rank']:.2f})",
+        ax.text(r["mean_rank"] + 0.05, y, f"{entry_title(r['law'])} ({r['mean_rank']:.2f})",
                 va="center", fontsize=8)
     groups, level = [], 0
     values = [r["mean_rank"] for r in ranks]
@@ -554,27 +631,31 @@ def leaderboard_markdown(result: dict[str, Any], command: str) -> str:
         lines += ["", f"From `{source['file']}` (sha256 `{source['sha256']}`), {len(result['runs']):,} runs."]
     lines += ["", "## Overall", ""]
     scores = (result.get("scores") or {}).get("laws", {})
-    mean_ranks = {r["law"]: r["mean_rank"] for r in overall.get("mean_ranks", [])}
+    tuned = result["ranking"].get("overall_tuned") or {}
+    mean_ranks = {r["law"]: r["mean_rank"] for o in (overall, tuned) for r in o.get("mean_ranks", [])}
     laws = list(dict.fromkeys(c["law"] for c in result["cells"]))
     fails = {law: [c["metrics"]["failures"] for c in result["cells"] if c["law"] == law] for law in laws}
-    lines += ["| law | variant of | score (vs " + str((result.get("scores") or {}).get("reference_law", "-"))
-              + ", lower better) | mean rank (base laws) | failed runs |", "| --- | --- | --- | --- | --- |"]
+    lines += ["| law | variant of | gains | score (vs " + str((result.get("scores") or {}).get("reference_law", "-"))
+              + ", lower better) | mean rank (base laws, among their gains) | failed runs |",
+              "| --- | --- | --- | --- | --- | --- |"]
     order = sorted(laws, key=lambda law: (scores.get(law, {}).get("score") is None,
                                           scores.get(law, {}).get("score") or 0.0, mean_ranks.get(law, 99.0), law))
     for law in order:
         score = scores.get(law, {}).get("score")
         failed = sum(f["count"] for f in fails[law])
         ran = sum(c["metrics"]["n"] - c["metrics"]["refused"] for c in result["cells"] if c["law"] == law)
-        variant = base_law(law) if base_law(law) != law else ""
-        lines.append(f"| `{law}` | {variant} | {'n/a' if score is None else f'{score:+.3f}'} | "
-                     f"{mean_ranks[law]:.2f} | {failed} of {ran} |" if law in mean_ranks else
-                     f"| `{law}` | {variant} | {'n/a' if score is None else f'{score:+.3f}'} | - | {failed} of {ran} |")
-    if "friedman" in overall:
-        f = overall["friedman"]
-        lines += ["", f"Friedman's test over {overall['blocks']} scenarios and {len(overall['laws'])} base laws: "
-                  f"chi2 = {f['statistic']:.2f}, p = {f['p']:.2g}; Nemenyi's critical difference at 5 %: "
-                  f"{overall['critical_difference']:.2f} ranks (two laws whose mean ranks differ by less cannot be "
-                  "separated). Variants are ranked within their base law's group, not as ranks of their own."]
+        variant = parse_entry(base_law(law))[0] if base_law(law) != law else ""
+        rank = f"{mean_ranks[law]:.2f}" if law in mean_ranks else "-"
+        lines.append(f"| `{law}` | {variant} | {parse_entry(law)[1]} | {'n/a' if score is None else f'{score:+.3f}'} | "
+                     f"{rank} | {failed} of {ran} |")
+    for o, which in ((overall, "printed"), (tuned, "tuned")):
+        if "friedman" in o:
+            f = o["friedman"]
+            lines += ["", f"At {which} gains, Friedman's test over {o['blocks']} scenarios and {len(o['laws'])} base "
+                      f"laws: chi2 = {f['statistic']:.2f}, p = {f['p']:.2g}; Nemenyi's critical difference at 5 %: "
+                      f"{o['critical_difference']:.2f} ranks (two laws whose mean ranks differ by less cannot be "
+                      "separated). Variants are ranked within their base law's group, not as ranks of their own."]
+    lines += _tuned_lines(result.get("tuned_sets") or [])
     by = {(c["scenario"], c["law"]): c for c in result["cells"]}
     for s in result["scenarios"]:
         per = result["ranking"]["per_scenario"][s["name"]]
@@ -600,6 +681,18 @@ def leaderboard_markdown(result: dict[str, Any], command: str) -> str:
     return "\n".join(lines) + "\n"
 
 
+def _tuned_lines(sets: list[dict[str, Any]]) -> list[str]:
+    """The tuned sets the entries ``LAW@tuned`` ran, with the gains the tuner left at a search bound."""
+    if not sets:
+        return []
+    lines = ["", "Tuned sets (`scripts/tune-suite`, the same seeded budget per law on the training suite):", "",
+             "| robot | law | file | at a search bound |", "| --- | --- | --- | --- |"]
+    for t in sets:
+        bound = "not said" if t["at_bound"] is None else (", ".join(f"`{b}`" for b in t["at_bound"]) or "none")
+        lines.append(f"| {t['robot']} | `{t['law']}` | `{t['file']}` | {bound} |")
+    return lines
+
+
 def write_outputs(result: dict[str, Any], out: Path, command: str, plots: bool = True) -> None:
     """``leaderboard.md``, ``benchmark.json`` and (with ``plots``) ``ranks.png``, ``mse.png`` and ``cd.png``
     in ``out``; the results file ``runs.csv`` (one row per run) is written as the runs finish."""
@@ -608,6 +701,12 @@ def write_outputs(result: dict[str, Any], out: Path, command: str, plots: bool =
     (out / "benchmark.json").write_text(jsonio.dumps({k: v for k, v in result.items() if k != "runs"}))
     if plots:
         plot_benchmark(result, out)
+
+
+def _entry_order(entry: str) -> tuple:
+    """Registered laws in the registry's order (each at printed, then tuned gains), then any other by name."""
+    law, gains = parse_entry(entry)
+    return (law not in LAWS, list(LAWS).index(law) if law in LAWS else 0, law, gains != PRINTED)
 
 
 def compare(files: list[Path]) -> dict[str, Any]:
@@ -640,11 +739,12 @@ def compare(files: list[Path]) -> dict[str, Any]:
                 described[doc["name"]] = doc.get("description", "")
     scenarios = [{"name": s, "description": described.get(s, ""), "scored": []}
                  for s in dict.fromkeys(r["scenario"] for r in rows)]
-    laws = sorted(dict.fromkeys(r["law"] for r in rows), key=lambda law: (law not in LAWS, list(LAWS).index(law)
-                                                                          if law in LAWS else 0, law))
+    laws = sorted(dict.fromkeys(r["law"] for r in rows), key=_entry_order)
     for r in rows:
         r["k"] = int(r["k"])
     result = leaderboard(rows, scenarios, laws, suite or "results", protocol)
+    if suite and any(parse_entry(law)[1] == TUNED for law in laws):
+        result["tuned_sets"] = tuned_sets(share_dir() / "benchmark" / suite)
     result["sources"] = [{"file": Path(f).name, "sha256": hashlib.sha256(Path(f).read_bytes()).hexdigest()}
                          for f in files]   # what the page was made from: a test compares the published file
     return result

@@ -101,6 +101,25 @@ def gains_of(params: dict[str, Any], space) -> dict[str, Any]:
     return out
 
 
+#: A tuned value this close to a search bound (the share of the range, on the log scale for log and scale gains)
+#: is flagged: the optimum may lie beyond the range searched.
+AT_BOUND_SHARE = 0.02
+
+
+def at_bounds(params: dict[str, Any], space) -> list[str]:
+    """The gains of a trial's ``params`` (Optuna's names) at a bound of ``space``, as ``name (low|high)``."""
+    import math
+    flagged = []
+    for key, (kind, lo, hi, _) in space.items():
+        value = params[f"{key}:scale" if kind == "scale" else key]
+        if kind in ("scale", "log"):
+            value, lo, hi = math.log(value), math.log(lo), math.log(hi)
+        margin = AT_BOUND_SHARE * (hi - lo)
+        if value <= lo + margin or value >= hi - margin:
+            flagged.append(f"{key} ({'low' if value <= lo + margin else 'high'})")
+    return flagged
+
+
 def scenarios(base: dict[str, Any], law: str, count: int, seed: int, n: int) -> list[dict[str, Any]]:
     """The paper's scenario (count = 0) or ``count`` seeded fault draws (:data:`FAULT_DRAWS`)."""
     if count <= 0:
@@ -183,6 +202,15 @@ def open_study(name: str, storage: str, seed: int | None = None):
     except Exception as exc:  # noqa: BLE001 - sqlalchemy and the drivers raise their own types
         raise ValueError(f"cannot open the Optuna storage {storage!r}: {type(exc).__name__}: "
                          f"{str(exc).splitlines()[0][:300]}") from None
+
+
+def gains_file(law: str, gains: dict[str, Any], header: str) -> str:
+    """A parameter file of ``law``'s gains alone (a suite's tuned set: ``--params-file`` over the robot's own
+    file, or read by the benchmark), with ``header`` as comments."""
+    section = {key.split(".", 1)[1]: [float(v) for v in value] if isinstance(value, list) else float(value)
+               for key, value in gains.items()}
+    lines = "".join(f"# {line}\n" for line in header.splitlines())
+    return lines + yaml.safe_dump({"/**": {"ros__parameters": {law: section}}}, sort_keys=False)
 
 
 def parameter_file(base_file: Path, law: str, gains: dict[str, Any], header: str) -> str:
