@@ -44,7 +44,9 @@ setup(
         (f"share/{PACKAGE}/benchmark/suite-v1", glob("benchmark/suite-v1/*.yaml")),
         (f"share/{PACKAGE}/benchmark/suite-v2", glob("benchmark/suite-v2/*.yaml")),
         (f"share/{PACKAGE}/benchmark/suite-v3", glob("benchmark/suite-v3/*.yaml")),
-        (f"share/{PACKAGE}/benchmark/suite-v3/training", glob("benchmark/suite-v3/training/*.yaml")),
+        *[(f"share/{PACKAGE}/{d.rstrip('/')}", glob(f"{d}/*.yaml"))   # training suites (per robot), tuned sets
+          for d in sorted(glob("benchmark/suite-v3/training") + glob("benchmark/suite-v3/training/*/")
+                          + glob("benchmark/suite-v3/tuned/*/"))],
         # `ros2 run` looks in <prefix>/lib/<pkg>/; a wheel ignores setup.cfg's
         # install_scripts, so the node launchers travel as data files (see conventions.md).
         (f"lib/{PACKAGE}", [f"ftc_ros/entry/{name}" for name in NODES]),

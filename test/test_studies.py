@@ -367,3 +367,19 @@ def test_tune_on_the_training_suite_under_its_protocol(tmp_path):
                          text=True, timeout=600)
     assert res.returncode == 0, res.stderr[-2000:]
     assert "over 5 scenario(s)" in res.stderr and "ftsmc-training-" in res.stderr
+
+
+@pytest.mark.parametrize("robot", ["ur5", "panda"])
+def test_each_robots_training_suite_is_its_own_and_never_scored(robot):
+    """training/<robot>: the robot's own training scenarios under suite-v3's protocol, none of them a scored
+    scenario (other references, onsets and faulty joints than the suite's scenario of that robot)."""
+    from ftc_ros.arm.resources import share_dir
+    from ftc_ros.studies.benchmark import load_suite
+    from ftc_ros.studies.tuning import training_set
+    suite = share_dir() / "benchmark" / "suite-v3"
+    flats, protocol = training_set(suite / "training" / robot, "computed_torque", 1)
+    assert protocol.suite == "suite-v3" and len(flats) >= 3
+    assert {f["robot_description_file"] for f in flats} == {robot}
+    scored = next(s for s in load_suite(suite, 1, None) if s.robot == robot)
+    assert all(f["trajectory.omega"] != scored.base["trajectory.omega"] for f in flats)
+    assert len({f["fault.joint"] for f in flats}) >= 3

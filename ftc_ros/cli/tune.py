@@ -13,6 +13,7 @@ from ..laws import LAWS
 from ..results import provenance
 from ..run.scenario import Scenario
 from ..studies.study import settings_id
+from ..studies.tuning import SEARCH_HIGH, SEARCH_LOW
 from .argtypes import integer, writable_dir
 from .core_commands import add_scenario_options, scenario_params
 
@@ -37,7 +38,9 @@ def cmd_tune(args) -> int:
         raise ValueError("ftc-ros tune needs optuna (./scripts/setup-venv installs it: extra 'studies')") from None
     base = scenario_params(args, args.law)
     n = Scenario.from_params(base).model.n
-    space = search_space(args.law, base, n)
+    if not 0 < args.search_low <= 1 <= args.search_high:
+        raise ValueError("--search-low must be in (0, 1] and --search-high at least 1 (factors of the default gains)")
+    space = search_space(args.law, base, n, args.search_low, args.search_high)
     protocol = None
     if args.training:   # the same objective for every law: the training suite, its protocol's failures and limits
         scenario_set, protocol = training_set(Path(args.training), args.law, args.draws)
@@ -48,6 +51,8 @@ def cmd_tune(args) -> int:
     writable_dir(str(Path(args.out).parent), "--out's directory")   # before any trial
     storage = args.storage or f"sqlite:///{Path(args.out).with_suffix('.db')}"
     settings = settings_id({**base, "scenarios": args.scenarios, "seed": args.seed,   # what changes a trial's value
+                            **({"search": [args.search_low, args.search_high]}
+                               if (args.search_low, args.search_high) != (SEARCH_LOW, SEARCH_HIGH) else {}),
                             **({"training": [sorted(f.items()) for f in scenario_set]} if args.training else {})})
     kind = "training" if args.training else ("paper" if args.scenarios <= 0 else f"mc{args.scenarios}-seed{args.seed}")
     name = args.study or f"{args.law}-{kind}-{settings}"
@@ -132,6 +137,10 @@ def register(sub) -> None:
     p.add_argument("--training", metavar="DIR", help="tune on a training suite (benchmark/suite-v3/training: scenarios "
                                                      "the benchmark never scores) under its suite's protocol: "
                                                      "failures cost 1e3, torque penalised beyond the real limits")
+    p.add_argument("--search-low", type=float, default=SEARCH_LOW, metavar="F",
+                   help=f"the lowest factor of a positive gain's default searched (default {SEARCH_LOW:g})")
+    p.add_argument("--search-high", type=float, default=SEARCH_HIGH, metavar="F",
+                   help=f"the highest factor of a positive gain's default searched (default {SEARCH_HIGH:g})")
     p.add_argument("--gains-only", action="store_true",
                    help="write the law's gains alone (a suite's tuned set, benchmark/suite-v3/tuned/ROBOT/LAW.yaml), "
                         "not a complete parameter file")

@@ -176,12 +176,19 @@ def load_scenario(path: Path, draws: int, duration: float | None, engine: str | 
                          hashlib.sha256(text.encode()).hexdigest()[:16], limits, robot, path.parent)
 
 
+def _training_protocol(directory: Path) -> Protocol | None:
+    """A training set's protocol: its suite's (``<suite>/training`` or ``<suite>/training/<robot>``)."""
+    for up in (directory, directory.parent):
+        if up.name == "training":
+            return load_protocol(up.parent)
+    return None
+
+
 def load_suite(directory: Path, draws: int | None, duration: float | None,
                engine: str | None = None) -> list[BenchScenario]:
     """Every ``*.yaml`` of ``directory`` but the protocol, in name order (:func:`load_scenario`);
     ``draws`` None: the protocol's (10 without one)."""
-    protocol = load_protocol(Path(directory)) or (load_protocol(Path(directory).parent)   # a training set: its suite's
-                                                   if Path(directory).name == "training" else None)
+    protocol = load_protocol(Path(directory)) or _training_protocol(Path(directory))
     if protocol is not None and (duration is not None or engine):
         raise BenchmarkError(f"{directory}: its protocol pins the duration and the engine (--duration, --engine "
                              "are for suites without one)")

@@ -2,9 +2,9 @@
 
 Search space, from the law's gains dataclass (so a plugin law is tunable too): a per-joint gain
 keeps its default's proportions between joints and is scaled by a log-uniform factor in
-[1/10, 10]; a positive scalar is log-uniform in [default/10, 10 default]; a fractional power
-(rule ``unit_open``) is uniform in [0.05, 0.95]; choices, orders and gains whose default is 0
-(options outside the paper) stay as they are.
+[1/10, 10] (``--search-low``, ``--search-high``); a positive scalar is log-uniform in [default/10,
+10 default]; a fractional power (rule ``unit_open``) is uniform in [0.05, 0.95]; choices, orders and
+gains whose default is 0 (options outside the paper) stay as they are.
 
 Objective: the mean over the scenarios of the sum over joints of Table 2's MSE, times a penalty
 1 + 10 x (how far the commanded torque exceeds the URDF effort limit, relative); a scenario that
@@ -37,8 +37,14 @@ FAULT_DRAWS = {"fault.joint": {"choice": ["joint1", "joint2", "joint3"]}, "fault
                "fault.rho.amplitude": {"uniform": [0.0, 0.6]}, "fault.bias.amplitude": {"uniform": [20.0, 100.0]}}
 
 
-def search_space(law: str, base: dict[str, Any], n: int) -> dict[str, tuple[str, float, float, Any]]:
-    """name -> (kind, lo, hi, default) of every tuned gain."""
+#: The factors of a positive gain's default the search spans by default.
+SEARCH_LOW, SEARCH_HIGH = 0.1, 10.0
+
+
+def search_space(law: str, base: dict[str, Any], n: int, low: float = SEARCH_LOW,
+                 high: float = SEARCH_HIGH) -> dict[str, tuple[str, float, float, Any]]:
+    """name -> (kind, lo, hi, default) of every tuned gain: positive gains from ``low`` to ``high`` times their
+    default (another robot's defaults may be far off: its search may reach further down)."""
     space = {}
     for f in dataclasses.fields(law_class(law).Gains):
         meta, key = f.metadata, f"{law}.{f.name}"
@@ -51,13 +57,13 @@ def search_space(law: str, base: dict[str, Any], n: int) -> dict[str, tuple[str,
                 lo = min(0.05 if rule == "unit_open" else 0.0, min(default))
                 space[key] = ("uniform", lo, max(0.95, max(default)), default)
             elif any(v > 0 for v in default):
-                space[key] = ("scale", 0.1, 10.0, default)
+                space[key] = ("scale", low, high, default)
             continue
         default = float(base.get(key, f.default))
         if rule in ("unit_open", "unit_halfopen"):
             space[key] = ("uniform", min(0.05 if rule == "unit_open" else 0.0, default), max(0.95, default), default)
         elif default > 0:
-            space[key] = ("log", default / 10, default * 10, default)
+            space[key] = ("log", default * low, default * high, default)
     return space
 
 
