@@ -59,11 +59,13 @@ def test_a_controller_started_unconfigured_commands_only_once_activated_and_stop
     graph.wait_for(lambda: len(commands) > 100, 60, "commands once active")
 
     assert transition(graph, Transition.TRANSITION_DEACTIVATE)
-    stopped, seen = len(commands), len(states)
-    graph.wait_for(lambda: len(states) > seen + 300, 60, "the plant to run after the deactivation")
-    assert len(commands) <= stopped + 5   # the last answers in flight, then none
-    last = max(from_stamp(c.header.stamp) for c in commands)
-    assert last < from_stamp(states[-1].header.stamp) - 100_000_000
+
+    def newest(box) -> int:
+        return max(from_stamp(m.header.stamp) for m in list(box))
+    # none after the answers in flight: the plant's time runs 0.3 s past the newest command (a command answers
+    # a state and carries its stamp, so commands still going out would keep up with the states; counts of this
+    # test's views would not tell, as they lag under load)
+    graph.wait_for(lambda: newest(states) > newest(commands) + 300_000_000, 60, "0.3 s of states with no command")
     assert transition(graph, Transition.TRANSITION_CLEANUP) and state(graph) == "unconfigured"
     assert plant.poll() is None
 

@@ -126,6 +126,26 @@ def merged_with(node: Node, names: Iterable[str], changes: list[Parameter]) -> d
     return flat
 
 
+def handle_parameter_changes(node: Node, names: Iterable[str], check: Callable[[dict[str, Any], set[str]], Any],
+                             apply: Callable[[dict[str, Any], set[str], Any], None]) -> None:
+    """Every node's one handler of ``ros2 param set``: the change set merged over the node's current values
+    (``names``), checked as a whole by ``check(flat, changed)``, whose ``ValueError`` refuses it (the node
+    untouched, the reason returned to the caller), then ``apply(flat, changed, checked)`` with what the check
+    returned."""
+    names = list(names)
+
+    def on_set_parameters(params: list[Parameter]) -> SetParametersResult:
+        changed = {p.name for p in params}
+        flat = merged_with(node, names, params)
+        try:
+            checked = check(flat, changed)
+        except ValueError as exc:
+            return refuse(str(exc))
+        apply(flat, changed, checked)
+        return accept()
+    node.add_on_set_parameters_callback(on_set_parameters)
+
+
 def accept() -> SetParametersResult:
     """An accepted parameter change (SetParametersResult successful)."""
     return SetParametersResult(successful=True)

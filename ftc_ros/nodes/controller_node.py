@@ -51,12 +51,11 @@ from .common import (
     STATE_QOS,
     EventPlayer,
     RunEndWatch,
-    accept,
     declare_all,
     destroyed_if_refused,
+    handle_parameter_changes,
     merged_with,
     node_main,
-    refuse,
     set_thread_priority,
     to_stamp,
 )
@@ -85,7 +84,7 @@ class ControllerNode(LifecycleNode):
         self.run: ControllerRun | None = None   # built at configure
         self.active, self.refusal, self.timeline = False, "", None
         self.made: list = []   # what configure created and cleanup destroys
-        self.add_on_set_parameters_callback(self.on_set_parameters)
+        handle_parameter_changes(self, self.defaults, self.check_change, self.apply_change)
         if not self.get_parameter("autostart").value:
             self.get_logger().info("unconfigured (autostart false): no command before "
                                    "'ftc-ros lifecycle set /controller configure' and '... activate'")
@@ -354,19 +353,19 @@ class ControllerNode(LifecycleNode):
             self.timeline.save()
 
     # ----- parameters ---------------------------------------------------------------------------
-    def on_set_parameters(self, params):
+    def check_change(self, flat: dict, names: set[str]) -> None:
         """``ros2 param set /controller ...``: every value checked (``params.check_controller``, the gains of
-        inactive laws too); accepted, the run takes it (:meth:`ControllerRun.change`): a law switch is
-        blended, a gain change keeps the law's state."""
-        names = {p.name for p in params}
-        flat = merged_with(self, self.defaults, params)
-        try:
-            if self.run is None:   # unconfigured: each value by its rule; the rest is checked at configure
-                check(CONTROLLER_RULES, flat)
-                return accept()
+        inactive laws too); unconfigured, each value by its rule (the rest is checked at configure)."""
+        if self.run is None:
+            check(CONTROLLER_RULES, flat)
+        else:
             check_controller(flat, self.model.n, names, self.names)
-        except ValueError as exc:
-            return refuse(str(exc))
+
+    def apply_change(self, flat: dict, names: set[str], _checked) -> None:
+        """An accepted change, taken by the run (:meth:`ControllerRun.change`): a law switch is blended, a gain
+        change keeps the law's state."""
+        if self.run is None:
+            return
         done = self.run.change(flat, names)
         if done == "gains":
             self.get_logger().info(f"gains of {self.run.law.name} updated (state kept)")
@@ -374,7 +373,6 @@ class ControllerNode(LifecycleNode):
             law = self.run.law
             self.get_logger().info(f"control law -> {law.name} ({law.equations}) from the next step, "
                                    f"blend {self.run.switcher.blend_time:g} s")
-        return accept()
 
 
 def main(argv: list[str] | None = None) -> int:

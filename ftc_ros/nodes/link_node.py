@@ -24,12 +24,11 @@ from ..wire.cdr import CdrError, parse_joint_state
 from .common import (
     COMMAND_QOS,
     STATE_QOS,
-    accept,
     declare_all,
     destroyed_if_refused,
+    handle_parameter_changes,
     merged_with,
     node_main,
-    refuse,
     to_stamp,
 )
 
@@ -55,7 +54,7 @@ class LinkNode(Node):
         self.realtime = RealtimeLink(self.p, np.random.default_rng(self.p["link.seed"]), time.monotonic)
         if not self.lockstep:
             self.create_timer(0.0005, self.release, clock=Clock(clock_type=ClockType.STEADY_TIME))
-        self.add_on_set_parameters_callback(self.on_set_parameters)
+        handle_parameter_changes(self, self.defaults, lambda flat, _names: check_link(flat), self.apply_change)
         self.get_logger().info(f"link ({self.p['link.mode']}): {self.describe()}")
 
     @staticmethod
@@ -123,20 +122,14 @@ class LinkNode(Node):
         for pub, msg in self.realtime.due():
             pub.publish(msg)
 
-    def on_set_parameters(self, params):
-        """``link.*`` changed while running: checked (``check_link``), the lockstep link rebuilt when its
+    def apply_change(self, flat: dict, names: set[str], p) -> None:
+        """``link.*`` changed while running, checked (``check_link``): the lockstep link rebuilt when its
         delays, losses or seed change."""
-        flat = merged_with(self, self.defaults, params)
-        try:
-            p = check_link(flat)
-        except ValueError as exc:
-            return refuse(str(exc))
         self.p = self.realtime.p = p
-        if any(q.name in ("link.state_delay_periods", "link.command_delay_periods", "link.state_drop",
-                          "link.command_drop", "link.seed") for q in params):
+        if names & {"link.state_delay_periods", "link.command_delay_periods", "link.state_drop",
+                    "link.command_drop", "link.seed"}:
             self.link = self._lockstep_link(p)
         self.get_logger().info(f"link: {self.describe()}")
-        return accept()
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -41,14 +41,13 @@ from .common import (
     PROGRESS_QOS,
     STATE_QOS,
     EventPlayer,
-    accept,
     dds_hop_ms,
     declare_all,
     destroyed_if_refused,
     from_stamp,
+    handle_parameter_changes,
     merged_with,
     node_main,
-    refuse,
     set_thread_priority,
     to_stamp,
 )
@@ -131,7 +130,7 @@ class PlantNode(Node):
         self.gate = LockstepGate(flat["wait_for_recorder"], flat["recorder_lead"], flat["max_real_time_factor"],
                                  self.scenario.control_period) if self.mode == "lockstep" else None
         self.create_subscription(Header, RECORDER_PROGRESS, self.on_recorder_progress, PROGRESS_QOS)
-        self.add_on_set_parameters_callback(self.on_set_parameters)
+        handle_parameter_changes(self, self.defaults, self.check_change, self.apply_change)
         steady = Clock(clock_type=ClockType.STEADY_TIME)
         self.idle_timer = self.create_timer(flat["republish_period"], self.on_idle, clock=steady)
         self.create_timer(STATUS_WALL_S, self.on_wall_second, clock=steady)
@@ -514,42 +513,50 @@ class PlantNode(Node):
         return max(0.0, deadline - time.perf_counter())
 
     # ----- parameters -------------------------------------------------------------------------
-    def on_set_parameters(self, params):
-        """``ros2 param set /plant ...``: checked by the rules (``params.check_plant``) as a whole change set;
-        a refusal leaves the plant untouched and says why; accepted changes act from the next period."""
-        names = {p.name for p in params}
-        flat = merged_with(self, self.defaults, params)
-        try:
-            change = plant_change(flat, names, self.scenario.model, self.plant.time)
-        except ValueError as exc:
-            return refuse(str(exc))
+    def check_change(self, flat: dict, names: set[str]):
+        """``ros2 param set /plant ...``, checked by the rules (``params.check_plant``) as a whole change set
+        (:func:`~ftc_ros.run.scenario.plant_change`): a refusal leaves the plant untouched and says why."""
+        return plant_change(flat, names, self.scenario.model, self.plant.time)
+
+    def apply_change(self, flat: dict, names: set[str], change) -> None:
+        """An accepted change, acting from the next period: the plant's models, then the run's settings."""
         sensor = change.apply(self.plant, self.sensor, self.run)
+        t = f"at t={self.plant.time:g} s"
         if any(n.startswith("sensor.") for n in names):
             self.sensor, self.measured = sensor, NOT_MEASURED
-            self.get_logger().info(f"encoder model at t={self.plant.time:g} s: "
-                                   f"{'off' if self.sensor is None else 'on'}")
+            self.get_logger().info(f"encoder model {t}: {'off' if self.sensor is None else 'on'}")
         if any(n.startswith("actuator.") for n in names):
-            self.get_logger().info(f"actuator saturation at t={self.plant.time:g} s: "
+            self.get_logger().info(f"actuator saturation {t}: "
                                    f"{'off' if change.saturation is None else change.saturation.tolist()} Nm")
         if any(n.startswith(("fault.", "fault2.", "uncertainty.")) for n in names):
             rows = [dict(r, joint=self.names[r["joint"]]) for r in change.faults.status(self.plant.time)]
-            self.get_logger().info(f"fault/uncertainty updated at t={self.plant.time:g} s: {rows}")
+            self.get_logger().info(f"fault/uncertainty updated {t}: {rows}")
             self.last_status_key = None
-        if "duration" in names:
-            self.run.set_duration(flat["duration"])
-        if "command_timeout" in names:
-            self.run.command_timeout = flat["command_timeout"]
-        if "republish_period" in names:
-            self.idle_timer.timer_period_ns = seconds_to_ns(flat["republish_period"])
-        if "wait_for_subscribers" in names:
-            self.wait_for = int(flat["wait_for_subscribers"])
+        for name in names & self.RUN_SETTINGS.keys():
+            self.RUN_SETTINGS[name](self, flat[name])
         if "max_real_time_factor" in names and self.gate is not None:
-            self.gate.set_pace(flat["max_real_time_factor"], self.plant.k, time.monotonic())
-            self.get_logger().info(f"pace at t={self.plant.time:g} s: "
-                                   f"{flat['max_real_time_factor'] or 'as fast as possible'}x real time")
-        if "clock_period" in names:
-            self.clock_every = max(1, int(round(flat["clock_period"] / self.scenario.control_period)))
-        return accept()
+            self.get_logger().info(f"pace {t}: {flat['max_real_time_factor'] or 'as fast as possible'}x real time")
+
+    def _set_pace(self, factor: float) -> None:
+        if self.gate is not None:
+            self.gate.set_pace(factor, self.plant.k, time.monotonic())
+
+    def _set_clock_period(self, period: float) -> None:
+        self.clock_every = max(1, int(round(period / self.scenario.control_period)))
+
+    def _set_republish_period(self, period: float) -> None:
+        self.idle_timer.timer_period_ns = seconds_to_ns(period)
+
+    def _set_command_timeout(self, timeout: float) -> None:
+        self.run.command_timeout = timeout
+
+    def _set_wait_for(self, count: int) -> None:
+        self.wait_for = int(count)
+
+    #: The run's settings a change sets, by name (the rest act through the scenario's change).
+    RUN_SETTINGS = {"duration": lambda self, v: self.run.set_duration(v), "command_timeout": _set_command_timeout,
+                    "republish_period": _set_republish_period, "wait_for_subscribers": _set_wait_for,
+                    "max_real_time_factor": _set_pace, "clock_period": _set_clock_period}
 
     def close(self) -> None:
         """Write the final summary (and the timeline, when asked for); give reliable publishers a moment to
