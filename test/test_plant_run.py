@@ -192,3 +192,24 @@ def test_a_stall_of_the_plant_does_not_revive_a_dead_controllers_command():
     clock.t += 0.040                    # now the plant itself stalls for 40 ms
     run.tick()
     assert run.phase is Phase.HELD and np.all(run.plant.qd == 0.0)   # still braked, not driven by the old command
+
+
+def test_the_run_report_carries_the_contracts_keys_and_says_a_contested_topic_first():
+    """``plant: run`` from the run's summary: the keys tools read (interfaces.md), OK while running alone,
+    WARN with two publishers, ERROR while contested; ``plant: actuator fault`` names the joint and the onset."""
+    from ftc_ros.run.plant_report import fault_report, run_report
+    run, _, _ = make_run()
+    assert run.offer(cmd(0, source="ctl"))
+    report = run_report({**run.summary(), "published_states": 2}, "/joint_commands", ["/controller"], run.holding)
+    values = dict(report.values)
+    assert {"mode", "brake", "time", "steps", "refused_commands"} <= set(values) and values["steps"] == "1"
+    assert (report.level, values["brake"]) == ("OK", "false")
+    two = run_report({**run.summary(), "published_states": 2}, "/joint_commands", ["/a", "/b"], run.holding)
+    assert two.level == "WARN" and "2 publishers of /joint_commands" in two.message
+    run.contest(["/controller", "/evil"])
+    held = run_report({**run.summary(), "published_states": 2}, "/joint_commands", ["/controller", "/evil"],
+                      run.holding)
+    assert held.level == "ERROR" and "/evil" in held.message and dict(held.values)["brake"] == "true"
+    sc = Scenario.paper("ftsmc", duration=1.0)
+    fault = fault_report(sc.make_plant().faults.status(0.0), sc.model.joint_names, True)
+    assert fault.level == "OK" and "armed on joint2" in fault.message and ("uncertainty", "on") in fault.values

@@ -28,6 +28,7 @@ from std_msgs.msg import Float64MultiArray, Header
 from ..params.schema import PLANT_READ_ONLY, PLANT_RULES, check_plant, command_interface, node_params, plant_defaults
 from ..rules import check
 from ..run.machine import measure_ceiling
+from ..run.plant_report import Report, fault_report, run_report
 from ..run.plant_run import LockstepGate, Phase, PlantRun
 from ..run.scenario import Scenario, plant_change
 from ..run.timeline import Timeline
@@ -258,72 +259,20 @@ class PlantNode(Node):
         return arr
 
     def fault_status(self) -> DiagnosticStatus:
-        """Status ``plant: actuator fault``: joint, active, onset, rho, bias, uncertainty."""
-        fault = DiagnosticStatus(name="plant: actuator fault", hardware_id=self.scenario.model.urdf_path.stem)
-        rows = self.plant.faults.status(self.plant.time)
-        if not rows:
-            fault.level, fault.message = DiagnosticStatus.OK, "no fault configured"
-        for r in rows:
-            joint = self.names[r["joint"]]
-            kind = r.get("kind", "actuator")
-            if r["active"]:
-                fault.level = DiagnosticStatus.WARN
-                fault.message = {"locked": f"{joint} locked by its brake",
-                                 "free": f"{joint} swings free: no torque"}.get(
-                    kind, f"fault active on {joint}: rho={r['rho']:.4g}, bias={r['bias']:.4g} Nm")
-            else:
-                fault.level = DiagnosticStatus.OK
-                what = "lock" if kind == "locked" else "fault"
-                fault.message = f"{what} armed on {joint}, onset at t={r['onset']:g} s"
-            fault.values += [KeyValue(key=k, value=v) for k, v in (
-                ("joint", joint), ("active", str(r["active"]).lower()), ("onset", f"{r['onset']:.9g}"),
-                ("kind", kind),
-                ("rho", f"{r.get('rho', 0.0):.9g}"), ("bias", f"{r.get('bias', 0.0):.9g}"))]
-        fault.values.append(KeyValue(key="uncertainty", value="on" if self.plant.uncertainty is not None else "off"))
-        return fault
+        """Status ``plant: actuator fault`` (:func:`~ftc_ros.run.plant_report.fault_report`)."""
+        report = fault_report(self.plant.faults.status(self.plant.time), self.names, self.plant.uncertainty is not None)
+        return self.diagnostic("plant: actuator fault", report)
 
     def run_status(self) -> DiagnosticStatus:
-        """Status ``plant: run``: mode, brake, time, steps, refused commands, deadline misses, latencies (the
-        contract's keys)."""
-        s = self.summary()
-        run = DiagnosticStatus(name="plant: run", hardware_id=self.scenario.model.urdf_path.stem)
-        held = self.run.holding
-        several = len(self.command_publishers) > 1
-        run.level = DiagnosticStatus.WARN if held or several else DiagnosticStatus.OK
-        if self.run.contested_by:
-            run.level = DiagnosticStatus.ERROR
-            run.message = (f"brake: {len(self.run.contested_by)} publishers of {self.iface.topic} "
-                           f"({', '.join(self.run.contested_by)}): no command applied until one remains")
-        elif held:
-            run.message = f"brake: holding the arm ({self.run.hold_reason})"
-        elif several:
-            run.message = (f"{self.mode}: running; {len(self.command_publishers)} publishers of {self.iface.topic} "
-                           f"({', '.join(self.command_publishers)}), following {self.run.source!r}")
-        else:
-            run.message = f"{self.mode}: {s['state']}"
-        values = {"mode": s["mode"], "brake": str(held).lower(), "state": s["state"], "hold_reason": s["hold_reason"],
-                  "time": f"{s['time']:.9g}", "steps": s["steps"], "published_states": s["published_states"],
-                  "refused_commands": s["refused"], "stale_commands": s["stale"], "future_commands": s["future"],
-                  "duplicate_commands": s["duplicate"], "foreign_commands": s["foreign"],
-                  "contested_commands": s["contested"],
-                  "brake_steps": s["brake_steps"], "command_publishers": len(self.command_publishers),
-                  "followed_source": s["followed_source"] or ""}
-        if "saturated_time_s" in s:
-            values.update(saturated_time_s=f"{s['saturated_time_s']:.6g}",
-                          peak_demand_nm=" ".join(f"{v:.4g}" for v in s["peak_demand_nm"]),
-                          effort_limits_nm=" ".join(f"{v:.4g}" for v in s["effort_limits_nm"]))
-        if self.mode == "realtime":
-            values["deadline_misses"] = s["deadline_misses"]
-            values["answered_in_period"] = s["answered_in_period"]
-            for key in ("late_fraction", "real_time_factor", "latency_p50_ms", "latency_p99_ms", "latency_max_ms",
-                        "on_time_vs_ceiling"):
-                if s.get(key) is not None:
-                    values[key] = f"{s[key]:.6g}"
-            if "machine" in s:
-                values["machine_verdict"] = s["machine"]["verdict"]
-                values["on_time_ceiling"] = f"{s['machine']['on_time_ceiling']:.6g}"
-        run.values = [KeyValue(key=k, value=str(v)) for k, v in values.items()]
-        return run
+        """Status ``plant: run`` (:func:`~ftc_ros.run.plant_report.run_report`: the contract's keys)."""
+        return self.diagnostic("plant: run", run_report(self.summary(), self.iface.topic, self.command_publishers,
+                                                        self.run.holding))
+
+    def diagnostic(self, name: str, report: Report) -> DiagnosticStatus:
+        """A report as the message: the robot's URDF names the hardware."""
+        return DiagnosticStatus(name=name, hardware_id=self.scenario.model.urdf_path.stem,
+                                level=getattr(DiagnosticStatus, report.level), message=report.message,
+                                values=[KeyValue(key=k, value=v) for k, v in report.values])
 
     def summary(self) -> dict:
         """The run summary (``summary_file``): the run's counters and timing, the publishers seen, the gate and
