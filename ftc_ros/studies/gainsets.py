@@ -11,6 +11,7 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any
 
+from ..laws import LAW_TITLES
 from ..wire import yamlio
 
 TUNED = "tuned"
@@ -61,7 +62,6 @@ def tuned_laws(suite: Path) -> list[str]:
 
 def entry_title(entry: str) -> str:
     """A plot's name of an entry: the law's title, ``(tuned)`` after it for a tuned entry."""
-    from ..laws import LAW_TITLES
     law, gains = parse_entry(entry)
     title = LAW_TITLES.get(law, law)
     return title if gains == PRINTED else f"{title} ({gains})"
