@@ -229,7 +229,7 @@ def check_set(node, name, value, allows, internal) -> None:
 
 def plant_internal(node):
     return (id(node.plant.faults), node.plant.uncertainty, node.run.duration_ns, node.run.command_timeout,
-            node.wait_for, node.clock_every, node.plant.k)
+            node.loop.wait_for, node.clock_every, node.plant.k)
 
 
 def settable(defaults_fn, read_only=()):
@@ -288,7 +288,7 @@ efforts_st = st.one_of(st.lists(st.floats(-100, 100), min_size=3, max_size=3), s
 def test_joint_commands_fields(fresh_plant, data):
     plant = fresh_plant
     plant.run.set_duration(0.0)
-    plant.published_first = True
+    plant.loop.started = True
     run, q, qd, k = plant.run, plant.plant.q.copy(), plant.plant.qd.copy(), plant.plant.k
     current = plant.plant.time_ns
     names = data.draw(names_st)

@@ -213,3 +213,78 @@ def test_the_run_report_carries_the_contracts_keys_and_says_a_contested_topic_fi
     sc = Scenario.paper("ftsmc", duration=1.0)
     fault = fault_report(sc.make_plant().faults.status(0.0), sc.model.joint_names, True)
     assert fault.level == "OK" and "armed on joint2" in fault.message and ("uncertainty", "on") in fault.values
+
+
+class FakePort:
+    """The node around a loop, as a test sees it: a graph of counts, and a log of what was asked for."""
+
+    def __init__(self, subscribers=1, publishers=None):
+        self.subscribers, self.publishers = subscribers, publishers or {}
+        self.sent, self.events, self.finished = [], [], 0
+
+    def subscriber_count(self):
+        return self.subscribers
+
+    def count_publishers(self, topic):
+        return self.publishers.get(topic, 0)
+
+    def note_publishers(self):
+        pass
+
+    def publish_state(self, with_clock=False):
+        self.sent.append(with_clock)
+
+    def finish(self):
+        self.finished += 1
+
+    def on_run_event(self, level, text):
+        self.events.append((level, text))
+
+
+def make_lockstep_loop(port, lead=2, duration=0.0):
+    from ftc_ros.run.plant_loop import LockstepLoop
+    from ftc_ros.run.plant_run import LockstepGate
+    run, clock, _ = make_run(duration=duration)
+    gate = LockstepGate(True, lead, 0.0, 0.001)
+    return LockstepLoop(run, gate, port, 1, "/joint_commands", wall=clock), run, clock
+
+
+def test_the_lockstep_loop_starts_with_its_subscribers_and_calls_a_long_silence_a_stall():
+    """No state before /joint_states has its subscribers; an unanswered state is re-sent with /clock each tick;
+    the fifth silent tick holds the arm, and the reason names what is missing from the graph."""
+    from ftc_ros.run.plant_watch import STALL_TICKS
+    port = FakePort(subscribers=0, publishers={"/joint_commands": 1})
+    loop, run, _ = make_lockstep_loop(port)
+    loop.tick()
+    assert port.sent == [] and not loop.started
+    port.subscribers = 1
+    loop.tick()
+    assert port.sent == [False] and loop.started
+    loop.command(cmd(0, source="ctl"))
+    assert run.plant.k == 1 and port.sent == [False, False]   # the step's state
+    for _ in range(STALL_TICKS):
+        loop.tick()                      # the first tick sees k move: not silent yet
+    assert run.phase is Phase.RUNNING and port.sent[2:] == [True] * (STALL_TICKS - 1)
+    loop.tick()
+    assert run.phase is Phase.HELD and "/reference has no publisher" in run.hold_reason
+
+
+def test_the_lockstep_loop_defers_a_state_the_recorder_has_not_caught_up_with():
+    """With a recorder waited for and a lead of 2, state 2 waits for the acknowledgement of state 0 and goes out
+    when it comes; the last state goes out at once, and the loop is done once the recorder has it."""
+    port = FakePort(publishers={"/recorder/progress": 1})
+    loop, run, _ = make_lockstep_loop(port, lead=2, duration=0.004)
+    loop.start()
+    for k in range(2):
+        loop.command(cmd(k * PERIOD, source="ctl"))
+    assert run.plant.k == 2 and loop.deferred and len(port.sent) == 2   # states 0 and 1 out; 2 held
+    assert loop.poll() > 0 and loop.deferred   # waits for the acknowledgement, not a busy loop
+    loop.acknowledged(0)
+    assert not loop.deferred and len(port.sent) == 3
+    loop.command(cmd(2 * PERIOD, source="ctl"))
+    loop.acknowledged(1 * PERIOD)
+    loop.command(cmd(3 * PERIOD, source="ctl"))
+    assert run.done and len(port.sent) == 5 and port.finished == 1   # the end is not held back
+    assert not loop.done()                                           # but the recorder must have it
+    loop.acknowledged(4 * PERIOD)
+    assert loop.done()

@@ -122,7 +122,7 @@ def test_fault_injected_at_run_time(graph):
 
 
 def test_killed_controller_brakes_the_plant_and_restart_resumes(graph):
-    states = graph.watch("/joint_states", JointState)
+    states, newest = graph.watch("/joint_states", JointState), graph.watch_newest("/joint_states", JointState)
     status = graph.watch("/fault_status", DiagnosticArray)
     ctrl, _ = graph.start_loop("aftc_stsmc", plant=("-p", "mode:=realtime", "-p", "command_timeout:=0.05"), observers=1,
                                duration=0.0)
@@ -146,10 +146,11 @@ def test_killed_controller_brakes_the_plant_and_restart_resumes(graph):
     # up): the replacement starts once the plant sees no publisher of commands
     graph.wait_for(lambda: status_values(status[-1]).get("plant: run/command_publishers") == "0", 90,
                    "the killed controller gone from DDS")
-    m = len(states)
+    restart = from_stamp(newest[-1].header.stamp)
     graph.start("controller_node", *SIM, "-p", "control_law:=aftc_stsmc")
-    graph.wait_for(lambda: any(any(v != 0.0 for v in s.velocity) for s in list(states)[m:]), 60,
-                   "the arm following the reference again")
+    # judged on the newest state (this test's KEEP_ALL view of 1 kHz states lags far behind on a busy machine)
+    graph.wait_for(lambda: from_stamp(newest[-1].header.stamp) > restart and any(v != 0.0 for v in newest[-1].velocity),
+                   60, "the arm following the reference again")
     graph.wait_for(lambda: status_values(status[-1]).get("plant: run/brake") == "false", 30, "brake release")
     assert np.all(np.isfinite([v for m in states for v in m.position]))
 

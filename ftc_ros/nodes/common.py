@@ -157,6 +157,11 @@ def refuse(reason: str) -> SetParametersResult:
     return SetParametersResult(successful=False, reason=reason)
 
 
+def publishers_of(node: Node, topic: str) -> list[str]:
+    """The nodes publishing ``topic``, sorted (one entry per publisher: two graphs' /controller appear twice)."""
+    return sorted(f"{i.node_namespace.rstrip('/')}/{i.node_name}" for i in node.get_publishers_info_by_topic(topic))
+
+
 def to_stamp(ns: int) -> Time:
     """Integer nanoseconds -> builtin_interfaces/Time."""
     sec, nanosec = ns_to_stamp(ns)

@@ -188,7 +188,7 @@ class _BatchRun:
         """Every sample, as :func:`~ftc_ros.run.simulator.simulate`'s loop does it, for all rows."""
         wall = time.perf_counter()
         for run in self.runs:
-            run.wall_start, run.source = wall, Command(0, np.zeros(0)).source
+            run.driven(Command(0, np.zeros(0)).source, wall)
         a, every = self.arrays, max(1, self.total // 20)
         with np.errstate(invalid="ignore", over="ignore", divide="ignore"):   # a refused row is re-run alone
             for k in range(self.total):
@@ -246,13 +246,9 @@ class _BatchRun:
             return
         for r in np.flatnonzero(~sane):
             run = self.runs[r]
-            problem = run.safe.violation(q[r], qd[r])
-            run.counts["brake_steps"] += 1
-            run.plant.k = self.plants.k
-            run.hold(f"{problem} under command {np.round(sent[r], 6).tolist()}; the arm is held")
+            run.braked(run.safe.violation(q[r], qd[r]), sent[r], k=self.plants.k)
         for r in np.flatnonzero(sane & (self.held | (t == 0.0))):
-            self.runs[r].plant.k = self.plants.k
-            self.runs[r]._release()
+            self.runs[r].stepped_sane(k=self.plants.k)
         self.plants.brake(~sane, q_before)
         self.held = ~sane
 

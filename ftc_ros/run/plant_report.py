@@ -75,3 +75,40 @@ def run_report(s: dict[str, Any], topic: str, publishers: list[str], holding: bo
             values |= {"machine_verdict": s["machine"]["verdict"],
                        "on_time_ceiling": f"{s['machine']['on_time_ceiling']:.6g}"}
     return Report(level, message, [(k, str(v)) for k, v in values.items()])
+
+
+def node_summary(run: dict[str, Any], gate: dict[str, Any], published: int, names: list[str], topic: str,
+                 publishers: list[str], seen: dict[str, list[str]], ceiling=None) -> dict[str, Any]:
+    """The run summary (``summary_file``): the run's counters and timing (``run``), the lockstep gate's, the
+    states sent, the publishers of commands now and the most of commands and states seen at once, and, in
+    realtime, the loop against the machine's ceiling measured at the start (``run.machine``)."""
+    out = {**run, **gate, "published_states": published, "joint_names": names, "command_publishers": publishers,
+           "command_publishers_seen": seen.get(topic, []), "state_publishers_seen": seen.get("/joint_states", [])}
+    if ceiling is not None:
+        out["machine"] = ceiling.as_dict()
+        late = out.get("late_fraction")
+        out["on_time_vs_ceiling"] = (None if late is None or not ceiling.on_time_ceiling
+                                     else (1.0 - late) / ceiling.on_time_ceiling)
+    return out
+
+
+def change_lines(names: set[str], change, sensor_on: bool, joint_names: list[str], t: float) -> list[str]:
+    """The log lines of an accepted ``ros2 param set /plant`` (``change``: a
+    :func:`~ftc_ros.run.scenario.plant_change`), one per model it replaced, at sim time ``t``."""
+    at, lines = f"at t={t:g} s", []
+    if any(n.startswith("sensor.") for n in names):
+        lines.append(f"encoder model {at}: {'on' if sensor_on else 'off'}")
+    if any(n.startswith("actuator.") for n in names):
+        lines.append(f"actuator saturation {at}: "
+                     f"{'off' if change.saturation is None else change.saturation.tolist()} Nm")
+    if any(n.startswith(("fault.", "fault2.", "uncertainty.")) for n in names):
+        rows = [dict(r, joint=joint_names[r["joint"]]) for r in change.faults.status(t)]
+        lines.append(f"fault/uncertainty updated {at}: {rows}")
+    return lines
+
+
+def summary_line(s: dict[str, Any]) -> str:
+    """The run summary's line in the log at the end."""
+    rate = f"{s['steps_per_s']:.1f}" if s["steps_per_s"] else "-"
+    return (f"run summary: {s['steps']} steps in {s['wall_s']:.3f} s wall ({rate} steps/s), "
+            f"{s['published_states']} states published, {s['refused']} commands refused")

@@ -283,12 +283,31 @@ class PlantRun:
         plant.advance(self.tau)
         problem = self.safe.violation(plant.q, plant.qd) if self.safe is not None else None
         if problem is None:
-            if self.phase is not Phase.RUNNING:
-                self._release()
+            self.stepped_sane()
             return
         plant.q, plant.qd = q, np.zeros_like(qd)
+        self.braked(problem, self.tau)
+
+    def driven(self, source: str, wall: float) -> None:
+        """The run starts at ``wall`` following ``source``, for a driver that steps the plant itself (a batch:
+        :meth:`stepped_sane` and :meth:`braked` tell it each period's outcome)."""
+        self.source, self.source_wall, self.wall_start = source, wall, wall
+
+    def stepped_sane(self, k: int | None = None) -> None:
+        """The period just stepped (to sample ``k``, where the plant was stepped elsewhere: a batch) stayed in the
+        safe range: the run is running (a hold of the brake is over)."""
+        if k is not None:
+            self.plant.k = k
+        if self.phase is not Phase.RUNNING:
+            self._release()
+
+    def braked(self, problem: str, command: np.ndarray, k: int | None = None) -> None:
+        """The period just stepped under ``command`` left the safe range (``problem``; the caller put the arm
+        back): counted, and the arm held. ``k`` as in :meth:`stepped_sane`."""
+        if k is not None:
+            self.plant.k = k
         self.counts["brake_steps"] += 1
-        self.hold(f"{problem} under command {np.round(self.tau, 6).tolist()}; the arm is held")
+        self.hold(f"{problem} under command {np.round(command, 6).tolist()}; the arm is held")
 
     def _check_done(self, now: float) -> bool:
         if self.duration_ns > 0 and self.plant.time_ns >= self.duration_ns:
@@ -409,6 +428,8 @@ class LockstepGate:
         self.k0 = 0
         self.counts = {"recorder_waits": 0, "pace_waits": 0}
         self._held_for: str | None = None
+        self.deferred = False   # a stepped state not yet published (the recorder behind, or the pace)
+        self.final_wait: float | None = None
 
     def start(self, wall: float, recorder_present: bool) -> None:
         """The run's first state goes out at ``wall``; with a recorder on the graph, wait for it."""
@@ -439,6 +460,28 @@ class LockstepGate:
             self._held_for = f"{reason}{k}"
             self.counts[reason] += 1
         return reason is not None
+
+    def defers(self, k: int, wall: float) -> bool:
+        """After the step to state ``k``: True (the state deferred, for :meth:`release`) while it must wait."""
+        if self.holds(k, wall):
+            self.deferred = True
+        return self.deferred
+
+    def release(self, k: int, wall: float) -> bool:
+        """True once the deferred state ``k`` may go out (it is deferred no more)."""
+        if self.deferred and not self.holds(k, wall):
+            self.deferred = False
+            return True
+        return False
+
+    def has_last(self, k: int, wall: float, patience: float = 10.0) -> bool:
+        """The run is over at state ``k``: does a recorder waited for have it (or has it been waited for
+        ``patience`` wall seconds)?"""
+        if not self.waits_for_recorder or self.acked_k >= k:
+            return True
+        if self.final_wait is None:
+            self.final_wait = wall + patience
+        return wall > self.final_wait
 
     def wait_s(self, k: int, wall: float) -> float:
         """Wall seconds until the pace lets state ``k`` out (0 when it may go now). A loop that fell
