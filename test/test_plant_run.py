@@ -288,3 +288,24 @@ def test_the_lockstep_loop_defers_a_state_the_recorder_has_not_caught_up_with():
     assert not loop.done()                                           # but the recorder must have it
     loop.acknowledged(4 * PERIOD)
     assert loop.done()
+
+
+def test_the_plants_watches_say_each_kind_once_per_two_seconds_and_a_late_second_once():
+    """Throttle: a kind of message (without its ``t=`` prefix) once per 2 s; LateShare: a second with more than
+    5 % of its periods late is said, one within it is not; StatusPacer: due on a changed key, every 100th
+    sample, and soon after an event but not twice within 0.1 s."""
+    from ftc_ros.run.plant_watch import LateShare, StatusPacer, Throttle
+    throttle = Throttle()
+    assert throttle.allows("t=1 s: brake: no command", 0.0)
+    assert not throttle.allows("t=2 s: brake: no command", 1.9) and throttle.allows("t=2 s: other", 1.9)
+    assert throttle.allows("t=3 s: brake: no command", 2.0)
+    late = LateShare(0.001)
+    assert late.warning(50, 1000) is None                       # 5 %: not more than the share
+    assert "40% of the last second's periods" in late.warning(450, 2000) and "1000 Hz" in late.warning(451, 2000 + 1)
+    pacer = StatusPacer(100)
+    assert pacer.at_step(1, ("a",)) and not pacer.at_step(2, ("a",)) and pacer.at_step(100, ("a",))
+    assert pacer.at_step(101, ("b",))                           # a change of the fault or the run
+    pacer.sent(10.0)
+    assert not pacer.at_event(10.05) and pacer.at_step(102, ("b",))   # owed: goes out with the next state
+    pacer.sent(10.06)
+    assert pacer.at_event(10.2) and pacer.at_second(10.2)
