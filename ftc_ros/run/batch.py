@@ -32,7 +32,7 @@ from ..laws.detection import detector_for
 from ..wire.messages import Command, Reference
 from ..wire.timebase import ns_to_seconds
 from .controller_run import ControllerRun
-from .plant_run import PlantRun
+from .plant_run import PlantRun, SafeRange
 from .scenario import Scenario
 from .simulator import SimResult, sample_count, simulate
 
@@ -165,9 +165,7 @@ class _BatchRun:
         plants = [s.make_plant() for s in scenarios]
         self.runs = [PlantRun(p, "lockstep", safe=s.safe_range()) for p, s in zip(plants, scenarios)]
         self.plants = PlantBatch(plants)
-        safe = [r.safe for r in self.runs]
-        self.lower, self.upper = np.stack([s.lower for s in safe]), np.stack([s.upper for s in safe])
-        self.velocity = np.stack([s.velocity for s in safe])
+        self.safe = SafeRange.stack([r.safe for r in self.runs])
         self.total = sample_count(first.duration, first.control_period)
         self.t = np.array([ns_to_seconds(k * self.plants.period_ns) for k in range(self.total)])
         refs = [s.trajectory.samples(self.t) for s in scenarios]
@@ -239,9 +237,10 @@ class _BatchRun:
             self.signals[name][:, k] = value
 
     def _brake(self, q_before: np.ndarray, t: float, sent: np.ndarray) -> None:
-        """The safety brake of :class:`PlantRun` on every row whose period left the sane range."""
+        """The safety brake of :class:`PlantRun` (its rule, :meth:`SafeRange.sane`) on every row whose period left the
+        sane range."""
         q, qd = self.plants.q, self.plants.qd
-        sane = ((q >= self.lower) & (q <= self.upper) & (np.abs(qd) <= self.velocity)).all(axis=1)
+        sane = self.safe.sane(q, qd)
         if sane.all() and not self.held.any() and t > 0.0:
             return
         for r in np.flatnonzero(~sane):

@@ -86,9 +86,19 @@ class SafeRange:
         return cls(finite(lower, -1e6) - position_margin, finite(upper, 1e6) + position_margin,
                    vel * velocity_factor)
 
+    @classmethod
+    def stack(cls, ranges: list[SafeRange]) -> SafeRange:
+        """The ranges of B runs as one of (B, n) arrays, for :meth:`sane` over a batch's rows."""
+        return cls(*(np.stack([getattr(r, f) for r in ranges]) for f in ("lower", "upper", "velocity")))
+
+    def sane(self, q: np.ndarray, qd: np.ndarray) -> np.ndarray | np.bool_:
+        """Whether the state (n,), or each row of (B, n), is in the range (NaN and infinity fail every
+        comparison): the one rule of the safety brake."""
+        return ((q >= self.lower) & (q <= self.upper) & (np.abs(qd) <= self.velocity)).all(axis=-1)
+
     def violation(self, q: np.ndarray, qd: np.ndarray) -> str | None:
-        """None when sane, else what is wrong (NaN and infinity fail every comparison)."""
-        if ((q >= self.lower) & (q <= self.upper) & (np.abs(qd) <= self.velocity)).all():
+        """None when sane, else what is wrong."""
+        if self.sane(q, qd):
             return None
         if not (np.all(np.isfinite(q)) and np.all(np.isfinite(qd))):
             return "integration diverged (non-finite state)"
