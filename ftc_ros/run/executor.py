@@ -3,8 +3,8 @@ ensembles and ``tune``'s scenario sets (no ROS).
 
 :func:`execute` maps a picklable function over argument tuples in this process (``jobs`` <= 1), in a
 local pool of forked processes, or on a Dask cluster (a ``distributed.Client``), yielding
-``(index, result)`` as runs finish; :func:`execute_ordered` gives the results in input order. The
-function is the same in all three, so the results are identical wherever they ran.
+``(index, result)`` as runs finish. The function is the same in all three, so the results are
+identical wherever they ran.
 
 Stopping early (Ctrl-C, an error, or a caller that stops iterating) stops the work: the runs not
 started are cancelled and the pool's workers, which ignore SIGINT themselves (the terminal sends it
@@ -71,15 +71,3 @@ def _stop_pool(pool: ProcessPoolExecutor) -> None:
     pool.shutdown(wait=False, cancel_futures=True)
     for proc in workers:
         proc.terminate()
-
-
-def execute_ordered(fn: Callable[..., Any], items: Iterable[tuple], jobs: int = 0, client=None,
-                    on_done: Callable[[int], None] | None = None) -> list[Any]:
-    """Every result, in the order of ``items``; ``on_done(i)`` as each finishes (progress)."""
-    items = list(items)
-    out: list[Any] = [None] * len(items)
-    for i, result in execute(fn, items, jobs, client):
-        out[i] = result
-        if on_done is not None:
-            on_done(i)
-    return out

@@ -305,11 +305,6 @@ def run_many(base: dict[str, Any], configs: list[dict[str, Any]]) -> list[dict[s
     return [_row(base, config, result, wall) for config, result in zip(configs, results)]
 
 
-def run_one(base: dict[str, Any], config: dict[str, Any]) -> dict[str, Any]:
-    """Simulate one configuration; its row (see :func:`run_many`)."""
-    return run_many(base, [config])[0]
-
-
 def _row(base: dict[str, Any], config: dict[str, Any], result: SimResult | Exception, wall: float) -> dict[str, Any]:
     row: dict[str, Any] = {"id": run_id(config, base), "law": config["law"], "point": config["point"],
                            "k": config["k"], **settings_columns(base)}

@@ -14,7 +14,6 @@ import json
 import struct
 from dataclasses import dataclass
 
-from .cdr import CdrWriter
 from .msgdefs import SEPARATOR, msg_text, schema_text, share_dirs
 from .timebase import ns_to_stamp
 
@@ -108,13 +107,6 @@ def encode_tf(transforms: list[Transform], stamp_ns: int) -> bytes:
     """A TFMessage of ``transforms``, each stamped ``stamp_ns`` (header.frame_id = parent link)."""
     return TfEncoder([(t.parent, t.child) for t in transforms]).encode(
         stamp_ns, [(*t.translation, *t.rotation) for t in transforms])
-
-
-def encode_string(text: str) -> bytes:
-    """A std_msgs/String."""
-    w = CdrWriter()
-    w.string(text)
-    return bytes(w.buf)
 
 
 def parse_string(data: bytes) -> str:
