@@ -414,7 +414,8 @@ def test_a_starved_realtime_loop_says_so_and_never_commands_a_runaway_torque(gra
     graph.wait_for(lambda: "stepped late" in Path(plant.log_path).read_text(), 10, "a warning with the miss rate")
     values = run_values(status)
     assert float(values["plant: run/late_fraction"]) > 0 and float(values["plant: run/real_time_factor"]) < 1
-    assert any("no command" in a.status[1].message for a in list(status))   # the brake held through the stops
+    graph.wait_for(lambda: any("no command" in a.status[1].message for a in list(status)), 30,
+                   "the brake's report of the controller's stops")   # this test's view of /fault_status lags
     efforts = np.array([m.effort for m in list(commands)])
     assert np.all(np.isfinite(efforts)) and np.abs(efforts).max() < 1e6
     assert np.all(np.abs(np.array([m.position for m in list(states)])) < 2.0)   # stayed on the reference
