@@ -191,3 +191,20 @@ def test_a_tuned_value_near_a_search_bound_is_flagged():
              "law.p": ("uniform", 0.05, 0.95, 0.5)}
     assert at_bounds({"law.k": 9.9, "law.v:x:scale": 1.0, "law.p": 0.06}, space) == ["law.k (high)", "law.p (low)"]
     assert at_bounds({"law.k": 1.0, "law.v:x:scale": 0.1, "law.p": 0.5}, space) == ["law.v:x (low)"]
+
+
+def test_the_limits_a_law_is_told_are_the_scenarios_never_a_tuned_sets(tmp_path):
+    """``aftc_stsmc_aw.torque_limit`` is a setting the law is told (``tuned=False``): ``tune`` never searches it,
+    and a tuned entry keeps the scenario's limits even where its set names a value."""
+    from ftc_ros.studies.gainsets import tuned_gains
+    from ftc_ros.studies.tuning import gains_file, search_space
+    assert "aftc_stsmc_aw.torque_limit" not in search_space("aftc_stsmc_aw", {}, 3)
+    assert "aftc_stsmc_aw.k1" in search_space("aftc_stsmc_aw", {}, 3)
+    suite = tmp_path / "suite"
+    (suite / "tuned" / "tx60l").mkdir(parents=True)
+    (suite / "tuned" / "tx60l" / "aftc_stsmc_aw.yaml").write_text(gains_file(
+        "aftc_stsmc_aw", {"aftc_stsmc_aw.k1": [1.0, 2.0, 3.0], "aftc_stsmc_aw.torque_limit": [1e9] * 3}, "a test"))
+    assert tuned_gains(suite, "tx60l", "aftc_stsmc_aw") == {"aftc_stsmc_aw.k1": [1.0, 2.0, 3.0]}
+    limits = next(s for s in load_suite(V3, 1, None) if s.name == "tx60l_limits")
+    limits.directory = suite
+    assert limits.entry_base("aftc_stsmc_aw", "tuned")["aftc_stsmc_aw.torque_limit"] == [126.0, 47.0, 32.0]

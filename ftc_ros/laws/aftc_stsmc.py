@@ -121,7 +121,7 @@ class AftcAntiWindupGains(AftcStsmcGains):
 
     torque_limit: np.ndarray = vector_field([1.0e9], doc="the actuators' limit per joint [Nm]: the command is "
                                                          "clipped to it and the observer fed the clipped torque; "
-                                                         "1e9: no limit (the paper's law)")
+                                                         "1e9: no limit (the paper's law)", tuned=False)
 
 
 class AftcStsmcAntiWindup(AftcStsmc):

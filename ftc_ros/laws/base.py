@@ -84,9 +84,11 @@ def switching(s: np.ndarray, delta: float, mode: str = "clip") -> np.ndarray:
     return clip(s / delta, 1.0)
 
 
-def vector_field(default, *, rule: str = "positive", doc: str = ""):
-    """A per-joint gain (shape (n,)); a length-1 default is broadcast to n joints."""
-    return dataclasses.field(default=tuple(default), metadata={"vector": True, "rule": rule, "doc": doc})
+def vector_field(default, *, rule: str = "positive", doc: str = "", tuned: bool = True):
+    """A per-joint gain (shape (n,)); a length-1 default is broadcast to n joints. ``tuned=False``: a setting
+    the law is told (the actuators' limits), which ``ftc-ros tune`` never searches."""
+    return dataclasses.field(default=tuple(default), metadata={"vector": True, "rule": rule, "doc": doc,
+                                                               "tuned": tuned})
 
 
 def scalar_field(default, *, rule: str = "positive", doc: str = ""):

@@ -8,10 +8,11 @@ tuned``), and the leaderboard shows a law twice where a tuned set exists (issue 
 
 from __future__ import annotations
 
+import dataclasses
 from pathlib import Path
 from typing import Any
 
-from ..laws import LAW_TITLES
+from ..laws import LAW_TITLES, law_class
 from ..wire import yamlio
 
 TUNED = "tuned"
@@ -52,7 +53,9 @@ def tuned_gains(suite: Path, robot: str, law: str) -> dict[str, Any] | None:
     section = ((doc.get("/**") or {}).get("ros__parameters") or {}).get(law)
     if not isinstance(section, dict) or not section:
         raise ValueError(f"{path}: a tuned set is /**: ros__parameters: {law}: {{gains}}")
-    return {f"{law}.{key}": value for key, value in section.items()}
+    told = {f.name for f in dataclasses.fields(law_class(law).Gains) if not f.metadata.get("tuned", True)}
+    # a setting the law is told (the actuators' limits) is the scenario's, whatever a set says of it
+    return {f"{law}.{key}": value for key, value in section.items() if key not in told}
 
 
 def tuned_laws(suite: Path) -> list[str]:

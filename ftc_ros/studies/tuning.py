@@ -4,7 +4,8 @@ Search space, from the law's gains dataclass (so a plugin law is tunable too): a
 keeps its default's proportions between joints and is scaled by a log-uniform factor in
 [1/10, 10] (``--search-low``, ``--search-high``); a positive scalar is log-uniform in [default/10,
 10 default]; a fractional power (rule ``unit_open``) is uniform in [0.05, 0.95]; choices, orders and
-gains whose default is 0 (options outside the paper) stay as they are.
+gains whose default is 0 (options outside the paper) stay as they are, and so do settings the law is
+told rather than gains (``tuned=False``: the actuators' limits of ``aftc_stsmc_aw``).
 
 Objective: the mean over the scenarios of the sum over joints of Table 2's MSE, times a penalty
 1 + 10 x (how far the commanded torque exceeds the URDF effort limit, relative); a scenario that
@@ -49,7 +50,7 @@ def search_space(law: str, base: dict[str, Any], n: int, low: float = SEARCH_LOW
     for f in dataclasses.fields(law_class(law).Gains):
         meta, key = f.metadata, f"{law}.{f.name}"
         rule = meta.get("rule")
-        if rule in ("choice", "order"):
+        if rule in ("choice", "order") or not meta.get("tuned", True):
             continue
         if meta.get("vector"):
             default = per_joint({key: base.get(key, list(f.default))}, key, n).tolist()

@@ -6,6 +6,7 @@ study:
   set:
     actuator.saturate: true
     actuator.effort_limits: [150.0, 120.0, 40.0]
+    aftc_stsmc_aw.torque_limit: [150.0, 120.0, 40.0]   # the anti-windup variant is told the limits, as in the suite
     trajectory.omega: 0.6
     trajectory.amplitude: [0.4, 0.3, 0.3]
     trajectory.offset: [0.0, -0.2, 0.4]
