@@ -144,7 +144,9 @@ def _tuned_suite(tmp_path, kp_scale: float = 2.0):
     gains = {"computed_torque.kp": [kp_scale * float(v) for v in kp]}
     (suite / "tuned" / "tx60l").mkdir(parents=True)
     (suite / "tuned" / "tx60l" / "computed_torque.yaml").write_text(
-        gains_file("computed_torque", gains, "Tuned by: a test\nAt a search bound: computed_torque.kd (high)"))
+        gains_file("computed_torque", gains, "Tuned by: a test\nOptuna study 's' in a.db: best of 40 trials, "
+                                                          "trial 7, objective 1.5e-05 (mean MSE sum)\n"
+                                                          "At a search bound: computed_torque.kd (high)"))
     return suite
 
 
@@ -178,9 +180,11 @@ def test_a_tuned_entry_runs_the_suites_set_beside_the_printed_one_and_is_refused
     assert result["ranking"]["overall_tuned"]["laws"] == ["computed_torque@tuned"]
     assert result["tuned_sets"] == [{"robot": "tx60l", "law": "computed_torque",
                                      "file": "tuned/tx60l/computed_torque.yaml",
-                                     "at_bound": ["computed_torque.kd (high)"]}]
+                                     "at_bound": ["computed_torque.kd (high)"], "trials": 40, "best_trial": 7,
+                                     "objective": 1.5e-05}]
     text = leaderboard_markdown(result, "cmd")
-    assert "| `computed_torque@tuned` |  | tuned |" in text and "`computed_torque.kd (high)`" in text
+    assert "| `computed_torque@tuned` |  | tuned |" in text
+    assert "| 40 | 7 | 1.5e-05 | `computed_torque.kd (high)` |" in text
     again = run_benchmark(load_suite(suite_dir, 2, None), laws, jobs=1, table=tmp_path / "runs.csv")
     assert len(again["runs"]) == len(result["runs"])   # resumed: every row, refused ones too, found by its id
 

@@ -693,10 +693,13 @@ def _tuned_lines(sets: list[dict[str, Any]]) -> list[str]:
     if not sets:
         return []
     lines = ["", "Tuned sets (`scripts/tune-suite`, the same seeded budget per law on the training suite):", "",
-             "| robot | law | file | at a search bound |", "| --- | --- | --- | --- |"]
+             "| robot | law | file | trials | best trial | objective (training) | at a search bound |",
+             "| --- | --- | --- | --- | --- | --- | --- |"]
     for t in sets:
         bound = "not said" if t["at_bound"] is None else (", ".join(f"`{b}`" for b in t["at_bound"]) or "none")
-        lines.append(f"| {t['robot']} | `{t['law']}` | `{t['file']}` | {bound} |")
+        study = [("-" if t.get(k) is None else f"{t[k]:{f}}") for k, f in (("trials", "d"), ("best_trial", "d"),
+                                                                           ("objective", ".3g"))]
+        lines.append(f"| {t['robot']} | `{t['law']}` | `{t['file']}` | {' | '.join(study)} | {bound} |")
     return lines
 
 

@@ -9,6 +9,7 @@ tuned``), and the leaderboard shows a law twice where a tuned set exists (issue 
 from __future__ import annotations
 
 import dataclasses
+import re
 from pathlib import Path
 from typing import Any
 
@@ -79,8 +80,16 @@ def tuned_sets(suite: Path) -> list[dict[str, Any]]:
     header's line; ``None`` for a file that does not say)."""
     out = []
     for path in sorted((Path(suite) / TUNED).glob("*/*.yaml")):
-        lines = path.read_text().splitlines()
+        text = path.read_text()
+        lines = text.splitlines()
         said = next((line[len(BOUND_LINE):] for line in lines if line.startswith(BOUND_LINE)), None)
+        best = BEST.search(text)
         out.append({"robot": path.parent.name, "law": path.stem, "file": f"{TUNED}/{path.parent.name}/{path.name}",
-                    "at_bound": None if said is None else ([] if said == "none" else said.split(", "))})
+                    "at_bound": None if said is None else ([] if said == "none" else said.split(", ")),
+                    "trials": int(best["trials"]) if best else None, "best_trial": int(best["trial"]) if best else None,
+                    "objective": float(best["objective"]) if best else None})
     return out
+
+
+#: The header's record of the study (``ftc-ros tune``): trials, the best trial and its objective.
+BEST = re.compile(r"best of (?P<trials>\d+) trials, trial (?P<trial>\d+), objective (?P<objective>[0-9.eE+-]+)")
