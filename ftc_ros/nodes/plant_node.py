@@ -41,7 +41,6 @@ from .common import (
     COMMAND_QOS,
     PROGRESS_QOS,
     EventPlayer,
-    dds_hop_ms,
     declare_all,
     destroyed_if_refused,
     from_stamp,
@@ -51,6 +50,7 @@ from .common import (
     publishers_of,
     set_thread_priority,
 )
+from .dds_probe import dds_hop_ms
 from .plant_outputs import PlantOutputs
 
 READ_ONLY = PLANT_READ_ONLY

@@ -5,7 +5,7 @@ Two figures, each a few hundred milliseconds to take:
 - *a busy thread's lost periods* (:func:`machine_availability`): a thread that never sleeps and
   reads the clock in a tight loop still misses whole periods when the OS (or, on a virtual machine,
   the host) deschedules it; that fraction bounds the share of periods any loop here makes on time;
-- *a DDS hop* (``ftc_ros.nodes.common.dds_hop_ms``, needs rclpy): one message between two DDS
+- *a DDS hop* (``ftc_ros.nodes.dds_probe.dds_hop_ms``, needs rclpy): one message between two DDS
   participants of this process. A round trip through a controller is two hops plus its step, and
   between processes the hops cost more than here, so a hop bounds the round trip from below.
 
