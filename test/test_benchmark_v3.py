@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 
 from ftc_ros.arm.resources import share_dir
+from ftc_ros.laws import LAWS
 from ftc_ros.studies.benchmark import BenchmarkError, cell, compare, leaderboard, load_suite, ranking
 from ftc_ros.studies.protocol import Failure, ProtocolError, load_protocol
 from ftc_ros.studies.runner import write_table
@@ -159,6 +160,8 @@ def test_a_tuned_entry_runs_the_suites_set_beside_the_printed_one_and_is_refused
     laws = entries(suite_dir, ["computed_torque", "pd_gravity"], "both", True)
     assert laws == ["computed_torque", "computed_torque@tuned", "pd_gravity"]   # a tuned set exists for one
     assert entries(suite_dir, ["pd_gravity"], "tuned", True) == ["pd_gravity@tuned"]
+    every = entries(suite_dir, ["all"], "both", True)   # the default: every registered law, tuned where a set is
+    assert every[:2] == ["ftsmc", "aftc_stsmc"] and len(every) == len(LAWS) + 1 and "computed_torque@tuned" in every
     with pytest.raises(ValueError, match="a suite with a protocol"):
         entries(suite_dir, ["computed_torque"], "both", False)
     suite = load_suite(suite_dir, 2, None)

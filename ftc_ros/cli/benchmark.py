@@ -43,11 +43,13 @@ def cmd_benchmark(args) -> int:
 def entries(suite_dir: Path, names: list[str], gains: str, protocol: bool) -> list[str]:
     """The entries to run: each law at its printed gains and, with ``--gains tuned|both``, at the suite's tuned
     set where it has one (``LAW@tuned``, :mod:`ftc_ros.studies.gainsets`); ``LAW@tuned`` may be named too."""
+    if names == ["all"]:   # every registered law, each at the gains asked for
+        names = resolve_laws(names)
     named = [parse_entry(n) for n in names]
     laws = resolve_laws([law for law, _ in named])
     tuned = set(tuned_laws(suite_dir))
     out = []
-    for law, (_, given) in zip(laws, named):
+    for law, (_, given) in zip(laws, named, strict=True):
         if given == PRINTED and gains in ("printed", "both"):
             out.append(law)
         if given == TUNED or gains == "tuned" or (gains == "both" and law in tuned):   # --gains tuned: every law,
