@@ -81,6 +81,19 @@ def test_the_score_is_absolute_adding_a_law_changes_no_other_score():
     assert draw_ratio(None, True, 1.0, True, 2.0) == 0.0 and draw_ratio(1.0, False, None, True, 2.0) == -2.0
 
 
+def test_an_entry_scored_on_fewer_scenarios_is_compared_on_the_common_ones_too():
+    """A law refused on a scenario (no tuned set for its robot) has its own mean over fewer scenarios; the score
+    over the scenarios every entry ran puts it beside the others like with like."""
+    scoring = {"reference_law": "ref", "metrics": {"mse": 1.0}, "cap": 2.0}
+    rows = (_rows("ref", [1e-4] * 2) + _rows("a", [1e-4] * 2) + _rows("ref", [1e-4] * 2, scenario="t")
+            + _rows("a", [1e-6] * 2, scenario="t") + _rows("b", [1e-5] * 2))
+    out = overall_scores(rows, scoring)
+    a, b = out["laws"]["a"], out["laws"]["b"]
+    assert out["common_scenarios"] == ["s"] and (a["scenarios"], b["scenarios"]) == (2, 1)
+    assert a["score"] == pytest.approx(-1.0) and a["score_common"] == pytest.approx(0.0)
+    assert b["score"] == b["score_common"] == pytest.approx(-1.0)
+
+
 def _rows(law, mses, failed=(), scenario="s"):
     return [{"id": f"{law}-{scenario}-{k}", "law": law, "scenario": scenario, "k": k, "mse": m,
              "failed": k in failed, "diverged": False, "refused": False, "settling_s": None, "peak_after": 0.1}

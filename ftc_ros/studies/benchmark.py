@@ -642,9 +642,11 @@ def leaderboard_markdown(result: dict[str, Any], command: str) -> str:
     mean_ranks = {r["law"]: r["mean_rank"] for o in (overall, tuned) for r in o.get("mean_ranks", [])}
     laws = list(dict.fromkeys(c["law"] for c in result["cells"]))
     fails = {law: [c["metrics"]["failures"] for c in result["cells"] if c["law"] == law] for law in laws}
+    common = (result.get("scores") or {}).get("common_scenarios") or []
     lines += ["| law | variant of | gains | score (vs " + str((result.get("scores") or {}).get("reference_law", "-"))
-              + ", lower better) | mean rank (base laws, among their gains) | failed runs |",
-              "| --- | --- | --- | --- | --- | --- |"]
+              + f", lower better) | scenarios scored | score over the {len(common)} scenarios every entry ran | "
+              "mean rank (base laws, among their gains) | failed runs |",
+              "| --- | --- | --- | --- | --- | --- | --- | --- |"]
     order = sorted(laws, key=lambda law: (scores.get(law, {}).get("score") is None,
                                           scores.get(law, {}).get("score") or 0.0, mean_ranks.get(law, 99.0), law))
     for law in order:
@@ -653,7 +655,10 @@ def leaderboard_markdown(result: dict[str, Any], command: str) -> str:
         ran = sum(c["metrics"]["n"] - c["metrics"]["refused"] for c in result["cells"] if c["law"] == law)
         variant = parse_entry(base_law(law))[0] if base_law(law) != law else ""
         rank = f"{mean_ranks[law]:.2f}" if law in mean_ranks else "-"
+        mine = scores.get(law, {})
+        same = mine.get("score_common")
         lines.append(f"| `{law}` | {variant} | {parse_entry(law)[1]} | {'n/a' if score is None else f'{score:+.3f}'} | "
+                     f"{mine.get('scenarios', '-')} | {'n/a' if same is None else f'{same:+.3f}'} | "
                      f"{rank} | {failed} of {ran} |")
     for o, which in ((overall, "printed"), (tuned, "tuned")):
         if "friedman" in o:

@@ -60,5 +60,13 @@ def overall_scores(rows: list[dict[str, Any]], scoring: dict[str, Any]) -> dict[
         per = {s: scenario_score(by[(law, s)], by.get((ref, s), {}), metrics, cap) for s in scenarios
                if (law, s) in by and (ref, s) in by}
         known = [v for v in per.values() if v is not None]
-        out["laws"][law] = {"score": float(np.mean(known)) if known else None, "per_scenario": per}
+        out["laws"][law] = {"score": float(np.mean(known)) if known else None, "per_scenario": per,
+                            "scenarios": len(known)}
+    # like with like: the mean over the scenarios every law was scored on (an entry refused on a robot has
+    # fewer, and its own mean is over other scenarios than another's)
+    scored = [{s for s, v in entry["per_scenario"].items() if v is not None} for entry in out["laws"].values()]
+    common = sorted(set.intersection(*scored)) if scored else []
+    out["common_scenarios"] = common
+    for entry in out["laws"].values():
+        entry["score_common"] = float(np.mean([entry["per_scenario"][s] for s in common])) if common else None
     return out
