@@ -45,7 +45,11 @@ def test_the_stored_results_are_what_the_code_gives(law):
     page = page_module()
     stored = json.loads(page.RESULTS.read_text())["single"][law]["mse"]
     fresh = simulate(Scenario.paper(law)).metrics()["mse"]
-    assert {j: f"{v:.4g}" for j, v in fresh.items()} == {j: f"{v:.4g}" for j, v in stored.items()}, \
+    # Within 0.2 %, not bit for bit: the laws' matrix products go through the BLAS numpy was built with, whose
+    # kernels (and so the last bits) differ between CPUs, and PFTC's relay amplifies them. At one commit, FTSMC
+    # gave the stored MSEs exactly on an AMD EPYC and PFTC S-TSMC within 8.7e-4 of them (the CI machine: at 4
+    # digits); a change of the code moves them further.
+    assert fresh == pytest.approx(stored, rel=2e-3), \
         "the code changed the numbers: python scripts/reproduction_page.py --run"
 
 

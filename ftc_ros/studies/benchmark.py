@@ -598,7 +598,7 @@ def plot_cd(overall: dict[str, Any], path: Path, suite: str) -> Path:
             level += 1
     ax.axis("off")
     f = overall["friedman"]
-    ax.set_title(f"{suite}: mean ranks over {overall['blocks']} scenarios (Friedman p = {f['p']:.2g}); "
+    ax.set_title(f"{suite}: mean ranks over {overall['blocks']} scenarios (Friedman p = {f['p']:.2g})\n"
                  "laws joined by a bar cannot be separated", fontsize=9)
     fig.tight_layout()
     fig.savefig(path, dpi=150)
