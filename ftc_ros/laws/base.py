@@ -91,9 +91,15 @@ def vector_field(default, *, rule: str = "positive", doc: str = "", tuned: bool 
                                                                "tuned": tuned})
 
 
-def scalar_field(default, *, rule: str = "positive", doc: str = ""):
-    """A scalar gain."""
-    return dataclasses.field(default=default, metadata={"vector": False, "rule": rule, "doc": doc})
+def scalar_field(default, *, rule: str = "positive", doc: str = "", tuned: bool = True):
+    """A scalar gain (``tuned`` as for :func:`vector_field`)."""
+    return dataclasses.field(default=default, metadata={"vector": False, "rule": rule, "doc": doc, "tuned": tuned})
+
+
+def told_settings(gains_cls) -> set[str]:
+    """The fields of a gains dataclass that are settings the law is told (``tuned=False``), not gains: the one
+    rule ``ftc-ros tune`` and the benchmark's tuned entries both read."""
+    return {f.name for f in dataclasses.fields(gains_cls) if not f.metadata.get("tuned", True)}
 
 
 @dataclasses.dataclass(frozen=True)

@@ -8,12 +8,12 @@ tuned``), and the leaderboard shows a law twice where a tuned set exists (issue 
 
 from __future__ import annotations
 
-import dataclasses
 import re
 from pathlib import Path
 from typing import Any
 
 from ..laws import LAW_TITLES, law_class
+from ..laws.base import told_settings
 from ..wire import yamlio
 
 TUNED = "tuned"
@@ -54,7 +54,7 @@ def tuned_gains(suite: Path, robot: str, law: str) -> dict[str, Any] | None:
     section = ((doc.get("/**") or {}).get("ros__parameters") or {}).get(law)
     if not isinstance(section, dict) or not section:
         raise ValueError(f"{path}: a tuned set is /**: ros__parameters: {law}: {{gains}}")
-    told = {f.name for f in dataclasses.fields(law_class(law).Gains) if not f.metadata.get("tuned", True)}
+    told = told_settings(law_class(law).Gains)
     # a setting the law is told (the actuators' limits) is the scenario's, whatever a set says of it
     return {f"{law}.{key}": value for key, value in section.items() if key not in told}
 

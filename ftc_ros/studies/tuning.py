@@ -25,6 +25,7 @@ from typing import Any
 import yaml
 
 from ..laws import law_class
+from ..laws.base import told_settings
 from ..params.objects import per_joint
 from ..run.batch import simulate_many
 from ..run.scenario import Scenario
@@ -46,11 +47,12 @@ def search_space(law: str, base: dict[str, Any], n: int, low: float = SEARCH_LOW
                  high: float = SEARCH_HIGH) -> dict[str, tuple[str, float, float, Any]]:
     """name -> (kind, lo, hi, default) of every tuned gain: positive gains from ``low`` to ``high`` times their
     default (another robot's defaults may be far off: its search may reach further down)."""
-    space = {}
-    for f in dataclasses.fields(law_class(law).Gains):
+    space, gains = {}, law_class(law).Gains
+    told = told_settings(gains)
+    for f in dataclasses.fields(gains):
         meta, key = f.metadata, f"{law}.{f.name}"
         rule = meta.get("rule")
-        if rule in ("choice", "order") or not meta.get("tuned", True):
+        if rule in ("choice", "order") or f.name in told:
             continue
         if meta.get("vector"):
             default = per_joint({key: base.get(key, list(f.default))}, key, n).tolist()
