@@ -29,6 +29,19 @@ VARIANTS = {
 }
 
 
+#: Rows with something of their own (encoders, a link, torque limits, a locked joint, a brake), run by
+#: ``simulate`` and together as one batch (``simulate_batch``) for a few laws.
+DEVICE_ROWS = [
+    {"fault.onset": 0.4, "sensor.enabled": True, "sensor.noise_sd": 1e-4, "sensor.velocity_noise_sd": 1e-3,
+     "sensor.seed": 7},
+    {"fault.onset": 0.35, "link.state_delay_periods": 2, "link.command_drop": 0.05, "link.seed": 3},
+    {"fault.onset": 0.5, "actuator.saturate": True, "actuator.effort_limits": [126.0, 47.0, 32.0]},
+    {"fault.onset": 0.6, "fault.kind": "locked", "fault.joint": "joint3"},
+    {"fault.onset": 0.3, "fault.bias.amplitude": 400.0, "safety.velocity_factor": 1.05},
+]
+DEVICE_LAWS = ("ftsmc", "pftc_stsmc", "nn_stsmc")
+
+
 def digest(*arrays: np.ndarray) -> str:
     h = hashlib.sha256()
     for a in arrays:
@@ -43,6 +56,19 @@ def simulate_digests() -> dict:
             r = simulate(Scenario.paper(law, duration=DURATION, **extra))
             out[f"{law}/{variant}"] = {"arrays": digest(r.q, r.qd, r.tau_cmd, r.tau_delivered),
                                        "mse": r.metrics()["mse"], "detections": r.detections}
+    return out
+
+
+def device_digests(duration: float = 1.5) -> dict:
+    from ftc_ros.run.batch import simulate_batch
+    out = {}
+    for law in DEVICE_LAWS:
+        scenarios = [Scenario.paper(law, duration=duration, **extra) for extra in DEVICE_ROWS]
+        for how, results in (("simulate", [simulate(s) for s in scenarios]), ("batch", simulate_batch(scenarios))):
+            for i, r in enumerate(results):
+                arrays = [r.q, r.qd, r.tau_cmd, r.tau_delivered] + ([r.q_measured] if r.q_measured is not None else [])
+                out[f"{law}/{how}/{i}"] = {"arrays": digest(*arrays), "brake_steps": r.run.get("brake_steps"),
+                                           "state": r.run.get("state"), "steps": r.run.get("steps")}
     return out
 
 
@@ -63,7 +89,7 @@ def suite_digests(draws: int = 2, duration: float = 4.0) -> dict:
 
 
 if __name__ == "__main__":
-    report = {"simulate": simulate_digests()}
+    report = {"simulate": simulate_digests(), "devices": device_digests()}
     if "--suite" in sys.argv:
         report["suite-v2"] = suite_digests()
     print(json.dumps(report, indent=1, sort_keys=True))

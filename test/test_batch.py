@@ -47,7 +47,8 @@ from ftc_ros.run.scenario import Scenario  # noqa: E402
 from ftc_ros.run.simulator import simulate  # noqa: E402
 
 #: Draws of one configuration, each row something of its own: fault onset, joint and size, encoder
-#: noise, a state delay and a lost command, torque limits, friction, a locked joint, q(0).
+#: noise, a state delay and a lost command, torque limits, friction, a locked joint, q(0), a bias the
+#: safety brake holds (a tight velocity range).
 ROWS = [
     {"fault.onset": 0.3},
     {"fault.onset": 0.55, "fault.joint": "joint1", "fault.bias.amplitude": 30.0, "initial_positions": [0.002, 0, 0]},
@@ -61,6 +62,7 @@ ROWS = [
     {"fault.onset": 0.3, "fault2.enabled": True, "fault2.joint": "joint3", "fault2.onset": 0.5,
      "fault2.rho.form": "ramp", "fault2.rho.amplitude": 0.9, "fault2.rho.ramp_time": 0.3,
      "fault2.rho.time_origin": "onset"},
+    {"fault.onset": 0.3, "fault.bias.amplitude": 2000.0, "safety.velocity_factor": 1.0},
 ]
 
 
@@ -96,14 +98,16 @@ def _assert_same(batched, single):
 @pytest.mark.parametrize("law", ["ftsmc", "aftc_stsmc", "pftc_stsmc", "nn_stsmc"])
 @pytest.mark.parametrize("engine", [None, "serial"])
 def test_every_row_of_a_batch_is_its_single_run_bit_for_bit(law, engine):
-    """Nine draws (two full groups of the serial engine's lanes and a ninth alone in a group padded with
-    copies of it; from 0.6 s a locked row takes its own step and the batch is eight)."""
+    """Ten draws (full groups of the serial engine's lanes and a remainder padded with copies; from 0.6 s
+    a locked row takes its own step; the last row's periods the safety brake undoes, the one brake of both)."""
     if engine == "serial" and backend() != "native":
         pytest.skip("the compiled step is not built")
     scenarios = _scenarios(law, engine=engine)
     assert batch_problem(scenarios) is None
-    for batched, scenario in zip(simulate_batch(scenarios), scenarios):
+    batch = simulate_batch(scenarios)
+    for batched, scenario in zip(batch, scenarios):
         _assert_same(batched, simulate(scenario))
+    assert batch[-1].run["brake_steps"] > 0 and all(r.run["brake_steps"] == 0 for r in batch[:-1])
 
 
 def test_a_row_the_controller_refuses_is_its_single_run_too():

@@ -126,10 +126,10 @@ def test_a_bad_event_is_one_line_and_exit_2_before_anything_runs(tmp_path):
 def test_a_change_of_the_safety_range_while_running_takes_effect():
     """safety.* are writable while running: the brake uses the new range from the next period (it kept
     the range built at start, and the change did nothing)."""
-    from ftc_ros.run.plant_run import PlantRun
+    from ftc_ros.run.plant_run import LockstepRun
     from ftc_ros.run.scenario import plant_change
     sc = Scenario.paper("ftsmc", duration=0.3)
-    run = PlantRun(sc.make_plant(), safe=sc.safe_range())
+    run = LockstepRun(sc.make_plant(), safe=sc.safe_range())
     flat = {**sc.params, "safety.velocity_factor": 1.0, "safety.position_margin": 0.1}
     plant_change(flat, {"safety.velocity_factor", "safety.position_margin"}, sc.model, 0.0).apply(run.plant, None, run)
     limits = sc.model.model

@@ -69,7 +69,7 @@ def test_the_compiled_plant_step_gives_the_numbers_of_the_numpy_one():
         pytest.skip("the compiled plant step is not built here (python -m ftc_ros.native)")
     sc = Scenario.paper("ftsmc", **{"fault.onset": 0.1})
     fast, slow = sc.make_plant(), sc.make_plant()
-    slow._native = None
+    slow.use_numpy_integrator()
     assert (fast.backend, slow.backend) == ("native", "numpy")
     rng = np.random.default_rng(7)
     for _ in range(300):

@@ -4,7 +4,7 @@ periods, the safety brake and the summary."""
 import numpy as np
 import pytest
 
-from ftc_ros.run.plant_run import Phase, PlantRun, SafeRange
+from ftc_ros.run.plant_run import Phase, SafeRange, plant_run
 from ftc_ros.run.scenario import Scenario
 from ftc_ros.run.simulator import simulate
 from ftc_ros.wire.messages import Command, CommandError, command_from
@@ -24,8 +24,8 @@ def make_run(mode="lockstep", duration=0.0, **kw):
     sc = Scenario.paper("ftsmc", duration=1.0)
     clock = FakeClock()
     events = []
-    run = PlantRun(sc.make_plant(), mode, duration, safe=sc.safe_range(), clock=clock,
-                   on_event=lambda level, text: events.append((level, text)), **kw)
+    run = plant_run(sc.make_plant(), mode, duration, safe=sc.safe_range(), clock=clock,
+                    on_event=lambda level, text: events.append((level, text)), **kw)
     return run, clock, events
 
 
@@ -109,6 +109,42 @@ def test_the_safety_brake_keeps_the_arm_sane_under_an_absurd_command():
     run.offer(cmd(PERIOD, tau=(0.0, 0.0, 0.0)))               # a sane command: released
     assert run.phase is Phase.RUNNING and run.hold_reason == ""
     assert any("brake released" in text for _, text in events)
+
+
+def test_one_brake_for_a_batch_rows_and_a_single_run():
+    """safety_brake on two rows of a PlantBatch: the row whose period left the range is put back (velocity
+    zero), counted and held with the run's own reason; the sane row is untouched and runs."""
+    from ftc_ros.arm.plant import OnePlant, PlantBatch
+    from ftc_ros.run.plant_run import LockstepRun, safety_brake
+    sc = Scenario.paper("ftsmc", duration=1.0)
+    plants = [sc.make_plant(), sc.make_plant()]
+    runs = [LockstepRun(p, safe=sc.safe_range()) for p in plants]
+    rows = PlantBatch(plants)
+    q_before = rows.q.copy()
+    sent = np.array([[0.0, 1.0, 2.0], [1e7, -1e7, 1e7]])
+    rows.advance(sent)
+    sane_row = rows.q[0].copy()
+    braked = safety_brake(rows, runs, q_before, sent, SafeRange.stack([r.safe for r in runs]))
+    assert braked.tolist() == [False, True]
+    assert np.array_equal(rows.q[1], q_before[1]) and np.all(rows.qd[1] == 0.0)
+    assert np.array_equal(rows.q[0], sane_row) and np.any(rows.qd[0] != 0.0)
+    assert [r.phase for r in runs] == [Phase.RUNNING, Phase.HELD] and runs[1].counts["brake_steps"] == 1
+    assert runs[1].plant.k == 1 and "under command [10000000.0, -10000000.0" in runs[1].hold_reason
+    one = OnePlant(plants[0])          # the same rule on one plant, as the nodes' runs step it
+    q1 = one.q.copy()
+    plants[0].advance(np.array([1e7, 1e7, 1e7]))
+    assert safety_brake(one, runs[:1], q1, np.full((1, 3), 1e7)).tolist() == [True]
+    assert np.array_equal(plants[0].q, q1[0]) and runs[0].phase is Phase.HELD
+
+
+def test_the_drivers_are_chosen_by_mode_and_a_wrong_mode_is_refused():
+    from ftc_ros.run.plant_run import LockstepRun, RealtimeRun
+    assert type(make_run("lockstep")[0]) is LockstepRun and type(make_run("realtime")[0]) is RealtimeRun
+    assert make_run("realtime")[0].summary()["mode"] == "realtime" and "policy" not in make_run()[0].summary()
+    with pytest.raises(ValueError, match="mode must be one of lockstep, realtime"):
+        make_run("sometimes")
+    with pytest.raises(ValueError, match="realtime policy"):
+        make_run("realtime", policy="hurry")
 
 
 def test_safe_range_catches_nan_and_infinity_and_names_the_joint():

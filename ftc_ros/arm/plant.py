@@ -63,6 +63,11 @@ class Plant:
         self.saturation: np.ndarray | None = None   # effort limits (n,), or None: no saturation
         self.reset()
 
+    def use_numpy_integrator(self) -> None:
+        """Integrate with the numpy RK4 from now on, not the compiled step (the same arithmetic: a
+        benchmark's comparison, ``ftc-ros bench core``)."""
+        self._native = None
+
     def set_saturation(self, limits: np.ndarray | None) -> None:
         """Saturate the delivered torque at +-``limits`` (Nm, shape (n,)), or not (None)."""
         self.saturation = None if limits is None else np.asarray(limits, float).copy()
@@ -283,6 +288,10 @@ class PlantBatch:
             loads[over] = np.clip(loads[over], -self.limits[over, None, :], self.limits[over, None, :])
         return loads
 
+    def delivered(self, t: float, tau: np.ndarray) -> np.ndarray:
+        """Each row's :meth:`Plant.delivered` for its torque (B, n) at time ``t`` (a last sample, not stepped)."""
+        return np.stack([p.delivered(t, row) for p, row in zip(self.plants, tau)])
+
     def brake(self, rows: np.ndarray, q: np.ndarray) -> None:
         """The safety brake on ``rows`` (mask): back to positions ``q`` (B, n), velocity zero."""
         self.x[rows, : self.n] = q[rows]
@@ -296,3 +305,52 @@ class PlantBatch:
             if plant.saturation is not None:
                 plant.peak_demand = self.peak_demand[r].copy()
                 plant.saturated_periods = int(self.saturated_periods[r])
+
+
+class OnePlant:
+    """One :class:`Plant` seen as a batch of one row: what :class:`PlantBatch` offers, (1, n) arrays, for the
+    closed loop and the safety brake that serve single runs and batches alike. Its plant steps itself
+    (:meth:`Plant.advance`, any engine); nothing is copied back at :meth:`finish`."""
+
+    rows = 1
+
+    def __init__(self, plant: Plant):
+        self.plant, self.n, self.period_ns = plant, plant.n, plant.period_ns
+
+    @property
+    def q(self) -> np.ndarray:
+        """Joint positions, (1, n)."""
+        return self.plant.q[None]
+
+    @property
+    def qd(self) -> np.ndarray:
+        """Joint velocities, (1, n)."""
+        return self.plant.qd[None]
+
+    @property
+    def k(self) -> int:
+        """The plant's sample count."""
+        return self.plant.k
+
+    @property
+    def time_ns(self) -> int:
+        """The plant's sim time in integer nanoseconds."""
+        return self.plant.time_ns
+
+    def advance(self, tau: np.ndarray) -> np.ndarray:
+        """One control period with ``tau`` (1, n) held; the torque delivered at its start, (1, n)."""
+        delivered = self.plant.delivered(self.plant.time, tau[0])
+        self.plant.advance(tau[0])
+        return delivered[None]
+
+    def delivered(self, t: float, tau: np.ndarray) -> np.ndarray:
+        """:meth:`Plant.delivered` of ``tau`` (1, n), (1, n)."""
+        return self.plant.delivered(t, tau[0])[None]
+
+    def brake(self, rows: np.ndarray, q: np.ndarray) -> None:
+        """The safety brake when ``rows[0]``: back to positions ``q`` (1, n), velocity zero."""
+        if rows[0]:
+            self.plant.q, self.plant.qd = q[0].copy(), np.zeros(self.n)
+
+    def finish(self) -> None:
+        """Nothing to write back: the plant stepped itself."""

@@ -28,7 +28,7 @@ from ..rules import check
 from ..run.machine import measure_ceiling
 from ..run.plant_loop import LockstepLoop, RealtimeLoop
 from ..run.plant_report import change_lines, fault_report, node_summary, run_report, summary_line
-from ..run.plant_run import LockstepGate, PlantRun
+from ..run.plant_run import LockstepGate, plant_run
 from ..run.plant_watch import STATUS_PERIOD_S, STATUS_WALL_S, EncoderView, StatusPacer, Throttle, status_key
 from ..run.scenario import Scenario, plant_change
 from ..run.timeline import Timeline
@@ -74,9 +74,9 @@ class PlantNode(Node):
         self.names, p = self.scenario.model.joint_names, self.scenario.plant_params
         check_plant(flat, self.names)
         self.plant, period, lockstep = self.scenario.make_plant(), self.scenario.control_period, p.mode == "lockstep"
-        self.run = PlantRun(self.plant, p.mode, p.duration, p.command_timeout, self.scenario.safe_range(),
-                            source_timeout=max(p.republish_period, p.command_timeout), on_event=self.on_run_event,
-                            policy=p.realtime_policy)
+        self.run = plant_run(self.plant, p.mode, p.duration, p.realtime_policy, command_timeout=p.command_timeout,
+                             safe=self.scenario.safe_range(), source_timeout=max(p.republish_period, p.command_timeout),
+                             on_event=self.on_run_event)
         self.pacer, self.throttle = StatusPacer(max(1, int(round(STATUS_PERIOD_S / period)))), Throttle()
         self.encoders = EncoderView(self.scenario.sensor)
         self.clock_every = max(1, int(round(p.clock_period / period)))

@@ -4,7 +4,8 @@ Every run of a study pays the interpreter's price per control period, for arrays
 numbers; a batch pays it once for B runs. :func:`simulate_batch` steps one law instance on (B, n)
 arrays (:meth:`ControlLaw.batched`), the plants together (:class:`~ftc_ros.arm.plant.PlantBatch`:
 Eq. 2 in one expression, the compiled RK4 over all rows in one call), and each row's encoders,
-link and safety brake as :func:`~ftc_ros.run.simulator.simulate` does them. Each row is the
+link and safety brake in the one closed loop :func:`~ftc_ros.run.simulator.simulate` drives
+(:class:`~ftc_ros.run.closed_loop.ClosedLoop`). Each row is the
 single run of its scenario, bit for bit (a test pins it for every law with faults, noise, the
 link, torque limits and a locked joint): the laws' row-wise arithmetic keeps the single run's
 BLAS calls per row, and the plant's rows go through the same compiled step.
@@ -29,10 +30,11 @@ from ..arm.plant import PlantBatch
 from ..laws import ControlLaw, gains_for, law_class, make_law
 from ..laws.base import is_batchable
 from ..laws.detection import detector_for
-from ..wire.messages import Command, Reference
+from ..wire.messages import Reference
 from ..wire.timebase import ns_to_seconds
+from .closed_loop import ClosedLoop
 from .controller_run import ControllerRun
-from .plant_run import PlantRun, SafeRange
+from .plant_run import LockstepRun, SafeRange
 from .scenario import Scenario
 from .simulator import SimResult, sample_count, simulate
 
@@ -143,19 +145,18 @@ def simulate_batch(scenarios: Sequence[Scenario], progress: Callable[[float], No
     started = time.perf_counter()
     run = _BatchRun(list(scenarios))
     run.loop(progress)
-    results = run.results(time.perf_counter() - started)
-    for r in np.flatnonzero(run.refused):   # the controller would have reset the law: the single run does
-        results[r] = simulate(scenarios[r])
-    return results
+    wall = time.perf_counter() - started
+    # a refused row: the controller would have reset the law, which the single run does
+    return [simulate(s) if run.closed.refused[r] else run.result(r, wall) for r, s in enumerate(scenarios)]
 
 
 class _BatchRun:
-    """The state of one batch: law, controller, plants, per-row encoders and links, the arrays."""
+    """The state of one batch: its closed loop (law, controller, plants, per-row encoders and links), the
+    references and the arrays."""
 
     def __init__(self, scenarios: list[Scenario]):
         first = scenarios[0]
         self.scenarios, self.rows, self.model = scenarios, len(scenarios), first.model
-        n = self.model.n
 
         def build(name: str, params: dict) -> ControlLaw:
             return make_law(name, first.model, params, first.control_period)
@@ -163,72 +164,44 @@ class _BatchRun:
         self.controller = ControllerRun(self.model.joint_names, {**first.params, "control_law": law.name}, build,
                                         law=law, blend_time=0.0, detect=False)
         plants = [s.make_plant() for s in scenarios]
-        self.runs = [PlantRun(p, "lockstep", safe=s.safe_range()) for p, s in zip(plants, scenarios)]
+        runs = [LockstepRun(p, safe=s.safe_range()) for p, s in zip(plants, scenarios)]
         self.plants = PlantBatch(plants)
-        self.safe = SafeRange.stack([r.safe for r in self.runs])
+        sensors = {r: s.sensor for r, s in enumerate(scenarios) if s.sensor is not None}
+        links = {r: s.link for r, s in enumerate(scenarios) if s.link is not None}
+        self.closed = ClosedLoop(self.plants, runs, sensors, links, safe=SafeRange.stack([r.safe for r in runs]))
         self.total = sample_count(first.duration, first.control_period)
         self.t = np.array([ns_to_seconds(k * self.plants.period_ns) for k in range(self.total)])
         refs = [s.trajectory.samples(self.t) for s in scenarios]
         self.ref = [np.stack([r[i] for r in refs]) for i in range(3)]   # q_d, q_d_dot, q_d_ddot: (B, N, n)
-        self.sensors = {r: s.sensor for r, s in enumerate(scenarios) if s.sensor is not None}
-        self.links = {r: s.link for r, s in enumerate(scenarios) if s.link is not None}
-        for device in (*self.sensors.values(), *self.links.values()):
-            device.reset()
-        shape = (self.rows, self.total, n)
-        self.arrays = {k: np.empty(shape) for k in ("q", "qd", "q_ref", "tau_cmd", "tau_delivered")}
-        if self.sensors:
-            self.arrays["q_measured"] = np.empty(shape)
+        shape = (self.rows, self.total, self.model.n)
+        names = ("q", "qd", "q_ref", "tau_cmd", "tau_delivered", *(("q_measured",) if self.closed.measure else ()))
+        self.arrays = {k: np.empty(shape) for k in names}
         self.signals: dict[str, np.ndarray] = {}
-        self.refused = np.zeros(self.rows, bool)
-        self.held = np.zeros(self.rows, bool)
+        self.k = 0
+
+    def act(self, stamp_ns: int, q: np.ndarray, qd: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """The law's half of sample :attr:`k` for every row (an :data:`~ftc_ros.run.closed_loop.Act`)."""
+        k = self.k
+        return self.controller.update_batch(stamp_ns, q, qd, Reference(*(r[:, k] for r in self.ref)))
 
     def loop(self, progress: Callable[[float], None] | None) -> None:
-        """Every sample, as :func:`~ftc_ros.run.simulator.simulate`'s loop does it, for all rows."""
-        wall = time.perf_counter()
-        for run in self.runs:
-            run.driven(Command(0, np.zeros(0)).source, wall)
+        """Every sample of every row through the closed loop, as :func:`~ftc_ros.run.simulator.simulate`'s."""
+        self.closed.start(time.perf_counter())
         a, every = self.arrays, max(1, self.total // 20)
         with np.errstate(invalid="ignore", over="ignore", divide="ignore"):   # a refused row is re-run alone
             for k in range(self.total):
-                t = ns_to_seconds(self.plants.time_ns)
-                q, qd = self.plants.q.copy(), self.plants.qd.copy()
-                q_seen, qd_seen = self._seen(k, t, q, qd)
-                ref = Reference(self.ref[0][:, k], self.ref[1][:, k], self.ref[2][:, k])
-                tau, ok = self.controller.update_batch(self.plants.time_ns, q_seen, qd_seen, ref)
-                self.refused |= ~ok
-                a["q"][:, k], a["qd"][:, k], a["q_ref"][:, k], a["tau_cmd"][:, k] = q, qd, ref.q, tau
+                self.k = k
+                sample = self.closed.step(k, self.act, last=k == self.total - 1)
+                a["q"][:, k], a["qd"][:, k], a["q_ref"][:, k] = sample.q, sample.qd, self.ref[0][:, k]
+                a["tau_cmd"][:, k], a["tau_delivered"][:, k] = sample.tau, sample.delivered
+                if sample.measured is not None:
+                    a["q_measured"][:, k] = sample.measured
+                if self.closed.ended:   # every row refused: each is re-run alone
+                    break
                 self._record_signals(k)
-                sent = self._commands(k, np.where(self.refused[:, None], 0.0, tau))
-                if k < self.total - 1:
-                    a["tau_delivered"][:, k] = self.plants.advance(sent)
-                    self._brake(q, t, sent)
-                else:
-                    a["tau_delivered"][:, k] = [p.delivered(t, s) for p, s in zip(self.plants.plants, sent)]
                 if progress and k % every == 0:
                     progress(k / (self.total - 1))
         self.plants.finish()
-
-    def _seen(self, k: int, t: float, q: np.ndarray, qd: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """The state the law sees: each row's encoders, then its link (the truth where neither is on)."""
-        if not self.sensors and not self.links:
-            return q, qd
-        q_seen, qd_seen = q.copy(), qd.copy()
-        for r, sensor in self.sensors.items():
-            q_seen[r], qd_seen[r] = sensor.measure(k, t, q[r], qd[r])
-        if self.sensors:
-            self.arrays["q_measured"][:, k] = q_seen
-        for r, link in self.links.items():
-            q_seen[r], qd_seen[r] = link.state(k, q_seen[r], qd_seen[r])
-        return q_seen, qd_seen
-
-    def _commands(self, k: int, tau: np.ndarray) -> np.ndarray:
-        """The torque each plant gets, as its link delivers it."""
-        if not self.links:
-            return tau
-        sent = tau.copy()
-        for r, link in self.links.items():
-            sent[r] = link.command(k, tau[r])
-        return sent
 
     def _record_signals(self, k: int) -> None:
         for name, value in self.controller.law.signals().items():
@@ -236,33 +209,16 @@ class _BatchRun:
                 self.signals[name] = np.zeros((self.rows, self.total, *np.shape(value)[1:]))
             self.signals[name][:, k] = value
 
-    def _brake(self, q_before: np.ndarray, t: float, sent: np.ndarray) -> None:
-        """The safety brake of :class:`PlantRun` (its rule, :meth:`SafeRange.sane`) on every row whose period left the
-        sane range."""
-        q, qd = self.plants.q, self.plants.qd
-        sane = self.safe.sane(q, qd)
-        if sane.all() and not self.held.any() and t > 0.0:
-            return
-        for r in np.flatnonzero(~sane):
-            run = self.runs[r]
-            run.braked(run.safe.violation(q[r], qd[r]), sent[r], k=self.plants.k)
-        for r in np.flatnonzero(sane & (self.held | (t == 0.0))):
-            self.runs[r].stepped_sane(k=self.plants.k)
-        self.plants.brake(~sane, q_before)
-        self.held = ~sane
-
-    def results(self, wall: float) -> list[SimResult]:
-        """One :class:`SimResult` per row (wall time: the batch's, shared out)."""
-        out = []
-        for r, s in enumerate(self.scenarios):
-            arrays = {k: v[r] for k, v in self.arrays.items() if k != "q_measured" or r in self.sensors}
-            signals = {k: v[r] for k, v in self.signals.items()}
-            onset = min(s.faults.onsets(), default=None)
-            found = detector_for(signals, s.model.joint_names, s.params)
-            detections = found[1].run(self.t, signals[found[0]]) if found else []
-            summary = {**self.runs[r].summary(), "controller_refused": 0, "ended_early": False, "batch": self.rows}
-            out.append(SimResult(s.law_name, s.model.joint_names, self.t.copy(), signals=signals, fault_onset=onset,
-                                 params=dict(s.params), events=[], detections=detections,
-                                 wall_time_s=wall / self.rows, run=summary,
-                                 effort_limits=np.asarray(s.model.model.effortLimit, float), **arrays))
-        return out
+    def result(self, r: int, wall: float) -> SimResult:
+        """Row ``r``'s :class:`SimResult` (wall time: the batch's, shared out)."""
+        s = self.scenarios[r]
+        arrays = {k: v[r] for k, v in self.arrays.items() if k != "q_measured" or r in self.closed.sensors}
+        signals = {k: v[r] for k, v in self.signals.items()}
+        onset = min(s.faults.onsets(), default=None)
+        found = detector_for(signals, s.model.joint_names, s.params)
+        detections = found[1].run(self.t, signals[found[0]]) if found else []
+        summary = {**self.closed.runs[r].summary(), "controller_refused": 0, "ended_early": False, "batch": self.rows}
+        return SimResult(s.law_name, s.model.joint_names, self.t.copy(), signals=signals, fault_onset=onset,
+                         params=dict(s.params), events=[], detections=detections,
+                         wall_time_s=wall / self.rows, run=summary,
+                         effort_limits=np.asarray(s.model.model.effortLimit, float), **arrays)

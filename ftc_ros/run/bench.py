@@ -39,7 +39,7 @@ def plant_period_us(repeat: int) -> dict[str, float]:
     for backend in ("native", "serial", "numpy"):
         plant = Scenario.paper("nn_stsmc", engine="serial").make_plant() if backend == "serial" else sc.make_plant()
         if backend == "numpy":
-            plant._native = None
+            plant.use_numpy_integrator()
         elif plant.backend != backend:
             continue
         plant.k = 6000   # inside the fault window, so the fault is evaluated

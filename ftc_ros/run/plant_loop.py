@@ -17,7 +17,7 @@ from typing import Protocol
 from ..wire.messages import Command
 from ..wire.timebase import ns_to_seconds
 from ..wire.topics import RECORDER_PROGRESS
-from .plant_run import LockstepGate, PlantRun
+from .plant_run import LockstepGate, LockstepRun, PlantRun, RealtimeRun
 from .plant_watch import STALLED, Idle, IdleWatch, LateShare, why_silent
 from .timeline import Timeline
 
@@ -115,7 +115,7 @@ class LockstepLoop(PlantLoop):
 
     lockstep = True
 
-    def __init__(self, run: PlantRun, gate: LockstepGate, *args, **kwargs):
+    def __init__(self, run: LockstepRun, gate: LockstepGate, *args, **kwargs):
         super().__init__(run, *args, **kwargs)
         self.gate = gate
 
@@ -185,6 +185,8 @@ class LockstepLoop(PlantLoop):
 
 class RealtimeLoop(PlantLoop):
     """The wall clock makes periods due; the newest command is held over them."""
+
+    run: RealtimeRun
 
     def __init__(self, *args, **kwargs):
         super().__init__(*args, **kwargs)

@@ -1,11 +1,13 @@
 """The plant's run without ROS: a state machine around :class:`~ftc_ros.arm.plant.Plant` (Eq. 3).
 
 Phases: ``waiting`` (for the first command), ``running``, ``held`` (with a reason: the brake
-holds the arm still, velocity zero) and ``done`` (``duration`` of sim time reached). Two modes:
+holds the arm still, velocity zero) and ``done`` (``duration`` of sim time reached). One plant
+step (:meth:`PlantRun._advance`, with :func:`safety_brake`) under two drivers, chosen by ``mode``
+(:func:`plant_run`):
 
-- ``lockstep``: one control period per command that answers the current state (its stamp is
-  the state's stamp). Deterministic: ``ftc-ros simulate`` and ``plant_node`` share this code.
-- ``realtime``: control periods fall due on the wall clock; the newest command that answers a
+- :class:`LockstepRun` (``lockstep``): one control period per command that answers the current state (its
+  stamp is the state's stamp). Deterministic: the plant node's numbers are ``ftc-ros simulate``'s.
+- :class:`RealtimeRun` (``realtime``): control periods fall due on the wall clock; the newest command that answers a
   state the plant sent is held (zero-order hold); without a command for ``command_timeout``
   the brake holds the arm while time goes on.
 
@@ -28,25 +30,26 @@ Rules for commands (each counted in :meth:`PlantRun.summary`, never logged per m
 Safety brake: a control period whose integration leaves the finite numbers or the sane range
 (:class:`SafeRange`: positions beyond the joint limits by far, velocities far beyond the
 URDF's) is not kept: the arm stays where it was, velocity zero, and the run is ``held`` with
-the reason until a period integrates sanely again.
+the reason until a period integrates sanely again. :func:`safety_brake` is that rule for every
+driver: the nodes' runs, ``simulate`` and a batch's rows (:mod:`~ftc_ros.run.closed_loop`).
 """
 
 from __future__ import annotations
 
 import time
 from collections import deque
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from enum import StrEnum
+from typing import Protocol
 
 import numpy as np
 
-from ..arm.plant import Plant
+from ..arm.plant import OnePlant, Plant
 from ..params.schema import POSITION_MARGIN, VELOCITY_FACTOR
 from ..wire.messages import Command
 from ..wire.timebase import ns_to_seconds, seconds_to_ns
 
-MODES = ("lockstep", "realtime")
 POLICIES = ("slip", "catch_up")   # realtime: what a late plant does with the periods it missed
 SENT_KEEP = 256               # realtime: states remembered for latency and stale-stamp checks
 Event = Callable[[str, str], None]   # (level "info" | "warning" | "error", text)
@@ -91,10 +94,14 @@ class SafeRange:
         """The ranges of B runs as one of (B, n) arrays, for :meth:`sane` over a batch's rows."""
         return cls(*(np.stack([getattr(r, f) for r in ranges]) for f in ("lower", "upper", "velocity")))
 
+    def inside(self, q: np.ndarray, qd: np.ndarray) -> np.ndarray:
+        """Per coordinate, (n,) or (B, n): whether the position and the velocity are in the range (NaN and
+        infinity fail every comparison): the one rule of the safety brake."""
+        return (q >= self.lower) & (q <= self.upper) & (np.abs(qd) <= self.velocity)
+
     def sane(self, q: np.ndarray, qd: np.ndarray) -> np.ndarray | np.bool_:
-        """Whether the state (n,), or each row of (B, n), is in the range (NaN and infinity fail every
-        comparison): the one rule of the safety brake."""
-        return ((q >= self.lower) & (q <= self.upper) & (np.abs(qd) <= self.velocity)).all(axis=-1)
+        """Whether the state (n,), or each row of (B, n), is in the range (:meth:`inside` for every joint)."""
+        return self.inside(q, qd).all(axis=-1)
 
     def violation(self, q: np.ndarray, qd: np.ndarray) -> str | None:
         """None when sane, else what is wrong."""
@@ -111,22 +118,60 @@ class SafeRange:
         return f"joint {j + 1} velocity {qd[j]:.4g} rad/s beyond {self.velocity[j]:.4g}"
 
 
+class Rows(Protocol):
+    """B plants seen as rows, (B, n) arrays (:class:`~ftc_ros.arm.plant.PlantBatch`, or one plant as
+    :class:`~ftc_ros.arm.plant.OnePlant`): what the safety brake and the closed loop drive."""
+
+    rows: int
+    k: int
+
+    @property
+    def q(self) -> np.ndarray: ...
+
+    @property
+    def qd(self) -> np.ndarray: ...
+
+    def advance(self, tau: np.ndarray) -> np.ndarray: ...
+
+    def brake(self, rows: np.ndarray, q: np.ndarray) -> None: ...
+
+
+def safety_brake(plants: Rows, runs: Sequence[PlantRun], q_before: np.ndarray, sent: np.ndarray,
+                 safe: SafeRange | None = None) -> np.ndarray:
+    """The safety brake, the one of every driver (the nodes' :class:`PlantRun`, ``simulate``, a batch):
+    after a period stepped from ``q_before`` (B, n) under ``sent`` (B, n), each row whose state left the
+    sane range (``safe``, (B, n); default the one run's own) is put back, velocity zero, and its run
+    counts it and holds; a row that stayed sane runs (a hold is over). Returns the rows braked (B,)."""
+    safe = safe if safe is not None else runs[0].safe
+    q, qd = plants.q, plants.qd
+    inside = None if safe is None else safe.inside(q, qd)
+    if (inside is None or inside.all()) and all(run.phase is Phase.RUNNING for run in runs):
+        return np.zeros(len(runs), bool)   # the common period: every row sane and running
+    sane = np.ones(len(runs), bool) if inside is None else inside.all(axis=-1)
+    insane = ~sane
+    for r, run in enumerate(runs):
+        if insane[r]:
+            run.braked(run.safe.violation(q[r], qd[r]), sent[r], k=plants.k)
+        elif run.phase is not Phase.RUNNING:
+            run.stepped_sane(k=plants.k)
+    if insane.any():
+        plants.brake(insane, q_before)
+    return insane
+
+
 class PlantRun:
-    """Drives ``plant`` under commands; see the module docstring for the rules."""
+    """What both drivers of a plant share (:class:`LockstepRun`, :class:`RealtimeRun`; see the module
+    docstring for the rules): phases, counters, the sources followed, one owner of the command topic,
+    and the plant step with the safety brake."""
 
     COUNTERS = ("refused", "stale", "future", "duplicate", "foreign", "contested", "brake_steps", "deadline_misses",
                 "answered_in_period", "unstamped_repeat")
+    mode = ""
 
-    def __init__(self, plant: Plant, mode: str = "lockstep", duration: float = 0.0, command_timeout: float = 0.05,
+    def __init__(self, plant: Plant, duration: float = 0.0, command_timeout: float = 0.05,
                  safe: SafeRange | None = None, source_timeout: float = 0.2, on_event: Event | None = None,
-                 clock: Callable[[], float] = time.perf_counter, policy: str = "slip"):
-        if mode not in MODES:
-            raise ValueError(f"mode must be one of {', '.join(MODES)}, got {mode!r}")
-        if policy not in POLICIES:
-            raise ValueError(f"realtime policy must be one of {', '.join(POLICIES)}, got {policy!r}")
-        self.policy = policy
-        self.slipped_periods = 0
-        self.plant, self.mode, self.clock = plant, mode, clock
+                 clock: Callable[[], float] = time.perf_counter):
+        self.plant, self.clock = plant, clock
         self.duration_ns = seconds_to_ns(duration)
         self.command_timeout, self.source_timeout = command_timeout, source_timeout
         self.safe = safe
@@ -141,12 +186,8 @@ class PlantRun:
         self.resume_wall = 0.0              # commands are taken again from this wall time
         self.answered_ns = -1            # newest stamp whose command was applied
         self.last_command_wall = 0.0
-        self.rt_origin: tuple[float, int] | None = None
-        self.sent_wall: dict[int, float] = {}
-        self.latencies: deque[float] = deque(maxlen=20000)
         self.wall_start: float | None = None
         self.wall_end: float | None = None
-        self._stats, self._stats_at = {}, -1e9
 
     # ----- state ----------------------------------------------------------------------------
     @property
@@ -183,6 +224,10 @@ class PlantRun:
         """Stop at sim time ``duration`` (0: never); changeable while running."""
         self.duration_ns = seconds_to_ns(duration)
 
+    def set_safe_range(self, safe: SafeRange | None) -> None:
+        """The safety brake's range from the next period on (a ``safety.*`` change)."""
+        self.safe = safe
+
     # ----- commands -------------------------------------------------------------------------
     def refuse(self) -> None:
         """Count a command that could not be decoded or checked (the caller says why)."""
@@ -193,10 +238,14 @@ class PlantRun:
         """The brake's reason while more than one publisher of commands is matched."""
         return f"{len(self.contested_by)} publishers of commands, none followed"
 
+    @property
+    def resume_delay(self) -> float:
+        """Wall seconds after one publisher of commands remains before its commands are taken again."""
+        return self.source_timeout
+
     def contest(self, publishers: list[str]) -> None:
         """The publishers of the command topic now (from the graph). More than one: no command is
-        applied until one remains and ``source_timeout`` (lockstep) / ``command_timeout`` (realtime)
-        has passed; said once per episode, with who is there."""
+        applied until one remains and :attr:`resume_delay` has passed; said once per episode, with who is there."""
         now = self.clock()
         if len(publishers) > 1:
             if not self.contested_by:
@@ -209,7 +258,7 @@ class PlantRun:
             self.last_command_wall = -float("inf")   # realtime: the brake from the next period on
         elif self.contested_by:
             self.contested_by = []
-            self.resume_wall = now + (self.source_timeout if self.mode == "lockstep" else self.command_timeout)
+            self.resume_wall = now + self.resume_delay
             self.on_event("warning", f"one publisher of commands again ({', '.join(publishers) or 'none'}): commands "
                                      f"are taken from {self.resume_wall - now:.2f} s on")
 
@@ -223,10 +272,14 @@ class PlantRun:
             return False
         if not self._follows(cmd.source, now):
             return False
-        if self.mode == "lockstep":
-            return self._offer_lockstep(cmd, now)
-        self._offer_realtime(cmd, now)
-        return False
+        return self._take(cmd, now)
+
+    def _take(self, cmd: Command, now: float) -> bool:
+        """A command of the followed source, by the driver's stamp rules; True when the plant stepped."""
+        raise NotImplementedError
+
+    def note_sent(self, stamp_ns: int) -> None:
+        """The state stamped ``stamp_ns`` went out now (the realtime driver keeps it for its checks)."""
 
     def _follows(self, source: str, now: float) -> bool:
         if self.source is None or source == self.source:
@@ -252,55 +305,17 @@ class PlantRun:
         else:
             self.counts["stale"] += 1
 
-    def _offer_lockstep(self, cmd: Command, now: float) -> bool:
-        if cmd.stamp_ns != self.plant.time_ns:
-            self._stamp_rejected(cmd.stamp_ns, self.plant.time_ns)
-            return False
-        if self.wall_start is None:
-            self.wall_start = now
-        self.tau, self.answered_ns = cmd.tau, cmd.stamp_ns
-        self._advance()
-        self._check_done(now)
-        return True
-
-    def _offer_realtime(self, cmd: Command, now: float) -> None:
-        stamp = cmd.stamp_ns
-        if stamp is None:   # ros2_control: no stamp, the command answers the newest state sent
-            stamp = next(reversed(self.sent_wall), None) if self.sent_wall else None
-            if stamp is None:
-                return
-            if stamp <= self.answered_ns:   # a second command for that state: the newest wins, as in ros2_control
-                self.tau, self.last_command_wall = cmd.tau, now
-                self.counts["unstamped_repeat"] += 1
-                return
-        sent = self.sent_wall.get(stamp)
-        if stamp <= self.answered_ns or sent is None:
-            self._stamp_rejected(stamp, self.plant.time_ns)
-            return
-        self.latencies.append(now - sent)
-        if now - sent < ns_to_seconds(self.plant.period_ns):
-            self.counts["answered_in_period"] += 1
-        self.tau, self.answered_ns, self.last_command_wall = cmd.tau, stamp, now
-        if self.phase is Phase.WAITING:
-            self.rt_origin, self.wall_start = (now, self.plant.k), now
-            self._release()
-
     # ----- stepping -------------------------------------------------------------------------
     def _advance(self) -> None:
         """One control period with ``self.tau``; the safety brake keeps an insane result out."""
-        plant = self.plant
-        q, qd = plant.q, plant.qd
-        plant.advance(self.tau)
-        problem = self.safe.violation(plant.q, plant.qd) if self.safe is not None else None
-        if problem is None:
-            self.stepped_sane()
-            return
-        plant.q, plant.qd = q, np.zeros_like(qd)
-        self.braked(problem, self.tau)
+        rows = OnePlant(self.plant)
+        q_before = rows.q.copy()
+        self.plant.advance(self.tau)
+        safety_brake(rows, [self], q_before, self.tau[None])
 
     def driven(self, source: str, wall: float) -> None:
-        """The run starts at ``wall`` following ``source``, for a driver that steps the plant itself (a batch:
-        :meth:`stepped_sane` and :meth:`braked` tell it each period's outcome)."""
+        """The run starts at ``wall`` following ``source``, for a driver that steps the plant itself (the
+        closed loop in one process: :func:`safety_brake` tells it each period's outcome)."""
         self.source, self.source_wall, self.wall_start = source, wall, wall
 
     def stepped_sane(self, k: int | None = None) -> None:
@@ -326,22 +341,105 @@ class PlantRun:
             return True
         return False
 
+    # ----- report ---------------------------------------------------------------------------
+    def summary(self) -> dict:
+        """The run as data: phase, counters, timing (what /fault_status and the run summary say)."""
+        end = self.wall_end if self.wall_end is not None else self.clock()
+        wall = end - self.wall_start if self.wall_start is not None else 0.0
+        steps = self.plant.k
+        out = {"mode": self.mode, "integrator": self.plant.backend, "state": self.phase.value,
+               "hold_reason": self.hold_reason,
+               "time": self.plant.time, "steps": steps, **self.counts,
+               "followed_source": self.source, "foreign_sources": sorted(self.foreign_sources),
+               "contested_by": list(self.contested_by),
+               "wall_s": wall, "steps_per_s": steps / wall if wall > 0 else None}
+        if self.plant.saturation is not None:
+            out.update(saturated_time_s=self.plant.saturated_periods * ns_to_seconds(self.plant.period_ns),
+                       peak_demand_nm=self.plant.peak_demand.tolist(), effort_limits_nm=self.plant.saturation.tolist())
+        return out
+
+
+class LockstepRun(PlantRun):
+    """The lockstep driver: one control period per command that answers the current state (its stamp is
+    the state's stamp). Deterministic: ``ftc-ros simulate`` and the plant node give the same numbers."""
+
+    mode = "lockstep"
+
+    def _take(self, cmd: Command, now: float) -> bool:
+        if cmd.stamp_ns != self.plant.time_ns:
+            self._stamp_rejected(cmd.stamp_ns, self.plant.time_ns)
+            return False
+        if self.wall_start is None:
+            self.wall_start = now
+        self.tau, self.answered_ns = cmd.tau, cmd.stamp_ns
+        self._advance()
+        self._check_done(now)
+        return True
+
+
+class RealtimeRun(PlantRun):
+    """The realtime driver: control periods fall due on the wall clock (:meth:`tick`); the newest command
+    that answers a state the plant sent is held (zero-order hold); without one for ``command_timeout``
+    the brake holds the arm while time goes on."""
+
+    mode = "realtime"
+
+    def __init__(self, plant: Plant, duration: float = 0.0, command_timeout: float = 0.05,
+                 safe: SafeRange | None = None, source_timeout: float = 0.2, on_event: Event | None = None,
+                 clock: Callable[[], float] = time.perf_counter, policy: str = "slip"):
+        if policy not in POLICIES:
+            raise ValueError(f"realtime policy must be one of {', '.join(POLICIES)}, got {policy!r}")
+        super().__init__(plant, duration, command_timeout, safe, source_timeout, on_event, clock)
+        self.policy = policy
+        self.slipped_periods = 0
+        self.rt_origin: tuple[float, int] | None = None
+        self.sent_wall: dict[int, float] = {}
+        self.latencies: deque[float] = deque(maxlen=20000)
+        self._stats, self._stats_at = {}, -1e9
+
+    @property
+    def resume_delay(self) -> float:
+        """A fresh command after ``command_timeout`` (the brake holds the arm meanwhile)."""
+        return self.command_timeout
+
+    def _take(self, cmd: Command, now: float) -> bool:
+        stamp = cmd.stamp_ns
+        if stamp is None:   # ros2_control: no stamp, the command answers the newest state sent
+            stamp = next(reversed(self.sent_wall), None) if self.sent_wall else None
+            if stamp is None:
+                return False
+            if stamp <= self.answered_ns:   # a second command for that state: the newest wins, as in ros2_control
+                self.tau, self.last_command_wall = cmd.tau, now
+                self.counts["unstamped_repeat"] += 1
+                return False
+        sent = self.sent_wall.get(stamp)
+        if stamp <= self.answered_ns or sent is None:
+            self._stamp_rejected(stamp, self.plant.time_ns)
+            return False
+        self.latencies.append(now - sent)
+        if now - sent < ns_to_seconds(self.plant.period_ns):
+            self.counts["answered_in_period"] += 1
+        self.tau, self.answered_ns, self.last_command_wall = cmd.tau, stamp, now
+        if self.phase is Phase.WAITING:
+            self.rt_origin, self.wall_start = (now, self.plant.k), now
+            self._release()
+        return False
+
     def note_sent(self, stamp_ns: int) -> None:
-        """Realtime: the state stamped ``stamp_ns`` went out now (for latency and stamp checks)."""
-        if self.mode == "realtime":
-            self.sent_wall[stamp_ns] = self.clock()
-            if len(self.sent_wall) > SENT_KEEP:
-                self.sent_wall.pop(next(iter(self.sent_wall)))
+        """The state stamped ``stamp_ns`` went out now (for latency and stale-stamp checks)."""
+        self.sent_wall[stamp_ns] = self.clock()
+        if len(self.sent_wall) > SENT_KEEP:
+            self.sent_wall.pop(next(iter(self.sent_wall)))
 
     def next_deadline(self) -> float | None:
-        """Realtime: wall time at which the next period falls due (None before the start)."""
+        """Wall time at which the next period falls due (None before the start)."""
         if self.rt_origin is None:
             return None
         origin_wall, origin_k = self.rt_origin
         return origin_wall + (self.plant.k - origin_k + 1) * ns_to_seconds(self.plant.period_ns)
 
     def tick(self) -> int:
-        """Realtime: step the periods due by now; late ones count as deadline misses.
+        """Step the periods due by now; late ones count as deadline misses.
 
         ``catch_up`` policy: integrate every due period at once under the held command, as a
         physical arm would move on while nobody commands it. ``slip`` (default): after a stall of
@@ -378,27 +476,16 @@ class PlantRun:
                 break
         return due
 
-    # ----- report ---------------------------------------------------------------------------
     def summary(self) -> dict:
-        """The run as data: phase, counters, timing (what /fault_status and the run summary say)."""
-        end = self.wall_end if self.wall_end is not None else self.clock()
-        wall = end - self.wall_start if self.wall_start is not None else 0.0
+        """:meth:`PlantRun.summary` with the wall clock's: policy, slipped and late periods, real-time factor,
+        the command latency's percentiles."""
+        out = super().summary()
         steps = self.plant.k
-        out = {"mode": self.mode, "integrator": self.plant.backend, "state": self.phase.value,
-               "hold_reason": self.hold_reason,
-               "time": self.plant.time, "steps": steps, **self.counts,
-               "followed_source": self.source, "foreign_sources": sorted(self.foreign_sources),
-               "contested_by": list(self.contested_by),
-               "wall_s": wall, "steps_per_s": steps / wall if wall > 0 else None}
-        if self.plant.saturation is not None:
-            out.update(saturated_time_s=self.plant.saturated_periods * ns_to_seconds(self.plant.period_ns),
-                       peak_demand_nm=self.plant.peak_demand.tolist(), effort_limits_nm=self.plant.saturation.tolist())
-        if self.mode == "realtime":
-            wall_periods = steps + self.slipped_periods
-            out.update(policy=self.policy, slipped_periods=self.slipped_periods,
-                       late_fraction=self.counts["deadline_misses"] / wall_periods if wall_periods else None,
-                       real_time_factor=steps / wall_periods if wall_periods else None)
-            out.update(self._latency_stats(fresh=self.phase is Phase.DONE))
+        wall_periods = steps + self.slipped_periods
+        out.update(policy=self.policy, slipped_periods=self.slipped_periods,
+                   late_fraction=self.counts["deadline_misses"] / wall_periods if wall_periods else None,
+                   real_time_factor=steps / wall_periods if wall_periods else None)
+        out.update(self._latency_stats(fresh=self.phase is Phase.DONE))
         return out
 
     def _latency_stats(self, fresh: bool = False) -> dict:
@@ -412,6 +499,21 @@ class PlantRun:
                            "latency_max_ms": float(lat.max()), "latency_samples": int(lat.size)}
             self._stats_at = now
         return self._stats
+
+
+#: The drivers by ``mode`` (the plant node's parameter).
+RUNS: dict[str, type[PlantRun]] = {"lockstep": LockstepRun, "realtime": RealtimeRun}
+MODES = tuple(RUNS)
+
+
+def plant_run(plant: Plant, mode: str, duration: float = 0.0, policy: str = "slip", **kw) -> PlantRun:
+    """The run of ``plant`` under the driver of ``mode`` (``policy``: the realtime driver's)."""
+    if mode not in RUNS:
+        raise ValueError(f"mode must be one of {', '.join(MODES)}, got {mode!r}")
+    if mode == "realtime":
+        return RealtimeRun(plant, duration, policy=policy, **kw)
+    return LockstepRun(plant, duration, **kw)
+
 
 
 class LockstepGate:

@@ -140,7 +140,7 @@ class PlantChange:
         """Put the change into ``plant`` (and the safety brake's range into ``run``); returns the encoder model
         from now on (``sensor`` if untouched)."""
         if self.safe is not None and run is not None:
-            run.safe = self.safe
+            run.set_safe_range(self.safe)
         if any(n.startswith("actuator.") for n in self.names):
             plant.set_saturation(self.saturation)
         if any(n.startswith(("fault.", "fault2.", "uncertainty.")) for n in self.names):

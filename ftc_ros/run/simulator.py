@@ -13,12 +13,14 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ..arm.plant import OnePlant
 from ..laws import ControlLaw, make_law
 from ..params.events import ParamEvent, Schedule
-from ..wire.messages import Command, Reference
+from ..wire.messages import Reference
 from ..wire.timebase import ns_to_seconds
+from .closed_loop import ClosedLoop
 from .controller_run import ControllerRun
-from .plant_run import PlantRun
+from .plant_run import LockstepRun, PlantRun
 from .scenario import Scenario, plant_change, run_end
 from .series import RunSeries
 
@@ -112,66 +114,47 @@ def simulate(scenario: Scenario, law: ControlLaw | None = None,
     # detection online, as the controller node diagnoses (started over at a law switch or a detection.* change)
     controller = ControllerRun(scenario.model.joint_names, flat, build, law=law, blend_time=blend_time)
     plant = scenario.make_plant()
-    sensor = scenario.sensor
-    run = PlantRun(plant, "lockstep", safe=scenario.safe_range())
-    traj = scenario.trajectory
+    sensor, link = scenario.sensor, scenario.link
+    run = LockstepRun(plant, safe=scenario.safe_range())
+    measure = sensor is not None or any(e.name.startswith("sensor.") for e in schedule.pending)
+    loop = ClosedLoop(OnePlant(plant), [run], {0: sensor} if sensor is not None else {},
+                      {0: link} if link is not None else {}, measure=measure)
     end = run_end(scenario.duration, scenario.control_period, scenario.events)   # duration events included
     if not end > 0:
         raise ValueError("an event sets duration to 0 (run until stopped): a run in one process needs an end")
     n, total = plant.n, sample_count(end, scenario.control_period)
-    arrays = {k: np.empty((total, n)) for k in ("q", "qd", "q_ref", "tau_cmd", "tau_delivered")}
-    measured = {"q_measured": np.empty((total, n))} if sensor is not None or any(
-        e.name.startswith("sensor.") for e in schedule.pending) else {}
-    if sensor is not None:
-        sensor.reset()
-    link = scenario.link
-    if link is not None:
-        link.reset()
-    arrays.update(measured)
+    names = ("q", "qd", "q_ref", "tau_cmd", "tau_delivered", *(("q_measured",) if measure else ()))
+    arrays = {k: np.empty((total, n)) for k in names}
     t_arr = np.empty(total)
     signals: dict[str, np.ndarray] = {}
     events: list[dict] = []
-    detections: list[dict] = []
+    act = _Answer(controller)
     started = time.perf_counter()
+    loop.start(started)
     every = max(1, total // 20)
-    ref_q, ref_qd, ref_qdd = traj.samples(np.array([ns_to_seconds(k * plant.period_ns) for k in range(total)]))
+    ref_q, ref_qd, ref_qdd = scenario.trajectory.samples(
+        np.array([ns_to_seconds(k * plant.period_ns) for k in range(total)]))
     for k in range(total):
         t = ns_to_seconds(plant.time_ns)
-        ref = Reference(ref_q[k], ref_qd[k], ref_qdd[k])
-        q, qd = plant.q, plant.qd
         if plant.time_ns >= schedule.next_ns:
             sensor = _apply_events(schedule.due(plant.time_ns), t, flat, scenario, controller, run, sensor, events)
-        q_seen, qd_seen = q, qd
-        if sensor is not None:   # the law sees the encoders; the arrays keep the truth
-            q_seen, qd_seen = sensor.measure(k, t, q, qd)
-        if measured:
-            arrays["q_measured"][k] = q_seen
-        if link is not None:              # ... and the encoders' values as the link delivers them
-            q_seen, qd_seen = link.state(k, q_seen, qd_seen)
-        out = controller.update(plant.time_ns, q_seen, qd_seen, ref)
-        if out.refused:   # over ROS the plant re-sends the state and the reset law answers it
-            out = controller.update(plant.time_ns, q_seen, qd_seen, ref)
-        refused = out.refused is not None   # refused twice: over ROS the loop would stand still here
-        detections += out.detections
-        tau = np.full(n, np.nan) if refused else out.tau
+            loop.set_sensor(0, sensor)
+        act.ref = Reference(ref_q[k], ref_qd[k], ref_qdd[k])
+        sample = loop.step(k, act, last=k == total - 1)
         t_arr[k] = t
-        arrays["q"][k], arrays["qd"][k], arrays["q_ref"][k] = q, qd, ref.q
-        arrays["tau_cmd"][k] = tau
-        if refused:                       # the state is kept, no command went out: the run ends here
-            arrays["tau_delivered"][k] = 0.0
+        arrays["q"][k], arrays["qd"][k], arrays["q_ref"][k] = sample.q[0], sample.qd[0], act.ref.q
+        arrays["tau_cmd"][k], arrays["tau_delivered"][k] = sample.tau[0], sample.delivered[0]
+        if measure:
+            arrays["q_measured"][k] = sample.measured[0]
+        if loop.ended:   # the state is kept, no command went out: the run ends here
             total = k + 1
             break
-        if link is not None:              # the torque the plant gets, as the link delivers it
-            tau = link.command(k, tau)
-        arrays["tau_delivered"][k] = plant.delivered(t, tau)   # what the actuators give over [t, t + Ts)
         for name, value in controller.law.signals().items():
             held = signals.get(name)
             if held is not None and held.shape[1:] == np.shape(value):
                 held[k] = value
             else:
                 store(signals, name, k, total, value)
-        if k < total - 1:
-            run.offer(Command(plant.time_ns, tau))
         if progress and k % every == 0:
             progress(k / (total - 1))
     if total < len(t_arr):   # the controller refused its own output twice: the run ended at that state
@@ -181,10 +164,30 @@ def simulate(scenario: Scenario, law: ControlLaw | None = None,
     summary = {**run.summary(), "controller_refused": controller.refused_outputs,
                "ended_early": total < sample_count(end, scenario.control_period)}
     return SimResult(first_law, scenario.model.joint_names, t_arr, signals=signals, fault_onset=onset,
-                     params=dict(scenario.params), events=events, detections=detections,
+                     params=dict(scenario.params), events=events, detections=act.detections,
                      wall_time_s=time.perf_counter() - started, run=summary,
                      effort_limits=np.asarray(scenario.model.model.effortLimit, float), **arrays)
 
+
+
+class _Answer:
+    """The controller's half of a period of one run (an :data:`~ftc_ros.run.closed_loop.Act`): its answer
+    to the state seen for the reference :attr:`ref`; a refusal is answered again once, as the plant
+    node re-sends the state and the reset law answers it; refused twice, the row did not answer (over
+    ROS the loop would stand still there). Collects the detections the controller makes online."""
+
+    def __init__(self, controller: ControllerRun):
+        self.controller, self.ref = controller, None
+        self.detections: list[dict] = []
+
+    def __call__(self, stamp_ns: int, q: np.ndarray, qd: np.ndarray) -> tuple[np.ndarray, np.ndarray | bool]:
+        out = self.controller.update(stamp_ns, q[0], qd[0], self.ref)
+        if out.refused:
+            out = self.controller.update(stamp_ns, q[0], qd[0], self.ref)
+        self.detections += out.detections
+        if out.refused is not None:
+            return np.full(q.shape, np.nan), np.zeros(1, bool)
+        return out.tau[None], True
 
 
 def store(signals: dict[str, np.ndarray], name: str, k: int, total: int, value) -> None:
