@@ -205,6 +205,28 @@ def test_a_tuned_entry_runs_the_suites_set_beside_the_printed_one_and_is_refused
     assert len(again["runs"]) == len(result["runs"])   # resumed: every row, refused ones too, found by its id
 
 
+def test_a_tuned_set_that_appears_replaces_the_refusals_in_the_table(tmp_path):
+    """The UR5's refused ``computed_torque@tuned`` rows in a results table: once a set for the UR5 exists, a
+    resumed run replaces them by runs; the table never holds a draw twice."""
+    from ftc_ros.studies.benchmark import run_benchmark
+    from ftc_ros.studies.runner import read_table
+    from ftc_ros.studies.tuning import gains_file
+    suite_dir, table = _tuned_suite(tmp_path), tmp_path / "runs.csv"
+
+    def run():
+        suite = load_suite(suite_dir, 2, None)
+        for s in suite:
+            s.base["duration"] = 0.2
+        run_benchmark(suite, ["computed_torque@tuned"], jobs=1, table=table)
+        return [r for r in read_table(table) if r["scenario"] == "ur5"]
+    assert [r["refused"] for r in run()] == [True, True]
+    (suite_dir / "tuned" / "ur5").mkdir()
+    (suite_dir / "tuned" / "ur5" / "computed_torque.yaml").write_text(gains_file(
+        "computed_torque", {"computed_torque.kp": [300.0] * 6, "computed_torque.kd": [30.0] * 6}, "Tuned by: a test"))
+    after = run()
+    assert sorted((r["k"], r["refused"]) for r in after) == [(0, False), (1, False)]
+
+
 def test_a_tuned_value_near_a_search_bound_is_flagged():
     from ftc_ros.studies.tuning import at_bounds
     space = {"law.k": ("log", 0.1, 10.0, 1.0), "law.v:x": ("scale", 0.1, 10.0, [1.0]),

@@ -434,10 +434,12 @@ def run_benchmark(suite: list[BenchScenario], laws: list[str], jobs: int = 0, cl
         raise BenchmarkError(f"{table}: rows of another protocol ({', '.join(sorted(mixed))}): results of two "
                              "protocols do not compare (use another --out)")
     refused: list[dict[str, Any]] = []   # tuned entries without a set for the scenario's robot: rows, no run
+    cells: set[tuple[str, str, int]] = set()   # (scenario, entry, draw) of every run this call wants
     for s in suite:
         for gains in (PRINTED, TUNED):
             entries = [law for law, g in map(parse_entry, laws) if g == gains]
             for base, configs in _entry_configs(s, entries, gains):
+                cells |= {(s.name, entry_name(c["law"], gains), int(c["k"])) for c in configs}
                 if isinstance(base, Refused):
                     context = {**_context(s, configs), "ids": {c["k"]: s.refused_id(c, base) for c in configs}}
                     new = [r for r in (_metrics(s.base, c, base, s.scored, s.name, context) for c in configs)
@@ -450,6 +452,7 @@ def run_benchmark(suite: list[BenchScenario], laws: list[str], jobs: int = 0, cl
                 missing = [c for c in configs if mine[id(c)] not in have]
                 count += len(missing)
                 todo += [(base, chunk, s.scored, s.name, _context(s, chunk, base)) for chunk in batches(missing, jobs)]
+    _drop_superseded_refusals(have, set(ids), cells)
     rows = [r for r in have.values()] + refused
     if count + len(refused) < len(ids):
         print(f"resuming: {len(ids) - count - len(refused)} of {len(ids)} runs already in {table}", file=sys.stderr)
@@ -472,6 +475,15 @@ def run_benchmark(suite: list[BenchScenario], laws: list[str], jobs: int = 0, cl
     if suite and suite[0].directory is not None and any(parse_entry(law)[1] == TUNED for law in laws):
         result["tuned_sets"] = tuned_sets(suite[0].directory)
     return result
+
+
+def _drop_superseded_refusals(have: dict[str, dict[str, Any]], ids: set[str], cells: set[tuple[str, str, int]]) -> None:
+    """Out of a table's rows: a refusal of a run this call wants under another id (its tuned set exists
+    now, or it is refused for another reason), so that the table never holds a draw twice. Refusals cost
+    no run: the current ones are rows of this call."""
+    for rid in [rid for rid, r in have.items() if r.get("refused") is True and rid not in ids
+                and (r["scenario"], r["law"], int(r["k"])) in cells]:
+        del have[rid]
 
 
 def _entry_configs(s: BenchScenario, laws: list[str], gains: str):
