@@ -369,3 +369,30 @@ def test_report_has_the_runs_detections_and_they_equal_simulates(recorded):
                             capture_output=True, text=True, timeout=120)
     assert report.returncode == 0, report.stderr
     assert json.loads(report.stdout)["runs"][0]["detections"] == [{k: d[k] for k in keys} for d in sim.detections]
+
+
+def test_play_waits_for_a_subscriber_that_is_behind_and_drops_nothing(monkeypatch):
+    """A reliable keep-all subscriber behind: the middleware refuses the write ("cannot publish data") and
+    play writes the same message again until it goes; a stop ends the wait; refusals for STALL_S are an error."""
+    from rclpy._rclpy_pybind11 import RCLError
+
+    from ftc_ros.cli import play
+    from ftc_ros.run.signals import StopFlag
+
+    class Pub:
+        def __init__(self, refusals):
+            self.refusals, self.sent = refusals, []
+
+        def publish(self, data):
+            if self.refusals:
+                self.refusals -= 1
+                raise RCLError("Failed to publish: cannot publish data, at rmw_publish.cpp:116")
+            self.sent.append(data)
+    pub = Pub(3)
+    assert play._publish(pub, b"m", StopFlag(), "/joint_states") and pub.sent == [b"m"]
+    stopped = StopFlag()
+    stopped.set()
+    assert not play._publish(Pub(1), b"m", stopped, "/joint_states")
+    monkeypatch.setattr(play, "STALL_S", 0.05)
+    with pytest.raises(OSError, match="took no message for 0.05 s"):
+        play._publish(Pub(10 ** 9), b"m", StopFlag(), "/joint_states")

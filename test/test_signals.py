@@ -59,3 +59,34 @@ def test_the_flag_is_usable_as_a_handler_and_from_any_thread():
     flag2 = StopFlag()
     flag2.set(signal.SIGINT, None)
     assert flag2.stopped
+
+
+LOST_INTERRUPT = """
+import os, signal, sys, time
+from ftc_ros.run.executor import execute
+from ftc_ros.run.signals import interrupt_on_terminate
+interrupt_on_terminate()
+class Eats:
+    def __del__(self):   # an interrupt raised in a destructor is printed and dropped by Python
+        os.kill(os.getpid(), signal.{sig})
+        time.sleep(0.2)
+Eats()
+print("lost", flush=True)
+for i, _ in execute(time.sleep, [(0.3,)] * 20, jobs={jobs}):
+    print("row", i, flush=True)
+"""
+
+
+def _lost_interrupt(sig: str, jobs: int) -> subprocess.CompletedProcess:
+    return subprocess.run([sys.executable, "-c", LOST_INTERRUPT.format(sig=sig, jobs=jobs)], capture_output=True,
+                          text=True, timeout=120)
+
+
+def test_a_stop_whose_interrupt_a_destructor_dropped_still_stops_the_work():
+    """Ctrl-C (or SIGTERM) landing in a destructor: Python prints the interrupt and drops it; the command's
+    work (here a pool of 20 runs, and one process alone) stops at its next look all the same."""
+    for sig, jobs in (("SIGINT", 2), ("SIGTERM", 1)):
+        done = _lost_interrupt(sig, jobs)
+        assert "Exception ignored" in done.stderr and done.stdout.startswith("lost"), done.stderr
+        assert done.returncode != 0 and done.stdout.count("row") == 0, (sig, done.stdout, done.stderr[-500:])
+        assert ("KeyboardInterrupt" if sig == "SIGINT" else "Terminated: SIGTERM") in done.stderr.splitlines()[-1]

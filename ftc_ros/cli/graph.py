@@ -41,7 +41,7 @@ from pathlib import Path
 
 from ..nodes import NODES
 from ..run.machine import cpu_busy, lockstep_cpus
-from ..run.signals import PARENT_ENV
+from ..run.signals import PARENT_ENV, raise_if_stopped
 
 #: Domains a reservation picks from: ``domain_coordinator``'s (1-100; 0 is every ROS user's
 #: default), inside the ROS docs' safe range (no port clash with the host's ephemeral ports, 0-101).
@@ -305,6 +305,7 @@ class GraphRunner:
         """Until ``predicate()``; a child that dies meanwhile, or ``timeout`` wall seconds, stop the run."""
         deadline = time.monotonic() + timeout
         while not predicate():
+            raise_if_stopped()   # a Ctrl-C whose interrupt was lost on the way stops the wait all the same
             self.check_children(may_finish)
             if time.monotonic() > deadline:
                 raise ChildFailed(f"the {self.label}: timed out after {timeout:g} s waiting for {what}")

@@ -91,6 +91,31 @@ def play(bag: str, rate: float = 1.0, topics: list[str] | None = None, loop: boo
     return sent
 
 
+#: Wall seconds a replay waits for subscribers that take nothing before it gives up.
+STALL_S = 30.0
+
+
+def _publish(pub, data: bytes, stop: StopFlag, topic: str) -> bool:
+    """Publish ``data``; where a reliable keep-all subscriber is behind and the middleware refuses the write
+    (Fast DDS: "cannot publish data", after its blocking time), wait and write it again: the replay slows
+    down to the slowest subscriber and drops nothing. False once ``stop`` is set; an error after
+    :data:`STALL_S` seconds of refusals."""
+    from rclpy._rclpy_pybind11 import RCLError
+    deadline = None
+    while not stop.stopped:
+        try:
+            pub.publish(data)
+            return True
+        except RCLError as exc:
+            if "cannot publish" not in str(exc):
+                raise
+            deadline = deadline or time.monotonic() + STALL_S
+            if time.monotonic() > deadline:
+                raise OSError(f"{topic}: the subscribers took no message for {STALL_S:g} s; replay stopped") from None
+            stop.wait(0.01)
+    return False
+
+
 def _play_once(path, pubs, rate, progress, stop: StopFlag) -> int:
     """One pass over the bag at ``rate``; returns the messages published (fewer once ``stop`` is set)."""
     sent, t0_bag, t0_wall = 0, None, time.monotonic()
@@ -106,7 +131,8 @@ def _play_once(path, pubs, rate, progress, stop: StopFlag) -> int:
                 stop.wait(delay)
             if stop.stopped:
                 break
-            pub.publish(message.data)
+            if not _publish(pub, message.data, stop, channel.topic):
+                break
             sent += 1
             if progress and sent % 5000 == 0:
                 print(f"\r  played {sent} messages, {ns_to_seconds(message.log_time - t0_bag):.1f} s of the bag",

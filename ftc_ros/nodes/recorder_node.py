@@ -52,6 +52,10 @@ def recorder_docs() -> dict[str, str]:
 READY_SETTLE_S = 1.0
 #: Wall seconds after which an unanswered parameter request is sent again.
 PARAM_RETRY_S = 5.0
+#: ``stop_when_done``: wall seconds a finished run's bag waits (instead of ``done_grace``) for a topic the
+#: run must have and this recorder never heard: on a busy machine discovery of its publisher can take
+#: longer than the whole run (a hand-started 0.5 s run: /reference matched after the plant was done).
+UNHEARD_PATIENCE_S = 30.0
 
 
 def _qos_dict(q) -> dict:
@@ -166,7 +170,11 @@ class RecorderNode(Node):
         if newest != self.newest_at_end:   # states still arriving: the grace counts from the last of them
             self.newest_at_end, self.run_ended = newest, time.monotonic()
         waited = time.monotonic() - self.run_ended
-        if (report["known"] and report["complete"]) or waited >= self.done_grace:
+        # a topic the run must have and this recorder never heard (its publisher not discovered yet, a busy
+        # machine): more patience, so that a latched /reference still reaches the bag
+        unheard = [t for t, e in report.get("topics", {}).items() if e.get("missing") and not self.tally.messages[t]]
+        patience = max(self.done_grace, UNHEARD_PATIENCE_S) if unheard else self.done_grace
+        if (report["known"] and report["complete"]) or waited >= patience:
             self.get_logger().info(f"the plant's run is done: finishing the bag and exiting "
                                    f"({'complete' if report['complete'] else f'after {waited:.1f} s'}; "
                                    "stop_when_done:=false records on)")

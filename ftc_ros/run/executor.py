@@ -17,8 +17,10 @@ from __future__ import annotations
 import multiprocessing
 import signal
 from collections.abc import Callable, Iterable, Iterator
-from concurrent.futures import ProcessPoolExecutor, as_completed
+from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
 from typing import Any
+
+from .signals import raise_if_stopped
 
 
 def execute(fn: Callable[..., Any], items: Iterable[tuple], jobs: int = 0, client=None) -> Iterator[tuple[int, Any]]:
@@ -37,19 +39,31 @@ def execute(fn: Callable[..., Any], items: Iterable[tuple], jobs: int = 0, clien
     jobs = jobs or multiprocessing.cpu_count()
     if jobs <= 1 or len(items) <= 1:
         for i, args in enumerate(items):
+            raise_if_stopped()
             yield i, fn(*args)
         return
     pool = ProcessPoolExecutor(max_workers=min(jobs, len(items)), mp_context=multiprocessing.get_context("fork"),
                                initializer=_ignore_sigint)
     try:
         futures = {pool.submit(fn, *args): i for i, args in enumerate(items)}
-        for fut in as_completed(futures):
+        for fut in _completed(futures):
             yield futures[fut], fut.result()
     except BaseException:   # the pool's own exit would run every queued item first
         _stop_pool(pool)
         raise
     finally:
         pool.shutdown(wait=True, cancel_futures=True)
+
+
+def _completed(futures: Iterable[Future], poll_s: float = 0.2) -> Iterator[Future]:
+    """The futures as they finish, like ``as_completed``, waking every ``poll_s`` seconds to take a stop
+    signal (:func:`~ftc_ros.run.signals.raise_if_stopped`): an untimed wait would sleep through a signal
+    another thread took, and keep the rows coming after an interrupt that was lost."""
+    pending = set(futures)
+    while pending:
+        done, pending = wait(pending, timeout=poll_s, return_when=FIRST_COMPLETED)
+        yield from done
+        raise_if_stopped()
 
 
 def _ignore_sigint() -> None:

@@ -63,19 +63,36 @@ class Terminated(KeyboardInterrupt):
         self.signum = signum
 
 
+_RECEIVED: list[int] = []   # the stop signals the command's handlers took, in order
+
+
 def interrupt_on_terminate() -> None:
     """In the main thread: SIGTERM and SIGHUP raise :class:`Terminated` where SIGINT raises
     KeyboardInterrupt, so ``timeout``, ``kill`` and a closed terminal stop a command as Ctrl-C does. The
     three are unblocked first: a blocked signal mask is inherited from whatever started the command (a
-    thread of another program that blocks them), and a stop signal held pending forever is no stop."""
+    thread of another program that blocks them), and a stop signal held pending forever is no stop.
+    Each signal is also remembered, for :func:`raise_if_stopped` (SIGINT is left alone where the
+    command was started with it ignored, as Python leaves it)."""
     if threading.current_thread() is not threading.main_thread():
         return
     signal.pthread_sigmask(signal.SIG_UNBLOCK, {signal.SIGINT, signal.SIGTERM, signal.SIGHUP})
 
     def handler(signum, _frame):
-        raise Terminated(signum)
-    for sig in (signal.SIGTERM, signal.SIGHUP):
-        signal.signal(sig, handler)
+        _RECEIVED.append(signum)
+        raise KeyboardInterrupt if signum == signal.SIGINT else Terminated(signum)
+    for sig in (signal.SIGINT, signal.SIGTERM, signal.SIGHUP):
+        if sig != signal.SIGINT or signal.getsignal(sig) is signal.default_int_handler:
+            signal.signal(sig, handler)
+
+
+def raise_if_stopped() -> None:
+    """Raise the stop a signal asked for again, for the loops of long work to call (waiting on a graph, on a
+    pool): the interrupt a handler raises is lost where it lands in a destructor or a callback (printed as
+    "Exception ignored", and the work goes on), and a signal taken by another thread than the main one
+    raises nothing until the main thread runs again. A command stops once, however it was asked."""
+    if _RECEIVED:
+        signum = _RECEIVED[-1]
+        raise KeyboardInterrupt if signum == signal.SIGINT else Terminated(signum)
 
 
 def exit_code(interrupt: KeyboardInterrupt) -> int:
