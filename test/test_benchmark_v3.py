@@ -250,3 +250,19 @@ def test_the_limits_a_law_is_told_are_the_scenarios_never_a_tuned_sets(tmp_path)
     limits = next(s for s in load_suite(V3, 1, None) if s.name == "tx60l_limits")
     limits.directory = suite
     assert limits.entry_base("aftc_stsmc_aw", "tuned")["aftc_stsmc_aw.torque_limit"] == [126.0, 47.0, 32.0]
+
+
+def test_a_variant_without_gains_for_a_robot_is_searched_around_its_base_laws_gains_there():
+    """pftc_stsmc_bl has the TX60L's three-joint defaults and no section in config/ur5.yaml: its search on the
+    UR5 is centred on pftc_stsmc's UR5 gains (said in a line), its own phi at the default; a law whose own
+    gains fit keeps them, and a law without a base law is still refused."""
+    from ftc_ros.arm.resources import robot_params_file
+    from ftc_ros.params.files import load_params_file
+    from ftc_ros.studies.tuning import centre_on_base_law
+    ur5 = {**load_params_file(robot_params_file("ur5")), "robot_description_file": "ur5"}
+    filled, said = centre_on_base_law("pftc_stsmc_bl", ur5, 6)
+    assert "centred on pftc_stsmc's gains" in said and filled["pftc_stsmc_bl.k"] == ur5["pftc_stsmc.k"]
+    assert "pftc_stsmc_bl.phi" not in filled and "pftc_stsmc_bl.k" not in ur5
+    assert centre_on_base_law("pftc_stsmc", ur5, 6) == (ur5, None)
+    with pytest.raises(ValueError, match="6 values"):
+        centre_on_base_law("pftc_stsmc", {"control_law": "pftc_stsmc"}, 6)

@@ -8,7 +8,8 @@ import signal
 import sys
 from pathlib import Path
 
-from ..arm.resources import default_params_file
+from ..arm.model import RobotModel
+from ..arm.resources import default_params_file, robot_urdf
 from ..laws import LAWS
 from ..results import provenance
 from ..run.scenario import Scenario
@@ -22,6 +23,7 @@ def cmd_tune(args) -> int:
     """``ftc-ros tune``: Optuna over the law's gains; the best as a complete parameter file."""
     from ..studies.tuning import (
         at_bounds,
+        centre_on_base_law,
         default_params,
         gains_file,
         gains_of,
@@ -37,7 +39,11 @@ def cmd_tune(args) -> int:
     except ImportError:
         raise ValueError("ftc-ros tune needs optuna (./scripts/setup-venv installs it: extra 'studies')") from None
     base = scenario_params(args, args.law)
-    n = Scenario.from_params(base).model.n
+    n = RobotModel(robot_urdf(base.get("robot_description_file"))).n
+    base, centre = centre_on_base_law(args.law, base, n)
+    if centre:
+        print(centre, file=sys.stderr)
+    Scenario.from_params(base)   # every value checked before a trial
     if not 0 < args.search_low <= 1 <= args.search_high:
         raise ValueError("--search-low must be in (0, 1] and --search-high at least 1 (factors of the default gains)")
     space = search_space(args.law, base, n, args.search_low, args.search_high)
@@ -84,7 +90,7 @@ def cmd_tune(args) -> int:
               f"over {len(scenario_set)} scenario(s), rad^2)\nSampler: TPE seeded {args.seed}; budget: {args.trials} "
               f"trials this run, {len(study.trials)} in the study")
     bounds = at_bounds(best.params, space)
-    header += f"\nAt a search bound: {', '.join(bounds) if bounds else 'none'}"
+    header += f"\nAt a search bound: {', '.join(bounds) if bounds else 'none'}" + (f"\n{centre}" if centre else "")
     out = Path(args.out)
     out.parent.mkdir(parents=True, exist_ok=True)
     out.write_text(gains_file(args.law, gains, header) if args.gains_only else

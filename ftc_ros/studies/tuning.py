@@ -24,7 +24,7 @@ from typing import Any
 
 import yaml
 
-from ..laws import law_class
+from ..laws import gains_for, law_class
 from ..laws.base import told_settings
 from ..params.objects import per_joint
 from ..run.batch import simulate_many
@@ -41,6 +41,28 @@ FAULT_DRAWS = {"fault.joint": {"choice": ["joint1", "joint2", "joint3"]}, "fault
 
 #: The factors of a positive gain's default the search spans by default.
 SEARCH_LOW, SEARCH_HIGH = 0.1, 10.0
+
+
+def centre_on_base_law(law: str, base: dict[str, Any], n: int) -> tuple[dict[str, Any], str | None]:
+    """The parameters a search of ``law``'s gains is centred on. A variant whose gains do not fit this robot
+    (its defaults are the TX60L's three joints and the robot's file has no section for it) starts from its
+    base law's gains here, field by field, its own extra fields at their defaults; returns them and a line
+    saying so (None: ``base`` as it is). Only the search's centre: the printed variant stays refused there."""
+    try:
+        gains_for(law, base, n)
+        return base, None
+    except ValueError as refusal:
+        parent = getattr(law_class(law), "base_law", None)
+        if not parent or parent == law:
+            raise
+        shared = {f.name for f in dataclasses.fields(law_class(parent).Gains)}
+        filled = {**base, **{f"{law}.{k}": base[f"{parent}.{k}"] for k in shared if f"{parent}.{k}" in base}}
+        try:
+            gains_for(law, filled, n)
+        except ValueError:
+            raise refusal from None
+        return filled, (f"Search centred on {parent}'s gains for this robot ({law} has none of its own for "
+                        f"{n} joints; its own fields at their defaults)")
 
 
 def search_space(law: str, base: dict[str, Any], n: int, low: float = SEARCH_LOW,
