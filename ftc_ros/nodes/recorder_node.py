@@ -172,7 +172,7 @@ class RecorderNode(Node):
         waited = time.monotonic() - self.run_ended
         # a topic the run must have and this recorder never heard (its publisher not discovered yet, a busy
         # machine): more patience, so that a latched /reference still reaches the bag
-        unheard = [t for t, e in report.get("topics", {}).items() if e.get("missing") and not self.tally.messages[t]]
+        unheard = [t for t, e in report["topics"].items() if e.get("missing") and not self.tally.messages[t]]
         patience = max(self.done_grace, UNHEARD_PATIENCE_S) if unheard else self.done_grace
         if (report["known"] and report["complete"]) or waited >= patience:
             self.get_logger().info(f"the plant's run is done: finishing the bag and exiting "
