@@ -12,7 +12,16 @@ from ftc_ros.studies.benchmark import BenchmarkError, cell, compare, leaderboard
 from ftc_ros.studies.protocol import Failure, ProtocolError, load_protocol
 from ftc_ros.studies.runner import write_table
 from ftc_ros.studies.score import draw_ratio, overall_scores
-from ftc_ros.studies.stats import draw_ranks, holm, midranks, nemenyi_cd, outcome_matrix, wilson
+from ftc_ros.studies.stats import (
+    _paired_differences,
+    draw_ranks,
+    holm,
+    midranks,
+    nemenyi_cd,
+    outcome_matrix,
+    wilcoxon_p,
+    wilson,
+)
 
 V3 = share_dir() / "benchmark" / "suite-v3"
 
@@ -66,6 +75,17 @@ def test_holm_and_the_critical_difference_match_their_references():
     assert adjusted == {("a", "b"): 0.03, ("b", "c"): 0.06, ("a", "c"): 0.06}
     # Demsar (2006), Table 5: q_0.05 = 3.164 for k = 10; CD = q sqrt(k (k + 1) / (6 N)), N = 14
     assert nemenyi_cd(10, 14) == pytest.approx(3.164 * math.sqrt(110 / 84), abs=2e-3)
+
+
+def test_the_exact_sign_flip_p_is_scipys_bit_for_bit_with_ties_and_zeros():
+    from scipy.stats import wilcoxon
+    rng = np.random.default_rng(7)
+    cases = [rng.choice([-2.0, -1.0, 0.0, 0.5, 1.0, 2.0], size=int(rng.integers(2, 14))) for _ in range(10)]
+    cases += [np.array([np.inf, 1.0, 1.0, -0.5, 0.0])]   # a failure on one side, ties, a zero
+    for a in cases:
+        d = _paired_differences(a, np.zeros_like(a))
+        if np.any(d != 0):
+            assert wilcoxon_p(a, np.zeros_like(a)) == float(wilcoxon(d, zero_method="wilcox").pvalue), d
 
 
 def test_the_score_is_absolute_adding_a_law_changes_no_other_score():

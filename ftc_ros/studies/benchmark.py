@@ -758,13 +758,11 @@ def compare(files: list[Path]) -> dict[str, Any]:
     protocol = load_protocol(share_dir() / "benchmark" / suite) if suite else None
     if protocol is not None and protocol.digest != digests.pop():
         protocol = None   # rows of another version of the file: no scores against a protocol they did not run
-    described = {}
-    if suite and (share_dir() / "benchmark" / suite).is_dir():
-        for path in sorted((share_dir() / "benchmark" / suite).glob("*.yaml")):
-            doc = yamlio.read_file(path, "benchmark scenario") or {}
-            if "name" in doc:
-                described[doc["name"]] = doc.get("description", "")
-    scenarios = [{"name": s, "description": described.get(s, ""), "scored": []}
+    known = {}   # the suite's own scenarios (description, scored joints) where this package has the suite
+    if protocol is not None:
+        known = {s.name: {"name": s.name, "description": s.description, "scored": s.scored}
+                 for s in load_suite(share_dir() / "benchmark" / suite, None, None)}
+    scenarios = [known.get(s, {"name": s, "description": "", "scored": []})
                  for s in dict.fromkeys(r["scenario"] for r in rows)]
     laws = sorted(dict.fromkeys(r["law"] for r in rows), key=_entry_order)
     for r in rows:

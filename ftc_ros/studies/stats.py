@@ -69,12 +69,40 @@ def _paired_differences(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return np.where(np.isposinf(d), top, np.where(np.isneginf(d), -top, d))
 
 
+EXACT_FLIPS_MAX_N = 13   # SciPy's own bound: up to 2**13 sign patterns its permutation test enumerates
+
+
+def _sign_flip_p(d: np.ndarray) -> float:
+    """The two-sided p of the signed-rank statistic over all 2**n sign flips of ``d`` (zeros dropped, ties
+    at mid-ranks): the value SciPy's ``wilcoxon(d, zero_method="wilcox")`` gives for ``n <= 13`` with
+    ties or zeros, by a permutation test that costs about 0.2 s a call; here one matrix product. The
+    ranks are halves, so every sum is exact; the comparison keeps SciPy's tolerance (100 eps)."""
+    from scipy.stats import rankdata  # the studies extra
+    nonzero = d[d != 0]
+    ranks = rankdata(np.abs(nonzero))
+    observed = float(ranks[nonzero > 0].sum())
+    patterns = (np.arange(2 ** nonzero.size)[:, None] >> np.arange(nonzero.size)) & 1
+    null = patterns @ ranks
+    gamma = abs(100 * np.finfo(float).eps * observed)
+    below = np.count_nonzero(null <= observed + gamma) / null.size
+    above = np.count_nonzero(null >= observed - gamma) / null.size
+    return float(np.clip(2 * min(below, above), 0.0, 1.0))
+
+
+def _has_ties_or_zeros(d: np.ndarray) -> bool:
+    nonzero = np.abs(d[d != 0])
+    return nonzero.size < d.size or np.unique(nonzero).size < nonzero.size
+
+
 def wilcoxon_p(a: np.ndarray, b: np.ndarray) -> float:
-    """The two-sided p of Wilcoxon's signed-rank test on the paired draws (1.0 when they never differ)."""
+    """The two-sided p of Wilcoxon's signed-rank test on the paired draws (1.0 when they never differ):
+    SciPy's, with its exact permutation case (a few draws, ties or zeros) computed at once."""
     from scipy.stats import wilcoxon  # the studies extra
     d = _paired_differences(a, b)
     if not np.any(d != 0):
         return 1.0
+    if d.size <= EXACT_FLIPS_MAX_N and _has_ties_or_zeros(d):
+        return _sign_flip_p(d)
     return float(wilcoxon(d, zero_method="wilcox").pvalue)
 
 
