@@ -247,6 +247,29 @@ def test_a_tuned_set_that_appears_replaces_the_refusals_in_the_table(tmp_path):
     assert sorted((r["k"], r["refused"]) for r in after) == [(0, False), (1, False)]
 
 
+def test_a_tuned_set_equal_to_the_printed_gains_still_gives_its_entry_every_draw(tmp_path):
+    """The best of a study can be its trial 0, the printed gains (the UR5's aftc_stsmc): the two entries
+    are then the same run under one id, and each keeps its rows in the table and its cell (n = draws)."""
+    from ftc_ros.studies.benchmark import run_benchmark
+    from ftc_ros.studies.protocol import effective_gains
+    from ftc_ros.studies.runner import read_table
+    from ftc_ros.studies.tuning import gains_file
+    suite_dir, table = _tuned_suite(tmp_path), tmp_path / "runs.csv"
+    paper = next(s for s in load_suite(suite_dir, 2, None) if s.name == "paper")
+    printed = effective_gains("computed_torque", paper.base, 3)
+    (suite_dir / "tuned" / "tx60l" / "computed_torque.yaml").write_text(gains_file(
+        "computed_torque", {f"computed_torque.{k}": v for k, v in printed.items()}, "Tuned by: a test"))
+    suite = [s for s in load_suite(suite_dir, 2, None) if s.name == "paper"]
+    suite[0].base["duration"] = 0.2
+    run_benchmark(suite, ["computed_torque"], jobs=1, table=table)   # the printed rows first, then both entries
+    result = run_benchmark(suite, ["computed_torque", "computed_torque@tuned"], jobs=1, table=table)
+    rows = {(r["law"], r["k"]): r for r in read_table(table)}
+    assert len(rows) == 4 and rows[("computed_torque", 0)]["id"] == rows[("computed_torque@tuned", 0)]["id"]
+    assert rows[("computed_torque", 1)]["mse"] == rows[("computed_torque@tuned", 1)]["mse"]
+    cells = {(c["law"], c["scenario"]): c["n"] for c in result["cells"]}
+    assert cells == {("computed_torque", "paper"): 2, ("computed_torque@tuned", "paper"): 2}
+
+
 def test_a_tuned_value_near_a_search_bound_is_flagged():
     from ftc_ros.studies.tuning import at_bounds
     space = {"law.k": ("log", 0.1, 10.0, 1.0), "law.v:x": ("scale", 0.1, 10.0, [1.0]),

@@ -426,8 +426,8 @@ def run_benchmark(suite: list[BenchScenario], laws: list[str], jobs: int = 0, cl
     (and ``runs``, the rows). With ``table`` (CSV or Parquet) the runs already there are not run again
     (resume: a row's id digests its scenario's settings, law and drawn values; under a protocol, the
     protocol and the law's gains too), and what finishes is written as it comes."""
-    ids, todo, count = [], [], 0
-    have = {r["id"]: r for r in (read_table(table) if table is not None else [])}
+    ids, todo, count = [], [], 0   # ids: (entry, run id): a tuned set equal to the printed gains is the same run
+    have = {_key(r): r for r in (read_table(table) if table is not None else [])}   # of two entries, a row each
     protocols = {s.protocol.digest for s in suite if s.protocol is not None}
     mixed = {r.get("protocol") for r in have.values() if r.get("protocol")} - protocols
     if mixed:
@@ -443,11 +443,11 @@ def run_benchmark(suite: list[BenchScenario], laws: list[str], jobs: int = 0, cl
                 if isinstance(base, Refused):
                     context = {**_context(s, configs), "ids": {c["k"]: s.refused_id(c, base) for c in configs}}
                     new = [r for r in (_metrics(s.base, c, base, s.scored, s.name, context) for c in configs)
-                           if r["id"] not in have]
+                           if _key(r) not in have]
                     refused += new
-                    ids += list(context["ids"].values())
+                    ids += [(entry_name(c["law"], gains), context["ids"][c["k"]]) for c in configs]
                     continue
-                mine = {id(c): s.run_id(c, base) for c in configs}
+                mine = {id(c): (entry_name(c["law"], gains), s.run_id(c, base)) for c in configs}
                 ids += list(mine.values())
                 missing = [c for c in configs if mine[id(c)] not in have]
                 count += len(missing)
@@ -469,7 +469,7 @@ def run_benchmark(suite: list[BenchScenario], laws: list[str], jobs: int = 0, cl
         if table is not None:
             write_table(table, rows)
     wanted = set(ids)
-    rows = [r for r in rows if r["id"] in wanted]   # the table may hold other laws or more draws
+    rows = [r for r in rows if _key(r) in wanted]   # the table may hold other laws or more draws
     result = leaderboard(rows, [{"name": s.name, "description": s.description, "scored": s.scored} for s in suite],
                          laws, suite_name, suite[0].protocol if suite else None)
     if suite and suite[0].directory is not None and any(parse_entry(law)[1] == TUNED for law in laws):
@@ -477,7 +477,13 @@ def run_benchmark(suite: list[BenchScenario], laws: list[str], jobs: int = 0, cl
     return result
 
 
-def _drop_superseded_refusals(have: dict[str, dict[str, Any]], ids: set[str], cells: set[tuple[str, str, int]]) -> None:
+def _key(row: dict[str, Any]) -> tuple[str, str]:
+    """A results row's key: its entry and run id (``LAW@tuned`` at gains equal to ``LAW``'s runs the same run)."""
+    return str(row["law"]), str(row["id"])
+
+
+def _drop_superseded_refusals(have: dict[tuple[str, str], dict[str, Any]], ids: set[tuple[str, str]],
+                              cells: set[tuple[str, str, int]]) -> None:
     """Out of a table's rows: a refusal of a run this call wants under another id (its tuned set exists
     now, or it is refused for another reason), so that the table never holds a draw twice. Refusals cost
     no run: the current ones are rows of this call."""
@@ -751,8 +757,8 @@ def compare(files: list[Path]) -> dict[str, Any]:
         raise BenchmarkError(f"rows of {len(digests)} protocols ({', '.join(sorted(d or 'none' for d in digests))}): "
                              "results of two protocols do not compare")
     seen: dict[str, dict[str, Any]] = {}
-    for r in rows:   # one row per run id: the same run in two files counts once
-        seen.setdefault(str(r["id"]), r)
+    for r in rows:   # one row per entry and run id: the same run in two files counts once
+        seen.setdefault(_key(r), r)
     rows = list(seen.values())
     suite = str(rows[0].get("suite") or "")
     protocol = load_protocol(share_dir() / "benchmark" / suite) if suite else None
