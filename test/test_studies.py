@@ -352,6 +352,18 @@ def test_tune_with_a_seed_gives_the_same_best_gains_twice(tmp_path):
     assert found[0] == found[1] and found[0] != found[2]
 
 
+def test_tune_writes_no_set_when_every_trial_failed_every_scenario(tmp_path):
+    """The Panda's pd_gravity at 0.1-10x the TX60L's gains failed all 40 trials, and its 'tuned' file was trial
+    0, the defaults: a set no trial could make work is not written, and the command exits 3."""
+    pytest.importorskip("optuna")
+    out = tmp_path / "x.yaml"
+    res = subprocess.run([sys.executable, "-m", "ftc_ros.cli", "tune", "--law", "pd_gravity", "--trials", "2",
+                          "--duration", "0.3", "--set", "fault.onset=0.0", "--set", "fault.bias.amplitude=1e7",
+                          "--out", str(out)], capture_output=True, text=True, timeout=300)
+    assert res.returncode == 3, res.stderr[-2000:]
+    assert "every scenario failed in all 2 trials" in res.stderr and not out.exists()
+
+
 def test_tune_on_the_training_suite_under_its_protocol(tmp_path):
     """--training: the scenarios the benchmark never scores, under suite-v3's protocol (duration, limits)."""
     pytest.importorskip("optuna")

@@ -25,6 +25,7 @@ def cmd_tune(args) -> int:
         at_bounds,
         centre_on_base_law,
         default_params,
+        failed_runs,
         gains_file,
         gains_of,
         objective_factory,
@@ -84,6 +85,11 @@ def cmd_tune(args) -> int:
         study.optimize(objective_factory(args.law, base, space, scenario_set, protocol), n_trials=args.trials,
                        callbacks=[progress])
     best = study.best_trial
+    if failed_runs(best) == len(scenario_set):   # the best failed everywhere: so did every trial; no set to write
+        print(f"ftc-ros tune: every scenario failed in all {len(study.trials)} trials of {name!r}: no gains written "
+              f"to {args.out} (widen the search, --search-low/--search-high, or give the law gains for this robot)",
+              file=sys.stderr)
+        return 3
     gains = gains_of(best.params, space)
     header = (f"Tuned by: {provenance.command_line(program='ftc-ros')}\nOptuna study {name!r} in {storage}: "
               f"best of {len(study.trials)} trials, trial {best.number}, objective {best.value:.6e} (mean MSE sum "

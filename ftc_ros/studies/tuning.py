@@ -222,6 +222,12 @@ def objective_factory(law: str, base: dict[str, Any], space, scenario_set: list[
     return objective
 
 
+def failed_runs(trial) -> int:
+    """How many of a trial's scenarios failed (diverged, or the protocol's failure criterion)."""
+    infos = [info for key, info in trial.user_attrs.items() if key.startswith("scenario") and isinstance(info, dict)]
+    return sum(1 for info in infos if info.get("diverged") or info.get("failed"))
+
+
 def open_study(name: str, storage: str, seed: int | None = None):
     """The Optuna study ``name`` in ``storage`` (created, or resumed); a clear error when unreachable. The TPE
     sampler is seeded with ``seed``: the same seed and budget on a new study give the same trials (a resumed
