@@ -278,6 +278,18 @@ def test_a_tuned_value_near_a_search_bound_is_flagged():
     assert at_bounds({"law.k": 1.0, "law.v:x:scale": 0.1, "law.p": 0.5}, space) == ["law.v:x (low)"]
 
 
+def test_the_observers_epsilon_is_searched_on_a_log_scale_around_its_default():
+    """eso_eps (0.01) as a fraction in (0, 1) was searched uniformly in [0.01, 0.95]: never below its default, and
+    flagged at that bound in every tuned set. A time scale: log-uniform 0.1-10x, the default inside, not flagged."""
+    from ftc_ros.studies.tuning import at_bounds, default_params, search_space
+    space = search_space("aftc_stsmc", {}, 3)
+    kind, lo, hi, default = space["aftc_stsmc.eso_eps"]
+    assert (kind, default) == ("log", 0.01) and lo == pytest.approx(0.001) and hi == pytest.approx(0.1)
+    assert "aftc_stsmc.eso_eps (low)" not in at_bounds(default_params(space), space)
+    assert search_space("aftc_stsmc", {"aftc_stsmc.eso_eps": 0.5}, 3)["aftc_stsmc.eso_eps"][2] == 0.95   # below 1
+    assert search_space("aftc_stsmc", {}, 3)["aftc_stsmc.lam"][0] == "uniform"   # a power stays uniform
+
+
 def test_the_limits_a_law_is_told_are_the_scenarios_never_a_tuned_sets(tmp_path):
     """``aftc_stsmc_aw.torque_limit`` is a setting the law is told (``tuned=False``): ``tune`` never searches it,
     and a tuned entry keeps the scenario's limits even where its set names a value."""

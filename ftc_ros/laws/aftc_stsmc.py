@@ -38,7 +38,8 @@ class AftcStsmcGains(RemarkGains):
     eso_a1: float = scalar_field(3.0, doc="observer gain alpha1 (Eq. 52)")
     eso_a2: float = scalar_field(3.0, doc="observer gain alpha2 (Eq. 52)")
     eso_a3: float = scalar_field(1.0, doc="observer gain alpha3 (Eq. 52)")
-    eso_eps: float = scalar_field(0.01, rule="unit_open", doc="observer epsilon (Eq. 52); poles at -1/eps")
+    eso_eps: float = scalar_field(0.01, rule="unit_open", scale=True,
+                                  doc="observer epsilon (Eq. 52); poles at -1/eps")
     e_floor: float = scalar_field(0.0, rule="nonnegative",
                                   doc="not in the paper (0 = the paper's law): |E| in the Remark 1 term of Eq. 51 "
                                       "is taken no smaller than this, bounding its gain (the sensitivity study of "

@@ -91,9 +91,11 @@ def vector_field(default, *, rule: str = "positive", doc: str = "", tuned: bool 
                                                                "tuned": tuned})
 
 
-def scalar_field(default, *, rule: str = "positive", doc: str = "", tuned: bool = True):
-    """A scalar gain (``tuned`` as for :func:`vector_field`)."""
-    return dataclasses.field(default=default, metadata={"vector": False, "rule": rule, "doc": doc, "tuned": tuned})
+def scalar_field(default, *, rule: str = "positive", doc: str = "", tuned: bool = True, scale: bool = False):
+    """A scalar gain (``tuned`` as for :func:`vector_field`); ``scale``: a fraction that sets a time scale (an
+    observer's epsilon), searched by ``tune`` on a log scale around its default, not uniformly in (0, 1)."""
+    return dataclasses.field(default=default, metadata={"vector": False, "rule": rule, "doc": doc, "tuned": tuned,
+                                                        "scale": scale})
 
 
 def told_settings(gains_cls) -> set[str]:

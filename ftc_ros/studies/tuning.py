@@ -3,7 +3,8 @@
 Search space, from the law's gains dataclass (so a plugin law is tunable too): a per-joint gain
 keeps its default's proportions between joints and is scaled by a log-uniform factor in
 [1/10, 10] (``--search-low``, ``--search-high``); a positive scalar is log-uniform in [default/10,
-10 default]; a fractional power (rule ``unit_open``) is uniform in [0.05, 0.95]; choices, orders and
+10 default], and so is a fraction that sets a time scale (``scale=True``: the ESO's epsilon, below 0.95); a
+fractional power (rule ``unit_open``) is uniform in [0.05, 0.95]; choices, orders and
 gains whose default is 0 (options outside the paper) stay as they are, and so do settings the law is
 told rather than gains (``tuned=False``: the actuators' limits of ``aftc_stsmc_aw``).
 
@@ -41,6 +42,7 @@ FAULT_DRAWS = {"fault.joint": {"choice": ["joint1", "joint2", "joint3"]}, "fault
 
 #: The factors of a positive gain's default the search spans by default.
 SEARCH_LOW, SEARCH_HIGH = 0.1, 10.0
+UNIT_TOP = 0.95   # the top of a search in (0, 1)
 
 
 def centre_on_base_law(law: str, base: dict[str, Any], n: int) -> tuple[dict[str, Any], str | None]:
@@ -80,13 +82,16 @@ def search_space(law: str, base: dict[str, Any], n: int, low: float = SEARCH_LOW
             default = per_joint({key: base.get(key, list(f.default))}, key, n).tolist()
             if rule in ("unit_open", "unit_halfopen"):   # the default inside the range: trial 0 is exact
                 lo = min(0.05 if rule == "unit_open" else 0.0, min(default))
-                space[key] = ("uniform", lo, max(0.95, max(default)), default)
+                space[key] = ("uniform", lo, max(UNIT_TOP, max(default)), default)
             elif any(v > 0 for v in default):
                 space[key] = ("scale", low, high, default)
             continue
         default = float(base.get(key, f.default))
-        if rule in ("unit_open", "unit_halfopen"):
-            space[key] = ("uniform", min(0.05 if rule == "unit_open" else 0.0, default), max(0.95, default), default)
+        if meta.get("scale") and default > 0:   # a time scale in (0, 1): log-uniform around it, below 1
+            space[key] = ("log", default * low, min(default * high, UNIT_TOP), default)
+        elif rule in ("unit_open", "unit_halfopen"):
+            lo = min(0.05 if rule == "unit_open" else 0.0, default)
+            space[key] = ("uniform", lo, max(UNIT_TOP, default), default)
         elif default > 0:
             space[key] = ("log", default * low, default * high, default)
     return space
