@@ -227,7 +227,8 @@ def test_a_tuned_entry_runs_the_suites_set_beside_the_printed_one_and_is_refused
 
 def test_a_tuned_set_that_appears_replaces_the_refusals_in_the_table(tmp_path):
     """The UR5's refused ``computed_torque@tuned`` rows in a results table: once a set for the UR5 exists, a
-    resumed run replaces them by runs; the table never holds a draw twice."""
+    resumed run replaces them by runs, and a set tuned again replaces those; the table never holds a draw
+    twice, and compare refuses files that do."""
     from ftc_ros.studies.benchmark import run_benchmark
     from ftc_ros.studies.runner import read_table
     from ftc_ros.studies.tuning import gains_file
@@ -245,6 +246,14 @@ def test_a_tuned_set_that_appears_replaces_the_refusals_in_the_table(tmp_path):
         "computed_torque", {"computed_torque.kp": [300.0] * 6, "computed_torque.kd": [30.0] * 6}, "Tuned by: a test"))
     after = run()
     assert sorted((r["k"], r["refused"]) for r in after) == [(0, False), (1, False)]
+    first = tmp_path / "first.csv"
+    first.write_text(table.read_text())
+    (suite_dir / "tuned" / "ur5" / "computed_torque.yaml").write_text(gains_file(   # the set tuned again
+        "computed_torque", {"computed_torque.kp": [200.0] * 6, "computed_torque.kd": [20.0] * 6}, "Tuned by: a test"))
+    again = run()
+    assert sorted(r["k"] for r in again) == [0, 1] and {r["id"] for r in again}.isdisjoint({r["id"] for r in after})
+    with pytest.raises(BenchmarkError, match="two runs of computed_torque@tuned on ur5, draw 0"):
+        compare([str(first), str(table)])   # the old set's rows beside the new ones: a draw twice
 
 
 def test_a_tuned_set_equal_to_the_printed_gains_still_gives_its_entry_every_draw(tmp_path):

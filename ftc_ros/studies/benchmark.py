@@ -452,7 +452,10 @@ def run_benchmark(suite: list[BenchScenario], laws: list[str], jobs: int = 0, cl
                 missing = [c for c in configs if mine[id(c)] not in have]
                 count += len(missing)
                 todo += [(base, chunk, s.scored, s.name, _context(s, chunk, base)) for chunk in batches(missing, jobs)]
-    _drop_superseded_refusals(have, set(ids), cells)
+    superseded = _drop_superseded(have, set(ids), cells)
+    if superseded:
+        print(f"replacing {superseded} rows of {table} made with other gains or code (or refused then)",
+              file=sys.stderr)
     rows = [r for r in have.values()] + refused
     if count + len(refused) < len(ids):
         print(f"resuming: {len(ids) - count - len(refused)} of {len(ids)} runs already in {table}", file=sys.stderr)
@@ -482,14 +485,24 @@ def _key(row: dict[str, Any]) -> tuple[str, str]:
     return str(row["law"]), str(row["id"])
 
 
-def _drop_superseded_refusals(have: dict[tuple[str, str], dict[str, Any]], ids: set[tuple[str, str]],
-                              cells: set[tuple[str, str, int]]) -> None:
-    """Out of a table's rows: a refusal of a run this call wants under another id (its tuned set exists
-    now, or it is refused for another reason), so that the table never holds a draw twice. Refusals cost
-    no run: the current ones are rows of this call."""
-    for rid in [rid for rid, r in have.items() if r.get("refused") is True and rid not in ids
-                and (r["scenario"], r["law"], int(r["k"])) in cells]:
-        del have[rid]
+def _drop_superseded(have: dict[tuple[str, str], dict[str, Any]], ids: set[tuple[str, str]],
+                     cells: set[tuple[str, str, int]]) -> int:
+    """Out of a table's rows: a row of a draw this call runs under another id (a refusal whose tuned set
+    exists now; a run of a tuned set, or of code defaults, changed since), so that the table never holds a
+    draw twice; how many went."""
+    gone = [key for key, r in have.items() if key not in ids and (r["scenario"], r["law"], int(r["k"])) in cells]
+    for key in gone:
+        del have[key]
+    return len(gone)
+
+
+def _refuse_a_draw_twice(rows: list[dict[str, Any]]) -> None:
+    seen: dict[tuple[str, str, int], str] = {}
+    for r in rows:
+        key = (str(r["scenario"]), str(r["law"]), int(r["k"]))
+        if seen.setdefault(key, str(r["id"])) != str(r["id"]):
+            raise BenchmarkError(f"two runs of {key[1]} on {key[0]}, draw {key[2]} (ids {seen[key]} and {r['id']}: "
+                                 "made with other gains or code): a results file holds one run per draw")
 
 
 def _entry_configs(s: BenchScenario, laws: list[str], gains: str):
@@ -505,7 +518,9 @@ def _entry_configs(s: BenchScenario, laws: list[str], gains: str):
 
 def leaderboard(rows: list[dict[str, Any]], scenarios: list[dict[str, Any]], laws: list[str], suite_name: str,
                 protocol: Protocol | None = None) -> dict[str, Any]:
-    """Cells, ranking and (under a protocol) scores from result rows: the run's and ``benchmark compare``'s."""
+    """Cells, ranking and (under a protocol) scores from result rows: the run's and ``benchmark compare``'s. Two
+    runs of one draw (an entry's gains or code changed between them) are refused: a cell's n is its draws."""
+    _refuse_a_draw_twice(rows)
     cells = []
     for s in scenarios:
         for law in laws:
