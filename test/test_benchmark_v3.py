@@ -8,7 +8,7 @@ import pytest
 
 from ftc_ros.arm.resources import share_dir
 from ftc_ros.laws import LAWS
-from ftc_ros.studies.benchmark import BenchmarkError, cell, compare, leaderboard, load_suite, ranking
+from ftc_ros.studies.benchmark import BenchmarkError, _cd_groups, cell, compare, leaderboard, load_suite, ranking
 from ftc_ros.studies.protocol import Failure, ProtocolError, load_protocol
 from ftc_ros.studies.runner import write_table
 from ftc_ros.studies.score import draw_ratio, overall_scores
@@ -75,6 +75,13 @@ def test_holm_and_the_critical_difference_match_their_references():
     assert adjusted == {("a", "b"): 0.03, ("b", "c"): 0.06, ("a", "c"): 0.06}
     # Demsar (2006), Table 5: q_0.05 = 3.164 for k = 10; CD = q sqrt(k (k + 1) / (6 N)), N = 14
     assert nemenyi_cd(10, 14) == pytest.approx(3.164 * math.sqrt(110 / 84), abs=2e-3)
+
+
+def test_the_cd_diagrams_bars_join_the_maximal_groups_within_the_critical_difference():
+    assert _cd_groups([1.0, 2.0, 5.0, 6.0], 1.5) == [(0, 1), (2, 3)]
+    assert _cd_groups([1.0, 1.5, 2.0], 1.2) == [(0, 2)]          # (1, 2) lies inside (0, 2): no bar
+    assert _cd_groups([1.0, 2.0, 3.0], 1.5) == [(0, 1), (1, 2)]  # overlapping groups, each its bar
+    assert _cd_groups([1.0, 4.0], 2.0) == []                     # separated: no bar
 
 
 def test_the_exact_sign_flip_p_is_scipys_bit_for_bit_with_ties_and_zeros():

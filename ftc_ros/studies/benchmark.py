@@ -607,28 +607,30 @@ def plot_cd(overall: dict[str, Any], path: Path, suite: str) -> Path:
 
     ranks = overall["mean_ranks"]
     cd, k = overall["critical_difference"], len(overall["laws"])
-    fig, ax = plt.subplots(figsize=(8.0, 1.6 + 0.32 * len(ranks)))
-    ax.set_xlim(1, k)
-    ax.set_ylim(-len(ranks) - 1, 2)
-    ax.axhline(0, color="black", lw=1)
+    values = [r["mean_rank"] for r in ranks]
+    groups = _cd_groups(values, cd)
+    pad = 0.5 * (k - 1)   # the labels' room on each side: 2.5 of the figure's 10 inches
+    fig, ax = plt.subplots(figsize=(10.0, 1.6 + 0.3 * (len(ranks) + 1) / 2 + 0.12 * len(groups)))
+    ax.set_xlim(1 - pad, k + pad)
+    ax.axhline(0, xmin=pad / (k - 1 + 2 * pad), xmax=(k - 1 + pad) / (k - 1 + 2 * pad), color="black", lw=1)
     for x in range(1, k + 1):
         ax.plot([x, x], [0, 0.15], color="black", lw=1)
         ax.text(x, 0.35, str(x), ha="center", fontsize=8)
     ax.plot([1, 1 + cd], [1.3, 1.3], color="tab:red", lw=3)
     ax.text(1 + cd / 2, 1.55, f"CD = {cd:.2f}", ha="center", fontsize=8, color="tab:red")
-    for i, r in enumerate(ranks):
-        y = -0.6 - i * 0.6
-        ax.plot([r["mean_rank"], r["mean_rank"]], [0, y], color="gray", lw=0.8)
-        ax.text(r["mean_rank"] + 0.05, y, f"{entry_title(r['law'])} ({r['mean_rank']:.2f})",
-                va="center", fontsize=8)
-    groups, level = [], 0
-    values = [r["mean_rank"] for r in ranks]
-    for i in range(len(values)):
-        j = max(j for j in range(i, len(values)) if values[j] - values[i] < cd)
-        if j > i and not any(g[0] <= i and j <= g[1] for g in groups):
-            groups.append((i, j))
-            ax.plot([values[i], values[j]], [-0.25 - 0.12 * level, -0.25 - 0.12 * level], color="black", lw=3)
-            level += 1
+    for level, (i, j) in enumerate(groups):
+        ax.plot([values[i], values[j]], [-0.25 - 0.12 * level] * 2, color="black", lw=3)
+    top = -0.25 - 0.12 * len(groups) - 0.3   # the labels start below the lowest bar
+    half = (len(ranks) + 1) // 2
+    # Demsar's layout: the better half to the left, best on top, the rest to the right, worst on top,
+    # so that no line crosses another or a label.
+    for row, (r, side) in enumerate([(r, -1) for r in ranks[:half]] + [(r, 1) for r in ranks[half:][::-1]]):
+        y = top - 0.5 * (row if side < 0 else row - half)
+        edge = 1 - 0.1 if side < 0 else k + 0.1
+        ax.plot([r["mean_rank"], r["mean_rank"], edge], [0, y, y], color="gray", lw=0.8)
+        ax.text(edge + 0.05 * side, y, f"{entry_title(r['law'])} ({r['mean_rank']:.2f})",
+                va="center", ha="right" if side < 0 else "left", fontsize=8)
+    ax.set_ylim(top - 0.5 * half - 0.2, 2)
     ax.axis("off")
     f = overall["friedman"]
     ax.set_title(f"{suite}: mean ranks over {overall['blocks']} scenarios (Friedman p = {f['p']:.2g})\n"
@@ -637,6 +639,17 @@ def plot_cd(overall: dict[str, Any], path: Path, suite: str) -> Path:
     fig.savefig(path, dpi=150)
     plt.close(fig)
     return path
+
+
+def _cd_groups(values: list[float], cd: float) -> list[tuple[int, int]]:
+    """The maximal runs (i, j) of sorted mean ranks whose spread is below the critical difference:
+    the bars of a CD diagram, each not inside another."""
+    groups: list[tuple[int, int]] = []
+    for i in range(len(values)):
+        j = max(j for j in range(i, len(values)) if values[j] - values[i] < cd)
+        if j > i and not any(g[0] <= i and j <= g[1] for g in groups):
+            groups.append((i, j))
+    return groups
 
 
 #: An interval from fewer runs than this is marked as such in the leaderboard (a bootstrap of 2 runs is no interval).
