@@ -79,3 +79,16 @@ def test_the_benchmark_page_was_made_from_the_published_results_file():
     draws = min(len(k) for k in cells.values())
     prose = " ".join((ROOT / "docs" / "benchmark.md").read_text().split())
     assert f"{len(rows):,} runs of n = {draws} draws per cell" in prose
+
+
+def test_every_result_docs_benchmark_md_quotes_is_on_the_generated_page():
+    """The prose about the runs (from "Two views" to "What is not done yet") quotes only numbers that the
+    generated leaderboard shows: a score, a mean rank, a statistic, a count of failed runs. Regenerated
+    results with stale prose fail here."""
+    prose = " ".join((ROOT / "docs" / "benchmark.md").read_text().split())
+    page = (ROOT / "docs" / "benchmark-v3" / "leaderboard.md").read_text()
+    start, end = prose.index("Two views"), prose.index("What is not done yet")
+    quoted = re.findall(r"[+-]?\d+\.\d+e[+-]\d+|[+-]?\d+\.\d{2,}|\d+ of \d+", prose[start:end])
+    assert len(quoted) >= 10, "the paragraph should quote the leaderboard's numbers"
+    missing = [q for q in quoted if q not in page]
+    assert not missing, f"docs/benchmark.md quotes numbers the generated page does not have: {missing}"
