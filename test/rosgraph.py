@@ -10,6 +10,7 @@ deadlines, and a node that dies while a test waits fails it with the node's log.
 from __future__ import annotations
 
 import os
+import signal
 import threading
 import time
 from collections import defaultdict, deque
@@ -165,6 +166,15 @@ class Graph:
         self.executor.shutdown()
         self.node.destroy_node()
         rclpy.shutdown(context=self.context)
+
+
+def from_a_terminal() -> None:
+    """A ``preexec_fn``: the command starts with SIGINT and SIGHUP at their defaults, as from a terminal,
+    for the tests that press Ctrl-C on it or close its terminal. A suite started as a background job
+    (``./scripts/test &``) or under ``nohup`` has them ignored, and a command started with a signal
+    ignored rightly keeps ignoring it."""
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+    signal.signal(signal.SIGHUP, signal.SIG_DFL)
 
 
 MARKER = "FTC_TEST_MARKER"

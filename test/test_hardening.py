@@ -18,7 +18,7 @@ import numpy as np
 import pytest
 import yaml
 from diagnostic_msgs.msg import DiagnosticArray
-from rosgraph import left_behind, marked_env, marked_processes
+from rosgraph import from_a_terminal, left_behind, marked_env, marked_processes
 from sensor_msgs.msg import JointState
 
 from ftc_ros.arm.resources import share_dir
@@ -323,7 +323,8 @@ def start_experiment(out: Path, steps_before: int = 1000):
     """``ftc-ros experiment`` in the background, returned once its run has stepped ``steps_before`` times."""
     env, marker = marked_env({k: v for k, v in os.environ.items() if k != "ROS_DOMAIN_ID"})   # it reserves its own
     proc = subprocess.Popen([sys.executable, "-m", "ftc_ros.cli", "experiment", "--laws", "ftsmc", "--duration", "60",
-                             "--out", str(out)], env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+                             "--out", str(out)], env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True,
+                            preexec_fn=from_a_terminal)
     summary = out / "ftsmc" / "plant_summary.json"
 
     def steps() -> int:

@@ -6,6 +6,8 @@ import subprocess
 import sys
 import threading
 
+from rosgraph import from_a_terminal
+
 from ftc_ros.run import signals
 from ftc_ros.run.signals import StopFlag, restore_signals, stop_on_signals
 
@@ -79,7 +81,7 @@ for i, _ in execute(time.sleep, [(0.3,)] * 20, jobs={jobs}):
 
 def _lost_interrupt(sig: str, jobs: int) -> subprocess.CompletedProcess:
     return subprocess.run([sys.executable, "-c", LOST_INTERRUPT.format(sig=sig, jobs=jobs)], capture_output=True,
-                          text=True, timeout=120)
+                          text=True, timeout=120, preexec_fn=from_a_terminal)
 
 
 def test_a_stop_whose_interrupt_a_destructor_dropped_still_stops_the_work():
@@ -90,3 +92,21 @@ def test_a_stop_whose_interrupt_a_destructor_dropped_still_stops_the_work():
         assert "Exception ignored" in done.stderr and done.stdout.startswith("lost"), done.stderr
         assert done.returncode != 0 and done.stdout.count("row") == 0, (sig, done.stdout, done.stderr[-500:])
         assert ("KeyboardInterrupt" if sig == "SIGINT" else "Terminated: SIGTERM") in done.stderr.splitlines()[-1]
+
+
+HANDLERS = ("import signal\nfrom ftc_ros.run.signals import interrupt_on_terminate\ninterrupt_on_terminate()\n"
+            "print(*(signal.getsignal(s) is signal.SIG_IGN for s in (signal.SIGINT, signal.SIGTERM, signal.SIGHUP)))")
+
+
+def test_a_command_started_with_a_signal_ignored_keeps_ignoring_it():
+    """``nohup ftc-ros benchmark ... &`` outlives its terminal: SIGHUP (and a background job's SIGINT) that
+    the command was started with ignored stay ignored; from a terminal the three stop it."""
+    def ignored(preexec) -> list[str]:
+        return subprocess.run([sys.executable, "-c", HANDLERS], capture_output=True, text=True, timeout=60,
+                              preexec_fn=preexec, check=True).stdout.split()
+
+    def nohup_in_the_background() -> None:
+        signal.signal(signal.SIGINT, signal.SIG_IGN)
+        signal.signal(signal.SIGHUP, signal.SIG_IGN)
+    assert ignored(nohup_in_the_background) == ["True", "False", "True"]
+    assert ignored(from_a_terminal) == ["False", "False", "False"]

@@ -10,7 +10,7 @@ import time
 from pathlib import Path
 
 import pytest
-from rosgraph import left_behind, marked_env
+from rosgraph import from_a_terminal, left_behind, marked_env
 
 from ftc_ros.native import backend
 from ftc_ros.studies.runner import read_table
@@ -317,7 +317,8 @@ def test_ctrl_c_stops_a_pooled_study_at_once_and_keeps_its_finished_rows(tmp_pat
     out = tmp_path / "out"
     env, marker = marked_env()
     proc = subprocess.Popen([sys.executable, "-m", "ftc_ros.cli", "sweep", "--study", str(study), "--out", str(out),
-                             "--jobs", "2"], env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+                             "--jobs", "2"], env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True,
+                            preexec_fn=from_a_terminal)
 
     def rows() -> int:
         try:

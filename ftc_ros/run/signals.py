@@ -71,8 +71,9 @@ def interrupt_on_terminate() -> None:
     KeyboardInterrupt, so ``timeout``, ``kill`` and a closed terminal stop a command as Ctrl-C does. The
     three are unblocked first: a blocked signal mask is inherited from whatever started the command (a
     thread of another program that blocks them), and a stop signal held pending forever is no stop.
-    Each signal is also remembered, for :func:`raise_if_stopped` (SIGINT is left alone where the
-    command was started with it ignored, as Python leaves it)."""
+    Each signal is also remembered, for :func:`raise_if_stopped`. A signal the command was started with
+    ignored is left ignored, as Python leaves SIGINT: ``nohup`` ignores SIGHUP so that a long benchmark
+    outlives its terminal, and a shell's background job ignores SIGINT."""
     if threading.current_thread() is not threading.main_thread():
         return
     signal.pthread_sigmask(signal.SIG_UNBLOCK, {signal.SIGINT, signal.SIGTERM, signal.SIGHUP})
@@ -81,7 +82,8 @@ def interrupt_on_terminate() -> None:
         _RECEIVED.append(signum)
         raise KeyboardInterrupt if signum == signal.SIGINT else Terminated(signum)
     for sig in (signal.SIGINT, signal.SIGTERM, signal.SIGHUP):
-        if sig != signal.SIGINT or signal.getsignal(sig) is signal.default_int_handler:
+        current = signal.getsignal(sig)
+        if current is not signal.SIG_IGN and (sig != signal.SIGINT or current is signal.default_int_handler):
             signal.signal(sig, handler)
 
 
