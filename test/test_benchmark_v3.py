@@ -147,6 +147,19 @@ def test_the_ranking_is_paired_and_variants_take_no_rank_slot():
     assert {"statistic", "p"} <= set(r["overall"]["friedman"]) and r["overall"]["critical_difference"] > 0
 
 
+def test_the_page_counts_the_pairs_each_scenario_separates_and_over_all():
+    """8 draws where pd_gravity is worse than ftsmc by a different amount each draw, and ftsmc ties its
+    copy nn_stsmc: Holm over the three pairs separates two (exact p 2/2^8 each), the tie none."""
+    from ftc_ros.studies.benchmark import leaderboard_markdown
+    worse = [2.0 + 0.1 * k for k in range(8)]
+    rows = _rows("ftsmc", [1.0] * 8) + _rows("nn_stsmc", [1.0] * 8) + _rows("pd_gravity", worse)
+    result = leaderboard(rows, [{"name": "s", "scored": [0]}], ["ftsmc", "nn_stsmc", "pd_gravity"], "mine")
+    text = " ".join(leaderboard_markdown(result, "cmd").split())
+    assert "Paired over 8 draws (Wilcoxon signed-rank, Holm-corrected, 5 %): 2 of 3 pairs separated; " \
+           "indistinguishable: `ftsmc` ~ `nn_stsmc`." in text
+    assert "within each of the 1 scenarios, 5 %): 2 of 3 pairs separated." in text
+
+
 def test_compare_builds_the_leaderboard_of_results_files_and_refuses_two_protocols(tmp_path):
     a, b = _rows("ftsmc", [1.0] * 4), _rows("nn_stsmc", [0.5] * 4)
     for r in a + b:

@@ -713,6 +713,11 @@ def leaderboard_markdown(result: dict[str, Any], command: str) -> str:
                       f"laws: chi2 = {f['statistic']:.2f}, p = {f['p']:.2g}; Nemenyi's critical difference at 5 %: "
                       f"{o['critical_difference']:.2f} ranks (two laws whose mean ranks differ by less cannot be "
                       "separated). Variants are ranked within their base law's group, not as ranks of their own."]
+    pairs = [p for per in result["ranking"]["per_scenario"].values() for p in per["pairs"]]
+    if pairs:
+        lines += ["", f"Paired per scenario (Wilcoxon signed-rank on the per-draw MSE, Holm-corrected within each of "
+                  f"the {len(result['ranking']['per_scenario'])} scenarios, 5 %): "
+                  f"{_separated(pairs)} of {len(pairs)} pairs separated."]
     lines += _tuned_lines(result.get("tuned_sets") or [])
     by = {(c["scenario"], c["law"]): c for c in result["cells"]}
     for s in result["scenarios"]:
@@ -732,11 +737,17 @@ def leaderboard_markdown(result: dict[str, Any], command: str) -> str:
                          f"{_fmt(m['false_alarms'])} |")
         same = [f"`{p['a']}` ~ `{p['b']}`" for p in per["pairs"] if p["indistinguishable"]]
         lines += ["", f"Paired over {per['draws']} draws (Wilcoxon signed-rank, Holm-corrected, 5 %): "
-                  + ("indistinguishable: " + ", ".join(same) if same else "every pair separated") + "."]
+                  f"{_separated(per['pairs'])} of {len(per['pairs'])} pairs separated"
+                  + ("; indistinguishable: " + ", ".join(same) if same else "") + "."]
     lines += ["", "Metrics are over the runs that did not fail (the protocol's criterion), labelled so; a failed "
               "run ranks below every run of its draw that did not fail. `(never)`: runs that never settled. "
               f"`(n = K)`: an interval from fewer than {FEW_RUNS} runs, indicative only."]
     return "\n".join(lines) + "\n"
+
+
+def _separated(pairs: list[dict[str, Any]]) -> int:
+    """How many of a scenario's (or several scenarios') paired tests separated their two laws."""
+    return sum(not p["indistinguishable"] for p in pairs)
 
 
 def _tuned_lines(sets: list[dict[str, Any]]) -> list[str]:
