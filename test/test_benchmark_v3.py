@@ -160,6 +160,15 @@ def test_the_page_counts_the_pairs_each_scenario_separates_and_over_all():
     assert "within each of the 1 scenarios, 5 %): 2 of 3 pairs separated." in text
 
 
+def test_rows_written_before_the_gains_column_read_with_their_entrys_gains(tmp_path):
+    from ftc_ros.studies.benchmark import read_results
+    rows = _rows("ftsmc", [1.0]) + _rows("ftsmc@tuned", [0.5]) + [{**_rows("pd_gravity", [2.0])[0], "gains": "printed"}]
+    for r in rows:
+        r["protocol"] = "p1"
+    write_table(tmp_path / "old.csv", rows)   # the first rows lack the column: empty when read
+    assert [r["gains"] for r in read_results(tmp_path / "old.csv")] == ["printed", "tuned", "printed"]
+
+
 def test_compare_builds_the_leaderboard_of_results_files_and_refuses_two_protocols(tmp_path):
     a, b = _rows("ftsmc", [1.0] * 4), _rows("nn_stsmc", [0.5] * 4)
     for r in a + b:

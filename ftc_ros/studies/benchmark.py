@@ -427,7 +427,7 @@ def run_benchmark(suite: list[BenchScenario], laws: list[str], jobs: int = 0, cl
     (resume: a row's id digests its scenario's settings, law and drawn values; under a protocol, the
     protocol and the law's gains too), and what finishes is written as it comes."""
     ids, todo, count = [], [], 0   # ids: (entry, run id): a tuned set equal to the printed gains is the same run
-    have = {_key(r): r for r in (read_table(table) if table is not None else [])}   # of two entries, a row each
+    have = {_key(r): r for r in (read_results(table) if table is not None else [])}   # of two entries, a row each
     protocols = {s.protocol.digest for s in suite if s.protocol is not None}
     mixed = {r.get("protocol") for r in have.values() if r.get("protocol")} - protocols
     if mixed:
@@ -478,6 +478,16 @@ def run_benchmark(suite: list[BenchScenario], laws: list[str], jobs: int = 0, cl
     if suite and suite[0].directory is not None and any(parse_entry(law)[1] == TUNED for law in laws):
         result["tuned_sets"] = tuned_sets(suite[0].directory)
     return result
+
+
+def read_results(path: Path) -> list[dict[str, Any]]:
+    """A results file's rows, each row under a protocol with its ``gains`` (rows written before the column
+    existed have it empty: their entry's name says which, ``LAW`` printed)."""
+    rows = read_table(path)
+    for r in rows:
+        if r.get("protocol") and not r.get("gains"):
+            r["gains"] = parse_entry(str(r["law"]))[1]
+    return rows
 
 
 def _key(row: dict[str, Any]) -> tuple[str, str]:
@@ -788,7 +798,7 @@ def compare(files: list[Path]) -> dict[str, Any]:
     for f in files:
         if not Path(f).is_file():
             raise BenchmarkError(f"{f}: no such results file")
-        rows += read_table(Path(f))
+        rows += read_results(Path(f))
     if not rows:
         raise BenchmarkError("the results files hold no runs")
     digests = {str(r.get("protocol") or "") for r in rows}
