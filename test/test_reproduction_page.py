@@ -81,14 +81,15 @@ def test_the_benchmark_page_was_made_from_the_published_results_file():
     assert f"{len(rows):,} runs of n = {draws} draws per cell" in prose
 
 
-def test_every_result_docs_benchmark_md_quotes_is_on_the_generated_page():
-    """The prose about the runs (from "Two views" to "What is not done yet") quotes only numbers that the
-    generated leaderboard shows: a score, a mean rank, a statistic, a count of failed runs. Regenerated
-    results with stale prose fail here."""
-    prose = " ".join((ROOT / "docs" / "benchmark.md").read_text().split())
-    page = (ROOT / "docs" / "benchmark-v3" / "leaderboard.md").read_text()
-    start, end = prose.index("Two views"), prose.index("What is not done yet")
-    quoted = re.findall(r"[+-]?\d+\.\d+e[+-]\d+|[+-]?\d+\.\d{2,}|\d+ of \d+", prose[start:end])
-    assert len(quoted) >= 10, "the paragraph should quote the leaderboard's numbers"
-    missing = [q for q in quoted if q not in page]
-    assert not missing, f"docs/benchmark.md quotes numbers the generated page does not have: {missing}"
+def test_docs_benchmark_md_says_what_the_published_results_say():
+    """docs/benchmark.md's sentences about the runs (its generated blocks: the runs held, the n reached,
+    the pairs separated; printed against tuned, the mean ranks, Friedman) are written from
+    docs/benchmark-v3/benchmark.json by scripts/benchmark_prose.py: stale prose fails here."""
+    spec = importlib.util.spec_from_file_location("benchmark_prose", ROOT / "scripts" / "benchmark_prose.py")
+    prose = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(prose)
+    page = prose.PAGE.read_text()
+    result = json.loads(prose.RESULTS.read_text())
+    stale = "docs/benchmark.md is stale: run ./scripts/benchmark-page"
+    assert prose.render(page, result, prose.wanted_draws()) == page, stale
+    assert "<!-- generated: views -->" in page and "<!-- generated: holds -->" in page
