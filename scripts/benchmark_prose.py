@@ -47,16 +47,22 @@ def holds(result: dict, wanted: int) -> str:
     runs, draws = sum(c["n"] for c in cells), min(c["n"] for c in cells)
     printed = sum(c["n"] for c in cells if not c["law"].endswith("@tuned"))
     separated = sum(not p["indistinguishable"] for p in pairs)
+    sizes = sorted({len(s["pairs"]) for s in result["ranking"]["per_scenario"].values()}, reverse=True)
+    most = sizes[0]
+    entries = len({c["law"] for c in cells})
+    laws = len({c["law"] for c in cells if not c["law"].endswith("@tuned")})
+    fewer = f", {', '.join(map(str, sizes[1:]))} where `pftc_stsmc_bl` is refused" if len(sizes) > 1 else ""
     reached = (f"The protocol asks for {wanted} per cell, and every cell has them." if draws >= wanted else
                f"The protocol asks for {wanted} per cell: the file is at {draws}.")
     return (f"Runs are resumable across sessions, and the file is committed as it grows. As published now: all "
             f"{runs:,} runs of n = {draws} draws per cell: every one of the {len(result['scenarios'])} scenarios and "
-            f"the eleven built-in laws at their printed gains ({printed:,} rows; `pftc_stsmc_bl` is refused on the "
+            f"the {laws} built-in laws at their printed gains ({printed:,} rows; `pftc_stsmc_bl` is refused on the "
             "UR5 and the Panda: no gains of their joint count, see `config/`), and the same draws of every law at its "
             f"tuned set, `LAW@tuned` ({runs - printed:,} rows, on all three robots). {reached} The paired tests per "
-            "scenario (Wilcoxon signed-rank, Holm's correction over the scenario's 231 pairs of 22 entries, 210 "
-            f"where `pftc_stsmc_bl` is refused) separate {separated:,} of the {len(pairs):,} pairs at n = {draws}; at "
-            "n = 10 they could separate none: the smallest exact p of 10 draws, 2/2^10 = 0.002, times 231 is 0.45. "
+            f"scenario (Wilcoxon signed-rank, Holm's correction over the scenario's {most} pairs of {entries} "
+            f"entries{fewer}) separate {separated:,} of the {len(pairs):,} pairs at n = {draws}; at "
+            "n = 10 they could separate none: the smallest exact p of 10 draws, 2/2^10 = 0.002, "
+            f"times {most} is {2 / 2 ** 10 * most:.2f}. "
             "The Friedman tests over the scenarios below separate at every n the file has had.")
 
 
@@ -83,8 +89,7 @@ def views(result: dict, wanted: int) -> str:
     goal = wanted if draws < wanted else 50   # the issue: 30 per cell at least, 50 where the time allows
     left = sum(c["n"] for c in result["cells"]) * (goal - draws) // draws
     target = f"n = {goal} per cell" + (", which the issue asks for where the time allows" if goal > wanted else "")
-    other = {law: _failures({"cells": [c for c in result["cells"] if c["scenario"] in ("ur5", "panda")]})[law]
-             for law in ("pd_gravity", "pd_gravity@tuned")}
+    other = _failures({"cells": [c for c in result["cells"] if c["scenario"] in ("ur5", "panda")]})
     friedman = tuned["friedman"]
     pd = "{} of {}".format(*other["pd_gravity"])
     tuning = (
